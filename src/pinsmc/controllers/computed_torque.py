@@ -1,0 +1,39 @@
+"""Computed torque (inverse dynamics + PD) on the nominal model."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput, Controller
+from pinsmc.controllers.registry import register
+from pinsmc.errors import check_vector
+from pinsmc.model import RobotModel
+
+
+@register
+class ComputedTorque(Controller):
+    """``tau = M0(q) (q_d'' - kd e' - kp e) + C0(q, q') q' + G0(q)``, ``e = q (-) q_d``.
+
+    M0, C0, G0 are the nominal model's (one RNEA call). With a perfect model the error obeys
+    ``e'' + kd e' + kp e = 0``: critically damped for ``kd = 2 sqrt(kp)``.
+
+    Args:
+        robot: the nominal model.
+        kp: proportional gain per joint [1/s^2], scalar or ``(nv,)``, positive.
+        kd: derivative gain per joint [1/s], scalar or ``(nv,)``, positive.
+    """
+
+    name = "computed_torque"
+
+    def __init__(self, robot: RobotModel, *, kp: object = 100.0, kd: object = 20.0) -> None:
+        super().__init__(robot)
+        self.kp = check_vector("kp", kp, robot.nv, positive=True)
+        self.kd = check_vector("kd", kd, robot.nv, positive=True)
+        self._empty = np.zeros(0)
+
+    def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        e, de = self.tracking_error(x)
+        a = x.a_ref - self.kd * de - self.kp * e
+        tau = pin.rnea(self._model, self._data, x.q, x.v, a)
+        return ControlOutput(tau, self._empty, {"error": e} if log else NO_SIGNALS)

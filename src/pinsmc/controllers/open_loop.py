@@ -1,0 +1,35 @@
+"""Open-loop torque: a constant or a function of time, for passive and identification runs."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput, Controller
+from pinsmc.controllers.registry import register
+from pinsmc.model import RobotModel
+from pinsmc.signals import as_signal
+
+
+@register
+class OpenLoop(Controller):
+    """``tau = u(t)``, ignoring the state: zero by default (the unforced robot).
+
+    Args:
+        robot: the nominal model (only its size is used).
+        torque: a constant [N m] (scalar or ``(nv,)``), a :class:`pinsmc.signals.Sine`, or ``t -> (nv,)``.
+    """
+
+    name = "open_loop"
+
+    def __init__(self, robot: RobotModel, *, torque: object = 0.0) -> None:
+        super().__init__(robot)
+        self.torque: Callable[[float], np.ndarray] = as_signal(torque, robot.nv, "torque")
+        self._empty = np.zeros(0)
+
+    def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        return ControlOutput(np.array(self.torque(x.t), dtype=float), self._empty, NO_SIGNALS)
+
+    def parameters(self) -> dict[str, object]:
+        return {"torque": repr(self.torque)}

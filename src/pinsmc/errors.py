@@ -1,0 +1,112 @@
+"""The exception hierarchy of pinsmc.
+
+Every error pinsmc raises on bad input derives from :class:`PinsmcError` and also from the built-in
+exception a caller would naturally catch (``ValueError``, ``FileNotFoundError``, ``KeyError`` ...), so
+``except ValueError`` keeps working. Messages name the argument, the value received and what was expected.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+import numpy as np
+
+
+class PinsmcError(Exception):
+    """Base class of every pinsmc error."""
+
+
+class InvalidParameterError(PinsmcError, ValueError):
+    """A parameter has a value outside what it accepts (non-positive gain, bad option, ...)."""
+
+
+class ShapeError(InvalidParameterError):
+    """An array argument has the wrong shape."""
+
+
+class RobotFileNotFoundError(PinsmcError, FileNotFoundError):
+    """A URDF, side file or mesh directory named by the caller does not exist."""
+
+
+class URDFParseError(PinsmcError, ValueError):
+    """A URDF (file or XML string) or its side file cannot be parsed."""
+
+
+class UnknownNameError(PinsmcError, KeyError):
+    """A name (robot, joint, frame, controller, ...) is not among the known ones."""
+
+    def __init__(self, kind: str, name: object, known: Iterable[str], hint: str = "") -> None:
+        self.kind = kind
+        self.name = name
+        self.known = sorted(known)
+        message = f"unknown {kind} {name!r}; known {kind}s: {', '.join(self.known) or '(none)'}"
+        if hint:
+            message += f". {hint}"
+        super().__init__(message)
+
+    def __str__(self) -> str:
+        # KeyError quotes its argument; show the message as written.
+        return str(self.args[0])
+
+
+class FloatingBaseError(PinsmcError, ValueError):
+    """The model has a floating base; pinsmc simulates fixed-base arms."""
+
+
+class SingularMassMatrixError(PinsmcError, np.linalg.LinAlgError):
+    """A mass matrix is singular or not positive definite (e.g. zero-mass links without rotor inertia)."""
+
+
+class MissingDependencyError(PinsmcError, ImportError):
+    """An optional dependency is not installed; the message names the extra that provides it."""
+
+
+def require(module: str, extra: str) -> object:
+    """Import an optional module or raise :class:`MissingDependencyError` naming the pinsmc extra."""
+    import importlib
+
+    try:
+        return importlib.import_module(module)
+    except ImportError as exc:
+        raise MissingDependencyError(
+            f"{module} is needed for this feature; install it with: pip install 'pinsmc[{extra}]'"
+        ) from exc
+
+
+def check_vector(name: str, value: object, size: int, *, positive: bool = False,
+                 nonnegative: bool = False) -> np.ndarray:
+    """Return ``value`` as a float array of shape ``(size,)``, broadcasting scalars.
+
+    Raises ShapeError on a wrong shape and InvalidParameterError on non-finite values or a sign violation.
+    """
+    try:
+        array = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameterError(f"{name}: expected a number or an array of {size} numbers, "
+                                    f"received {value!r}") from exc
+    if array.ndim == 0:
+        array = np.full(size, float(array))
+    if array.shape != (size,):
+        raise ShapeError(f"{name}: expected shape ({size},) or a scalar, received shape {array.shape}")
+    if not np.all(np.isfinite(array)):
+        raise InvalidParameterError(f"{name}: expected finite values, received {array.tolist()}")
+    if positive and not np.all(array > 0):
+        raise InvalidParameterError(f"{name}: expected positive values, received {array.tolist()}")
+    if nonnegative and not np.all(array >= 0):
+        raise InvalidParameterError(f"{name}: expected non-negative values, received {array.tolist()}")
+    return array.copy()
+
+
+def check_positive(name: str, value: object) -> float:
+    """Return ``value`` as a positive finite float or raise InvalidParameterError."""
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError) as exc:
+        raise InvalidParameterError(f"{name}: expected a positive number, received {value!r}") from exc
+    if not (np.isfinite(number) and number > 0):
+        raise InvalidParameterError(f"{name}: expected a positive number, received {value!r}")
+    return number
+
+
+class SimulationDivergedError(PinsmcError, ArithmeticError):
+    """A simulation left the finite range (raised on request, e.g. ``result.raise_if_diverged()``)."""

@@ -1,0 +1,27 @@
+"""The true plant: a perturbed robot and composable effects on its torque path.
+
+Contract: every effect is an :class:`Effect` with an activation window ``[start, end)`` [s] and one method,
+``apply(t, q, v, tau) -> tau``; the :class:`Plant` applies them in the documented stage order
+(saturation, wiring, loss of effectiveness, stuck actuators, bias, friction, disturbance).
+"""
+
+from pinsmc.plant.disturbance import Disturbance
+from pinsmc.plant.effect import Effect, Stage
+from pinsmc.plant.faults import BiasFault, LossOfEffectiveness, StuckActuator
+from pinsmc.plant.friction import Friction
+from pinsmc.plant.plant import Plant
+from pinsmc.plant.saturation import Saturation
+from pinsmc.plant.wiring import Wiring
+
+__all__ = [
+    "BiasFault",
+    "Disturbance",
+    "Effect",
+    "Friction",
+    "LossOfEffectiveness",
+    "Plant",
+    "Saturation",
+    "Stage",
+    "StuckActuator",
+    "Wiring",
+]

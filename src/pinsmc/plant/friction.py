@@ -1,0 +1,53 @@
+"""Joint friction: viscous plus Coulomb, with an optional smooth Coulomb term."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pinsmc.errors import InvalidParameterError
+from pinsmc.plant.effect import Effect, Stage, per_joint
+
+
+class Friction(Effect):
+    """``tau_joint -> tau_joint - (Fv q' + Fc sign(q'))`` (paper 001's ``F(q')``).
+
+    Args:
+        viscous: ``Fv`` per joint [N m s/rad]; default: the robot's friction defaults (side file or URDF
+            ``<dynamics damping>``).
+        coulomb: ``Fc`` per joint [N m]; default: the robot's defaults (side file or URDF ``friction``).
+        smoothing: velocity scale [rad/s] of the smooth form ``Fc tanh(q'/smoothing)``; 0 (default) uses
+            ``sign(q')`` exactly.
+    """
+
+    stage = Stage.FRICTION
+
+    def __init__(self, viscous: object = None, coulomb: object = None, smoothing: float = 0.0,
+                 start: float = 0.0, end: float = math.inf) -> None:
+        super().__init__(start, end)
+        if not (math.isfinite(smoothing) and smoothing >= 0.0):
+            raise InvalidParameterError(f"Friction.smoothing: expected a velocity >= 0 [rad/s], "
+                                        f"received {smoothing!r}")
+        self.viscous = viscous
+        self.coulomb = coulomb
+        self.smoothing = float(smoothing)
+
+    def _bind(self, robot) -> None:
+        self.viscous = robot.friction.viscous.copy() if self.viscous is None else \
+            per_joint(robot, "Friction.viscous", self.viscous, 0.0)
+        self.coulomb = robot.friction.coulomb.copy() if self.coulomb is None else \
+            per_joint(robot, "Friction.coulomb", self.coulomb, 0.0)
+        for name, value in (("viscous", self.viscous), ("coulomb", self.coulomb)):
+            if not np.all(value >= 0):
+                raise InvalidParameterError(f"Friction.{name}: expected non-negative coefficients, "
+                                            f"received {value.tolist()}")
+
+    def torque(self, v: np.ndarray) -> np.ndarray:
+        """The friction torque ``F(q')`` [N m] at joint velocity ``v`` [rad/s]."""
+        if self.smoothing > 0.0:
+            return self.viscous * v + self.coulomb * np.tanh(v / self.smoothing)
+        return self.viscous * v + self.coulomb * np.sign(v)
+
+    def apply(self, t, q, v, tau):
+        return tau - self.torque(v)

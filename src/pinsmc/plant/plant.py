@@ -1,0 +1,88 @@
+"""Plant: the true robot and the effects on its torque path; gives the joint acceleration."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+import pinocchio as pin
+
+from pinsmc.errors import InvalidParameterError
+from pinsmc.model import RobotModel
+from pinsmc.plant.effect import Effect
+from pinsmc.plant.saturation import Saturation
+
+
+class Plant:
+    """The "true" system a controller drives: a RobotModel plus effects (friction, faults, wiring, ...).
+
+    Effects act in the order of their stage (see :mod:`pinsmc.plant.effect`), then the rigid body
+    responds: ``M(q) q'' + C(q, q') q' + G(q) = tau_joint``.
+
+    Args:
+        robot: the true model (typically ``nominal.perturbed(...)``).
+        effects: the effects; each is checked and resolved for ``robot`` here.
+    """
+
+    def __init__(self, robot: RobotModel, effects: Sequence[Effect] = ()) -> None:
+        if not isinstance(robot, RobotModel):
+            raise InvalidParameterError(f"robot: expected a RobotModel, received {type(robot).__name__}")
+        for effect in effects:
+            if not isinstance(effect, Effect):
+                raise InvalidParameterError(f"effects: expected Effect objects, received "
+                                            f"{type(effect).__name__}")
+        ordered = sorted((e.bind(robot) for e in effects), key=lambda e: e.stage)  # stable within a stage
+        self.robot = robot
+        self.effects: tuple[Effect, ...] = tuple(ordered)
+        self._actuator = tuple(e for e in ordered if e.stage.on_actuator)
+        self._environment = tuple(e for e in ordered if not e.stage.on_actuator)
+        self._model = robot.pin_model
+        self._data = self._model.createData()
+        limits = [e.limit for e in ordered if isinstance(e, Saturation)]
+        self.saturation_limit: np.ndarray = np.min(limits, axis=0) if limits else np.full(robot.nv, np.inf)
+        """The tightest saturation limit of the plant's Saturation effects, ``inf`` if none [N m]."""
+
+    @property
+    def nq(self) -> int:
+        """Configuration size of the true robot."""
+        return self.robot.nq
+
+    @property
+    def nv(self) -> int:
+        """Degrees of freedom of the true robot."""
+        return self.robot.nv
+
+    def actuator_torque(self, t: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> np.ndarray:
+        """What the actuators deliver for the command ``tau_cmd`` [N m] at time ``t`` [s]."""
+        tau = tau_cmd
+        for effect in self._actuator:
+            if effect.start <= t < effect.end:
+                tau = effect.apply(t, q, v, tau)
+        return tau
+
+    def joint_torque(self, t: float, q: np.ndarray, v: np.ndarray, tau_applied: np.ndarray) -> np.ndarray:
+        """Total joint torque: the actuator output with friction and disturbances added [N m]."""
+        tau = tau_applied
+        for effect in self._environment:
+            if effect.start <= t < effect.end:
+                tau = effect.apply(t, q, v, tau)
+        return tau
+
+    def acceleration(self, t: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> np.ndarray:
+        """Joint acceleration ``q''`` [rad/s^2] under the command ``tau_cmd`` [N m]."""
+        tau = tau_cmd
+        for effect in self.effects:
+            if effect.start <= t < effect.end:
+                tau = effect.apply(t, q, v, tau)
+        return pin.aba(self._model, self._data, q, v, tau)
+
+    def energy(self, q: np.ndarray, v: np.ndarray) -> float:
+        """Mechanical energy (kinetic + potential) of the true robot [J]."""
+        return self.robot.kinetic_energy(q, v) + self.robot.potential_energy(q)
+
+    def describe(self) -> list[dict[str, object]]:
+        """The effects, JSON-friendly, in the order they act."""
+        return [e.describe() for e in self.effects]
+
+    def __repr__(self) -> str:
+        return f"Plant({self.robot.name!r}, effects=[{', '.join(type(e).__name__ for e in self.effects)}])"

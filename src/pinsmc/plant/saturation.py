@@ -1,0 +1,36 @@
+"""Torque saturation: each actuator clips its command to +-limit."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from pinsmc.errors import InvalidParameterError
+from pinsmc.plant.effect import Effect, Stage, per_joint
+
+
+class Saturation(Effect):
+    """``sat(tau)_i = clip(tau_i, -limit_i, limit_i)``.
+
+    Args:
+        limit: per-joint limit [N m] (scalar, array or ``{joint: value}``); default: the URDF effort
+            limits of the plant's robot (joints without one are not clipped).
+    """
+
+    stage = Stage.SATURATION
+
+    def __init__(self, limit: object = None, start: float = 0.0, end: float = math.inf) -> None:
+        super().__init__(start, end)
+        self.limit = limit
+
+    def _bind(self, robot) -> None:
+        limit = robot.effort_limit if self.limit is None else per_joint(robot, "Saturation.limit",
+                                                                         self.limit, math.inf)
+        if not np.all(limit > 0):
+            raise InvalidParameterError(f"Saturation.limit: expected positive limits [N m], "
+                                        f"received {limit.tolist()}")
+        self.limit = limit
+
+    def apply(self, t, q, v, tau):
+        return np.clip(tau, -self.limit, self.limit)

@@ -1,0 +1,23 @@
+"""Reference trajectories: ``sample(t)`` gives joint positions [rad], velocities and accelerations.
+
+Contract: a :class:`Reference` has ``size`` (joint count) and returns a :class:`ReferenceSample` of three
+``(size,)`` arrays, exact derivatives of one another.
+"""
+
+from pinsmc.references.base import Reference, ReferenceSample
+from pinsmc.references.exponential import ExponentialSum
+from pinsmc.references.papers import feng_benchmark, paper000_reference, paper001_reference
+from pinsmc.references.polynomial import PointToPoint
+from pinsmc.references.sines import MultiSine, Sinusoid
+
+__all__ = [
+    "ExponentialSum",
+    "MultiSine",
+    "PointToPoint",
+    "Reference",
+    "ReferenceSample",
+    "Sinusoid",
+    "feng_benchmark",
+    "paper000_reference",
+    "paper001_reference",
+]

@@ -1,0 +1,126 @@
+"""SimulationResult: the logged arrays of one closed-loop run, with its status."""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from pinsmc.errors import InvalidParameterError
+from pinsmc.io import atomic_write
+
+Status = Literal["completed", "diverged"]
+
+UNITS = {
+    "t": "s", "q": "rad (m for prismatic joints)", "v": "rad/s", "q_ref": "rad", "v_ref": "rad/s",
+    "a_ref": "rad/s^2", "error": "rad", "error_dot": "rad/s", "tau_cmd": "N m", "tau_applied": "N m",
+    "tau_joint": "N m",
+}
+_ARRAYS = ("t", "q", "v", "q_ref", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied",
+           "tau_joint")
+
+
+@dataclass
+class SimulationResult:
+    """One run, logged at every control sample (or every ``log_every``-th).
+
+    Attributes:
+        status: ``"completed"``, or ``"diverged"`` when the state left the finite range; then the arrays
+            stop at the last finite sample, ``diverged_at`` is the time [s] the blow-up was detected and
+            ``last_finite_state`` the ``(q, v)`` logged last.
+        t: sample times, shape ``(N,)`` [s]. q, q_ref: configurations ``(N, nq)``. v, v_ref, a_ref,
+            error (``q (-) q_ref``), error_dot, tau_cmd (controller output), tau_applied (actuator output
+            after saturation, wiring and faults), tau_joint (with friction and disturbance): ``(N, nv)``.
+        signals: the controller's logged signals (internal states, sliding variables ...), ``(N, k)``.
+        metadata: robot, controller, plant and simulation settings, units.
+    """
+
+    status: Status
+    message: str
+    t: np.ndarray
+    q: np.ndarray
+    v: np.ndarray
+    q_ref: np.ndarray
+    v_ref: np.ndarray
+    a_ref: np.ndarray
+    error: np.ndarray
+    error_dot: np.ndarray
+    tau_cmd: np.ndarray
+    tau_applied: np.ndarray
+    tau_joint: np.ndarray
+    signals: dict[str, np.ndarray] = field(default_factory=dict)
+    metadata: dict[str, Any] = field(default_factory=dict)
+    diverged_at: float | None = None
+    last_finite_state: tuple[np.ndarray, np.ndarray] | None = None
+
+    @property
+    def success(self) -> bool:
+        """True when the run completed."""
+        return self.status == "completed"
+
+    @property
+    def duration(self) -> float:
+        """Time covered by the log [s]."""
+        return float(self.t[-1] - self.t[0]) if self.t.size else 0.0
+
+    @property
+    def saturation_limit(self) -> np.ndarray:
+        """The plant's saturation limit per joint [N m] (``inf`` without a Saturation effect)."""
+        return np.asarray(self.metadata.get("saturation_limit", np.full(self.v.shape[1], np.inf)), float)
+
+    def window(self, start: float = -np.inf, end: float = np.inf) -> np.ndarray:
+        """Boolean mask of the samples with ``start <= t <= end`` [s]."""
+        return (self.t >= start) & (self.t <= end)
+
+    def raise_if_diverged(self) -> None:
+        """Raise :class:`pinsmc.errors.SimulationDivergedError` when the run diverged."""
+        if not self.success:
+            from pinsmc.errors import SimulationDivergedError
+
+            raise SimulationDivergedError(self.message)
+
+    # ------------------------------------------------------------------------------------- files
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write every array, signal and the metadata (with units) to one ``.npz``, atomically."""
+        arrays = {name: getattr(self, name) for name in _ARRAYS}
+        arrays.update({f"signal/{name}": value for name, value in self.signals.items()})
+        if self.last_finite_state is not None:
+            arrays["last_finite_q"], arrays["last_finite_v"] = self.last_finite_state
+        header = {"status": self.status, "message": self.message, "diverged_at": self.diverged_at,
+                  "units": UNITS, "metadata": _jsonable(self.metadata)}
+        arrays["header"] = np.array(json.dumps(header))
+        return atomic_write(path, lambda stream: np.savez_compressed(stream, **arrays))
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> SimulationResult:
+        """Read a result written by :meth:`save`."""
+        with np.load(path, allow_pickle=False) as archive:
+            if "header" not in archive:
+                raise InvalidParameterError(f"path: {path} is not a pinsmc result (no header)")
+            header = json.loads(str(archive["header"]))
+            arrays = {name: archive[name] for name in _ARRAYS}
+            signals = {k.split("/", 1)[1]: archive[k] for k in archive.files if k.startswith("signal/")}
+            last = (archive["last_finite_q"], archive["last_finite_v"]) if "last_finite_q" in archive else None
+        return cls(status=header["status"], message=header["message"], signals=signals,
+                   metadata=header["metadata"], diverged_at=header["diverged_at"], last_finite_state=last,
+                   **arrays)
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, dict):
+        return {str(k): _jsonable(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _jsonable(value.tolist())
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, float) and not np.isfinite(value):
+        return str(value)  # JSON has no inf/nan
+    if value is None or isinstance(value, bool | int | float | str):
+        return value
+    return repr(value)

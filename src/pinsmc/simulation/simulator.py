@@ -1,0 +1,235 @@
+"""simulate: close the loop between a controller (nominal model) and a plant (true model).
+
+Two modes:
+
+* ``"sampled"`` (default; a digital controller): the controller runs every ``dt_control`` [s], its
+  torque is held (zero-order hold) and its internal state advanced by :meth:`Controller.update`; the
+  plant is integrated between samples with ``dt_control / dt`` sub-steps of the chosen integrator.
+* ``"continuous"`` (a Simulink model with continuous blocks, a MATLAB ODE script): the controller and
+  its internal state are evaluated inside every RK4 stage and integrated together with the plant.
+
+Pacing for real-time display never lives here: the simulator runs as fast as it can.
+"""
+
+from __future__ import annotations
+
+from typing import Literal
+
+import numpy as np
+import pinocchio as pin
+
+from pinsmc.controllers.base import ControlInput, Controller
+from pinsmc.errors import InvalidParameterError, ShapeError, check_positive
+from pinsmc.plant import Plant
+from pinsmc.references.base import Reference, ReferenceSample
+from pinsmc.simulation.integrators import get_integrator
+from pinsmc.simulation.log import Log
+from pinsmc.simulation.result import SimulationResult
+
+Mode = Literal["sampled", "continuous"]
+DIVERGENCE_LIMIT = 1e8
+"""A state component beyond this magnitude (rad, rad/s) counts as diverged."""
+
+
+def simulate(plant: Plant, controller: Controller, reference: Reference, *, duration: float,
+             dt: float = 1e-3, dt_control: float | None = None, q0: np.ndarray | None = None,
+             v0: np.ndarray | None = None, mode: Mode = "sampled", integrator: str = "rk4",
+             log_every: int = 1) -> SimulationResult:
+    """Simulate the closed loop for ``duration`` [s] and return the logged result.
+
+    Args:
+        plant: the true system.
+        controller: acts on its own nominal model; its state is reset first (the run is repeatable).
+        reference: desired joint trajectory (``size`` must equal the plant's nv).
+        duration: simulated time [s].
+        dt: plant integration step [s].
+        dt_control: controller period [s] (sampled mode), a whole multiple of ``dt``; default ``dt``.
+        q0: initial configuration (default: the reference's start on the manifold); v0 likewise [rad/s].
+        mode: ``"sampled"`` or ``"continuous"``.
+        integrator: ``"rk4"`` or ``"semi_implicit_euler"`` (continuous mode uses RK4).
+        log_every: log every k-th control sample (sampled) or step (continuous).
+
+    Returns:
+        A :class:`SimulationResult`; ``status`` is ``"diverged"`` if the state stopped being finite.
+    """
+    setup = _Setup(plant, controller, reference, duration, dt, dt_control, mode, integrator, log_every)
+    q, v = _initial_state(plant, reference, q0, v0)
+    controller.reset()
+    z = controller.initial_state()
+    if mode == "sampled":
+        log = _run_sampled(setup, q, v, z)
+    else:
+        log = _run_continuous(setup, q, v, z)
+    controller.state = log.final_controller_state
+    return log.result(setup.metadata())
+
+
+class _Setup:
+    """Validated settings and the precomputed reference grid of one run."""
+
+    def __init__(self, plant: Plant, controller: Controller, reference: Reference, duration: float,
+                 dt: float, dt_control: float | None, mode: str, integrator: str, log_every: int) -> None:
+        if not isinstance(plant, Plant):
+            raise InvalidParameterError(f"plant: expected a Plant, received {type(plant).__name__}")
+        if not isinstance(controller, Controller):
+            raise InvalidParameterError(f"controller: expected a Controller, received "
+                                        f"{type(controller).__name__}")
+        if not isinstance(reference, Reference):
+            raise InvalidParameterError(f"reference: expected a Reference, received {type(reference).__name__}")
+        if controller.robot.nq != plant.nq or controller.nv != plant.nv:
+            raise ShapeError(f"controller: its nominal robot has nq={controller.robot.nq}, nv={controller.nv}; "
+                             f"the plant has nq={plant.nq}, nv={plant.nv}")
+        if reference.size != plant.nv:
+            raise ShapeError(f"reference: size {reference.size} does not match the plant's nv={plant.nv}")
+        if mode not in ("sampled", "continuous"):
+            raise InvalidParameterError(f"mode: expected 'sampled' or 'continuous', received {mode!r}")
+        if mode == "continuous" and not controller.continuous:
+            raise InvalidParameterError(f"mode: controller {controller.name!r} has a discrete-time law only; "
+                                        "use mode='sampled'")
+        if not (isinstance(log_every, int) and log_every >= 1):
+            raise InvalidParameterError(f"log_every: expected a whole number >= 1, received {log_every!r}")
+        self.duration = check_positive("duration", duration)
+        self.dt = check_positive("dt", dt)
+        self.dt_control = self.dt if dt_control is None or mode == "continuous" else \
+            check_positive("dt_control", dt_control)
+        substeps = self.dt_control / self.dt
+        if abs(substeps - round(substeps)) > 1e-9 * substeps or round(substeps) < 1:
+            raise InvalidParameterError(f"dt_control: expected a whole multiple of dt={self.dt}, "
+                                        f"received {dt_control}")
+        self.substeps = round(substeps)
+        self.samples = round(self.duration / self.dt_control)
+        if self.samples < 1:
+            raise InvalidParameterError(f"duration: expected at least one period {self.dt_control} s, "
+                                        f"received {duration}")
+        self.plant, self.controller, self.reference = plant, controller, reference
+        self.mode, self.integrator_name, self.log_every = mode, integrator, log_every
+        self.step = get_integrator("rk4" if mode == "continuous" else integrator)
+        robot = plant.robot
+        if robot.has_continuous_joints:
+            model = robot.pin_model
+            self.advance = lambda q, dq: pin.integrate(model, q, dq)
+        else:
+            self.advance = np.add
+
+    def reference_grid(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Reference configurations ``(N, nq)``, velocities and accelerations ``(N, nv)`` at ``times``."""
+        grid: ReferenceSample = self.reference.sample_grid(times)
+        robot = self.plant.robot
+        if robot.has_continuous_joints:
+            q_ref = np.array([robot.configuration_from_coordinates(p) for p in grid.position])
+        else:
+            q_ref = np.ascontiguousarray(grid.position)
+        return q_ref, np.ascontiguousarray(grid.velocity), np.ascontiguousarray(grid.acceleration)
+
+    def metadata(self) -> dict[str, object]:
+        """Settings of the run, for the result."""
+        robot = self.plant.robot
+        return {
+            "robot": robot.name, "joint_names": robot.joint_names, "nq": robot.nq, "nv": robot.nv,
+            "controller": self.controller.name or type(self.controller).__name__,
+            "controller_parameters": self.controller.parameters(),
+            "plant_effects": self.plant.describe(),
+            "perturbation": robot.perturbation.as_dict() if robot.perturbation else None,
+            "reference": self.reference.describe(),
+            "mode": self.mode, "integrator": self.integrator_name if self.mode == "sampled" else "rk4",
+            "dt": self.dt, "dt_control": self.dt_control, "duration": self.duration,
+            "saturation_limit": self.plant.saturation_limit.tolist(),
+        }
+
+
+def _initial_state(plant: Plant, reference: Reference, q0: np.ndarray | None,
+                   v0: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    robot = plant.robot
+    start = reference.sample(0.0)
+    if q0 is None:
+        q = robot.configuration_from_coordinates(start.position)
+    else:
+        q = np.array(q0, dtype=float)
+        if q.shape != (robot.nq,):
+            raise ShapeError(f"q0: expected shape ({robot.nq},), received {q.shape}")
+    v = start.velocity.copy() if v0 is None else np.array(v0, dtype=float)
+    if v.shape != (robot.nv,):
+        raise ShapeError(f"v0: expected shape ({robot.nv},), received {v.shape}")
+    if not (np.all(np.isfinite(q)) and np.all(np.isfinite(v))):
+        raise InvalidParameterError(f"q0, v0: expected finite values, received q0={q.tolist()}, v0={v.tolist()}")
+    return q, v
+
+
+def _finite(q: np.ndarray, v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
+    # max(abs) < limit is False for NaN as well as for inf and blow-ups.
+    limit = DIVERGENCE_LIMIT
+    return bool(np.abs(q).max() < limit and np.abs(v).max() < limit
+                and (z.size == 0 or np.abs(z).max() < limit) and np.abs(tau).max() < limit)
+
+
+def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
+    plant, controller, step, advance = s.plant, s.controller, s.step, s.advance
+    accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
+    compute, update = controller.compute, controller.update
+    times = np.arange(s.samples + 1) * s.dt_control
+    q_ref, v_ref, a_ref = s.reference_grid(times)
+    log = Log(controller, s.samples // s.log_every + 1, plant.nq, plant.nv)
+    h, substeps, every, dt_control = s.dt, s.substeps, s.log_every, s.dt_control
+    with np.errstate(all="ignore"):
+        for k in range(s.samples + 1):
+            t = float(times[k])
+            x = ControlInput(t, q, v, q_ref[k], v_ref[k], a_ref[k])
+            logging = k % every == 0
+            out = compute(x, z, logging)
+            tau = out.tau
+            if not _finite(q, v, z, tau):
+                return log.diverged(t, controller, z)
+            if logging:
+                tau_applied = actuator(t, q, v, tau)
+                log.record(x, z, out, tau_applied, joint(t, q, v, tau_applied), controller)
+            if k == s.samples:
+                break
+            z = update(x, z, out, dt_control)
+
+            def held(t_: float, q_: np.ndarray, v_: np.ndarray, tau: np.ndarray = tau) -> np.ndarray:
+                return accel(t_, q_, v_, tau)  # zero-order hold of the sampled command
+
+            for i in range(substeps):
+                q, v = step(held, advance, t + i * h, q, v, h)
+    return log.completed(z)
+
+
+def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
+    plant, controller, advance = s.plant, s.controller, s.advance
+    accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
+    compute = controller.compute
+    h = s.dt
+    steps = s.samples
+    half_times = np.arange(2 * steps + 1) * (0.5 * h)  # t_k and t_k + h/2
+    q_ref, v_ref, a_ref = s.reference_grid(half_times)
+    log = Log(controller, steps // s.log_every + 1, plant.nq, plant.nv)
+
+    def derivative(j: int, q_: np.ndarray, v_: np.ndarray, z_: np.ndarray, want_log: bool = False):
+        x = ControlInput(float(half_times[j]), q_, v_, q_ref[j], v_ref[j], a_ref[j])
+        out = compute(x, z_, want_log)
+        return accel(x.t, q_, v_, out.tau), out.state_derivative, x, out
+
+    half = 0.5 * h
+    sixth = h / 6.0
+    with np.errstate(all="ignore"):
+        for k in range(steps + 1):
+            j = 2 * k
+            logging = k % s.log_every == 0
+            a1, dz1, x, out = derivative(j, q, v, z, logging)
+            if not _finite(q, v, z, out.tau):
+                return log.diverged(x.t, controller, z)
+            if logging:
+                tau_applied = actuator(x.t, q, v, out.tau)
+                log.record(x, z, out, tau_applied, joint(x.t, q, v, tau_applied), controller)
+            if k == steps:
+                break
+            v2, z2 = v + half * a1, z + half * dz1
+            a2, dz2, _, _ = derivative(j + 1, advance(q, half * v), v2, z2)
+            v3, z3 = v + half * a2, z + half * dz2
+            a3, dz3, _, _ = derivative(j + 1, advance(q, half * v2), v3, z3)
+            v4, z4 = v + h * a3, z + h * dz3
+            a4, dz4, _, _ = derivative(j + 2, advance(q, h * v3), v4, z4)
+            q = advance(q, sixth * (v + 2.0 * (v2 + v3) + v4))
+            v = v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
+            z = z + sixth * (dz1 + 2.0 * (dz2 + dz3) + dz4)
+    return log.completed(z)
