@@ -37,7 +37,7 @@ class SimulationResult:
             after saturation, wiring and faults), tau_joint (with friction and disturbance): ``(N, nv)``.
         signals: the controller's logged signals (internal states, sliding variables ...), ``(N, k)``.
         metadata: robot, controller, plant and simulation settings, units.
-    """
+    """  # noqa: D405
 
     status: Status
     message: str
@@ -56,6 +56,22 @@ class SimulationResult:
     metadata: dict[str, Any] = field(default_factory=dict)
     diverged_at: float | None = None
     last_finite_state: tuple[np.ndarray, np.ndarray] | None = None
+    robot: Any = field(default=None, repr=False, compare=False)
+    """The plant's (true) RobotModel in memory; not saved (``metadata["robot_source"]`` rebuilds it)."""
+
+    def load_robot(self) -> Any:
+        """The plant's robot: the in-memory model, else rebuilt from ``metadata["robot_source"]``."""
+        if self.robot is not None:
+            return self.robot
+        from pinsmc.model import load_robot
+
+        source = self.metadata.get("robot_source") or {}
+        origin = source.get("urdf_path") or source.get("name")
+        if not origin:
+            raise InvalidParameterError("metadata: the result records no robot_source to rebuild its robot")
+        self.robot = load_robot(origin, lock_joints=source.get("locked_joints", {}),
+                                package_dirs=source.get("package_dirs", ()))
+        return self.robot
 
     @property
     def success(self) -> bool:

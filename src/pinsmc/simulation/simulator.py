@@ -61,7 +61,9 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
     else:
         log = _run_continuous(setup, q, v, z)
     controller.state = log.final_controller_state
-    return log.result(setup.metadata())
+    result = log.result(setup.metadata())
+    result.robot = plant.robot
+    return result
 
 
 class _Setup:
@@ -126,6 +128,9 @@ class _Setup:
         robot = self.plant.robot
         return {
             "robot": robot.name, "joint_names": robot.joint_names, "nq": robot.nq, "nv": robot.nv,
+            "robot_source": {"name": robot.name, "urdf_path": robot.source.urdf_path,
+                             "package_dirs": list(robot.source.package_dirs),
+                             "locked_joints": dict(robot.source.locked_joints)},
             "controller": self.controller.name or type(self.controller).__name__,
             "controller_parameters": self.controller.parameters(),
             "plant_effects": self.plant.describe(),
