@@ -77,7 +77,8 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
     )
     return RobotModel(model, name=robot_name,
                       source=ModelSource(xml, str(urdf_path) if urdf_path else None,
-                                         tuple(str(d) for d in dirs), dict(locked)),
+                                         tuple(str(d) for d in dirs), dict(locked),
+                                         str(source) if _is_name(source) else None),
                       friction=friction, reference_configurations=references)
 
 

@@ -29,6 +29,8 @@ class ModelSource:
     urdf_path: str | None = None
     package_dirs: tuple[str, ...] = ()
     locked_joints: Mapping[str, float] = field(default_factory=dict)
+    registry_name: str | None = None
+    """The shipped or example-robot-data name the model was loaded by, if any."""
 
 
 @dataclass(frozen=True)

@@ -66,7 +66,7 @@ class SimulationResult:
         from pinsmc.model import load_robot
 
         source = self.metadata.get("robot_source") or {}
-        origin = source.get("urdf_path") or source.get("name")
+        origin = source.get("name") or source.get("urdf_path")
         if not origin:
             raise InvalidParameterError("metadata: the result records no robot_source to rebuild its robot")
         self.robot = load_robot(origin, lock_joints=source.get("locked_joints", {}),

@@ -128,7 +128,7 @@ class _Setup:
         robot = self.plant.robot
         return {
             "robot": robot.name, "joint_names": robot.joint_names, "nq": robot.nq, "nv": robot.nv,
-            "robot_source": {"name": robot.name, "urdf_path": robot.source.urdf_path,
+            "robot_source": {"name": robot.source.registry_name, "urdf_path": robot.source.urdf_path,
                              "package_dirs": list(robot.source.package_dirs),
                              "locked_joints": dict(robot.source.locked_joints)},
             "controller": self.controller.name or type(self.controller).__name__,
