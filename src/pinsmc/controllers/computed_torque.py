@@ -36,4 +36,4 @@ class ComputedTorque(Controller):
         e, de = self.tracking_error(x)
         a = x.a_ref - self.kd * de - self.kp * e
         tau = pin.rnea(self._model, self._data, x.q, x.v, a)
-        return ControlOutput(tau, self._empty, {"error": e} if log else NO_SIGNALS)
+        return ControlOutput(tau, self._empty, NO_SIGNALS)  # the error is logged by the simulator

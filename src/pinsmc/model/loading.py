@@ -196,7 +196,7 @@ def _joint_vector(model: pin.Model, table: Mapping[str, float], key: str,
     names = [str(n) for n in model.names[1:]]
     for joint, value in table.items():
         if joint not in names:
-            raise UnknownNameError("joint", joint, names, hint=f"(side file table [{key}])")
+            raise UnknownNameError("joint", joint, names, hint=f"Check the side file table [{key}]")
         index = model.joints[model.getJointId(joint)]
         vector[index.idx_v:index.idx_v + index.nv] = value
     return vector
@@ -220,7 +220,7 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
                 requested[joint] = 0.0
     for joint, value in requested.items():
         if joint not in names:
-            raise UnknownNameError("joint", joint, names, hint="(lock_joints)")
+            raise UnknownNameError("joint", joint, names, hint="Check lock_joints")
         if model.joints[model.getJointId(joint)].nq != 1:
             raise InvalidParameterError(f"lock_joints: joint {joint!r} has {model.joints[model.getJointId(joint)].nq} "
                                         "configuration coordinates; only one-coordinate joints can be locked at a value")

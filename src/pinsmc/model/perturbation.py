@@ -125,7 +125,7 @@ def perturb(robot: RobotModel, *, mass_scale: float | Mapping[str, float] = 1.0,
     model = robot.pin_model.copy()
     changes = []
     for i, body in enumerate(bodies, 1):
-        old = model.inertias[i]
+        old = pin.Inertia(model.inertias[i])  # a copy: the element itself is overwritten below
         u_mass, u_inertia = rng.uniform(-1.0, 1.0, 2)
         u_com = rng.uniform(-1.0, 1.0, 3)
         density = mass_factor[i - 1] * (1.0 + mass_spread * u_mass)
@@ -153,7 +153,7 @@ def _body_index(robot: RobotModel, name: str, argument: str) -> int:
     model = robot.pin_model
     if model.existBodyName(name):
         return int(model.frames[model.getBodyId(name)].parentJoint) - 1
-    raise UnknownNameError("body", name, robot.joint_names, hint=f"({argument}: name a joint or a link)")
+    raise UnknownNameError("body", name, robot.joint_names, hint=f"{argument}: name a joint or a link")
 
 
 def _per_body(argument: str, value: float | Mapping[str, float], robot: RobotModel,

@@ -54,6 +54,9 @@ class Effect(ABC):
     """
 
     stage: Stage
+    constant_while_active: bool = False
+    """True when ``apply`` depends on neither time nor state inside the window (only on ``tau``): the
+    plant may then apply it once per held sample instead of at every integrator stage."""
 
     def __init__(self, start: float = 0.0, end: float = math.inf) -> None:
         if not (math.isfinite(start) and start >= 0.0):

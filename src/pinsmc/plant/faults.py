@@ -21,6 +21,7 @@ class LossOfEffectiveness(Effect):
     """
 
     stage = Stage.EFFECTIVENESS
+    constant_while_active = True
 
     def __init__(self, effectiveness: object, start: float = 0.0, end: float = math.inf) -> None:
         super().__init__(start, end)
@@ -70,6 +71,7 @@ class StuckActuator(Effect):
     """
 
     stage = Stage.STUCK
+    constant_while_active = True
 
     def __init__(self, joint: str | int, value: float = 0.0, start: float = 0.0,
                  end: float = math.inf) -> None:

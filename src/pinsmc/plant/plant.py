@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -74,7 +74,43 @@ class Plant:
         for effect in self.effects:
             if effect.start <= t < effect.end:
                 tau = effect.apply(t, q, v, tau)
-        return pin.aba(self._model, self._data, q, v, tau)
+        return self._aba(self._model, self._data, q, v, tau)
+
+    _aba = staticmethod(pin.aba)
+
+    @property
+    def has_environment_effects(self) -> bool:
+        """True when friction or a disturbance acts (the joint torque differs from the actuator output)."""
+        return bool(self._environment)
+
+    def held_dynamics(self, t0: float, t1: float, tau_cmd: np.ndarray) -> Callable[[float, np.ndarray,
+                                                                                   np.ndarray], np.ndarray]:
+        """``(t, q, v) -> q''`` for a command held constant over ``[t0, t1)`` (zero-order hold).
+
+        The leading effects that are constant while active and do not switch inside the interval
+        (saturation, wiring, loss of effectiveness, stuck actuators) are applied once here instead of at
+        every integrator stage; the result is the same as :meth:`acceleration` with ``tau_cmd``.
+        """
+        tau, rest = tau_cmd, ()
+        for i, effect in enumerate(self.effects):
+            switches = t0 < effect.start < t1 or t0 < effect.end < t1
+            if not effect.constant_while_active or switches:
+                rest = self.effects[i:]
+                break
+            if effect.start <= t0 < effect.end:
+                tau = effect.apply(t0, tau, tau, tau)  # q, v unused by constant effects
+        model, data, aba = self._model, self._data, self._aba
+        if not rest:
+            return lambda t, q, v: aba(model, data, q, v, tau)
+
+        def remaining(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
+            torque = tau
+            for effect in rest:
+                if effect.start <= t < effect.end:
+                    torque = effect.apply(t, q, v, torque)
+            return aba(model, data, q, v, torque)
+
+        return remaining
 
     def energy(self, q: np.ndarray, v: np.ndarray) -> float:
         """Mechanical energy (kinetic + potential) of the true robot [J]."""

@@ -19,6 +19,7 @@ class Saturation(Effect):
     """
 
     stage = Stage.SATURATION
+    constant_while_active = True
 
     def __init__(self, limit: object = None, start: float = 0.0, end: float = math.inf) -> None:
         super().__init__(start, end)
@@ -31,6 +32,7 @@ class Saturation(Effect):
             raise InvalidParameterError(f"Saturation.limit: expected positive limits [N m], "
                                         f"received {limit.tolist()}")
         self.limit = limit
+        self._lower = -limit
 
     def apply(self, t, q, v, tau):
-        return np.clip(tau, -self.limit, self.limit)
+        return np.minimum(np.maximum(tau, self._lower), self.limit)  # np.clip costs 3x more on (nv,)

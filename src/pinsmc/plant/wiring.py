@@ -19,6 +19,7 @@ class Wiring(Effect):
     """
 
     stage = Stage.WIRING
+    constant_while_active = True
 
     def __init__(self, direction: object, start: float = 0.0, end: float = math.inf) -> None:
         super().__init__(start, end)

@@ -20,17 +20,22 @@ Advance = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 def rk4_step(accel: Acceleration, advance: Advance, t: float, q: np.ndarray, v: np.ndarray,
              h: float) -> tuple[np.ndarray, np.ndarray]:
-    """Classical fourth-order Runge-Kutta step of length ``h`` [s] for ``q'' = accel(t, q, v)``."""
+    """Classical fourth-order Runge-Kutta step of length ``h`` [s] for ``q'' = accel(t, q, v)``.
+
+    Written for a second-order system: with ``v2 = v + h/2 a1``, ``v3 = v + h/2 a2``, ``v4 = v + h a3``
+    the position update ``h/6 (v + 2 v2 + 2 v3 + v4)`` equals ``h v + h^2/6 (a1 + a2 + a3)``, which
+    needs fewer array operations (the same numbers up to rounding).
+    """
     half = 0.5 * h
     a1 = accel(t, q, v)
     v2 = v + half * a1
     a2 = accel(t + half, advance(q, half * v), v2)
     v3 = v + half * a2
     a3 = accel(t + half, advance(q, half * v2), v3)
-    v4 = v + h * a3
-    a4 = accel(t + h, advance(q, h * v3), v4)
-    sixth = h / 6.0
-    return advance(q, sixth * (v + 2.0 * (v2 + v3) + v4)), v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
+    a4 = accel(t + h, advance(q, h * v3), v + h * a3)
+    a23 = a2 + a3
+    a123 = a1 + a23
+    return advance(q, h * v + (h * h / 6.0) * a123), v + (h / 6.0) * (a123 + a23 + a4)
 
 
 def semi_implicit_euler_step(accel: Acceleration, advance: Advance, t: float, q: np.ndarray,

@@ -1,42 +1,48 @@
-"""The simulator's log: preallocated arrays filled sample by sample, cut at divergence."""
+"""The simulator's log: preallocated arrays filled sample by sample, cut at divergence.
+
+Times and the reference are known before the run, so only the state, the torques and the controller's
+signals are written in the loop; the tracking error is computed for all rows at the end.
+"""
 
 from __future__ import annotations
 
 import numpy as np
 
-from pinsmc.controllers.base import ControlInput, ControlOutput, Controller
+from pinsmc.controllers.base import ControlOutput, Controller
+from pinsmc.model import RobotModel
 from pinsmc.simulation.result import SimulationResult
 
 
 class Log:
-    """Rows of t, q, v, reference, torques and the controller's signals, written in place."""
+    """Rows of q, v, torques and signals; the grids of t and the reference are given up front."""
 
-    def __init__(self, controller: Controller, rows: int, nq: int, nv: int) -> None:
-        self.rows = rows
-        self.count = 0
-        self.t = np.empty(rows)
-        self.q, self.q_ref = np.empty((rows, nq)), np.empty((rows, nq))
-        names = ("v", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied", "tau_joint")
-        for name in names:
-            setattr(self, name, np.empty((rows, nv)))
+    def __init__(self, controller: Controller, times: np.ndarray,
+                 reference: tuple[np.ndarray, np.ndarray, np.ndarray], nq: int, nv: int,
+                 environment: bool) -> None:
+        rows = times.size
+        self.rows, self.count = rows, 0
+        self.times, self.reference = times, reference
+        self.q, self.v = np.empty((rows, nq)), np.empty((rows, nv))
+        self.tau_cmd, self.tau_applied = np.empty((rows, nv)), np.empty((rows, nv))
+        self.tau_joint = np.empty((rows, nv)) if environment else self.tau_applied
         self.signals: dict[str, np.ndarray] = {}
         self._layout = controller.state_layout()
         self.status, self.message = "completed", "completed"
         self.diverged_at: float | None = None
         self.final_controller_state = controller.initial_state()
 
-    def record(self, x: ControlInput, z: np.ndarray, out: ControlOutput, tau_applied: np.ndarray,
-               tau_joint: np.ndarray, controller: Controller) -> None:
-        """Write one row."""
+    def record(self, q: np.ndarray, v: np.ndarray, z: np.ndarray, out: ControlOutput,
+               tau_applied: np.ndarray, tau_joint: np.ndarray | None) -> None:
+        """Write one row; ``tau_joint`` is None when no friction or disturbance acts (it equals tau_applied)."""
         i = self.count
-        self.t[i] = x.t
-        self.q[i], self.v[i], self.q_ref[i], self.v_ref[i], self.a_ref[i] = x.q, x.v, x.q_ref, x.v_ref, x.a_ref
-        self.error[i], self.error_dot[i] = controller.tracking_error(x)
-        self.tau_cmd[i], self.tau_applied[i], self.tau_joint[i] = out.tau, tau_applied, tau_joint
-        start = 0
-        for name, size in self._layout.items():
-            self._signal(name, size)[i] = z[start:start + size]
-            start += size
+        self.q[i], self.v[i], self.tau_cmd[i], self.tau_applied[i] = q, v, out.tau, tau_applied
+        if tau_joint is not None:
+            self.tau_joint[i] = tau_joint
+        if self._layout:
+            start = 0
+            for name, size in self._layout.items():
+                self._signal(name, size)[i] = z[start:start + size]
+                start += size
         for name, value in out.signals.items():
             self._signal(name, np.size(value))[i] = value
         self.count = i + 1
@@ -51,7 +57,7 @@ class Log:
         """Close the log at a blow-up detected at time ``t`` [s]."""
         self.status = "diverged"
         self.diverged_at = float(t)
-        last = f"{self.t[self.count - 1]:.6g} s" if self.count else "none"
+        last = f"{self.times[self.count - 1]:.6g} s" if self.count else "none"
         self.message = (f"diverged: the state or torque left the finite range at t = {t:.6g} s; "
                         f"last finite sample at {last}")
         self.final_controller_state = z if np.all(np.isfinite(z)) else controller.initial_state()
@@ -62,12 +68,19 @@ class Log:
         self.final_controller_state = z
         return self
 
-    def result(self, metadata: dict[str, object]) -> SimulationResult:
-        """The result, arrays cut to the rows written (all finite)."""
+    def result(self, metadata: dict[str, object], robot: RobotModel) -> SimulationResult:
+        """The result, arrays cut to the rows written (all finite), with the tracking error."""
         n = self.count
-        cut = {name: getattr(self, name)[:n].copy() for name in
-               ("t", "q", "v", "q_ref", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied",
-                "tau_joint")}
+        q_ref, v_ref, a_ref = (r[:n].copy() for r in self.reference)
+        cut = {"t": self.times[:n].copy(), "q_ref": q_ref, "v_ref": v_ref, "a_ref": a_ref}
+        cut.update({name: getattr(self, name)[:n].copy() for name in
+                    ("q", "v", "tau_cmd", "tau_applied", "tau_joint")})
+        if robot.has_continuous_joints:
+            cut["error"] = np.array([robot.difference(r, q) for r, q in zip(q_ref, cut["q"], strict=True)]
+                                    ).reshape(n, robot.nv)
+        else:
+            cut["error"] = cut["q"] - q_ref
+        cut["error_dot"] = cut["v"] - v_ref
         last = (cut["q"][-1].copy(), cut["v"][-1].copy()) if self.status == "diverged" and n else None
         return SimulationResult(status=self.status, message=self.message,  # type: ignore[arg-type]
                                 signals={k: v[:n].copy() for k, v in self.signals.items()},

@@ -61,7 +61,7 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
     else:
         log = _run_continuous(setup, q, v, z)
     controller.state = log.final_controller_state
-    result = log.result(setup.metadata())
+    result = log.result(setup.metadata(), plant.robot)
     result.robot = plant.robot
     return result
 
@@ -160,21 +160,24 @@ def _initial_state(plant: Plant, reference: Reference, q0: np.ndarray | None,
     return q, v
 
 
-def _finite(q: np.ndarray, v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
-    # max(abs) < limit is False for NaN as well as for inf and blow-ups.
-    limit = DIVERGENCE_LIMIT
-    return bool(np.abs(q).max() < limit and np.abs(v).max() < limit
-                and (z.size == 0 or np.abs(z).max() < limit) and np.abs(tau).max() < limit)
+def _finite(v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
+    # One dot product per array: NaN, inf and blow-ups all fail the comparison. q is the integral of v,
+    # so a finite v over the past sample keeps q finite.
+    size = float(v @ v + tau @ tau) + (float(z @ z) if z.size else 0.0)
+    return size < DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
 
 
 def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance = s.plant, s.controller, s.step, s.advance
-    accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
+    actuator, joint, held_dynamics = plant.actuator_torque, plant.joint_torque, plant.held_dynamics
+    environment = plant.has_environment_effects
     compute, update = controller.compute, controller.update
     times = np.arange(s.samples + 1) * s.dt_control
     q_ref, v_ref, a_ref = s.reference_grid(times)
-    log = Log(controller, s.samples // s.log_every + 1, plant.nq, plant.nv)
-    h, substeps, every, dt_control = s.dt, s.substeps, s.log_every, s.dt_control
+    every = s.log_every
+    log = Log(controller, times[::every], (q_ref[::every], v_ref[::every], a_ref[::every]), plant.nq,
+              plant.nv, environment)
+    h, substeps, dt_control = s.dt, s.substeps, s.dt_control
     with np.errstate(all="ignore"):
         for k in range(s.samples + 1):
             t = float(times[k])
@@ -182,18 +185,15 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
             logging = k % every == 0
             out = compute(x, z, logging)
             tau = out.tau
-            if not _finite(q, v, z, tau):
+            if not _finite(v, z, tau):
                 return log.diverged(t, controller, z)
             if logging:
                 tau_applied = actuator(t, q, v, tau)
-                log.record(x, z, out, tau_applied, joint(t, q, v, tau_applied), controller)
+                log.record(q, v, z, out, tau_applied, joint(t, q, v, tau_applied) if environment else None)
             if k == s.samples:
                 break
             z = update(x, z, out, dt_control)
-
-            def held(t_: float, q_: np.ndarray, v_: np.ndarray, tau: np.ndarray = tau) -> np.ndarray:
-                return accel(t_, q_, v_, tau)  # zero-order hold of the sampled command
-
+            held = held_dynamics(t, t + dt_control, tau)  # zero-order hold of the sampled command
             for i in range(substeps):
                 q, v = step(held, advance, t + i * h, q, v, h)
     return log.completed(z)
@@ -207,7 +207,10 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
     steps = s.samples
     half_times = np.arange(2 * steps + 1) * (0.5 * h)  # t_k and t_k + h/2
     q_ref, v_ref, a_ref = s.reference_grid(half_times)
-    log = Log(controller, steps // s.log_every + 1, plant.nq, plant.nv)
+    every = s.log_every
+    environment = plant.has_environment_effects
+    log = Log(controller, half_times[::2][::every],
+              (q_ref[::2][::every], v_ref[::2][::every], a_ref[::2][::every]), plant.nq, plant.nv, environment)
 
     def derivative(j: int, q_: np.ndarray, v_: np.ndarray, z_: np.ndarray, want_log: bool = False):
         x = ControlInput(float(half_times[j]), q_, v_, q_ref[j], v_ref[j], a_ref[j])
@@ -219,13 +222,13 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
     with np.errstate(all="ignore"):
         for k in range(steps + 1):
             j = 2 * k
-            logging = k % s.log_every == 0
+            logging = k % every == 0
             a1, dz1, x, out = derivative(j, q, v, z, logging)
-            if not _finite(q, v, z, out.tau):
+            if not _finite(v, z, out.tau):
                 return log.diverged(x.t, controller, z)
             if logging:
                 tau_applied = actuator(x.t, q, v, out.tau)
-                log.record(x, z, out, tau_applied, joint(x.t, q, v, tau_applied), controller)
+                log.record(q, v, z, out, tau_applied, joint(x.t, q, v, tau_applied) if environment else None)
             if k == steps:
                 break
             v2, z2 = v + half * a1, z + half * dz1

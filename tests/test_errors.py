@@ -1,0 +1,123 @@
+"""Bad input gets one error hierarchy, deriving from the matching built-in, with messages pinned."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import load
+
+import pinsmc
+from pinsmc.errors import (
+    FloatingBaseError,
+    InvalidParameterError,
+    PinsmcError,
+    RobotFileNotFoundError,
+    ShapeError,
+    SingularMassMatrixError,
+    UnknownNameError,
+    URDFParseError,
+)
+
+ONE_JOINT = """<robot name="r"><link name="base"/>
+<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
+<limit effort="5" velocity="1" lower="-1" upper="1"/></joint>
+<link name="l1"><inertial><mass value="{mass}"/><inertia ixx="0" iyy="0" izz="{izz}" ixy="0" ixz="0" iyz="0"/>
+</inertial></link></robot>"""
+
+
+def test_hierarchy_derives_from_builtins():
+    assert issubclass(InvalidParameterError, ValueError) and issubclass(ShapeError, ValueError)
+    assert issubclass(RobotFileNotFoundError, FileNotFoundError)
+    assert issubclass(UnknownNameError, KeyError) and issubclass(URDFParseError, ValueError)
+    assert issubclass(SingularMassMatrixError, np.linalg.LinAlgError)
+    for cls in (InvalidParameterError, RobotFileNotFoundError, UnknownNameError, URDFParseError,
+                FloatingBaseError, SingularMassMatrixError):
+        assert issubclass(cls, PinsmcError)
+
+
+def test_missing_file(tmp_path):
+    with pytest.raises(RobotFileNotFoundError, match=r"source: URDF file '.*nowhere\.urdf' does not exist"):
+        pinsmc.load_robot(tmp_path / "nowhere.urdf")
+
+
+def test_malformed_xml():
+    with pytest.raises(URDFParseError, match=r"URDF <robot.*malformed XML \(mismatched tag: line 1"):
+        pinsmc.load_robot("<robot name='x'><link name='a'></robot>")
+
+
+def test_unknown_robot_name_lists_known_ones():
+    with pytest.raises(UnknownNameError, match=r"unknown robot 'pandaa'; known robots: .*panda.*two_link.*ur5"):
+        pinsmc.load_robot("pandaa")
+
+
+def test_unknown_joint_to_lock():
+    with pytest.raises(UnknownNameError, match=r"unknown joint 'finger'; known joints: panda_finger_joint1"):
+        pinsmc.load_robot("panda", lock_joints={"finger": 0.0})
+
+
+def test_wrong_array_shape():
+    robot = load("two_link")
+    with pytest.raises(ShapeError, match=r"q: expected shape \(2,\) for robot 'two_link', received shape \(3,\)"):
+        robot.mass_matrix(np.zeros(3))
+    with pytest.raises(ShapeError, match=r"kp: expected shape \(2,\) or a scalar, received shape \(3,\)"):
+        pinsmc.controllers.make("computed_torque", robot, kp=[1.0, 2.0, 3.0])
+
+
+def test_non_positive_mass():
+    with pytest.raises(InvalidParameterError, match=r"link 'l1' has mass -1 kg, expected a non-negative mass"):
+        pinsmc.load_robot(ONE_JOINT.format(mass=-1, izz=0.1))
+    with pytest.raises(InvalidParameterError, match=r"kp: expected positive values, received \[0.0, 1.0\]"):
+        pinsmc.controllers.make("computed_torque", load("two_link"), kp=[0.0, 1.0])
+
+
+def test_singular_mass_matrix_names_the_massless_joint():
+    robot = pinsmc.load_robot(ONE_JOINT.format(mass=0, izz=0))
+    with pytest.raises(SingularMassMatrixError, match=r"mass matrix of robot 'r' is singular .* joints carrying "
+                       r"no mass: j1 \(give their links mass or rotor inertia"):
+        robot.check_mass_matrix(np.zeros(1))
+    with pytest.raises(SingularMassMatrixError):
+        robot.forward_dynamics(np.zeros(1), np.zeros(1), np.ones(1))
+
+
+def test_floating_base_says_how_to_fix_it():
+    floating = ONE_JOINT.format(mass=1, izz=0.1).replace(
+        '<link name="base"/>', '<link name="world"/><joint name="float" type="floating"><parent link="world"/>'
+        '<child link="base"/></joint><link name="base"/>')
+    with pytest.raises(FloatingBaseError, match=r"root joint\(s\) \['float'\] are floating.*fix_base=True"):
+        pinsmc.load_robot(floating)
+    assert pinsmc.load_robot(floating, fix_base=True).nv == 1
+    with pytest.raises(FloatingBaseError, match="robot 'anymal' has a floating base.*fix_base=True"):
+        pinsmc.load_robot("anymal")
+
+
+def test_unknown_controller_and_parameter():
+    robot = load("two_link")
+    with pytest.raises(UnknownNameError, match="unknown controller 'pid'; known controllers: .*computed_torque"):
+        pinsmc.controllers.make("pid", robot)
+    with pytest.raises(InvalidParameterError, match=r"computed_torque: unknown parameter\(s\) \['ki'\]; accepted"):
+        pinsmc.controllers.make("computed_torque", robot, ki=1.0)
+
+
+def test_side_file_unknown_key(tmp_path):
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(ONE_JOINT.format(mass=1, izz=0.1))
+    (tmp_path / "arm.toml").write_text("[armature]\nj1 = 0.1\n[rotor]\nj1 = 1\n")
+    with pytest.raises(URDFParseError, match=r"side file .*arm.toml: unknown key 'rotor'; allowed keys: armature"):
+        pinsmc.load_robot(urdf)
+    (tmp_path / "arm.toml").write_text("[armature]\nj9 = 0.1\n")
+    with pytest.raises(UnknownNameError, match=r"unknown joint 'j9'; known joints: j1. Check the side file table \[armature\]"):
+        pinsmc.load_robot(urdf)
+
+
+def test_simulation_settings_are_checked():
+    robot = load("two_link")
+    plant, ctrl = pinsmc.Plant(robot), pinsmc.controllers.make("computed_torque", robot)
+    ref = pinsmc.references.Sinusoid(0.1, size=2)
+    with pytest.raises(InvalidParameterError, match=r"dt_control: expected a whole multiple of dt=0.001"):
+        pinsmc.simulate(plant, ctrl, ref, duration=1.0, dt=1e-3, dt_control=1.5e-3)
+    with pytest.raises(InvalidParameterError, match="mode: expected 'sampled' or 'continuous', received 'ode'"):
+        pinsmc.simulate(plant, ctrl, ref, duration=1.0, mode="ode")
+    with pytest.raises(ShapeError, match=r"reference: size 3 does not match the plant's nv=2"):
+        pinsmc.simulate(plant, ctrl, pinsmc.references.Sinusoid(0.1, size=3), duration=1.0)
+    with pytest.raises(UnknownNameError, match="unknown integrator 'rk45'"):
+        pinsmc.simulate(plant, ctrl, ref, duration=1.0, integrator="rk45")

@@ -1,0 +1,127 @@
+"""Every plant effect delivers its number, acts in the documented order and respects its window."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from conftest import load
+
+import pinsmc
+from pinsmc.errors import InvalidParameterError, ShapeError, UnknownNameError
+from pinsmc.plant import (
+    BiasFault,
+    Disturbance,
+    Friction,
+    LossOfEffectiveness,
+    Plant,
+    Saturation,
+    Stage,
+    StuckActuator,
+    Wiring,
+)
+from pinsmc.signals import Sine
+
+Q, V = np.array([0.2, -0.4]), np.array([0.7, -1.5])
+
+
+def applied(effects, tau, t=12.0, robot="two_link"):
+    return Plant(load(robot), effects).actuator_torque(t, Q, V, np.asarray(tau, float))
+
+
+def test_saturation_defaults_to_urdf_effort_limits():
+    np.testing.assert_allclose(applied([Saturation()], [80.0, -20.0]), [50.0, -20.0])
+    np.testing.assert_allclose(applied([Saturation(limit=10.0)], [80.0, -20.0]), [10.0, -10.0])
+    np.testing.assert_allclose(applied([Saturation(limit={"elbow": 5.0})], [80.0, -20.0]), [80.0, -5.0])
+
+
+def test_loss_of_effectiveness_delivers_fraction_of_saturated_command_after_onset():
+    effects = [LossOfEffectiveness([0.7, 1.0], start=10.0), Saturation()]
+    np.testing.assert_allclose(applied(effects, [80.0, 30.0], t=12.0), [0.7 * 50.0, 30.0])
+    np.testing.assert_allclose(applied(effects, [80.0, 30.0], t=9.999), [50.0, 30.0])
+
+
+def test_wiring_reverses_joint_one():
+    np.testing.assert_allclose(applied([Wiring([-1, 1])], [3.0, 4.0]), [-3.0, 4.0])
+    np.testing.assert_allclose(applied([Wiring({"shoulder": -1})], [3.0, 4.0]), [-3.0, 4.0])
+
+
+def test_bias_fault_paper000_form():
+    bias = BiasFault(Sine(offset=[2.0, 1.0], amplitude=1.0, frequency=1.0, phase=[0.0, np.pi / 2]), start=10.0)
+    t = 11.3
+    np.testing.assert_allclose(applied([bias], [1.0, 1.0], t=t), [1.0 + 2 + np.sin(t), 1.0 + 1 + np.cos(t)])
+    np.testing.assert_allclose(applied([bias], [1.0, 1.0], t=5.0), [1.0, 1.0])
+
+
+def test_stuck_actuator_holds_its_value_whatever_the_command():
+    stuck = StuckActuator("elbow", value=3.5, start=1.0)
+    np.testing.assert_allclose(applied([stuck], [10.0, -40.0], t=2.0), [10.0, 3.5])
+    np.testing.assert_allclose(applied([stuck], [10.0, -40.0], t=0.5), [10.0, -40.0])
+
+
+def test_friction_viscous_coulomb_and_smooth():
+    plant = Plant(load("three_link"), [Friction()])  # defaults from three_link.toml
+    v = np.array([0.5, -0.2, 0.0])
+    expected = -(np.array([1.0, 0.5, 0.5]) * v + np.array([2.0, 1.0, 1.0]) * np.sign(v))
+    np.testing.assert_allclose(plant.joint_torque(0.0, np.zeros(3), v, np.zeros(3)), expected)
+    smooth = Friction(viscous=0.0, coulomb=2.0, smoothing=0.01).bind(load("three_link"))
+    np.testing.assert_allclose(smooth.torque(v), 2.0 * np.tanh(v / 0.01))
+
+
+def test_disturbance_adds_its_torque_and_friction_opposes_motion_in_the_dynamics():
+    robot = load("two_link")
+    d = Disturbance(Sine(amplitude=0.5, frequency=2.0, phase=[0.0, np.pi / 2]), start=10.0)
+    plant = Plant(robot, [d, Friction(viscous=[1.0, 2.0], coulomb=0.0)])
+    t = 10.4
+    a = plant.acceleration(t, Q, V, np.array([1.0, 2.0]))
+    tau_joint = np.array([1.0, 2.0]) - np.array([1.0, 2.0]) * V + 0.5 * np.array([np.sin(2 * t), np.cos(2 * t)])
+    np.testing.assert_allclose(a, robot.forward_dynamics(Q, V, tau_joint), atol=1e-12)
+
+
+def test_effects_act_in_stage_order_whatever_the_given_order():
+    # tau_act = Phi sat(B tau) + f: saturation first, then wiring, effectiveness, bias.
+    effects = [BiasFault([1.0, 0.0]), LossOfEffectiveness([0.5, 1.0]), Wiring([-1, 1]), Saturation(limit=10.0)]
+    plant = Plant(load("two_link"), effects)
+    assert [e.stage for e in plant.effects] == [Stage.SATURATION, Stage.WIRING, Stage.EFFECTIVENESS, Stage.BIAS]
+    np.testing.assert_allclose(plant.actuator_torque(0.0, Q, V, np.array([30.0, 3.0])), [-5.0 + 1.0, 3.0])
+
+
+def test_simulation_logs_applied_torque_with_the_fault():
+    robot = load("two_link")
+    plant = Plant(robot, [Saturation(), LossOfEffectiveness([0.7, 0.8], start=0.05)])
+    ctrl = pinsmc.controllers.make("computed_torque", robot)
+    result = pinsmc.simulate(plant, ctrl, pinsmc.references.paper000_reference(), duration=0.1, dt=1e-3)
+    after = result.t >= 0.05
+    expected = np.clip(result.tau_cmd, -50, 50) * np.where(after[:, None], [0.7, 0.8], 1.0)
+    np.testing.assert_allclose(result.tau_applied, expected)
+
+
+@pytest.mark.parametrize("effect, error, match", [
+    (lambda: LossOfEffectiveness([1.3, 1.0]), InvalidParameterError, r"effectiveness: expected values in \[0, 1\]"),
+    (lambda: Wiring([1, 0]), InvalidParameterError, "Wiring.direction: expected non-zero"),
+    (lambda: Saturation(limit=[1.0, 2.0, 3.0]), ShapeError, r"Saturation.limit: expected a scalar, shape \(2,\)"),
+    (lambda: StuckActuator("wrist"), UnknownNameError, "unknown joint 'wrist'; known joints: elbow, shoulder"),
+    (lambda: Friction(coulomb=-1.0), InvalidParameterError, "Friction.coulomb: expected non-negative"),
+])
+def test_bad_effect_parameters_are_named(effect, error, match):
+    with pytest.raises(error, match=match):
+        Plant(load("two_link"), [effect()])
+
+
+def test_activation_window_is_validated():
+    with pytest.raises(InvalidParameterError, match="LossOfEffectiveness.start: expected a finite time >= 0"):
+        LossOfEffectiveness([0.5, 0.5], start=-1.0)
+    with pytest.raises(InvalidParameterError, match="end: expected a time after start=2.0"):
+        Wiring([-1, 1], start=2.0, end=1.0)
+
+
+def test_held_dynamics_equals_full_torque_path_across_window_boundaries():
+    robot = load("two_link")
+    effects = [Saturation(), Wiring([-1, 1], start=0.0105), LossOfEffectiveness([0.7, 0.9], start=0.02),
+               StuckActuator("elbow", 1.0, start=0.0302), BiasFault(Sine(offset=1.0, amplitude=0.5), start=0.01),
+               Friction(viscous=0.3, coulomb=0.2)]
+    plant = Plant(robot, effects)
+    tau = np.array([70.0, -20.0])
+    for t0 in (0.0, 0.01, 0.02, 0.03, 0.04):  # windows open inside some intervals, not others
+        held = plant.held_dynamics(t0, t0 + 0.01, tau)
+        for t in (t0, t0 + 0.0005, t0 + 0.0051, t0 + 0.0099):
+            np.testing.assert_allclose(held(t, Q, V), plant.acceleration(t, Q, V, tau), rtol=0, atol=1e-12)
