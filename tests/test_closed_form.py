@@ -2,9 +2,10 @@
 
 from __future__ import annotations
 
-import closed_form as cf
 import numpy as np
 import pytest
+
+import closed_form as cf
 from conftest import load
 
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import load
 
 import pinsmc
+from conftest import load
 from pinsmc import metrics
 from pinsmc.errors import SimulationDivergedError
 from pinsmc.references import Sinusoid

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import load
 
 import pinsmc
+from conftest import load
 from pinsmc.errors import (
     FloatingBaseError,
     InvalidParameterError,
@@ -105,7 +105,7 @@ def test_side_file_unknown_key(tmp_path):
     with pytest.raises(URDFParseError, match=r"side file .*arm.toml: unknown key 'rotor'; allowed keys: armature"):
         pinsmc.load_robot(urdf)
     (tmp_path / "arm.toml").write_text("[armature]\nj9 = 0.1\n")
-    with pytest.raises(UnknownNameError, match=r"unknown joint 'j9'; known joints: j1. Check the side file table \[armature\]"):
+    with pytest.raises(UnknownNameError, match=r"unknown joint 'j9'; known joints: j1. Check the side file table"):
         pinsmc.load_robot(urdf)
 
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import load
 
+from conftest import load
 from pinsmc import Payload
 from pinsmc.errors import InvalidParameterError, UnknownNameError
 

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import load
 
 import pinsmc
+from conftest import load
 from pinsmc.errors import InvalidParameterError, ShapeError, UnknownNameError
 from pinsmc.plant import (
     BiasFault,

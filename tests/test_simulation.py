@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from conftest import load
 
 import pinsmc
+from conftest import load
 from pinsmc import metrics
-from pinsmc.controllers.base import ControlOutput, Controller
+from pinsmc.controllers.base import Controller, ControlOutput
 from pinsmc.io import atomic_write
 from pinsmc.references import Sinusoid
 
@@ -50,7 +50,10 @@ def test_continuous_mode_converges_to_the_sampled_mode_as_the_period_shrinks():
 def test_zero_order_hold_keeps_the_command_between_samples():
     robot, _, ref = _case()
     # An open-loop torque that switches every 1 ms, sampled every 10 ms, must act as a held staircase.
-    switching = pinsmc.controllers.make("open_loop", robot, torque=lambda t: np.array([1.0, -1.0]) * ((t * 1000) % 2 < 1))
+    def switching_torque(t):
+        return np.array([1.0, -1.0]) * ((t * 1000) % 2 < 1)
+
+    switching = pinsmc.controllers.make("open_loop", robot, torque=switching_torque)
     held = pinsmc.simulate(pinsmc.Plant(robot), switching, ref, duration=0.1, dt=1e-3, dt_control=1e-2)
     constant = pinsmc.simulate(pinsmc.Plant(robot), pinsmc.controllers.make("open_loop", robot, torque=[1.0, -1.0]),
                                ref, duration=0.1, dt=1e-3, dt_control=1e-2)

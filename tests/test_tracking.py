@@ -3,9 +3,9 @@
 from __future__ import annotations
 
 import numpy as np
-from conftest import load
 
 import pinsmc
+from conftest import load
 from pinsmc import metrics
 from pinsmc.references import Sinusoid
 

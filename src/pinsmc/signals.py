@@ -10,7 +10,6 @@ import numpy as np
 from pinsmc.errors import InvalidParameterError, ShapeError
 
 
-
 @dataclass(frozen=True)
 class Sine:
     """``offset + amplitude * sin(frequency * t + phase)`` element-wise.

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput, Controller
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
 from pinsmc.controllers.registry import register
 from pinsmc.errors import check_vector
 from pinsmc.model import RobotModel

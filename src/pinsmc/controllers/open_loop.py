@@ -6,7 +6,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput, Controller
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
 from pinsmc.controllers.registry import register
 from pinsmc.model import RobotModel
 from pinsmc.signals import as_signal

@@ -221,9 +221,10 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
     for joint, value in requested.items():
         if joint not in names:
             raise UnknownNameError("joint", joint, names, hint="Check lock_joints")
-        if model.joints[model.getJointId(joint)].nq != 1:
-            raise InvalidParameterError(f"lock_joints: joint {joint!r} has {model.joints[model.getJointId(joint)].nq} "
-                                        "configuration coordinates; only one-coordinate joints can be locked at a value")
+        coordinates = model.joints[model.getJointId(joint)].nq
+        if coordinates != 1:
+            raise InvalidParameterError(f"lock_joints: joint {joint!r} has {coordinates} configuration coordinates; "
+                                        "only one-coordinate joints can be locked at a value")
         if not np.isfinite(float(value)):
             raise InvalidParameterError(f"lock_joints: position of {joint!r} must be finite, received {value!r}")
     return {joint: float(value) for joint, value in requested.items()}

@@ -74,7 +74,7 @@ class Effect(ABC):
         bound._bind(robot)
         return bound
 
-    def _bind(self, robot: RobotModel) -> None:
+    def _bind(self, robot: RobotModel) -> None:  # noqa: B027 - an optional hook
         """Resolve defaults and per-joint parameters against ``robot``; override when needed."""
 
     def active(self, t: float) -> bool:

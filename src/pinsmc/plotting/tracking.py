@@ -29,6 +29,7 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
         result: a simulation result.
         axes: three matplotlib axes to draw into; new figure when ``None``.
         title: figure title (default: robot and controller names).
+
     Returns:
         The matplotlib figure.
     """

@@ -17,9 +17,9 @@ def feng_benchmark() -> ExponentialSum:
 
 
 def paper000_reference() -> MultiSine:
-    """Paper 000, eqs. 35-36 (our reading, EQUATIONS.md [C]): ``q_d1 = sum a_k sin(c_k t)``, ``q_d2 = sum b_k sin(c_k t)``.
+    """Paper 000, eqs. 35-36 (our reading, EQUATIONS.md [C]): ``q_d1 = sum_k a_k sin(c_k t)``, ``q_d2 = -q_d1``.
 
-    ``a = (1, 1, 0.01, 1, 0.01, 0.001)``, ``b = -a`` (with ``b_3 = -0.01``), ``c = (0.1, 0.2, 0.4, 0.8, 1.6, 3.2)`` [rad/s].
+    ``a = (1, 1, 0.01, 1, 0.01, 0.001)`` [rad], ``b = -a``, ``c = (0.1, 0.2, 0.4, 0.8, 1.6, 3.2)`` [rad/s].
     """
     a = np.array([1.0, 1.0, 0.01, 1.0, 0.01, 0.001])
     b = np.array([-1.0, -1.0, -0.01, -1.0, -0.01, -0.001])

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from pinsmc.controllers.base import ControlOutput, Controller
+from pinsmc.controllers.base import Controller, ControlOutput
 from pinsmc.model import RobotModel
 from pinsmc.simulation.result import SimulationResult
 
