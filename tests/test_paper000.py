@@ -9,31 +9,31 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from closed_form import two_link_coriolis_times_v, two_link_gravity, two_link_mass
 
 import pinsmc
+from closed_form import two_link_coriolis_times_v, two_link_gravity, two_link_mass
 from pinsmc import metrics
 from pinsmc.controllers.antsmc import ANTSMC
 from pinsmc.controllers.base import ControlInput
 from pinsmc.controllers.ntsmc import NTSMC
 from pinsmc.controllers.registry import available, make
+from pinsmc.controllers.terminal_sliding import sig
 from pinsmc.errors import InvalidParameterError, ShapeError
 from pinsmc.papers import feng_case, nominal_robot, paper000_case
 from pinsmc.references.papers import paper001_reference
-
-_RUNS: dict[tuple[str, bool], pinsmc.SimulationResult] = {}
 
 
 @pytest.fixture(scope="module")
 def run():
     """``run(label, faults)``: the 20 s paper-000 result, simulated at most once per session."""
+    runs: dict[tuple[str, bool], pinsmc.SimulationResult] = {}
 
     def get(label: str, faults: bool) -> pinsmc.SimulationResult:
-        if (label, faults) not in _RUNS:
+        if (label, faults) not in runs:
             result = paper000_case(label, faults).run()
             assert result.success, result.message
-            _RUNS[label, faults] = result
-        return _RUNS[label, faults]
+            runs[label, faults] = result
+        return runs[label, faults]
 
     return get
 
@@ -106,6 +106,11 @@ def test_finite_where_a_loses_rank(smoothing, de):
             np.testing.assert_allclose(out.tau, m0 @ x.a_ref + cv + g, rtol=1e-10)
 
 
+def test_signed_power_is_finite_at_zero():
+    np.testing.assert_array_equal(sig(np.array([-8.0, 0.0, 8.0]), 1 / 3), [-2.0, 0.0, 2.0])
+    assert np.all(np.isfinite(sig(np.zeros(3), 2 / 3)))
+
+
 def test_registered_and_parameters_json_friendly():
     assert {"ntsmc", "antsmc"} <= set(available())
     ctrl = make("antsmc", nominal_robot(), gamma=10.0, beta=[1.0, 2.0])
@@ -170,7 +175,7 @@ def test_feng_benchmark_converges_within_3_s():
 # ------------------------------------------------------------------------------------------ paper 000
 @pytest.mark.slow
 def test_antsmc_tracks_after_2_s(run):
-    # measured: (0.0084, 0.0051) rad over 2-20 s
+    # measured: (0.0084, 0.0051) rad over 2-20 s (max |e| over 0-2 s is the 0.5 rad start)
     assert worst(metrics.max_error(run("antsmc", False), 2.0, 20.0)) <= 0.02
 
 
@@ -184,13 +189,13 @@ def test_ntsmc1_loses_tracking_in_2_5_to_5_8_s(run):
 @pytest.mark.slow
 def test_ntsmc2_chatters_and_saturates_in_the_first_1_5_s(run):
     high, adaptive = run("ntsmc2", False), run("antsmc", False)
-    # measured TV(0-1.5 s): NTSMC2 (133668, 213269) N m, ANTSMC (7834, 12805) N m (ratio ~17 per joint).
+    # measured TV(0-1.5 s): NTSMC2 (134391, 213329) N m, ANTSMC (7834, 12805) N m (ratio ~17 per joint).
     # (EQUATIONS.md's ~1966 and ~261 match the sample-to-sample TV only after decimating the log: most
     # of it is period-2 sampling chatter; our independent numpy Euler loop gives our numbers.)
     tv_high = metrics.torque_total_variation(high, 0.0, 1.5)
     tv_adaptive = metrics.torque_total_variation(adaptive, 0.0, 1.5)
     assert np.all(tv_high >= 3 * tv_adaptive)
-    # measured: (0.507, 0.566) s at the 50 N m limit
+    # measured: (0.516, 0.567) s at the 50 N m limit
     assert np.all(metrics.time_in_saturation(high, 0.0, 1.5) > 0)
 
 
@@ -222,16 +227,29 @@ def test_continuous_mode_runs(label):
         assert np.all(result.signals["b_hat"][-1] > result.signals["b_hat"][0])
 
 
-@pytest.mark.parametrize("robot_name", ["three_link", "double_pendulum_continuous"])
-def test_generic_n_dof(robot_name):
-    """A 3-DOF arm (SVD branch of ||A||) and an arm with continuous joints (nq != nv), 0.5 s each."""
-    true = pinsmc.load_robot(robot_name)
+def test_generic_three_dof():
+    """A 3-DOF arm (the SVD branch of ||A||), sampled at 0.5 ms for 1 s, started 0.1 rad off."""
+    true = pinsmc.load_robot("three_link")
     nominal = true.perturbed(mass_scale=0.9)
-    for ctrl in (NTSMC(nominal, bound=(5.0, 1.0, 1.0)), ANTSMC(nominal, gamma=10.0)):
-        offset = np.full(true.nv, 0.1)
-        reference = paper001_reference(true.nv)
-        q0 = true.integrate(true.configuration_from_coordinates(reference.sample(0.0).position), offset)
-        result = pinsmc.simulate(pinsmc.Plant(true), ctrl, reference, duration=0.5, dt=5e-4, q0=q0)
-        assert result.success and result.signals["s"].shape == (result.t.size, true.nv)
-        assert np.all(np.isfinite(result.tau_cmd))
-        assert worst(metrics.max_error(result, 0.4, 0.5)) < 0.1  # started 0.1 rad off on every joint
+    reference = paper001_reference(3)
+    # gamma = 1: with the paper's gamma = 50 (or 10) the estimates run away on this arm at 0.5 ms (the
+    # law's gain scales with M0^-1); measured max |e| over 0.8-1 s: NTSMC (0.036, 0.041, 0.002),
+    # ANTSMC (0.048, 0.037, 0.018) rad.
+    for ctrl in (NTSMC(nominal, bound=(5.0, 1.0, 1.0)), ANTSMC(nominal, gamma=1.0)):
+        result = pinsmc.simulate(pinsmc.Plant(true), ctrl, reference, duration=1.0, dt=5e-4,
+                                 q0=reference.sample(0.0).position + 0.1)
+        assert result.success and result.signals["s"].shape == (result.t.size, 3)
+        assert worst(metrics.max_error(result, 0.8, 1.0)) < 0.06
+
+
+def test_continuous_joints_use_the_manifold_error():
+    """nq != nv (revolute joints without limits): e = q (-) q_d wraps around, the law stays finite."""
+    nominal = pinsmc.load_robot("double_pendulum_continuous").perturbed(mass_scale=0.9)
+    q = nominal.configuration_from_coordinates(np.array([3.0, -3.0]))
+    q_ref = nominal.configuration_from_coordinates(np.array([-3.0, 3.0]))
+    x = ControlInput(0.0, q, np.array([0.1, 0.0]), q_ref, np.zeros(2), np.zeros(2))
+    wrapped = np.array([6.0 - 2 * np.pi, 2 * np.pi - 6.0])
+    for ctrl in (NTSMC(nominal, bound=(0.05, 0.01, 0.01)), ANTSMC(nominal, b_hat0=0.01, gamma=1.0)):
+        out = ctrl.compute(x, ctrl.initial_state(), log=True)
+        np.testing.assert_allclose(out.signals["s"], wrapped + np.array([0.1 ** (5 / 3), 0.0]), atol=1e-12)
+        assert np.all(np.isfinite(out.tau)) and np.all(np.isfinite(out.state_derivative))

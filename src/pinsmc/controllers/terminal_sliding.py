@@ -43,10 +43,11 @@ def check_exponents(p: object, q: object) -> tuple[int, int]:
     for name, value in (("p", p), ("q", q)):
         if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value <= 0 or value % 2 == 0:
             raise InvalidParameterError(f"{name}: expected a positive odd integer, received {value!r}")
-    if not 1 < p / q < 2:  # type: ignore[operator]
-        raise InvalidParameterError(f"p, q: expected 1 < p/q < 2, received p={p!r}, q={q!r} "
-                                    f"(p/q = {p / q:.4g})")  # type: ignore[operator]
-    return int(p), int(q)  # type: ignore[call-overload]
+    p_int, q_int = int(p), int(q)  # type: ignore[call-overload]
+    if not 1 < p_int / q_int < 2:
+        raise InvalidParameterError(f"p, q: expected 1 < p/q < 2, received p={p_int}, q={q_int} "
+                                    f"(p/q = {p_int / q_int:.4g})")
+    return p_int, q_int
 
 
 def check_smoothing(smoothing: object) -> str:
@@ -106,7 +107,7 @@ class TerminalSlidingMode(Controller):
         ade = np.abs(de)
         power = ade ** self._r_minus_1  # |e'|^(r-1), 0 at e' = 0
         s = e + self._inv_beta * (de * power)  # sig^r(e') = e' |e'|^(r-1)
-        accel = x.a_ref - self._ff_gain * (np.sign(de) * ade ** self._two_minus_r)
+        accel = x.a_ref - self._ff_gain * np.copysign(ade ** self._two_minus_r, de)  # sig^(2-r)(e')
         tau0 = pin.rnea(self._model, self._data, x.q, x.v, accel)
         m_inv = pin.computeMinverse(self._model, self._data, x.q)  # full symmetric (Python binding)
         a = (self._a_gain * power)[:, None] * m_inv

@@ -58,7 +58,7 @@ FENG_Q0 = (1.0, 1.5)
 """Feng's benchmark start ``q(0)`` [rad], ``q'(0) = 0`` [V]."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)
 class Scenario:
     """One closed-loop case: everything :func:`pinsmc.simulate` needs, ready to run."""
 

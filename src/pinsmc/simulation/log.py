@@ -44,6 +44,9 @@ class Log:
                 self._signal(name, size)[i] = z[start:start + size]
                 start += size
         for name, value in out.signals.items():
+            if name in self._layout:
+                raise InvalidParameterError(f"controller signal {name!r} has the name of one of its states "
+                                            f"({sorted(self._layout)}); rename the signal")
             self._signal(name, np.size(value))[i] = value
         self.count = i + 1
 

@@ -13,6 +13,7 @@ Pacing for real-time display never lives here: the simulator runs as fast as it 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Literal
 
 import numpy as np
@@ -34,7 +35,7 @@ DIVERGENCE_LIMIT = 1e8
 def simulate(plant: Plant, controller: Controller, reference: Reference, *, duration: float,
              dt: float = 1e-3, dt_control: float | None = None, q0: np.ndarray | None = None,
              v0: np.ndarray | None = None, mode: Mode = "sampled", integrator: str = "rk4",
-             log_every: int = 1) -> SimulationResult:
+             log_every: int = 1, progress: Callable[[float], None] | None = None) -> SimulationResult:
     """Simulate the closed loop for ``duration`` [s] and return the logged result.
 
     Args:
@@ -48,11 +49,12 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
         mode: ``"sampled"`` or ``"continuous"``.
         integrator: ``"rk4"`` or ``"semi_implicit_euler"`` (continuous mode uses RK4).
         log_every: log every k-th control sample (sampled) or step (continuous).
+        progress: called with the fraction of simulated time done (0 to 1), about a hundred times.
 
     Returns:
         A :class:`SimulationResult`; ``status`` is ``"diverged"`` if the state stopped being finite.
     """
-    setup = _Setup(plant, controller, reference, duration, dt, dt_control, mode, integrator, log_every)
+    setup = _Setup(plant, controller, reference, duration, dt, dt_control, mode, integrator, log_every, progress)
     q, v = _initial_state(plant, reference, q0, v0)
     controller.reset()
     z = controller.initial_state()
@@ -60,6 +62,8 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
         log = _run_sampled(setup, q, v, z)
     else:
         log = _run_continuous(setup, q, v, z)
+    if progress is not None:
+        progress(1.0)
     controller.state = log.final_controller_state
     result = log.result(setup.metadata(), plant.robot)
     result.robot = plant.robot
@@ -70,7 +74,8 @@ class _Setup:
     """Validated settings and the precomputed reference grid of one run."""
 
     def __init__(self, plant: Plant, controller: Controller, reference: Reference, duration: float,
-                 dt: float, dt_control: float | None, mode: str, integrator: str, log_every: int) -> None:
+                 dt: float, dt_control: float | None, mode: str, integrator: str, log_every: int,
+                 progress: Callable[[float], None] | None) -> None:
         if not isinstance(plant, Plant):
             raise InvalidParameterError(f"plant: expected a Plant, received {type(plant).__name__}")
         if not isinstance(controller, Controller):
@@ -105,6 +110,8 @@ class _Setup:
                                         f"received {duration}")
         self.plant, self.controller, self.reference = plant, controller, reference
         self.mode, self.integrator_name, self.log_every = mode, integrator, log_every
+        self.progress = progress
+        self.progress_stride = max(1, self.samples // 100)
         self.step = get_integrator("rk4" if mode == "continuous" else integrator)
         robot = plant.robot
         if robot.has_continuous_joints:
@@ -192,6 +199,8 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
                 log.record(q, v, z, out, tau_applied, joint(t, q, v, tau_applied) if environment else None)
             if k == s.samples:
                 break
+            if s.progress is not None and k % s.progress_stride == 0:
+                s.progress(k / s.samples)
             z = update(x, z, out, dt_control)
             held = held_dynamics(t, t + dt_control, tau)  # zero-order hold of the sampled command
             for i in range(substeps):
@@ -231,6 +240,8 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
                 log.record(q, v, z, out, tau_applied, joint(x.t, q, v, tau_applied) if environment else None)
             if k == steps:
                 break
+            if s.progress is not None and k % s.progress_stride == 0:
+                s.progress(k / steps)
             v2, z2 = v + half * a1, z + half * dz1
             a2, dz2, _, _ = derivative(j + 1, advance(q, half * v), v2, z2)
             v3, z3 = v + half * a2, z + half * dz2
