@@ -120,3 +120,13 @@ def test_atomic_write_leaves_the_old_file_when_the_writer_fails(tmp_path):
         atomic_write(target, broken)
     assert target.read_text() == "old"
     assert [p.name for p in tmp_path.iterdir()] == ["metrics.json"]
+
+
+@pytest.mark.parametrize("mode", ["sampled", "continuous"])
+def test_progress_is_reported_from_zero_to_one(mode):
+    robot, plant, ref = _case()
+    seen = []
+    pinsmc.simulate(plant, pinsmc.controllers.make("computed_torque", robot), ref, duration=0.5, dt=1e-3,
+                    mode=mode, progress=seen.append)
+    assert seen[0] == 0.0 and seen[-1] == 1.0 and 50 <= len(seen) <= 110
+    assert all(b >= a for a, b in zip(seen, seen[1:], strict=False))

@@ -13,7 +13,19 @@ from pinsmc.plant.plant import Plant
 from pinsmc.plant.saturation import Saturation
 from pinsmc.plant.wiring import Wiring
 
+EFFECTS: dict[str, type[Effect]] = {
+    "saturation": Saturation,
+    "wiring": Wiring,
+    "loss_of_effectiveness": LossOfEffectiveness,
+    "stuck": StuckActuator,
+    "bias": BiasFault,
+    "friction": Friction,
+    "disturbance": Disturbance,
+}
+"""Effects by name, for scenario files and the CLI (the same classes as the Python API)."""
+
 __all__ = [
+    "EFFECTS",
     "BiasFault",
     "Disturbance",
     "Effect",

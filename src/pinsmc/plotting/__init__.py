@@ -1,8 +1,11 @@
 """Figures of simulation results (matplotlib, loaded lazily; install the ``plot`` extra).
 
-Contract: every function takes a result and optional axes, returns the figure, and never calls show.
+Contract: every function takes results and optional axes, returns the figure, and never calls show.
+Labels carry units; fault onsets are marked with dashed vertical lines.
 """
 
-from pinsmc.plotting.tracking import plot_tracking, save_figure
+from pinsmc.plotting.comparison import plot_comparison, plot_signal
+from pinsmc.plotting.style import fault_onsets, save_figure
+from pinsmc.plotting.tracking import plot_tracking
 
-__all__ = ["plot_tracking", "save_figure"]
+__all__ = ["fault_onsets", "plot_comparison", "plot_signal", "plot_tracking", "save_figure"]

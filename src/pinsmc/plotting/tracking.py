@@ -1,4 +1,4 @@
-"""Joint tracking, tracking error and torque of one result."""
+"""One result: joint tracking with the reference, tracking error, commanded and applied torque."""
 
 from __future__ import annotations
 
@@ -6,20 +6,8 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.errors import require
+from pinsmc.plotting.style import joint_names, mark_faults, pyplot
 from pinsmc.simulation.result import SimulationResult
-
-
-def _pyplot() -> Any:
-    matplotlib = require("matplotlib", "plot")
-    if matplotlib.get_backend().lower() not in ("agg", "module://matplotlib_inline.backend_inline"):  # type: ignore[attr-defined]
-        import os
-
-        if not os.environ.get("DISPLAY"):
-            matplotlib.use("Agg")  # type: ignore[attr-defined]
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None = None) -> Any:
@@ -27,49 +15,39 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
 
     Args:
         result: a simulation result.
-        axes: three matplotlib axes to draw into; new figure when ``None``.
-        title: figure title (default: robot and controller names).
-
+        axes: three matplotlib axes to draw into; a new figure when ``None``.
+        title: figure title (default: robot, controller and status).
     Returns:
         The matplotlib figure.
     """
-    plt = _pyplot()
     if axes is None:
-        fig, axes = plt.subplots(3, 1, sharex=True, figsize=(8, 7), constrained_layout=True)
+        fig, axes = pyplot().subplots(3, 1, sharex=True, figsize=(8, 7), constrained_layout=True)
     else:
         fig = axes[0].figure
-    names = result.metadata.get("joint_names", [f"joint {i + 1}" for i in range(result.v.shape[1])])
-    position = result.q if result.q.shape[1] == result.v.shape[1] else None
+    names = joint_names(result)
+    angles = result.q if result.q.shape[1] == result.v.shape[1] else None  # continuous joints: no angle plot
     for j, name in enumerate(names):
         color = f"C{j % 10}"
-        if position is not None:
-            axes[0].plot(result.t, position[:, j], color=color, label=f"{name}")
+        if angles is not None:
+            axes[0].plot(result.t, angles[:, j], color=color, label=name)
             axes[0].plot(result.t, result.q_ref[:, j], color=color, linestyle="--", linewidth=1)
         axes[1].plot(result.t, result.error[:, j], color=color, label=name)
-        axes[2].plot(result.t, result.tau_cmd[:, j], color=color, label=name)
+        axes[2].plot(result.t, result.tau_cmd[:, j], color=color, label=f"{name} (command)")
+        if not np.allclose(result.tau_applied[:, j], result.tau_cmd[:, j]):
+            axes[2].plot(result.t, result.tau_applied[:, j], color=color, linestyle=":", linewidth=1,
+                         label=f"{name} (applied)")
     axes[0].set_ylabel("q [rad]  (-- reference)")
     axes[1].set_ylabel("error q - q_d [rad]")
-    axes[2].set_ylabel("commanded torque [N m]")
-    axes[2].set_xlabel("time [s]")
+    axes[2].set_ylabel("torque [N m]")
+    axes[2].set_xlabel("time t [s]")
     for ax in axes:
         ax.grid(True, alpha=0.3)
-    axes[1].legend(loc="upper right", fontsize="small", ncol=min(len(names), 4))
-    if not result.success and result.diverged_at is not None:
-        for ax in axes:
+        mark_faults(ax, result)
+        if not result.success and result.diverged_at is not None:
             ax.axvline(result.diverged_at, color="red", linestyle=":", label="diverged")
+    axes[1].legend(loc="upper right", fontsize="small", ncol=min(len(names), 4))
+    axes[2].legend(loc="upper right", fontsize="x-small", ncol=min(len(names), 4))
     meta = result.metadata
-    fig.suptitle(title or f"{meta.get('robot', 'robot')}: {meta.get('controller', 'controller')} "
-                 f"({result.status})")
-    if np.all(np.isfinite(result.saturation_limit)):
-        for j, limit in enumerate(result.saturation_limit):
-            axes[2].axhline(limit, color=f"C{j % 10}", linestyle=":", linewidth=0.8)
-            axes[2].axhline(-limit, color=f"C{j % 10}", linestyle=":", linewidth=0.8)
+    label = meta.get("controller_label", meta.get("controller", "controller"))
+    fig.suptitle(title or f"{meta.get('robot', 'robot')}: {label} ({result.status})")
     return fig
-
-
-def save_figure(figure: Any, path: Any, dpi: int = 110) -> None:
-    """Write ``figure`` as PNG to ``path`` atomically."""
-    from pinsmc.io import atomic_open
-
-    with atomic_open(path, "wb") as stream:
-        figure.savefig(stream, format="png", dpi=dpi)

@@ -10,7 +10,19 @@ from pinsmc.references.papers import feng_benchmark, paper000_reference, paper00
 from pinsmc.references.polynomial import PointToPoint
 from pinsmc.references.sines import MultiSine, Sinusoid
 
+REFERENCES = {
+    "sinusoid": Sinusoid,
+    "multisine": MultiSine,
+    "point_to_point": PointToPoint,
+    "exponential": ExponentialSum,
+    "feng_benchmark": feng_benchmark,
+    "paper000": paper000_reference,
+    "paper001": paper001_reference,
+}
+"""Reference trajectories by name, for scenario files and the CLI."""
+
 __all__ = [
+    "REFERENCES",
     "ExponentialSum",
     "MultiSine",
     "PointToPoint",

@@ -1,0 +1,102 @@
+"""The files of a run: per controller ``result.npz``, ``metrics.json`` and figures; per scenario a summary.
+
+Layout written by :func:`write_scenario_results` under ``out``::
+
+    <scenario>/<label>/result.npz       every logged array, signals, metadata with units
+    <scenario>/<label>/metrics.json     status and the window metrics (units included)
+    <scenario>/<label>/tracking.png     positions with the reference, error, torque
+    <scenario>/comparison_<q>.png       error, torque (and signals such as b_hat, eta_hat, N) of every controller
+    <scenario>/metrics.json             the per-controller metrics together
+
+Every file is written atomically.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pinsmc import metrics
+from pinsmc.io import atomic_write
+from pinsmc.simulation.result import SimulationResult
+
+METRIC_UNITS = {"rms_error": "rad", "max_error": "rad", "torque_total_variation": "N m",
+                "time_in_saturation": "s", "control_energy": "N^2 m^2 s", "settling_time": "s"}
+SIGNALS_TO_PLOT = ("b_hat", "eta_hat", "N", "zeta", "b_est", "s")
+
+
+def run_metrics(result: SimulationResult, window: tuple[float, float] | None = None,
+                settling_tolerance: float = 0.01) -> dict[str, Any]:
+    """Status and metrics of one result over ``window`` [s] (default: the whole run), JSON-friendly."""
+    start, end = window if window is not None else (0.0, float(result.metadata.get("duration", result.t[-1])))
+    values: dict[str, Any] = {}
+    if result.t.size:
+        values = metrics.summary(result, start, end, allow_diverged=True)
+        values["settling_time"] = [float(x) if np.isfinite(x) else None
+                                   for x in metrics.settling_time(result, settling_tolerance, allow_diverged=True)]
+    return {
+        "scenario": result.metadata.get("scenario"), "controller": result.metadata.get("controller_label",
+                                                                                        result.metadata.get("controller")),
+        "controller_type": result.metadata.get("controller"), "status": result.status, "message": result.message,
+        "diverged_at": result.diverged_at, "window_s": [start, end], "settling_tolerance_rad": settling_tolerance,
+        "joint_names": result.metadata.get("joint_names"), "units": METRIC_UNITS, "metrics": values,
+    }
+
+
+def write_json(path: Path, payload: Any) -> Path:
+    """Write ``payload`` as indented JSON, atomically."""
+    text = json.dumps(payload, indent=2, allow_nan=False).encode()
+    return atomic_write(path, lambda stream: stream.write(text))
+
+
+def write_run(result: SimulationResult, folder: Path, window: tuple[float, float] | None = None,
+              figures: bool = True) -> dict[str, Any]:
+    """Write one controller's ``result.npz``, ``metrics.json`` and ``tracking.png`` into ``folder``."""
+    folder.mkdir(parents=True, exist_ok=True)
+    result.save(folder / "result.npz")
+    summary = run_metrics(result, window)
+    write_json(folder / "metrics.json", summary)
+    if figures:
+        from pinsmc.plotting import plot_tracking, save_figure
+        from pinsmc.plotting.style import pyplot
+
+        figure = plot_tracking(result)
+        save_figure(figure, folder / "tracking.png")
+        pyplot().close(figure)
+    return summary
+
+
+def write_scenario_results(name: str, results: Mapping[str, SimulationResult], out: Path,
+                           window: tuple[float, float] | None = None, figures: bool = True) -> dict[str, Any]:
+    """Write every controller's files and the scenario's comparison figures; return the metrics by label."""
+    folder = out / name
+    table = {label: write_run(result, folder / label, window, figures) for label, result in results.items()}
+    write_json(folder / "metrics.json", table)
+    if figures:
+        write_comparison_figures(results, folder)
+    return table
+
+
+def write_comparison_figures(results: Mapping[str, SimulationResult], folder: Path) -> list[Path]:
+    """Comparison figures of several results (error, torque, and each logged adaptive signal)."""
+    from pinsmc.plotting import plot_comparison, plot_signal, save_figure
+    from pinsmc.plotting.style import pyplot
+
+    plt = pyplot()
+    written = []
+    for quantity in ("position", "error", "torque"):
+        figure = plot_comparison(results, quantity)
+        save_figure(figure, folder / f"comparison_{quantity}.png")
+        plt.close(figure)
+        written.append(folder / f"comparison_{quantity}.png")
+    for signal in SIGNALS_TO_PLOT:
+        if any(signal in r.signals for r in results.values()):
+            figure = plot_signal(results, signal)
+            save_figure(figure, folder / f"signal_{signal}.png")
+            plt.close(figure)
+            written.append(folder / f"signal_{signal}.png")
+    return written

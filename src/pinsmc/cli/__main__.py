@@ -1,0 +1,5 @@
+"""``python -m pinsmc.cli``."""
+
+from pinsmc.cli import run
+
+run()

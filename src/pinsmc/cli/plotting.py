@@ -1,0 +1,41 @@
+"""``pinsmc plot``: figures of saved results."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from pinsmc.cli.output import say
+
+
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Register ``plot``."""
+    plot = sub.add_parser("plot", help="figures of saved results (result.npz)",
+                          description="Draw the tracking figure (positions with the reference [rad], error "
+                          "[rad], torque [N m]) of each RESULT file written by 'pinsmc run', and, with several "
+                          "results, comparison figures; fault onsets are marked.")
+    plot.add_argument("results", nargs="+", type=Path, metavar="RESULT", help="result.npz files")
+    plot.add_argument("--out", type=Path, default=None, help="output folder (default: next to each result)")
+    plot.set_defaults(handler=plot_command)
+
+
+def plot_command(args: argparse.Namespace) -> int:
+    """Write tracking.png next to (or under --out for) each result."""
+    from pinsmc.artifacts import write_comparison_figures
+    from pinsmc.errors import RobotFileNotFoundError
+    from pinsmc.plotting import plot_tracking, save_figure
+    from pinsmc.simulation import SimulationResult
+
+    results = {}
+    for path in args.results:
+        if not path.is_file():
+            raise RobotFileNotFoundError(f"RESULT: {str(path)!r} does not exist")
+        result = SimulationResult.load(path)
+        label = result.metadata.get("controller_label") or path.parent.name
+        folder = args.out or path.parent
+        save_figure(plot_tracking(result), folder / f"tracking_{label}.png" if args.out else folder / "tracking.png")
+        results[label] = result
+        say(f"{path}: {result.status}, figure in {folder}")
+    if len(results) > 1 and len({r.v.shape[1] for r in results.values()}) == 1:
+        write_comparison_figures(results, args.out or args.results[0].parent)
+    return 0

@@ -1,0 +1,97 @@
+"""``pinsmc run`` and ``pinsmc compare``: simulate scenarios, write their files, print metrics."""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+from pinsmc.cli.output import metrics_table, progress_bar, say
+
+
+def add_commands(sub: argparse._SubParsersAction) -> None:
+    """Register ``run`` and ``compare``."""
+    run = sub.add_parser("run", help="simulate every controller of a scenario and write results",
+                         description="Simulate every controller of SCENARIO (a scenario file, or the name of a "
+                         "shipped one: see 'pinsmc list scenarios') against its true plant, and write per "
+                         "controller result.npz (logged arrays), metrics.json (tracking error [rad], torque "
+                         "total variation [N m], time in saturation [s], ...) and PNG figures; print a metrics "
+                         "table. Exit status 1 if a simulation diverged.")
+    run.add_argument("scenario", help="scenario file or shipped scenario name")
+    run.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: out)")
+    run.add_argument("--controllers", nargs="*", metavar="LABEL", help="only these controller labels")
+    run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
+    run.add_argument("--html", action="store_true", help="also write a self-contained meshcat playback "
+                     "(playback.html) per controller")
+    run.add_argument("--fps", type=float, default=30.0, help="frame rate of the HTML playback [1/s] (default: 30)")
+    run.set_defaults(handler=run_command)
+    compare = sub.add_parser("compare", help="several scenarios (or controllers) side by side",
+                             description="Run each SCENARIO (or only the given controller labels) and print one "
+                             "metrics table with a row per (scenario, controller); write the results and a "
+                             "comparison figure of the tracking errors under --out.")
+    compare.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="scenario files or shipped names")
+    compare.add_argument("--controllers", nargs="*", metavar="LABEL", help="only these controller labels")
+    compare.add_argument("--out", type=Path, default=Path("out/compare"), help="output folder (default: out/compare)")
+    compare.set_defaults(handler=compare_command)
+
+
+def simulate_scenario(source: str, labels: list[str] | None, show_progress: bool):
+    """Load a scenario and simulate its controllers with a progress bar each; return (scenario, results)."""
+    from pinsmc.scenarios import load_scenario
+
+    scenario = load_scenario(source)
+    chosen = labels or scenario.labels
+    for label in chosen:
+        scenario.controller(label)  # an unknown label is bad input, before any simulation runs
+    robot, reference = scenario.robot(), scenario.reference()
+    kwargs = scenario.simulate_kwargs(reference)
+    results = {}
+    from pinsmc.simulation import simulate
+
+    for label in chosen:
+        with progress_bar(f"{scenario.name}/{label}", show_progress) as update:
+            result = simulate(scenario.plant(robot), scenario.controller(label, robot), reference, progress=update,
+                              **kwargs)
+        result.metadata.update({"scenario": scenario.name, "controller_label": label})
+        results[label] = result
+    return scenario, results
+
+
+def _window(scenario) -> tuple[float, float] | None:
+    window = scenario.data.get("metrics", {}).get("window")
+    return (float(window[0]), float(window[1])) if window else None
+
+
+def run_command(args: argparse.Namespace) -> int:
+    """Simulate, write, print; 1 if any run diverged."""
+    from pinsmc.artifacts import write_scenario_results
+
+    scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet)
+    table = write_scenario_results(scenario.name, results, args.out, _window(scenario), not args.no_figures)
+    if args.html:
+        from pinsmc.viz import export_html
+
+        for label, result in results.items():
+            export_html(result, args.out / scenario.name / label / "playback.html", fps=args.fps)
+    rows = {label: {"status": m["status"], **m["metrics"]} for label, m in table.items()}
+    say(metrics_table(rows))
+    say(f"wrote {args.out / scenario.name}")
+    return 0 if all(r.success for r in results.values()) else 1
+
+
+def compare_command(args: argparse.Namespace) -> int:
+    """Run several scenarios and print one table."""
+    from pinsmc.artifacts import write_scenario_results
+    from pinsmc.plotting import plot_comparison, save_figure
+
+    rows, everything = {}, {}
+    for source in args.scenarios:
+        scenario, results = simulate_scenario(source, args.controllers, not args.quiet)
+        table = write_scenario_results(scenario.name, results, args.out, _window(scenario), figures=False)
+        for label, m in table.items():
+            rows[f"{scenario.name}/{label}"] = {"status": m["status"], **m["metrics"]}
+            everything[f"{scenario.name}/{label}"] = results[label]
+    same_size = len({r.v.shape[1] for r in everything.values()}) == 1
+    if same_size:
+        save_figure(plot_comparison(everything, "error", title="tracking error"), args.out / "comparison_error.png")
+    say(metrics_table(rows))
+    return 0 if all(r.success for r in everything.values()) else 1

@@ -1,0 +1,89 @@
+"""A robot's vital statistics and sanity warnings (what ``pinsmc inspect`` prints)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from pinsmc.model.robot_model import RobotModel
+
+
+@dataclass(frozen=True)
+class JointSummary:
+    """One joint: limits [rad, rad/s, N m], the mass its body carries [kg] and its rotor inertia [kg m^2]."""
+
+    name: str
+    lower: float
+    upper: float
+    velocity_limit: float
+    effort_limit: float
+    body_mass: float
+    armature: float
+    principal_inertia: tuple[float, float, float]
+
+
+@dataclass(frozen=True)
+class RobotSummary:
+    """DOF, joints, total mass and warnings of a model."""
+
+    name: str
+    nq: int
+    nv: int
+    total_mass: float
+    gravity: tuple[float, float, float]
+    joints: list[JointSummary]
+    warnings: list[str] = field(default_factory=list)
+
+
+def summarize(robot: RobotModel) -> RobotSummary:
+    """Summarize ``robot`` and flag suspicious inertial data (zero or implausible inertias, no limits)."""
+    model = robot.pin_model
+    lower, upper = robot.position_limits
+    joints, warnings = [], []
+    for i, name in enumerate(robot.joint_names, 1):
+        joint = model.joints[i]
+        inertia = model.inertias[i]
+        principal = np.linalg.eigvalsh(inertia.inertia)
+        index_q, index_v = joint.idx_q, joint.idx_v
+        joints.append(JointSummary(name, float(lower[index_q]), float(upper[index_q]),
+                                   float(robot.velocity_limit[index_v]), float(robot.effort_limit[index_v]),
+                                   float(inertia.mass), float(robot.armature[index_v]),
+                                   tuple(float(x) for x in principal)))
+        warnings += _inertia_warnings(name, float(inertia.mass), principal, float(robot.armature[index_v]))
+        if not np.isfinite(robot.effort_limit[index_v]):
+            warnings.append(f"{name}: no effort limit in the URDF (Saturation() will not clip this joint)")
+    return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass,
+                        tuple(float(g) for g in robot.gravity_vector), joints, warnings)
+
+
+def _inertia_warnings(name: str, mass: float, principal: np.ndarray, armature: float) -> list[str]:
+    warnings = []
+    if mass <= 0.0 and armature <= 0.0:
+        warnings.append(f"{name}: the body carries no mass and the joint no rotor inertia (singular M)")
+    if mass > 0.0 and np.all(principal <= 0.0):
+        warnings.append(f"{name}: zero rotational inertia with mass {mass:.4g} kg (a point mass; fine only "
+                        "if intended)")
+    if np.any(principal < -1e-12):
+        warnings.append(f"{name}: negative principal inertia {principal.min():.3g} kg m^2 (not physical)")
+    a, b, c = sorted(principal)
+    if c > a + b + 1e-9 * max(c, 1e-12):
+        warnings.append(f"{name}: principal inertias {a:.3g}, {b:.3g}, {c:.3g} kg m^2 violate the triangle "
+                        "inequality (not a physical rigid body)")
+    if mass > 0.0 and c > 0.0 and c / mass > 10.0:
+        warnings.append(f"{name}: inertia/mass ratio {c / mass:.3g} m^2 (a body over 3 m in size?)")
+    return warnings
+
+
+def format_summary(summary: RobotSummary) -> str:
+    """A plain-text table of the summary."""
+    lines = [f"robot {summary.name}: {summary.nv} DOF (nq = {summary.nq}), total mass {summary.total_mass:.4g} kg, "
+             f"gravity {list(summary.gravity)} m/s^2",
+             f"{'joint':<22}{'lower':>9}{'upper':>9}{'vel.':>8}{'effort':>9}{'mass':>9}{'rotor':>8}"
+             f"{'max inertia':>13}",
+             f"{'':<22}{'[rad]':>9}{'[rad]':>9}{'[rad/s]':>8}{'[N m]':>9}{'[kg]':>9}{'[kg m2]':>8}{'[kg m2]':>13}"]
+    for j in summary.joints:
+        lines.append(f"{j.name:<22}{j.lower:>9.3g}{j.upper:>9.3g}{j.velocity_limit:>8.3g}{j.effort_limit:>9.4g}"
+                     f"{j.body_mass:>9.4g}{j.armature:>8.3g}{max(j.principal_inertia):>13.4g}")
+    lines += [f"warning: {w}" for w in summary.warnings] or ["no warnings"]
+    return "\n".join(lines)

@@ -1,0 +1,308 @@
+"""Scenario: one TOML file describing a robot, its true plant, a reference, controllers and a simulation.
+
+::
+
+    name = "paper000_faults"
+    [robot]
+    source = "two_link"                  # URDF path (relative to this file), shipped arm or example-robot-data name
+    nominal = { mass_scale = 0.8 }       # the controllers' model: the URDF perturbed (default: the URDF)
+    true = { mass_scale = 1.0 }          # the plant's model (default: the URDF)
+    [[effects]]                          # in any order; they act in the documented stage order
+    type = "loss_of_effectiveness"
+    effectiveness = [0.8, 0.7]
+    start = 10.0                         # onset [s]
+    [reference]
+    type = "paper000"
+    [[controllers]]
+    label = "antsmc"
+    type = "antsmc"
+    gamma = [50.0, 50.0, 50.0]
+    [simulation]
+    duration = 20.0                      # [s]
+    dt = 5e-4                            # [s]
+    [initial]
+    offset = [0.5, -0.5]                 # q(0) = q_d(0) + offset [rad]; or q0 = [...]; v0 = [...] [rad/s]
+
+A table with only the keys ``offset``, ``amplitude``, ``frequency``, ``phase`` is a
+:class:`pinsmc.signals.Sine` (bias faults, disturbances, open-loop torques).
+"""
+
+from __future__ import annotations
+
+import inspect
+import os
+import tomllib
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from pinsmc import controllers as controller_registry
+from pinsmc.controllers.base import Controller
+from pinsmc.errors import PinsmcError, UnknownNameError
+from pinsmc.model import Payload, RobotModel, load_robot
+from pinsmc.plant import EFFECTS, Plant
+from pinsmc.references import REFERENCES
+from pinsmc.references.base import Reference
+from pinsmc.scenarios import schema
+from pinsmc.scenarios.schema import Locator, ScenarioError, check_table
+from pinsmc.signals import Sine
+from pinsmc.simulation import SimulationResult, simulate
+
+_SINE_KEYS = {"offset", "amplitude", "frequency", "phase"}
+SHIPPED = "pinsmc.scenarios.data"
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A validated scenario: the file's data, and builders for every object of the run."""
+
+    name: str
+    data: Mapping[str, Any]
+    path: Path | None = None
+
+    # ------------------------------------------------------------------------------------ building
+    @property
+    def labels(self) -> list[str]:
+        """Controller labels, in file order."""
+        return [c.get("label", c["type"]) for c in self.data["controllers"]]
+
+    def robot(self) -> RobotModel:
+        """The URDF model, unperturbed."""
+        spec = self.data["robot"]
+        options = {k: spec[k] for k in ("lock_joints", "package_dirs", "fix_base", "side_file") if k in spec}
+        return self._wrap("robot", lambda: load_robot(self._resolve(spec["source"]), **options))
+
+    def nominal_robot(self, robot: RobotModel | None = None) -> RobotModel:
+        """The controllers' model: ``robot.nominal`` perturbation of the URDF (or the URDF)."""
+        return self._perturb(robot or self.robot(), "nominal")
+
+    def true_robot(self, robot: RobotModel | None = None) -> RobotModel:
+        """The plant's model: ``robot.true`` perturbation of the URDF (or the URDF)."""
+        return self._perturb(robot or self.robot(), "true")
+
+    def plant(self, robot: RobotModel | None = None) -> Plant:
+        """The true plant with every effect of the file."""
+        true = self.true_robot(robot)
+        effects = []
+        for index, spec in enumerate(self.data.get("effects", [])):
+            cls = EFFECTS[spec["type"]]
+            params = {k: _signal(v) for k, v in spec.items() if k != "type"}
+            effect = self._wrap(f"effects[{index}]", lambda c=cls, p=params: c(**p).bind(true), ("effects", index))
+            effects.append(effect)
+        return Plant(true, effects)
+
+    def reference(self) -> Reference:
+        """The reference trajectory."""
+        spec = dict(self.data["reference"])
+        factory = REFERENCES[spec.pop("type")]
+        return self._wrap("reference", lambda: factory(**spec), ("reference", 0))
+
+    def controller(self, label: str, robot: RobotModel | None = None) -> Controller:
+        """Controller ``label`` on the nominal model."""
+        if label not in self.labels:
+            raise UnknownNameError("controller label", label, self.labels)
+        index = self.labels.index(label)
+        spec = dict(self.data["controllers"][index])
+        spec.pop("label", None)
+        kind = spec.pop("type")
+        nominal = self.nominal_robot(robot)
+        params = {k: _signal(v) for k, v in spec.items()}
+        return self._wrap(f"controllers[{index}]", lambda: controller_registry.make(kind, nominal, **params),
+                          ("controllers", index))
+
+    def simulate_kwargs(self, reference: Reference | None = None) -> dict[str, Any]:
+        """Keyword arguments of :func:`pinsmc.simulate`: the ``[simulation]`` and ``[initial]`` tables."""
+        kwargs: dict[str, Any] = dict(self.data["simulation"])
+        initial = self.data.get("initial", {})
+        if "q0" in initial:
+            kwargs["q0"] = np.asarray(initial["q0"], dtype=float)
+        elif "offset" in initial:
+            start = (reference or self.reference()).sample(0.0).position
+            robot = self.robot()
+            kwargs["q0"] = robot.configuration_from_coordinates(start + np.asarray(initial["offset"], float))
+        if "v0" in initial:
+            kwargs["v0"] = np.asarray(initial["v0"], dtype=float)
+        return kwargs
+
+    def run(self, labels: list[str] | None = None,
+            on_result: Callable[[str, SimulationResult], None] | None = None) -> dict[str, SimulationResult]:
+        """Simulate every controller (or ``labels``); ``on_result(label, result)`` after each one."""
+        robot = self.robot()
+        reference = self.reference()
+        kwargs = self._wrap("simulation", lambda: self.simulate_kwargs(reference), ("simulation", 0))
+        results = {}
+        for label in labels or self.labels:
+            result = self._wrap("simulation", lambda lb=label: simulate(
+                self.plant(robot), self.controller(lb, robot), reference, **kwargs), ("simulation", 0))
+            result.metadata["scenario"] = self.name
+            result.metadata["controller_label"] = label
+            results[label] = result
+            if on_result:
+                on_result(label, result)
+        return results
+
+    # ------------------------------------------------------------------------------------ writing
+    def to_toml(self) -> str:
+        """The scenario as TOML (file paths made absolute, so the text runs from anywhere)."""
+        import tomli_w
+
+        data = _plain(self.data)
+        source = data["robot"]["source"]
+        resolved = self._resolve(source)
+        if resolved != source:
+            data["robot"]["source"] = resolved
+        return tomli_w.dumps(data)
+
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Write :meth:`to_toml` to ``path`` atomically."""
+        from pinsmc.io import atomic_write
+
+        text = self.to_toml().encode()
+        return atomic_write(path, lambda stream: stream.write(text))
+
+    # ------------------------------------------------------------------------------------ helpers
+    def _resolve(self, source: str) -> str:
+        if self.path is not None and (source.endswith((".urdf", ".xml")) or "/" in source):
+            candidate = Path(source).expanduser()
+            if not candidate.is_absolute():
+                return str((self.path.parent / candidate).resolve())
+        return source
+
+    def _perturb(self, robot: RobotModel, which: str) -> RobotModel:
+        spec = dict(self.data["robot"].get(which, {}))
+        if not spec:
+            return robot
+        if "payload" in spec:
+            spec["payload"] = Payload(**spec["payload"])
+        return self._wrap(f"robot.{which}", lambda: robot.perturbed(**spec), ("robot." + which, 0))
+
+    def _wrap(self, key: str, build: Callable[[], Any], where: tuple[str, int] | None = None) -> Any:
+        try:
+            return build()
+        except ScenarioError:
+            raise
+        except (PinsmcError, TypeError, ValueError, KeyError) as exc:
+            line = None
+            if self.path is not None and where is not None and self.path.is_file():
+                line = Locator(self.path.read_text()).line(where[0], None, where[1])
+            message = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
+            raise ScenarioError(f"[{key}]: {message}", file=self.path, key=key, line=line) from exc
+
+
+def _signal(value: Any) -> Any:
+    if isinstance(value, Mapping) and value and set(value) <= _SINE_KEYS:
+        return Sine(**value)
+    return value
+
+
+def _plain(value: Any) -> Any:
+    if isinstance(value, Mapping):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_plain(v) for v in value]
+    return value
+
+
+# ---------------------------------------------------------------------------------------- loading
+def shipped_scenarios() -> list[str]:
+    """Names of the scenarios shipped inside the package."""
+    return sorted(p.name.removesuffix(".toml") for p in resources.files(SHIPPED).iterdir()
+                  if p.name.endswith(".toml"))
+
+
+def load_scenario(source: str | os.PathLike[str]) -> Scenario:
+    """Load and validate a scenario: a file path, or the name of a shipped one (see :func:`shipped_scenarios`)."""
+    path = Path(source).expanduser()
+    if not path.is_file():
+        if not isinstance(source, os.PathLike) and str(source) in shipped_scenarios():
+            path = Path(str(resources.files(SHIPPED) / f"{source}.toml"))
+        else:
+            raise UnknownNameError("scenario", str(source), shipped_scenarios(),
+                                   hint="Or pass the path of a scenario file")
+    text = path.read_text(encoding="utf-8")
+    return parse_scenario(text, path)
+
+
+def parse_scenario(text: str, path: Path | None = None) -> Scenario:
+    """Validate scenario ``text`` (``path`` names the file in messages and anchors relative URDF paths)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"invalid TOML: {exc}", file=path) from exc
+    locator = Locator(text)
+    _validate(data, path, locator)
+    name = data.get("name") or (path.stem if path else "scenario")
+    return Scenario(name, data, path.resolve() if path else None)
+
+
+def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> None:
+    check = _checker(file, locator)
+    check(data, schema.TOP, "", "")
+    robot = data["robot"]
+    check(robot, schema.ROBOT, "robot.", "robot")
+    for which in ("nominal", "true"):
+        if which in robot:
+            check(robot[which], schema.PERTURBATION, f"robot.{which}.", f"robot.{which}")
+            if "payload" in robot[which]:
+                check(robot[which]["payload"], schema.PAYLOAD, f"robot.{which}.payload.", f"robot.{which}")
+    check(data["simulation"], schema.SIMULATION, "simulation.", "simulation")
+    if "initial" in data:
+        check(data["initial"], schema.INITIAL, "initial.", "initial")
+        if "q0" in data["initial"] and "offset" in data["initial"]:
+            raise ScenarioError("keys 'initial.q0' and 'initial.offset' exclude each other; give one",
+                                file=file, key="initial.offset", line=locator.line("initial", "offset"))
+    if "metrics" in data:
+        check(data["metrics"], schema.METRICS, "metrics.", "metrics")
+    _check_typed("reference", [data["reference"]], REFERENCES, file, locator, array=False)
+    _check_typed("effects", data.get("effects", []), EFFECTS, file, locator)
+    _check_typed("controllers", data["controllers"], controller_registry.registry.REGISTRY, file, locator)
+    labels = [c.get("label", c.get("type")) for c in data["controllers"]]
+    duplicates = sorted({lb for lb in labels if labels.count(lb) > 1})
+    if duplicates:
+        raise ScenarioError(f"controller labels must be unique; repeated: {duplicates} (give each a 'label')",
+                            file=file, key="controllers.label")
+    duration = data["simulation"]["duration"]
+    for index, effect in enumerate(data.get("effects", [])):
+        start = effect.get("start", 0.0)
+        if isinstance(start, int | float) and not 0.0 <= start < duration:
+            raise ScenarioError(f"key 'effects[{index}].start' ({effect['type']} onset) must be a time in "
+                                f"[0, duration={duration}) s, received {start}", file=file,
+                                key=f"effects[{index}].start", line=locator.line("effects", "start", index))
+
+
+def _checker(file: Path | None, locator: Locator) -> Callable[..., None]:
+    def check(table: Mapping[str, Any], spec: Mapping[str, schema.Field], path: str, name: str) -> None:
+        check_table(table, spec, path=path, file=file, locator=locator, table_name=name)
+
+    return check
+
+
+def _check_typed(table: str, items: list[Mapping[str, Any]], registry: Mapping[str, Any], file: Path | None,
+                 locator: Locator, array: bool = True) -> None:
+    for index, item in enumerate(items):
+        where = f"{table}[{index}]" if array else table
+        line = locator.line(table, None, index)
+        if "type" not in item:
+            raise ScenarioError(f"missing required key '{where}.type'; known types: {', '.join(sorted(registry))}",
+                                file=file, key=f"{where}.type", line=line)
+        kind = item["type"]
+        if kind not in registry:
+            raise ScenarioError(f"key '{where}.type': unknown {table.rstrip('s')} type {kind!r}; known types: "
+                                f"{', '.join(sorted(registry))}", file=file, key=f"{where}.type",
+                                line=locator.line(table, "type", index))
+        accepted = _parameters(registry[kind])
+        extra = {"label"} if table == "controllers" else set()
+        for key in item:
+            if key != "type" and key not in accepted and key not in extra:
+                raise ScenarioError(f"unknown key '{where}.{key}' for {table.rstrip('s')} type {kind!r}; allowed "
+                                    f"keys: {', '.join(sorted({'type', *accepted, *extra}))}", file=file,
+                                    key=f"{where}.{key}", line=locator.line(table, key, index))
+
+
+def _parameters(factory: Any) -> list[str]:
+    target = factory.__init__ if isinstance(factory, type) else factory
+    return [p for p in inspect.signature(target).parameters if p not in ("self", "robot")]
