@@ -37,8 +37,15 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase):
 
     The paper's parameters: ``lam``, ``k``, ``eps1``, ``kappa1``, ``kappa2``. Ours: ``forgetting`` (rho, per
     sample: 0.99 is a 0.1 s memory at 1 kHz), ``threshold`` (0.1), ``b_hat0`` (+1, like ``N(0) = 1``), and the
-    ASMC options ``eta_hat0``, ``band_rule``, ``mu``, ``band_period``, ``smoothing`` (see
-    :class:`~pinsmc.controllers.sliding_mode.AdaptiveSlidingModeBase`).
+    ASMC options ``eta_hat0``, ``band_rule``, ``mu``, ``band_period``, ``band_factor``, ``smoothing`` (see
+    :class:`~pinsmc.controllers.sliding_mode.AdaptiveSlidingModeBase`). Give ``band_period = T`` for runs
+    beyond about 10 s: with the paper's fixed band the ASMC gain inherited here runs away at 1 kHz (on the
+    3-link arm, all actuators reversed, the run diverges at 34.5 s; with the band it tracks for 40 s).
+
+    Measured (tests/test_paper001.py, 1 kHz, 10 s, ``band_period = T``): on the 3-link arm every wiring
+    case is identified at the second sample (2 ms) and never changes after, no healthy joint ever flips,
+    second-half RMS error <= 2.2e-3 rad, also with the disturbance; on the UR5 with joints 1 and 3 reversed,
+    RMS <= 0.6e-3 rad, the weakly excited pan joint hesitating (17 flips) until 0.92 s.
 
     Args:
         forgetting: rho, in (0, 1).
@@ -52,10 +59,11 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase):
     def __init__(self, robot: RobotModel, *, lam: object = 10.0, k: object = 3.0, eps1: float = 1e-3,
                  kappa1: object = 1e-2, kappa2: object = 5e-4, eta_hat0: object = 0.0,
                  band_rule: str = "decrease", mu: float = 0.0, band_period: float = 0.0,
-                 smoothing: float = 0.0, forgetting: float = 0.99, threshold: float = 0.1,
+                 band_factor: float = 1.0, smoothing: float = 0.0, forgetting: float = 0.99, threshold: float = 0.1,
                  b_hat0: object = 1.0) -> None:
         super().__init__(robot, lam=lam, k=k, eps1=eps1, kappa1=kappa1, kappa2=kappa2, eta_hat0=eta_hat0,
-                         band_rule=band_rule, mu=mu, band_period=band_period, smoothing=smoothing)
+                         band_rule=band_rule, mu=mu, band_period=band_period, band_factor=band_factor,
+                         smoothing=smoothing)
         self.forgetting = check_number("forgetting", forgetting)
         if not 0.0 < self.forgetting < 1.0:
             raise InvalidParameterError(f"forgetting: expected a factor in (0, 1), received {forgetting!r}")

@@ -33,9 +33,17 @@ class NussbaumASMC(AdaptiveSlidingModeBase):
         zeta_i' = s_i u0_i,   zeta(0) = 0 (so N = +1)                                           (23) [V], [R]
         eta_hat' as in eq. 13 (see :class:`~pinsmc.controllers.sliding_mode.AdaptiveSlidingModeBase`)
 
-    The logged ``N`` is ``N(zeta)``; eq. 28's ``sign(N(zeta))`` only normalises the paper's plots.
-    Taken literally it diverges at 1 kHz (EQUATIONS.md: ``zeta' = s u0`` carries the gravity feed-forward,
-    so zeta leaves ``[-1, 1]`` in the reaching phase and ``exp(zeta^2)`` explodes): see tests/test_paper001.py.
+    Parameters of the paper: ``lam``, ``k``, ``eps1``, ``kappa1``, ``kappa2`` (Table 2) and ``N``; ours: the
+    in-band rule and the other ASMC options, off or literal by default. The logged ``N`` is the gain
+    applied (``N(zeta)`` here); eq. 28's ``sign(N(zeta))`` only normalises the paper's plots.
+
+    Measured (tests/test_paper001.py, 3-link arm, Table 2): taken literally the law diverges at 1 kHz in
+    every wiring case (at 0.43 s with ``B = I``, within 0.05 s when miswired), and also evaluated
+    continuously at 1e-5..2e-5 s steps with ``B = I`` (0.42 s) and one or two actuators reversed; it
+    survives only with all three reversed. With ``B = I`` the cause is ``eta_hat(0) = 0``: the
+    uncompensated Coulomb friction keeps ``s_3 ~ -0.15 rad/s``, so ``zeta_3' = s_3 u0_3 < 0`` lowers
+    ``N_3``, which lowers the torque (a positive feedback); with ``eta_hat0 = (6, 8, 5)`` N m the
+    continuous law tracks to 3e-5 rad, while the 1 kHz one still diverges (0.63 s).
 
     ``mode="robust"`` (our design, a deviation from the paper) keeps the structure ``u = N u0``,
     ``zeta' ~ s u0`` of the proof of Theorem 2 (eqs. 24-26) but changes three things::
@@ -49,15 +57,20 @@ class NussbaumASMC(AdaptiveSlidingModeBase):
     normalisation cannot explode; the attractor term pulls zeta to the middle of its current plateau
     (the even integers, where ``sin(pi zeta) = 0`` is stable) and away from the odd integers where N
     flips, a continuous-time hysteresis that needs no reset (so continuous mode works). Inside the dead
-    zone the Lyapunov argument reduces to ultimate boundedness, as for the band of eq. 13.
+    zone the Lyapunov argument reduces to ultimate boundedness, as for the band of eq. 13. The logged
+    ``N`` is ``sign(N(zeta))``. Measured at 1 kHz with ``band_period = T``: tracks with ``B = I`` and one
+    reversed actuator on the 3-link arm and with joints 1 and 3 reversed on the UR5, but diverges with two
+    or three reversed on the 3-link arm (the flip overshoots the next plateau while the arm is still
+    moving away). Use :class:`~pinsmc.controllers.direction_estimating.DirectionEstimatingASMC` for a
+    design that handles every case.
 
     Args:
         robot: the nominal model.
-        lam, k, eps1, kappa1, kappa2, eta_hat0, band_rule, mu, band_period, smoothing: as for ``"asmc"``
-            (paper: Table 2; the rest our choices, see :class:`AdaptiveSlidingModeBase`).
+        lam, k, eps1, kappa1, kappa2, eta_hat0, band_rule, mu, band_period, band_factor, smoothing: as for
+            ``"asmc"`` (paper: Table 2; the rest our choices, see :class:`AdaptiveSlidingModeBase`).
         mode: ``"paper"`` (default) or ``"robust"``.
-        zeta_gain: ``gamma`` [1/(N m rad/s) s], positive, scalar or ``(nv,)`` (robust only; default
-            ``ROBUST_DEFAULTS``).
+        zeta_gain: ``gamma`` [1/(N m rad)], positive, scalar or ``(nv,)`` (robust only; defaults in
+            :data:`ROBUST_DEFAULTS`).
         zeta_band: dead zone on ``|s_i|`` [rad/s], non-negative (robust only).
         zeta_leak: plateau attractor rate [1/s], non-negative (robust only).
     """
@@ -67,10 +80,11 @@ class NussbaumASMC(AdaptiveSlidingModeBase):
     def __init__(self, robot: RobotModel, *, lam: object = 10.0, k: object = 3.0, eps1: float = 1e-3,
                  kappa1: object = 1e-2, kappa2: object = 5e-4, eta_hat0: object = 0.0,
                  band_rule: str = "decrease", mu: float = 0.0, band_period: float = 0.0,
-                 smoothing: float = 0.0, mode: str = "paper", zeta_gain: object = None,
+                 band_factor: float = 1.0, smoothing: float = 0.0, mode: str = "paper", zeta_gain: object = None,
                  zeta_band: float | None = None, zeta_leak: float | None = None) -> None:
         super().__init__(robot, lam=lam, k=k, eps1=eps1, kappa1=kappa1, kappa2=kappa2, eta_hat0=eta_hat0,
-                         band_rule=band_rule, mu=mu, band_period=band_period, smoothing=smoothing)
+                         band_rule=band_rule, mu=mu, band_period=band_period, band_factor=band_factor,
+                         smoothing=smoothing)
         if mode not in MODES:
             raise InvalidParameterError(f"mode: expected one of {list(MODES)}, received {mode!r}")
         self.mode = mode

@@ -19,7 +19,7 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput, Controller
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
 from pinsmc.controllers.registry import register
 from pinsmc.errors import InvalidParameterError, check_vector
 from pinsmc.model import RobotModel
@@ -137,13 +137,16 @@ class AdaptiveSlidingModeBase(SlidingModeBase):
     default) or ``"freeze"``. ``band_period = T > 0`` (our option, off by default) widens the band per
     joint to a sampling-aware band in the manner of Plestan et al. (``eps = 4 K T``)::
 
-        eps_i = max(eps1, 4 T sum_j |M^-1(q)|_ij eta_hat_j)
+        eps_i = max(eps1, c T sum_j |M^-1(q)|_ij eta_hat_j),    c = band_factor (default 1)
 
     Under a zero-order hold the switching terms move ``s`` by about ``T M^-1 eta_hat sign(s)`` per sample;
     the inertia couples the joints (on the 3-link arm ``(M^-1)_33 = 9.2`` while ``1 / M_33 = 1.5`` at
     ``q = 0``), so the row sums of ``|M^-1|`` are used, not ``1 / M_ii``. A fixed band below that chattering
-    never lets the gain decrease (EQUATIONS.md: light arms, a UR5 wrist, or a gain pumped up while a
-    direction is wrong). The test then reads ``max_i |s_i| / eps_i >= 1``, which is the paper's
+    never lets the gain decrease, and the gain feeds its own chattering: measured on the 3-link arm at
+    1 kHz with Table 2's gains, the literal ASMC's ``eta_hat`` is (6.4, 8.3, 4.6) N m at the paper's 10 s
+    but (21, 52, 27) at 20 s and (115, 332, 176) at 30 s, and tracking is lost (RMS 0.8 rad over 50-60 s);
+    with ``band_period = 1e-3`` it stays below 4 N m for 60 s (EQUATIONS.md's light arms and the UR5 wrist
+    run away within seconds). The test then reads ``max_i |s_i| / eps_i >= 1``, which is the paper's
     ``||s||_inf >= eps1`` when every ``eps_i = eps1``.
 
     Args:
@@ -154,11 +157,15 @@ class AdaptiveSlidingModeBase(SlidingModeBase):
         band_rule: ``"decrease"`` or ``"freeze"``.
         mu: floor of the decrease rule [N m], non-negative (our choice, default 0).
         band_period: ``T`` [s] of the sampling-aware band, 0 (default) for the paper's fixed band.
+        band_factor: ``c`` of the sampling-aware band, positive. Default 1: the row sums of ``|M^-1|``
+            already bound the per-sample jump of ``s``; Plestan's 4 (derived for ``s' = -K sign(s)``) is
+            wider and, measured on the 3-link arm, lets the gains fall below the friction (RMS error
+            7.8e-3 rad against 2.1e-3 with 1).
     """
 
     def __init__(self, robot: RobotModel, *, lam: object, k: object, eps1: float, kappa1: object,
                  kappa2: object, eta_hat0: object, band_rule: str, mu: float, band_period: float,
-                 smoothing: float) -> None:
+                 band_factor: float, smoothing: float) -> None:
         super().__init__(robot, lam=lam, k=k, smoothing=smoothing)
         self.eps1 = check_number("eps1", eps1, positive=True)
         self.kappa1 = check_vector("kappa1", kappa1, self.nv, positive=True)
@@ -169,6 +176,8 @@ class AdaptiveSlidingModeBase(SlidingModeBase):
         self.band_rule = band_rule
         self.mu = check_number("mu", mu)
         self.band_period = check_number("band_period", band_period)
+        self.band_factor = check_number("band_factor", band_factor, positive=True)
+        self._band_scale = self.band_factor * self.band_period
         self._rate = self.kappa1 / self.kappa2
         self._decrease = band_rule == "decrease"
         self._zeros = np.zeros(self.nv)
@@ -177,9 +186,9 @@ class AdaptiveSlidingModeBase(SlidingModeBase):
         """``eta_hat'`` of eq. 13 with the in-band rule [N m/s]."""
         abs_s = np.abs(s)
         if self.band_period > 0.0:
-            upper = pin.computeMinverse(self._model, self._data, q)
-            spread = np.abs(np.triu(upper) + np.triu(upper, 1).T) @ eta_hat  # |M^-1| eta_hat, symmetrised
-            outside = (abs_s / np.maximum(self.eps1, (4.0 * self.band_period) * spread)).max() >= 1.0
+            upper = np.abs(np.triu(pin.computeMinverse(self._model, self._data, q)))  # the part always filled
+            spread = upper @ eta_hat + eta_hat @ upper - upper.diagonal() * eta_hat  # |M^-1| eta_hat
+            outside = (abs_s / np.maximum(self.eps1, self._band_scale * spread)).max() >= 1.0
         else:
             outside = abs_s.max() >= self.eps1
         if outside:
@@ -214,9 +223,10 @@ class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase):
     def __init__(self, robot: RobotModel, *, lam: object = 10.0, k: object = 3.0, eps1: float = 1e-3,
                  kappa1: object = 1e-2, kappa2: object = 5e-4, eta_hat0: object = 0.0,
                  band_rule: str = "decrease", mu: float = 0.0, band_period: float = 0.0,
-                 direction: object = 1.0, smoothing: float = 0.0) -> None:
+                 band_factor: float = 1.0, direction: object = 1.0, smoothing: float = 0.0) -> None:
         super().__init__(robot, lam=lam, k=k, eps1=eps1, kappa1=kappa1, kappa2=kappa2, eta_hat0=eta_hat0,
-                         band_rule=band_rule, mu=mu, band_period=band_period, smoothing=smoothing)
+                         band_rule=band_rule, mu=mu, band_period=band_period, band_factor=band_factor,
+                         smoothing=smoothing)
         self.direction = check_direction("direction", direction, self.nv)
         self._inverse_b = 1.0 / self.direction
 
