@@ -101,8 +101,8 @@ class Scenario:
         factory = REFERENCES[spec.pop("type")]
         return self._wrap("reference", lambda: factory(**spec), ("reference", 0))
 
-    def controller(self, label: str, robot: RobotModel | None = None) -> Controller:
-        """Controller ``label`` on the nominal model."""
+    def controller(self, label: str, robot: RobotModel | None = None, **overrides: Any) -> Controller:
+        """Controller ``label`` on the nominal model (``overrides`` replace parameters of the file)."""
         if label not in self.labels:
             raise UnknownNameError("controller label", label, self.labels)
         index = self.labels.index(label)
@@ -110,7 +110,7 @@ class Scenario:
         spec.pop("label", None)
         kind = spec.pop("type")
         nominal = self.nominal_robot(robot)
-        params = {k: _signal(v) for k, v in spec.items()}
+        params = {**{k: _signal(v) for k, v in spec.items()}, **overrides}
         return self._wrap(f"controllers[{index}]", lambda: controller_registry.make(kind, nominal, **params),
                           ("controllers", index))
 
@@ -144,6 +144,12 @@ class Scenario:
             if on_result:
                 on_result(label, result)
         return results
+
+    def replace(self, **tables: Any) -> Scenario:
+        """A copy with top-level tables or arrays replaced (e.g. ``effects=[...]``), revalidated."""
+        data = {**_plain(self.data), **tables}
+        _validate(data, self.path, Locator(""))
+        return Scenario(self.name, data, self.path)
 
     # ------------------------------------------------------------------------------------ writing
     def to_toml(self) -> str:
@@ -228,15 +234,43 @@ def load_scenario(source: str | os.PathLike[str]) -> Scenario:
 
 
 def parse_scenario(text: str, path: Path | None = None) -> Scenario:
-    """Validate scenario ``text`` (``path`` names the file in messages and anchors relative URDF paths)."""
+    """Validate scenario ``text`` (``path`` names the file in messages and anchors relative URDF paths).
+
+    With ``extends = "<shipped name or path>"`` the file starts from that scenario: its ``robot``,
+    ``simulation`` and ``metrics`` tables update the base's key by key; any other table or array it gives
+    (``reference``, ``initial``, ``effects``, ``controllers``) replaces the base's whole.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"invalid TOML: {exc}", file=path) from exc
     locator = Locator(text)
+    if "extends" in data:
+        data = _extend(data, path, locator)
     _validate(data, path, locator)
     name = data.get("name") or (path.stem if path else "scenario")
     return Scenario(name, data, path.resolve() if path else None)
+
+
+_MERGED_TABLES = ("robot", "simulation", "metrics")
+
+
+def _extend(data: dict[str, Any], path: Path | None, locator: Locator) -> dict[str, Any]:
+    base_name = data["extends"]
+    if not isinstance(base_name, str):
+        raise ScenarioError(f"key 'extends' must be a string, received {base_name!r}", file=path, key="extends",
+                            line=locator.line("", "extends"))
+    relative = path is not None and (path.parent / base_name).is_file()
+    base = load_scenario(path.parent / base_name if relative and path is not None else base_name)
+    merged = {k: v for k, v in base.data.items() if k not in ("name", "description")}
+    for key, value in data.items():
+        if key in _MERGED_TABLES and isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
+            merged[key] = {**merged[key], **value}
+        elif key != "extends":
+            merged[key] = value
+    if base.path is not None and "/" in str(merged["robot"]["source"]):
+        merged["robot"] = {**merged["robot"], "source": base._resolve(merged["robot"]["source"])}
+    return merged
 
 
 def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> None:

@@ -1,0 +1,88 @@
+"""Case: one controller of a shipped scenario, ready to simulate, with the variations the studies need."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+from pinsmc.controllers.base import Controller
+from pinsmc.plant import Effect, Plant
+from pinsmc.references.base import Reference
+from pinsmc.scenarios import Scenario, load_scenario
+from pinsmc.simulation import SimulationResult, simulate
+
+
+@dataclass(frozen=True)
+class Case:
+    """Everything :func:`pinsmc.simulate` needs for one controller of a scenario."""
+
+    name: str
+    plant: Plant
+    controller: Controller
+    reference: Reference
+    settings: dict[str, Any] = field(default_factory=dict)
+
+    @property
+    def dt(self) -> float:
+        """Plant integration step [s]."""
+        return float(self.settings["dt"])
+
+    @property
+    def duration(self) -> float:
+        """Simulated time [s]."""
+        return float(self.settings["duration"])
+
+    def run(self, **overrides: Any) -> SimulationResult:
+        """Simulate (``overrides`` replace keyword arguments of :func:`pinsmc.simulate`)."""
+        result = simulate(self.plant, self.controller, self.reference, **{**self.settings, **overrides})
+        result.metadata["case"] = self.name
+        return result
+
+
+def wiring_of(scenario: Scenario) -> tuple[float, ...]:
+    """The ``direction`` of the scenario's wiring effect (all +1 when it has none)."""
+    for effect in scenario.data.get("effects", []):
+        if effect["type"] == "wiring":
+            return tuple(float(b) for b in effect["direction"])
+    return (1.0,) * scenario.robot().nv
+
+
+def with_wiring(scenario: Scenario, direction: Sequence[float]) -> Scenario:
+    """The scenario with its wiring effect's direction replaced."""
+    effects = [dict(e, direction=list(direction)) if e["type"] == "wiring" else dict(e)
+               for e in scenario.data.get("effects", [])]
+    return scenario.replace(effects=effects)
+
+
+def make_case(scenario: str | Scenario, label: str, *, extra_effects: Sequence[Effect] = (),
+              mode: str | None = None, dt: float | None = None, duration: float | None = None,
+              **controller_overrides: Any) -> Case:
+    """Controller ``label`` of ``scenario`` with optional extra plant effects and simulation changes.
+
+    Args:
+        scenario: a scenario or the name of a shipped one.
+        label: the controller label.
+        extra_effects: effects added to the scenario's plant.
+        mode: ``"sampled"`` or ``"continuous"`` (default: the scenario's).
+        dt: plant step [s] (default: the scenario's); the sampling period stays the scenario's.
+        duration: simulated time [s] (default: the scenario's).
+        controller_overrides: parameters replacing the scenario's for this controller.
+    """
+    scenario = load_scenario(scenario) if isinstance(scenario, str) else scenario
+    robot = scenario.robot()
+    reference = scenario.reference()
+    plant = scenario.plant(robot)
+    if extra_effects:
+        plant = Plant(plant.robot, [*plant.effects, *extra_effects])
+    settings = scenario.simulate_kwargs(reference)
+    if mode is not None:
+        settings["mode"] = mode
+    if dt is not None:
+        settings["dt"] = dt
+        if settings.get("mode") == "continuous":
+            settings.pop("dt_control", None)
+    if duration is not None:
+        settings["duration"] = duration
+    controller = scenario.controller(label, robot, **controller_overrides)
+    return Case(f"{scenario.name}/{label}", plant, controller, reference, settings)
