@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: setup run test bench lint clean
+.PHONY: setup browser run test bench lint clean
 
 setup: $(STAMP)
 
@@ -15,10 +15,14 @@ $(STAMP): pyproject.toml
 	$(PY) -m pip install --quiet -e '.[all]'
 	touch $(STAMP)
 
-run: setup
-	$(VENV)/bin/pinsmc demo --out $(OUT)
+# Headless Chromium (Debian's package) for the playback tests; installs only when missing (needs root).
+browser:
+	bash scripts/install-browser.sh
 
-test: setup
+run: setup
+	$(VENV)/bin/pinsmc report --out $(OUT) --html
+
+test: setup browser
 	$(PY) -m pytest
 
 bench: setup

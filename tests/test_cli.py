@@ -32,9 +32,12 @@ def check_run_folder(folder, label):
     assert units["t"] == "s" and units["tau_cmd"] == "N m" and units["error"] == "rad"
     assert summary["units"]["rms_error"] == "rad" and summary["units"]["torque_total_variation"] == "N m"
     start, end = summary["window_s"]
-    recomputed = metrics.summary(result, start, end, allow_diverged=True)
-    for key, values in recomputed.items():
-        np.testing.assert_allclose(summary["metrics"][key], values, rtol=1e-12)
+    if result.t[-1] < start:  # diverged before the window: no metrics, said so by the status
+        assert summary["status"] == "diverged" and summary["metrics"] == {}
+    else:
+        recomputed = metrics.summary(result, start, end, allow_diverged=True)
+        for key, values in recomputed.items():
+            np.testing.assert_allclose(summary["metrics"][key], values, rtol=1e-12)
     assert summary["status"] == result.status
     assert (folder / label / "tracking.png").stat().st_size > 10_000
     return result
@@ -57,6 +60,12 @@ def test_run_every_shipped_scenario(tmp_path, name):
     statuses = [check_run_folder(folder, label).status for label in labels]
     assert code == (0 if all(s == "completed" for s in statuses) else 1)
     assert json.loads((folder / "metrics.json").read_text()).keys() == set(labels)
+
+
+def test_run_html_writes_the_playback_next_to_the_results(tmp_path):
+    assert main(["-q", "run", "quickstart", "--out", str(tmp_path), "--no-figures", "--html", "--fps", "10"]) == 0
+    page = (tmp_path / "quickstart" / "computed_torque" / "playback.html").read_text()
+    assert "<html" in page.lower() and "http://" not in page.split("<body", 1)[0].lower()
 
 
 def test_bad_scenario_exits_2_with_the_message_and_no_traceback(tmp_path, capsys):

@@ -34,7 +34,7 @@ def run_metrics(result: SimulationResult, window: tuple[float, float] | None = N
     """Status and metrics of one result over ``window`` [s] (default: the whole run), JSON-friendly."""
     start, end = window if window is not None else (0.0, float(result.metadata.get("duration", result.t[-1])))
     values: dict[str, Any] = {}
-    if result.t.size:
+    if result.t.size and result.t[-1] >= start:  # a run that diverged before the window has no metrics there
         values = metrics.summary(result, start, end, allow_diverged=True)
         values["settling_time"] = [float(x) if np.isfinite(x) else None
                                    for x in metrics.settling_time(result, settling_tolerance, allow_diverged=True)]

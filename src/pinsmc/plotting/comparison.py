@@ -16,8 +16,12 @@ QUANTITIES = {
     "torque": ("tau_cmd", "tau_{j} [N m]"),
     "applied": ("tau_applied", "applied tau_{j} [N m]"),
 }
-SIGNAL_UNITS = {"s": "s (sliding variable)", "b_hat": "b_hat (bound estimates)", "eta_hat": "eta_hat [N m]",
-                "zeta": "zeta (Nussbaum argument)", "N": "N(zeta)", "b_est": "estimated direction"}
+SIGNAL_LABELS = {"s": "s (sliding variable)", "eta_hat": "eta_hat: adaptive gain [N m]",
+                 "zeta": "zeta: Nussbaum argument", "N": "N: applied Nussbaum gain",
+                 "rho_hat": "rho_hat: bound estimate [N m]"}
+CONTROLLER_SIGNAL_LABELS = {("antsmc", "b_hat"): "b_hat: bound coefficients",
+                            ("direction_asmc", "b_hat"): "b_hat: actuator direction estimate"}
+"""Axis labels; a signal whose meaning depends on the controller is looked up with its type first."""
 
 
 def plot_comparison(results: Mapping[str, SimulationResult], quantity: str = "error", axes: Any = None,
@@ -69,7 +73,9 @@ def plot_signal(results: Mapping[str, SimulationResult], name: str, axes: Any = 
             ax.plot(result.t, values[:, c], color=f"C{c}", linestyle=styles[k % 4], linewidth=1.0,
                     label=f"{label} [{c + 1}]")
         mark_faults(ax, result)
-    ax.set_ylabel(SIGNAL_UNITS.get(name, name))
+    kinds = {str(r.metadata.get("controller")) for r in having.values()}
+    labels = {CONTROLLER_SIGNAL_LABELS.get((kind, name), SIGNAL_LABELS.get(name, name)) for kind in kinds}
+    ax.set_ylabel(labels.pop() if len(labels) == 1 else name)
     ax.set_xlabel("time t [s]")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize="x-small", ncol=3)

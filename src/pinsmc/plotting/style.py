@@ -32,10 +32,12 @@ def fault_onsets(result: SimulationResult) -> list[tuple[float, str]]:
 
 
 def mark_faults(ax: Any, result: SimulationResult) -> None:
-    """Draw a dashed vertical line at each fault onset, labelled once."""
-    for k, (start, kind) in enumerate(fault_onsets(result)):
-        ax.axvline(start, color="0.35", linestyle="--", linewidth=1.0,
-                   label=f"fault onset ({kind})" if k == 0 else None)
+    """Draw a dashed vertical line at each fault onset, labelled with the faults starting then."""
+    by_time: dict[float, list[str]] = {}
+    for start, kind in fault_onsets(result):
+        by_time.setdefault(start, []).append(kind)
+    for start, kinds in by_time.items():
+        ax.axvline(start, color="0.35", linestyle="--", linewidth=1.0, label=f"onset: {', '.join(kinds)}")
 
 
 def save_figure(figure: Any, path: Any, dpi: int = 110) -> None:

@@ -1,0 +1,153 @@
+"""Self-contained HTML playback of a result (a file, or an inline notebook cell): no server needed.
+
+The page is meshcat's own viewer (``meshcat/viewer/dist/main.min.js``, the script meshcat's
+``static_html()`` inlines) followed by the scene's commands (:func:`pinsmc.viz.commands.static_commands`),
+each msgpack-encoded once and stored base64 in a data block, and a small script that feeds them to
+``viewer.handle_command_bytearray`` synchronously and in order. meshcat 0.3.2's ``static_html()`` asks a
+running ZMQ server for its scene tree and replays it through asynchronous ``fetch()`` calls; writing the
+page here needs no server and keeps the order (the animation is bound after the objects it moves).
+
+The page opens playing; meshcat's "Animations" panel (top right, "Open Controls") has play, pause,
+reset, a time scrubber and the playback speed. A URL hash ``#t=SECONDS`` opens it paused at that time
+from the start, and ``pinsmcSeek(seconds)`` in the browser console seeks.
+
+Sizes (measured at 30 fps with pinsmc's tests' runs): meshcat's viewer script is 0.85 MB of every file.
+Each mesh is embedded once, as float32 vertices and 16-bit indices, base64-encoded (x 4/3): the Panda's
+10 visual meshes (11 visuals: the two fingers share one, and the ghost shares them all) are 1.6 MB, 2.2 MB
+encoded. A 2 s run gives 0.95 MB for the two-link arm and 3.2 MB for the Panda; a 10 s run 1.17 MB and
+3.5 MB. Each further second adds about 27 kB (two-link) and 44 kB (Panda): 7 float32 per node per frame
+for the robot and the ghost, plus the clock labels.
+"""
+
+from __future__ import annotations
+
+import base64
+import html as html_lib
+import os
+from pathlib import Path
+from typing import Any
+
+from pinsmc.io import atomic_write
+from pinsmc.model.robot_model import RobotModel
+from pinsmc.viz._deps import meshcat, umsgpack
+from pinsmc.viz.commands import Command, static_commands
+from pinsmc.viz.playback import compute_playback
+from pinsmc.viz.visuals import build_visual_model
+
+COMMAND_BLOCK = "application/x-meshcat-command+base64"
+"""The ``type`` of the ``<script>`` data blocks holding the commands."""
+
+_TEMPLATE = """<!DOCTYPE html>
+<html>
+<head>
+<meta charset="utf-8">
+<title>{title}</title>
+<style>body {{ margin: 0; }} #meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}</style>
+</head>
+<body>
+<div id="meshcat-pane"></div>
+<script>{viewer}</script>
+{blocks}
+<script>
+var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
+(function () {{
+  var blocks = document.querySelectorAll('script[type="{block_type}"]');
+  for (var i = 0; i < blocks.length; i++) {{
+    var text = atob(blocks[i].textContent.trim());
+    var bytes = new Uint8Array(text.length);
+    for (var j = 0; j < text.length; j++) bytes[j] = text.charCodeAt(j);
+    viewer.handle_command_bytearray(bytes);
+  }}
+  window.pinsmcSeek = function (seconds) {{
+    var animator = viewer.animator;
+    animator.play();
+    animator.pause();
+    animator.seek(seconds);
+    animator.display_progress(seconds);
+  }};
+  var match = /(?:^#|&)t=([0-9.eE+-]+)/.exec(window.location.hash);
+  if (match) window.pinsmcSeek(parseFloat(match[1]));
+}})();
+</script>
+</body>
+</html>
+"""
+
+
+def viewer_script() -> str:
+    """The meshcat viewer bundle (``main.min.js``), as meshcat's ``static_html()`` embeds it."""
+    mc = meshcat()
+    path = Path(mc.__file__).parent / "viewer" / "dist" / "main.min.js"
+    return path.read_text(encoding="utf-8").replace("</script", "<\\/script")
+
+
+def static_html(commands: list[Command], title: str = "pinsmc playback") -> str:
+    """A standalone meshcat page replaying ``commands`` (each encoded once)."""
+    packb = umsgpack().packb
+    blocks = "\n".join(f'<script type="{COMMAND_BLOCK}">{base64.b64encode(packb(c)).decode("ascii")}</script>'
+                       for c in commands)
+    return _TEMPLATE.format(title=html_lib.escape(title), viewer=viewer_script(), blocks=blocks,
+                            block_type=COMMAND_BLOCK)
+
+
+def scene_commands(result: Any, fps: float = 30.0, *, robot: RobotModel | None = None,
+                   ee_frame: str | None = None, ghost: bool = True, autoplay: bool = True,
+                   loop: bool = False) -> list[Command]:
+    """The commands of the animated scene of ``result`` (what :func:`export_html` embeds)."""
+    meshcat()
+    robot = robot if robot is not None else result.load_robot()
+    visuals = build_visual_model(robot)
+    playback = compute_playback(result, fps, robot=robot, visual_model=visuals, ee_frame=ee_frame, ghost=ghost)
+    return static_commands(playback, visuals, autoplay=autoplay, loop=loop)
+
+
+def result_html(result: Any, fps: float = 30.0, *, title: str | None = None, **options: Any) -> str:
+    """The standalone page of ``result`` (see :func:`export_html` for the options)."""
+    commands = scene_commands(result, fps, **options)
+    metadata = getattr(result, "metadata", {}) or {}
+    title = title or (f"pinsmc: {metadata.get('robot', 'robot')}, {metadata.get('controller', 'controller')}"
+                      f" ({result.status})")
+    return static_html(commands, title)
+
+
+def export_html(result: Any, path: str | os.PathLike[str], fps: float = 30.0, *,
+                robot: RobotModel | None = None, ee_frame: str | None = None, ghost: bool = True,
+                autoplay: bool = True, loop: bool = False, title: str | None = None) -> Path:
+    """Write a self-contained HTML playback of ``result`` to ``path`` atomically; return the path.
+
+    Args:
+        result: a :class:`pinsmc.SimulationResult` (in memory, or loaded: its robot is rebuilt from the
+            metadata).
+        path: the ``.html`` file to write.
+        fps: frame rate the log is decimated to (nearest logged sample per frame).
+        robot: draw this robot instead of ``result.load_robot()``.
+        ee_frame: frame whose path is drawn (default: the robot's tool/TCP frame).
+        ghost: draw the translucent reference configuration.
+        autoplay: start playing on open (else press "play" in the Animations panel).
+        loop: repeat forever.
+        title: the page title.
+    """
+    page = result_html(result, fps, robot=robot, ee_frame=ee_frame, ghost=ghost, autoplay=autoplay,
+                       loop=loop, title=title)
+    data = page.encode("utf-8")
+    return atomic_write(path, lambda stream: stream.write(data))
+
+
+def show_inline(result: Any, fps: float = 30.0, *, height: int = 480, **options: Any) -> Any:
+    """An IPython display object playing ``result`` inline (an ``<iframe srcdoc>``, no server).
+
+    Make it the last expression of a notebook cell. ``options`` are those of :func:`export_html`.
+    """
+    display = _ipython_display()
+    page = result_html(result, fps, **options)
+    return display.HTML(
+        f'<div style="height: {int(height)}px; width: 100%; overflow-x: auto; overflow-y: hidden; '
+        f'resize: both"><iframe srcdoc="{html_lib.escape(page, quote=True)}" '
+        f'style="width: 100%; height: 100%; border: none"></iframe></div>')
+
+
+def _ipython_display() -> Any:
+    meshcat()
+    from pinsmc.errors import require
+
+    return require("IPython.display", "viz")

@@ -1,0 +1,84 @@
+"""One contract over every registered controller, on every test robot (issue 3)."""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import numpy as np
+import pytest
+from conftest import ROBOT_NAMES, load
+
+import pinsmc
+from pinsmc.controllers import available, make
+from pinsmc.controllers.base import ControlInput
+
+CONTROLLERS = available()
+SRC = Path(pinsmc.__file__).parent / "controllers"
+
+
+def inputs(robot, rng, n=6):
+    """A short sequence of measured states and references (configurations on the manifold)."""
+    for k in range(n):
+        q = robot.random_configuration(rng)
+        q_ref = robot.integrate(q, rng.uniform(-0.2, 0.2, robot.nv))
+        yield ControlInput(0.01 * k, q, rng.uniform(-1, 1, robot.nv), q_ref, rng.uniform(-1, 1, robot.nv),
+                           rng.uniform(-1, 1, robot.nv))
+
+
+def run_steps(ctrl, robot, seed):
+    taus, signals = [], []
+    for x in inputs(robot, np.random.default_rng(seed)):
+        out = ctrl.compute(x, ctrl.state, log=True)
+        taus.append(out.tau.copy())
+        signals.append({k: np.array(v, copy=True) for k, v in out.signals.items()})
+        ctrl.state = ctrl.update(x, ctrl.state, out, 1e-3)
+    return np.array(taus), signals
+
+
+def test_every_controller_is_registered():
+    assert {"ntsmc", "antsmc", "smc", "asmc", "nussbaum_asmc", "computed_torque"} <= set(CONTROLLERS)
+
+
+@pytest.mark.parametrize("robot_name", ROBOT_NAMES)
+@pytest.mark.parametrize("name", CONTROLLERS)
+def test_contract(name, robot_name):
+    robot = load(robot_name)
+    ctrl = make(name, robot)
+    taus, signals = run_steps(ctrl, robot, seed=1)
+    assert taus.shape == (6, robot.nv) and np.all(np.isfinite(taus))
+    for logged in signals:
+        assert all(np.all(np.isfinite(v)) for v in logged.values())
+    assert ctrl.state.shape == (sum(ctrl.state_layout().values()),) and np.all(np.isfinite(ctrl.state))
+    ctrl.reset()
+    np.testing.assert_array_equal(ctrl.state, ctrl.initial_state())
+    again, _ = run_steps(ctrl, robot, seed=1)
+    np.testing.assert_array_equal(taus, again)  # identical after reset()
+    parts = ctrl.split_state(ctrl.state)
+    assert list(parts) == list(ctrl.state_layout())
+
+
+@pytest.mark.parametrize("name", CONTROLLERS)
+def test_parameters_are_reported_and_unknown_ones_named(name):
+    robot = load("three_link")
+    ctrl = make(name, robot)
+    assert ctrl.parameters()  # JSON-friendly parameters for the logs
+    with pytest.raises(pinsmc.errors.InvalidParameterError, match=f"{name}: unknown parameter"):
+        make(name, robot, not_a_gain=1.0)
+
+
+def test_no_controller_module_can_reach_the_plant():
+    for path in SRC.glob("*.py"):
+        tree = ast.parse(path.read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                assert not node.module.startswith(("pinsmc.plant", "pinsmc.simulation")), path.name
+            if isinstance(node, ast.Attribute):
+                assert node.attr not in ("plant", "true_robot"), f"{path.name} touches .{node.attr}"
+
+
+@pytest.mark.parametrize("name", CONTROLLERS)
+def test_controllers_use_their_own_model_data(name):
+    robot = load("two_link")
+    ctrl = make(name, robot)
+    assert ctrl.robot is robot and ctrl._data is not robot._data
