@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import ROBOT_NAMES, load
 
 import pinsmc
+from conftest import ROBOT_NAMES, load
 from pinsmc.controllers import available, make
 from pinsmc.controllers.base import ControlInput
 

@@ -39,8 +39,9 @@ def progress_bar(description: str, enabled: bool = True) -> Iterator[Any]:
         return
     from tqdm import tqdm
 
-    with tqdm(total=100, desc=description, unit="%", leave=False, disable=None, mininterval=0.5, bar_format="{desc}: {percentage:3.0f}%|{bar}|"
-              " {elapsed}<{remaining}") as bar:
+    layout = "{desc}: {percentage:3.0f}%|{bar}| {elapsed}<{remaining}"
+    with tqdm(total=100, desc=description, unit="%", leave=False, disable=None, mininterval=0.5,
+              bar_format=layout) as bar:
         def update(fraction: float) -> None:
             bar.n = round(100 * fraction)
             bar.refresh()

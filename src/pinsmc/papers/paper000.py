@@ -1,6 +1,8 @@
-"""Paper 000's cases (ANTSMC vs NTSMC on Feng's two-link arm, Section 5, eqs. 32-44), built from the shipped
-scenarios ``paper000``, ``paper000_faults`` and ``feng2002`` (``src/pinsmc/scenarios/data``), which hold every
-number with its tag from ``../shared/seeds/EQUATIONS.md``: [V] verbatim, [R] reconstructed, [C] our choice.
+"""Paper 000's cases: ANTSMC vs NTSMC on Feng's two-link arm (Section 5, eqs. 32-44).
+
+They are built from the shipped scenarios ``paper000``, ``paper000_faults`` and ``feng2002``
+(``src/pinsmc/scenarios/data``), which hold every number with its tag from ``../shared/seeds/EQUATIONS.md``:
+[V] verbatim, [R] reconstructed, [C] our choice.
 
 The true plant is the URDF arm (m1 = 0.5 kg, m2 = 1.5 kg [V]); the controllers' model has both masses at 80 %
 (eq. 37 [C]). Use::

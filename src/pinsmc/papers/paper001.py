@@ -1,7 +1,8 @@
-"""Paper 001's cases (Han, Tran & Tran 2021: SMC, ASMC and Nussbaum-ASMC on a 3-DOF arm), built from the shipped
-scenarios ``paper001`` (B = I), ``paper001_joint1``, ``paper001_joints12``, ``paper001_all`` (one, two, three
-actuators reversed) and our UR5 extension ``paper001_ur5`` (``src/pinsmc/scenarios/data``), which hold every
-number with its tag from ``../shared/seeds/EQUATIONS.md``.
+"""Paper 001's cases: SMC, ASMC and Nussbaum-ASMC on a 3-DOF arm (Han, Tran & Tran 2021).
+
+They are built from the shipped scenarios ``paper001`` (B = I), ``paper001_joint1``, ``paper001_joints12``,
+``paper001_all`` (one, two, three actuators reversed) and our UR5 extension ``paper001_ur5``
+(``src/pinsmc/scenarios/data``), which hold every number with its tag from ``../shared/seeds/EQUATIONS.md``.
 
 The controllers know M, C, G exactly (their nominal model is the same URDF, loaded separately); the plant
 adds the friction of ``three_link.toml`` and the wiring ``B``. Use::

@@ -57,8 +57,10 @@ def plot_comparison(results: Mapping[str, SimulationResult], quantity: str = "er
 
 def plot_signal(results: Mapping[str, SimulationResult], name: str, axes: Any = None,
                 title: str | None = None) -> Any:
-    """A logged controller signal (``b_hat``, ``eta_hat``, ``s``, ``zeta``, ``N`` ...) of every result
-    that has it, one line per component."""
+    """A logged controller signal (``b_hat``, ``eta_hat``, ``s``, ``zeta``, ``N`` ...), one line per component.
+
+    Every result that logged the signal is drawn (line style by result, colour by component).
+    """
     having = {label: r for label, r in results.items() if name in r.signals}
     if not having:
         raise KeyError(f"no result logged the signal {name!r}")

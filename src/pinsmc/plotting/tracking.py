@@ -17,6 +17,7 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
         result: a simulation result.
         axes: three matplotlib axes to draw into; a new figure when ``None``.
         title: figure title (default: robot, controller and status).
+
     Returns:
         The matplotlib figure.
     """

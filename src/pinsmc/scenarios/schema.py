@@ -33,7 +33,8 @@ class Field:
 
 
 TOP = {
-    "name": Field((STRING,)), "description": Field((STRING,)), "extends": Field((STRING,)), "robot": Field((TABLE,), True),
+    "name": Field((STRING,)), "description": Field((STRING,)), "extends": Field((STRING,)),
+    "robot": Field((TABLE,), True),
     "effects": Field(("array of tables",)), "reference": Field((TABLE,), True),
     "controllers": Field(("array of tables",), True), "simulation": Field((TABLE,), True),
     "initial": Field((TABLE,)), "metrics": Field((TABLE,)),

@@ -9,6 +9,7 @@ from __future__ import annotations
 import numpy as np
 
 from pinsmc.controllers.base import Controller, ControlOutput
+from pinsmc.errors import InvalidParameterError
 from pinsmc.model import RobotModel
 from pinsmc.simulation.result import SimulationResult
 
