@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import logging
-from collections.abc import Iterator, Mapping
-from contextlib import contextmanager
+from collections.abc import Callable, Mapping
 from typing import Any
 
 log = logging.getLogger("pinsmc.cli")
@@ -31,19 +30,18 @@ def metrics_table(rows: Mapping[str, Mapping[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-@contextmanager
-def progress_bar(description: str, enabled: bool = True) -> Iterator[Any]:
-    """A tqdm bar over simulated time (0 to 1); yields the callback for :func:`pinsmc.simulate`."""
-    if not enabled:
-        yield None
-        return
+def progress_bar(description: str) -> Callable[[float], None]:
+    """A tqdm bar over simulated time: the callback for :func:`pinsmc.simulate`; it closes at 1.0."""
     from tqdm import tqdm
 
     layout = "{desc}: {percentage:3.0f}%|{bar}| {elapsed}<{remaining}"
-    with tqdm(total=100, desc=description, unit="%", leave=False, disable=None, mininterval=0.5,
-              bar_format=layout) as bar:
-        def update(fraction: float) -> None:
-            bar.n = round(100 * fraction)
-            bar.refresh()
+    bar = tqdm(total=100, desc=description, unit="%", leave=False, disable=None, mininterval=0.5,
+               bar_format=layout)
 
-        yield update
+    def update(fraction: float) -> None:
+        bar.n = round(100 * fraction)
+        bar.refresh()
+        if fraction >= 1.0:
+            bar.close()
+
+    return update

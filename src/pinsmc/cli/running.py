@@ -39,21 +39,8 @@ def simulate_scenario(source: str, labels: list[str] | None, show_progress: bool
     from pinsmc.scenarios import load_scenario
 
     scenario = load_scenario(source)
-    chosen = labels or scenario.labels
-    for label in chosen:
-        scenario.controller(label)  # an unknown label is bad input, before any simulation runs
-    robot, reference = scenario.robot(), scenario.reference()
-    kwargs = scenario.simulate_kwargs(reference)
-    results = {}
-    from pinsmc.simulation import simulate
-
-    for label in chosen:
-        with progress_bar(f"{scenario.name}/{label}", show_progress) as update:
-            result = simulate(scenario.plant(robot), scenario.controller(label, robot), reference, progress=update,
-                              **kwargs)
-        result.metadata.update({"scenario": scenario.name, "controller_label": label})
-        results[label] = result
-    return scenario, results
+    bars = (lambda label: progress_bar(f"{scenario.name}/{label}")) if show_progress else None
+    return scenario, scenario.run(labels, progress=bars)
 
 
 def _window(scenario) -> tuple[float, float] | None:

@@ -129,15 +129,25 @@ class Scenario:
         return kwargs
 
     def run(self, labels: list[str] | None = None,
-            on_result: Callable[[str, SimulationResult], None] | None = None) -> dict[str, SimulationResult]:
-        """Simulate every controller (or ``labels``); ``on_result(label, result)`` after each one."""
+            on_result: Callable[[str, SimulationResult], None] | None = None,
+            progress: Callable[[str], Callable[[float], None]] | None = None) -> dict[str, SimulationResult]:
+        """Simulate every controller (or ``labels``).
+
+        Args:
+            labels: controller labels to run (default: all, in file order); all are checked first.
+            on_result: called as ``on_result(label, result)`` after each run.
+            progress: ``progress(label)`` returns the progress callback of that run (see :func:`simulate`).
+        """
         robot = self.robot()
         reference = self.reference()
+        chosen = labels or self.labels
+        controllers = {label: self.controller(label, robot) for label in chosen}  # bad labels fail up front
         kwargs = self._wrap("simulation", lambda: self.simulate_kwargs(reference), ("simulation", 0))
         results = {}
-        for label in labels or self.labels:
-            result = self._wrap("simulation", lambda lb=label: simulate(
-                self.plant(robot), self.controller(lb, robot), reference, **kwargs), ("simulation", 0))
+        for label in chosen:
+            callback = progress(label) if progress else None
+            result = self._wrap("simulation", lambda lb=label, cb=callback: simulate(
+                self.plant(robot), controllers[lb], reference, progress=cb, **kwargs), ("simulation", 0))
             result.metadata["scenario"] = self.name
             result.metadata["controller_label"] = label
             results[label] = result
