@@ -54,27 +54,15 @@ class Plant:
 
     def actuator_torque(self, t: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> np.ndarray:
         """What the actuators deliver for the command ``tau_cmd`` [N m] at time ``t`` [s]."""
-        tau = tau_cmd
-        for effect in self._actuator:
-            if effect.start <= t < effect.end:
-                tau = effect.apply(t, q, v, tau)
-        return tau
+        return _apply(self._actuator, t, q, v, tau_cmd)
 
     def joint_torque(self, t: float, q: np.ndarray, v: np.ndarray, tau_applied: np.ndarray) -> np.ndarray:
         """Total joint torque: the actuator output with friction and disturbances added [N m]."""
-        tau = tau_applied
-        for effect in self._environment:
-            if effect.start <= t < effect.end:
-                tau = effect.apply(t, q, v, tau)
-        return tau
+        return _apply(self._environment, t, q, v, tau_applied)
 
     def acceleration(self, t: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> np.ndarray:
         """Joint acceleration ``q''`` [rad/s^2] under the command ``tau_cmd`` [N m]."""
-        tau = tau_cmd
-        for effect in self.effects:
-            if effect.start <= t < effect.end:
-                tau = effect.apply(t, q, v, tau)
-        return self._aba(self._model, self._data, q, v, tau)
+        return self._aba(self._model, self._data, q, v, _apply(self.effects, t, q, v, tau_cmd))
 
     _aba = staticmethod(pin.aba)
 
@@ -103,14 +91,7 @@ class Plant:
         if not rest:
             return lambda t, q, v: aba(model, data, q, v, tau)
 
-        def remaining(t: float, q: np.ndarray, v: np.ndarray) -> np.ndarray:
-            torque = tau
-            for effect in rest:
-                if effect.start <= t < effect.end:
-                    torque = effect.apply(t, q, v, torque)
-            return aba(model, data, q, v, torque)
-
-        return remaining
+        return lambda t, q, v: aba(model, data, q, v, _apply(rest, t, q, v, tau))
 
     def energy(self, q: np.ndarray, v: np.ndarray) -> float:
         """Mechanical energy (kinetic + potential) of the true robot [J]."""
@@ -122,3 +103,11 @@ class Plant:
 
     def __repr__(self) -> str:
         return f"Plant({self.robot.name!r}, effects=[{', '.join(type(e).__name__ for e in self.effects)}])"
+
+
+def _apply(effects: Sequence[Effect], t: float, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """``tau`` after each effect of ``effects`` active at ``t``, in order."""
+    for effect in effects:
+        if effect.start <= t < effect.end:
+            tau = effect.apply(t, q, v, tau)
+    return tau
