@@ -114,7 +114,7 @@ def test_activation_window_is_validated():
         Wiring([-1, 1], start=2.0, end=1.0)
 
 
-def test_held_dynamics_equals_full_torque_path_across_window_boundaries():
+def test_held_command_equals_full_torque_path_across_window_boundaries():
     robot = load("two_link")
     effects = [Saturation(), Wiring([-1, 1], start=0.0105), LossOfEffectiveness([0.7, 0.9], start=0.02),
                StuckActuator("elbow", 1.0, start=0.0302), BiasFault(Sine(offset=1.0, amplitude=0.5), start=0.01),
@@ -122,6 +122,8 @@ def test_held_dynamics_equals_full_torque_path_across_window_boundaries():
     plant = Plant(robot, effects)
     tau = np.array([70.0, -20.0])
     for t0 in (0.0, 0.01, 0.02, 0.03, 0.04):  # windows open inside some intervals, not others
-        held = plant.held_dynamics(t0, t0 + 0.01, tau)
+        held = plant.hold(t0, t0 + 0.01, Q, V, tau)
+        np.testing.assert_array_equal(held.tau_applied, plant.actuator_torque(t0, Q, V, tau))
         for t in (t0, t0 + 0.0005, t0 + 0.0051, t0 + 0.0099):
-            np.testing.assert_allclose(held(t, Q, V), plant.acceleration(t, Q, V, tau), rtol=0, atol=1e-12)
+            np.testing.assert_allclose(held.acceleration(t, Q, V), plant.acceleration(t, Q, V, tau), rtol=0,
+                                       atol=1e-12)

@@ -33,7 +33,7 @@ class ComputedTorque(Controller):
         self._empty = np.zeros(0)
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        e, de = self.tracking_error(x)
+        e, de = (x.q - x.q_ref, x.v - x.v_ref) if self._euclidean else self.tracking_error(x)
         a = x.a_ref - self.kd * de - self.kp * e
         tau = pin.rnea(self._model, self._data, x.q, x.v, a)
         return ControlOutput(tau, self._empty, NO_SIGNALS)  # the error is logged by the simulator

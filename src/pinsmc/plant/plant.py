@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
+from typing import NamedTuple
 
 import numpy as np
 import pinocchio as pin
@@ -11,6 +12,13 @@ from pinsmc.errors import InvalidParameterError
 from pinsmc.model import RobotModel
 from pinsmc.plant.effect import Effect
 from pinsmc.plant.saturation import Saturation
+
+
+class HeldCommand(NamedTuple):
+    """A command under zero-order hold: the plant's ``(t, q, v) -> q''`` and the actuator output at the start."""
+
+    acceleration: Callable[[float, np.ndarray, np.ndarray], np.ndarray]
+    tau_applied: np.ndarray
 
 
 class Plant:
@@ -71,13 +79,12 @@ class Plant:
         """True when friction or a disturbance acts (the joint torque differs from the actuator output)."""
         return bool(self._environment)
 
-    def held_dynamics(self, t0: float, t1: float, tau_cmd: np.ndarray) -> Callable[[float, np.ndarray,
-                                                                                   np.ndarray], np.ndarray]:
-        """``(t, q, v) -> q''`` for a command held constant over ``[t0, t1)`` (zero-order hold).
+    def hold(self, t0: float, t1: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> HeldCommand:
+        """The plant under a command held constant over ``[t0, t1)`` (zero-order hold), from state ``(q, v)``.
 
         The leading effects that are constant while active and do not switch inside the interval
         (saturation, wiring, loss of effectiveness, stuck actuators) are applied once here instead of at
-        every integrator stage; the result is the same as :meth:`acceleration` with ``tau_cmd``.
+        every integrator stage; the acceleration is the same as :meth:`acceleration` with ``tau_cmd``.
         """
         tau, rest = tau_cmd, ()
         for i, effect in enumerate(self.effects):
@@ -86,12 +93,13 @@ class Plant:
                 rest = self.effects[i:]
                 break
             if effect.start <= t0 < effect.end:
-                tau = effect.apply(t0, tau, tau, tau)  # q, v unused by constant effects
+                tau = effect.apply(t0, q, v, tau)
         model, data, aba = self._model, self._data, self._aba
+        actuator_rest = tuple(e for e in rest if e.stage.on_actuator)
+        applied = _apply(actuator_rest, t0, q, v, tau) if actuator_rest else tau
         if not rest:
-            return lambda t, q, v: aba(model, data, q, v, tau)
-
-        return lambda t, q, v: aba(model, data, q, v, _apply(rest, t, q, v, tau))
+            return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, tau), applied)
+        return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, _apply(rest, t, q_, v_, tau)), applied)
 
     def energy(self, q: np.ndarray, v: np.ndarray) -> float:
         """Mechanical energy (kinetic + potential) of the true robot [J]."""

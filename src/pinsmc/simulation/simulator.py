@@ -170,13 +170,17 @@ def _initial_state(plant: Plant, reference: Reference, q0: np.ndarray | None,
 def _finite(v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
     # One dot product per array: NaN, inf and blow-ups all fail the comparison. q is the integral of v,
     # so a finite v over the past sample keeps q finite.
-    size = float(v @ v + tau @ tau) + (float(z @ z) if z.size else 0.0)
-    return size < DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
+    if z.size:
+        return v.dot(v) + tau.dot(tau) + z.dot(z) < _SQUARED_LIMIT
+    return v.dot(v) + tau.dot(tau) < _SQUARED_LIMIT
+
+
+_SQUARED_LIMIT = DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
 
 
 def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance = s.plant, s.controller, s.step, s.advance
-    actuator, joint, held_dynamics = plant.actuator_torque, plant.joint_torque, plant.held_dynamics
+    joint, hold = plant.joint_torque, plant.hold
     environment = plant.has_environment_effects
     compute, update = controller.compute, controller.update
     times = np.arange(s.samples + 1) * s.dt_control
@@ -184,27 +188,29 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     every = s.log_every
     log = Log(controller, times[::every], (q_ref[::every], v_ref[::every], a_ref[::every]), plant.nq,
               plant.nv, environment)
-    h, substeps, dt_control = s.dt, s.substeps, s.dt_control
+    h, substeps, dt_control, last = s.dt, s.substeps, s.dt_control, s.samples
+    progress, stride = s.progress, s.progress_stride
+    rows = zip(times.tolist(), q_ref, v_ref, a_ref, strict=True)  # Python floats and row views: cheap to index
     with np.errstate(all="ignore"):
-        for k in range(s.samples + 1):
-            t = float(times[k])
-            x = ControlInput(t, q, v, q_ref[k], v_ref[k], a_ref[k])
+        for k, (t, q_d, v_d, a_d) in enumerate(rows):
+            x = ControlInput(t, q, v, q_d, v_d, a_d)
             logging = k % every == 0
             out = compute(x, z, logging)
             tau = out.tau
             if not _finite(v, z, tau):
                 return log.diverged(t, controller, z)
+            held = hold(t, t + dt_control, q, v, tau)  # zero-order hold of the sampled command
             if logging:
-                tau_applied = actuator(t, q, v, tau)
-                log.record(q, v, z, out, tau_applied, joint(t, q, v, tau_applied) if environment else None)
-            if k == s.samples:
+                applied = held.tau_applied
+                log.record(q, v, z, out, applied, joint(t, q, v, applied) if environment else None)
+            if k == last:
                 break
-            if s.progress is not None and k % s.progress_stride == 0:
-                s.progress(k / s.samples)
+            if progress is not None and k % stride == 0:
+                progress(k / last)
             z = update(x, z, out, dt_control)
-            held = held_dynamics(t, t + dt_control, tau)  # zero-order hold of the sampled command
+            accel = held.acceleration
             for i in range(substeps):
-                q, v = step(held, advance, t + i * h, q, v, h)
+                q, v = step(accel, advance, t + i * h, q, v, h)
     return log.completed(z)
 
 
