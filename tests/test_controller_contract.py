@@ -82,3 +82,19 @@ def test_controllers_use_their_own_model_data(name):
     robot = load("two_link")
     ctrl = make(name, robot)
     assert ctrl.robot is robot and ctrl._data is not robot._data
+
+
+PAPER_CONTROLLERS = ["ntsmc", "antsmc", "smc", "asmc", "nussbaum_asmc", "direction_asmc"]
+
+
+@pytest.mark.parametrize("name", PAPER_CONTROLLERS)
+def test_docstring_gives_equations_numbers_and_whose_parameters(name):
+    import re
+
+    from pinsmc.controllers.registry import REGISTRY
+
+    doc = REGISTRY[name].__doc__ or ""
+    assert re.search(r"eqs?\. ?\d+", doc), f"{name}: no equation numbers"
+    assert re.search(r"[=']", doc) and ("::" in doc or "``" in doc), f"{name}: no equations"
+    assert re.search(r"paper'?s", doc, re.IGNORECASE), f"{name}: does not say which parameters are the paper's"
+    assert re.search(r"\[C\]|our choice|\bours\b", doc, re.IGNORECASE), f"{name}: does not name our choices"

@@ -31,7 +31,7 @@ def atomic_open(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[IO]:
         raise
 
 
-def atomic_write(path: str | os.PathLike[str], writer: Callable[[IO], None], binary: bool = True) -> Path:
+def atomic_write(path: str | os.PathLike[str], writer: Callable[[IO], object], binary: bool = True) -> Path:
     """Call ``writer(stream)`` on a temporary file and move it onto ``path`` atomically."""
     with atomic_open(path, "wb" if binary else "w") as stream:
         writer(stream)
