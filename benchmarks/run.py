@@ -8,11 +8,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import bench_step  # noqa: E402
+import bench_sweep  # noqa: E402
 
 
 def main() -> None:
     """Run the benchmarks in turn."""
     bench_step.main()
+    print()
+    bench_sweep.main()
 
 
 if __name__ == "__main__":

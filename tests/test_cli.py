@@ -19,6 +19,7 @@ SUBCOMMANDS = {
     "compare": ["--controllers", "--out"],
     "plot": ["--out"],
     "report": ["--out", "--html"],
+    "sweep": ["sweep", "--out", "--executor", "--scheduler", "--workers", "--samples", "--no-figures"],
 }
 
 

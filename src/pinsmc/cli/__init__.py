@@ -17,14 +17,14 @@ EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
-    from pinsmc.cli import inspecting, plotting, reporting, running
+    from pinsmc.cli import inspecting, plotting, reporting, running, sweeping
 
     parser = argparse.ArgumentParser(
         prog="pinsmc", description="Robust control of URDF robot arms: controllers on a nominal model against "
         "a perturbed, faulty plant (friction, actuator faults, miswired actuators, saturation).")
     parser.add_argument("-q", "--quiet", action="store_true", help="print only errors (no progress, no tables)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (inspecting, running, plotting, reporting):
+    for module in (inspecting, running, plotting, reporting, sweeping):
         module.add_commands(sub)
     return parser
 

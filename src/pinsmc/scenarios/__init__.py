@@ -5,7 +5,14 @@ plant, the reference, the controllers and the simulation settings, or raises :cl
 the key, the file and the line.
 """
 
-from pinsmc.scenarios.scenario import Scenario, load_scenario, parse_scenario, shipped_scenarios
+from pinsmc.scenarios.scenario import (
+    Scenario,
+    load_scenario,
+    parse_scenario,
+    shipped_scenarios,
+    validate_scenario_data,
+)
 from pinsmc.scenarios.schema import ScenarioError
 
-__all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario", "shipped_scenarios"]
+__all__ = ["Scenario", "ScenarioError", "load_scenario", "parse_scenario", "shipped_scenarios",
+           "validate_scenario_data"]

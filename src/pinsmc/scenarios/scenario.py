@@ -157,9 +157,7 @@ class Scenario:
 
     def replace(self, **tables: Any) -> Scenario:
         """A copy with top-level tables or arrays replaced (e.g. ``effects=[...]``), revalidated."""
-        data = {**_plain(self.data), **tables}
-        _validate(data, self.path, Locator(""))
-        return Scenario(self.name, data, self.path)
+        return validate_scenario_data({**_plain(self.data), **tables}, self.name, self.path)
 
     # ------------------------------------------------------------------------------------ writing
     def to_toml(self) -> str:
@@ -241,6 +239,16 @@ def load_scenario(source: str | os.PathLike[str]) -> Scenario:
                                    hint="Or pass the path of a scenario file")
     text = path.read_text(encoding="utf-8")
     return parse_scenario(text, path)
+
+
+def validate_scenario_data(data: Mapping[str, Any], name: str, path: Path | None = None) -> Scenario:
+    """A scenario from already-parsed data (e.g. built by a program), validated like a file.
+
+    ``path`` anchors relative URDF paths and names the file in messages (no line numbers: there is no text).
+    """
+    plain = _plain(data)
+    _validate(plain, path, Locator(""))
+    return Scenario(name, plain, path)
 
 
 def parse_scenario(text: str, path: Path | None = None) -> Scenario:

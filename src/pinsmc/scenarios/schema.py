@@ -60,11 +60,11 @@ METRICS = {"window": Field((NUMBERS,)), "settling_tolerance": Field((NUMBER,))}
 
 
 class ScenarioError(PinsmcError, ValueError):
-    """A scenario file is invalid; ``file``, ``key`` and ``line`` say where."""
+    """A scenario file is invalid; ``file``, ``key`` and ``line`` say where, ``reason`` what."""
 
     def __init__(self, message: str, *, file: Path | str | None = None, key: str | None = None,
                  line: int | None = None) -> None:
-        self.file, self.key, self.line = file, key, line
+        self.file, self.key, self.line, self.reason = file, key, line, message
         where = str(file) if file else "scenario"
         if line:
             where += f", line {line}"

@@ -1,0 +1,104 @@
+"""Dask distributed executor: an existing cluster (``tcp://HOST:PORT``) or a loopback ``LocalCluster``.
+
+``distributed`` is imported here only, when the executor starts (``import pinsmc`` never loads Dask).
+Each sample is one task (key ``pinsmc-sweep-<hash>-<index>``); the client writes the records as they
+arrive, so the workers need no shared file system, only pinsmc installed. A worker that dies mid-task has
+its tasks rescheduled by the scheduler; a sample that keeps killing its workers (``KilledWorker``, after
+``distributed.scheduler.allowed-failures`` deaths) becomes a ``"failed"`` row. Any other task error (e.g. a
+worker that cannot import pinsmc) stops the sweep without recording the sample.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+from pinsmc.errors import require
+from pinsmc.sweep.executors import OnDone, cpu_count
+from pinsmc.sweep.sample import failed_record, run_sample
+from pinsmc.sweep.schema import SweepError
+
+if TYPE_CHECKING:
+    from pinsmc.sweep.description import Sweep
+
+log = logging.getLogger("pinsmc.sweep")
+_QUIET = logging.getLogger("distributed")
+
+
+def _worker_check() -> str:
+    import pinsmc
+
+    return pinsmc.__version__
+
+
+class DaskExecutor:
+    """Run samples on a Dask cluster.
+
+    Args:
+        address: scheduler address of an existing cluster; ``None`` starts a ``distributed.LocalCluster``
+            of ``workers`` single-threaded worker processes on the loopback interface (127.0.0.1).
+        workers: local cluster size (default: every core); ignored with ``address``.
+    """
+
+    def __init__(self, address: str | None = None, workers: int | None = None) -> None:
+        self.address = address
+        self.workers = workers or cpu_count()
+        self.name = f"dask {address}" if address else f"dask-local ({self.workers} workers)"
+        self.cluster: Any = None
+        self.client: Any = None
+
+    def __enter__(self) -> DaskExecutor:
+        require("distributed", "sweep")
+        self._log_level = _QUIET.level
+        _QUIET.setLevel(max(logging.WARNING, self._log_level))  # no scheduler/nanny chatter in our output
+        from distributed import Client, LocalCluster
+
+        if self.address is None:
+            self.cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
+                                        host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
+            self.client = Client(self.cluster)
+        else:
+            self.client = Client(self.address, timeout=30)
+        try:
+            versions = self.client.run(_worker_check)
+        except Exception as exc:
+            self.__exit__(type(exc), exc, None)
+            raise SweepError(f"the Dask workers cannot run pinsmc ({type(exc).__name__}: {exc}); install pinsmc "
+                             "in the workers' environment") from exc
+        log.debug("Dask workers: %s", versions)
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        client, cluster, self.client, self.cluster = self.client, self.cluster, None, None
+        if client is not None:
+            client.close()
+        if cluster is not None:
+            cluster.close()
+        _QUIET.setLevel(getattr(self, "_log_level", logging.NOTSET))
+
+    def run(self, sweep: Sweep, indices: Sequence[int], on_done: OnDone) -> None:
+        from distributed import as_completed
+        from distributed.scheduler import KilledWorker
+
+        if self.client is None:
+            raise RuntimeError("DaskExecutor.run outside its 'with' block")
+        prefix = f"pinsmc-sweep-{sweep.hash[:16]}-"
+        futures = [self.client.submit(run_sample, sweep, i, key=f"{prefix}{i}") for i in indices]
+        index_of = {f.key: i for f, i in zip(futures, indices, strict=True)}
+        try:
+            for future in as_completed(futures):
+                index = index_of[future.key]
+                if future.status == "finished":
+                    record = future.result()
+                else:
+                    error = future.exception() if future.status == "error" else None
+                    if not isinstance(error, KilledWorker):
+                        raise SweepError(f"sample {index} could not run on the cluster ({future.status}: "
+                                         f"{type(error).__name__}: {error}); the finished samples are saved, rerun "
+                                         "to resume", file=sweep.path)
+                    record = failed_record(sweep, index, f"KilledWorker: {error}")
+                future.release()
+                on_done(index, record)
+        finally:
+            self.client.cancel([f for f in futures if not f.done()])

@@ -1,0 +1,308 @@
+"""Sweep files: a base scenario, what varies and how, how many samples, which controllers to compare.
+
+::
+
+    name = "sweep_paper000"
+    scenario = "paper000_faults"     # base scenario: a path (relative to this file) or a shipped name
+    samples = 64                     # random draws (per grid point, when there are grid parameters)
+    seed = 2024
+    controllers = ["ntsmc1", "ntsmc2", "antsmc"]   # default: every controller of the scenario
+    tolerance = 0.05                 # [rad] success: completed and max |e| over the metrics window below it
+
+    [fixed]                          # changes to the base scenario, the same for every sample (target paths)
+    simulation.duration = 8.0
+    "effects.loss_of_effectiveness.start" = 4.0
+
+    [[parameters]]
+    target = "robot.true.mass_scale" # or a list of targets sharing the value
+    name = "mass_scale"              # column name (default: the first target)
+    distribution = "uniform"         # uniform (low, high), normal (mean, std, clip), integer (low, high),
+    low = 0.8                        # choice (values, weights), grid (values, or low, high, num)
+    high = 1.5
+
+Targets are dotted paths into the scenario (:mod:`pinsmc.scenarios.scenario`), see
+:mod:`pinsmc.sweep.targets`; a number or a list (one value per joint) can be drawn.
+"""
+
+from __future__ import annotations
+
+import copy
+import dataclasses
+import hashlib
+import json
+import os
+import re
+import tomllib
+from collections.abc import Mapping
+from dataclasses import dataclass
+from functools import cached_property
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from pinsmc.errors import PinsmcError, UnknownNameError
+from pinsmc.scenarios import Scenario, ScenarioError, load_scenario, validate_scenario_data
+from pinsmc.scenarios.schema import Locator
+from pinsmc.sweep import schema
+from pinsmc.sweep.parameters import Parameter, draw_sample, grid_size
+from pinsmc.sweep.schema import SweepError
+from pinsmc.sweep.targets import assign, flatten
+
+SHIPPED = "pinsmc.sweep.data"
+FORMAT = 1
+"""Version of the sweep identity (the hash of a sweep's description)."""
+
+
+@dataclass(frozen=True)
+class Sweep:
+    """A validated sweep: the base scenario (with ``[fixed]`` applied) and its varied parameters.
+
+    Picklable and self-contained: executors ship it to worker processes (or a Dask cluster) as is.
+    """
+
+    name: str
+    data: Mapping[str, Any]
+    """The sweep file's content."""
+    base: Scenario
+    """The base scenario as loaded (before ``[fixed]``)."""
+    scenario_data: Mapping[str, Any]
+    """The base scenario's data with ``[fixed]`` applied: the starting point of every sample."""
+    parameters: tuple[Parameter, ...]
+    controllers: tuple[str, ...]
+    samples: int
+    seed: int
+    tolerance: float
+    path: Path | None = None
+
+    @property
+    def total(self) -> int:
+        """Number of samples: ``samples`` times the number of grid points."""
+        return self.samples * grid_size(self.parameters)
+
+    @cached_property
+    def hash(self) -> str:
+        """Identity of the sweep: SHA-256 of its description and its base scenario, ``samples`` excluded.
+
+        A sweep resumes only into an output folder written with the same hash; ``samples`` may change
+        (more samples extend a sweep: every sample keeps its parameters).
+        """
+        description = {k: v for k, v in self.data.items() if k != "samples"}
+        payload = {"format": FORMAT, "sweep": description, "scenario": self.base.data}
+        text = json.dumps(payload, sort_keys=True, separators=(",", ":"), allow_nan=False, default=str)
+        return hashlib.sha256(text.encode()).hexdigest()
+
+    def draw(self, index: int) -> dict[str, Any]:
+        """The parameter values of sample ``index``, by parameter name."""
+        return draw_sample(self.parameters, self.seed, index)
+
+    def sample_data(self, values: Mapping[str, Any]) -> dict[str, Any]:
+        """A copy of the scenario data with ``values`` (by parameter name) written to their targets."""
+        data = copy.deepcopy(dict(self.scenario_data))
+        for parameter in self.parameters:
+            for target in parameter.targets:
+                assign(data, target, values[parameter.name])
+        return data
+
+    def scenario(self, index: int) -> Scenario:
+        """The validated scenario of sample ``index`` (raises on an invalid sampled value)."""
+        return build_scenario(self.sample_data(self.draw(index)), self.base)
+
+    def with_samples(self, samples: int) -> Sweep:
+        """The same sweep with another sample count (the same identity: its samples extend or truncate)."""
+        if not (isinstance(samples, int) and samples >= 1):
+            raise SweepError(f"samples: expected a whole number >= 1, received {samples!r}", file=self.path)
+        data = dict(self.data)
+        data["samples"] = samples
+        return dataclasses.replace(self, data=data, samples=samples)
+
+
+def build_scenario(data: Mapping[str, Any], base: Scenario) -> Scenario:
+    """Validate scenario ``data`` like a scenario file; relative paths are anchored to ``base``'s file."""
+    return validate_scenario_data(data, base.name, base.path)
+
+
+# -------------------------------------------------------------------------------------------- loading
+def shipped_sweeps() -> list[str]:
+    """Names of the sweep files shipped inside the package."""
+    return sorted(p.name.removesuffix(".toml") for p in resources.files(SHIPPED).iterdir()
+                  if p.name.endswith(".toml"))
+
+
+def load_sweep(source: str | os.PathLike[str]) -> Sweep:
+    """Load and validate a sweep: a file path, or the name of a shipped one (see :func:`shipped_sweeps`)."""
+    path = Path(source).expanduser()
+    if not path.is_file():
+        if not isinstance(source, os.PathLike) and str(source) in shipped_sweeps():
+            path = Path(str(resources.files(SHIPPED) / f"{source}.toml"))
+        else:
+            raise UnknownNameError("sweep", str(source), shipped_sweeps(), hint="Or pass the path of a sweep file")
+    return parse_sweep(path.read_text(encoding="utf-8"), path)
+
+
+def parse_sweep(text: str, path: Path | None = None) -> Sweep:
+    """Validate sweep ``text``; ``path`` names the file in messages and anchors a relative scenario path."""
+    path = path.resolve() if path is not None else None
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise SweepError(f"invalid TOML: {exc}", file=path) from exc
+    locator = Locator(text)
+    schema.check_table(data, schema.TOP, path="", file=path, locator=locator, table_name="")
+    for key, minimum in (("samples", 1), ("seed", 0)):
+        if data[key] < minimum:
+            raise SweepError(f"key '{key}' must be >= {minimum}, received {data[key]}", file=path, key=key,
+                             line=locator.line("", key))
+    if not data["tolerance"] > 0:
+        raise SweepError(f"key 'tolerance' must be a positive error [rad], received {data['tolerance']}",
+                         file=path, key="tolerance", line=locator.line("", "tolerance"))
+    base = _base_scenario(data["scenario"], path, locator)
+    parameters = tuple(_parameter(item, index, path, locator) for index, item in enumerate(data.get("parameters", [])))
+    _check_names(parameters, path, locator)
+    controllers = _controllers(data, base, path, locator)
+    fixed = flatten(data.get("fixed", {}))
+    scenario_data = copy.deepcopy(dict(base.data))
+    for target, value in fixed.items():
+        key = target if locator.line("fixed", target) != locator.line("fixed") else target.split(".")[0]
+        _guard(lambda t=target, v=value: assign(scenario_data, t, v), f"fixed.{target}", path, locator, "fixed", 0,
+               key)
+    name = data.get("name") or (path.stem if path else "sweep")
+    sweep = Sweep(name, data, base, scenario_data, parameters, controllers, data["samples"], data["seed"],
+                  float(data["tolerance"]), path)
+    _check_probe(sweep, path, locator)
+    return sweep
+
+
+def _base_scenario(source: str, path: Path | None, locator: Locator) -> Scenario:
+    candidates = []
+    if path is not None:
+        beside = path.parent / Path(source).expanduser()
+        candidates = [beside, beside.with_name(beside.name + ".toml")]
+    for candidate in candidates:
+        if candidate.is_file():
+            return load_scenario(candidate)
+    try:
+        return load_scenario(source)
+    except ScenarioError:
+        raise
+    except PinsmcError as exc:
+        raise SweepError(f"key 'scenario': {exc}", file=path, key="scenario", line=locator.line("", "scenario")) \
+            from exc
+
+
+def _parameter(item: Mapping[str, Any], index: int, path: Path | None, locator: Locator) -> Parameter:
+    where = f"parameters[{index}]."
+    schema.check_table(item, schema.PARAMETER, path=where, file=path, locator=locator, table_name="parameters",
+                       index=index, allowed=set(schema.PARAMETER))
+    kind = item["distribution"]
+    if kind not in schema.DISTRIBUTIONS:
+        raise SweepError(f"key '{where}distribution': unknown distribution {kind!r}; known: "
+                         f"{', '.join(sorted(schema.DISTRIBUTIONS))}", file=path, key=where + "distribution",
+                         line=locator.line("parameters", "distribution", index))
+    required, optional = schema.DISTRIBUTIONS[kind]
+    spec = {k: schema.PARAMETER[k] if k not in required else dataclasses.replace(schema.PARAMETER[k], required=True)
+            for k in (*schema.COMMON, *required, *optional)}
+    schema.check_table(item, spec, path=where, file=path, locator=locator, table_name="parameters", index=index,
+                       allowed=set(spec))
+    targets = (item["target"],) if isinstance(item["target"], str) else tuple(item["target"])
+    if not targets:
+        raise SweepError(f"key '{where}target' must name at least one target", file=path, key=where + "target",
+                         line=locator.line("parameters", "target", index))
+    options = {k: v for k, v in item.items() if k not in schema.COMMON}
+    name = item.get("name", targets[0])
+    return _guard(lambda: Parameter(name, targets, kind, options), f"parameters[{index}]", path, locator,
+                  "parameters", index, None, f"{where.rstrip('.')}: ")
+
+
+def _check_names(parameters: tuple[Parameter, ...], path: Path | None, locator: Locator) -> None:
+    from pinsmc.sweep.rows import METRICS, RESERVED
+
+    seen: dict[str, int] = {}
+    targets: dict[str, int] = {}
+    for index, parameter in enumerate(parameters):
+        line = locator.line("parameters", "name", index) or locator.line("parameters", "target", index)
+        if parameter.name in RESERVED or parameter.name.split(".")[0] in METRICS:
+            raise SweepError(f"key 'parameters[{index}].name': {parameter.name!r} is a column of the results; "
+                             "choose another name", file=path, key=f"parameters[{index}].name", line=line)
+        if parameter.name in seen:
+            raise SweepError(f"key 'parameters[{index}].name': {parameter.name!r} is already the name of "
+                             f"parameters[{seen[parameter.name]}]; give each a unique 'name'", file=path,
+                             key=f"parameters[{index}].name", line=line)
+        seen[parameter.name] = index
+        for target in parameter.targets:
+            if target in targets:
+                raise SweepError(f"key 'parameters[{index}].target': {target!r} is already varied by "
+                                 f"parameters[{targets[target]}]", file=path, key=f"parameters[{index}].target",
+                                 line=locator.line("parameters", "target", index))
+            targets[target] = index
+
+
+def _controllers(data: Mapping[str, Any], base: Scenario, path: Path | None, locator: Locator) -> tuple[str, ...]:
+    labels = data.get("controllers", base.labels)
+    if not labels:
+        raise SweepError("key 'controllers' must name at least one controller", file=path, key="controllers",
+                         line=locator.line("", "controllers"))
+    unknown = [lb for lb in labels if lb not in base.labels]
+    if unknown or len(set(labels)) != len(labels):
+        problem = f"unknown controller labels {unknown}" if unknown else "repeated labels"
+        raise SweepError(f"key 'controllers': {problem}; the labels of scenario {base.name!r} are "
+                         f"{', '.join(base.labels)}", file=path, key="controllers",
+                         line=locator.line("", "controllers"))
+    return tuple(labels)
+
+
+def _check_probe(sweep: Sweep, path: Path | None, locator: Locator) -> None:
+    """Every parameter at its probe value (midpoint, mean, first choice) must give a buildable scenario."""
+    for index, parameter in enumerate(sweep.parameters):
+        for target in parameter.targets:
+            _guard(lambda t=target, p=parameter: assign(copy.deepcopy(dict(sweep.scenario_data)), t, p.probe()),
+                   f"parameters[{index}].target", path, locator, "parameters", index, "target")
+    values = {p.name: p.probe() for p in sweep.parameters}
+
+    def build() -> None:
+        scenario = build_scenario(sweep.sample_data(values), sweep.base)
+        robot = scenario.robot()
+        reference = scenario.reference()
+        scenario.plant(robot)
+        scenario.simulate_kwargs(reference)
+        for label in sweep.controllers:
+            scenario.controller(label, robot)
+
+    try:
+        build()
+    except SweepError:
+        raise
+    except (PinsmcError, TypeError, ValueError, KeyError) as exc:
+        key = getattr(exc, "key", None) or ""
+        table, index, line_key = "", 0, None
+        for i, parameter in enumerate(sweep.parameters):
+            if any(key.startswith(_schema_key(t)) or _schema_key(t).startswith(key) for t in parameter.targets):
+                table, index, line_key = "parameters", i, "target"
+        if not table and key and any(_schema_key(t).startswith(key) for t in flatten(sweep.data.get("fixed", {}))):
+            table = "fixed"
+        raise _sweep_error(exc, key or "parameters", path, locator.line(table, line_key, index),
+                           "the base scenario with [fixed] and every parameter at its probe value (midpoint, mean, "
+                           "first value) is invalid: ") from exc
+
+
+def _schema_key(target: str) -> str:
+    """A target without list indices, as the scenario schema names keys."""
+    return re.sub(r"\[\d+\]", "", target)
+
+
+def _sweep_error(exc: BaseException, key: str, path: Path | None, line: int | None, prefix: str) -> SweepError:
+    if isinstance(exc, ScenarioError):  # the reason alone: its location is the sweep file's, given here
+        message = exc.reason
+    else:
+        message = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
+    return SweepError(prefix + message, file=path, key=key, line=line)
+
+
+def _guard(action: Any, key: str, path: Path | None, locator: Locator, table: str, index: int,
+           line_key: str | None, prefix: str | None = None) -> Any:
+    try:
+        return action()
+    except SweepError:
+        raise
+    except (PinsmcError, TypeError, ValueError, KeyError) as exc:
+        raise _sweep_error(exc, key, path, locator.line(table, line_key, index),
+                           prefix if prefix is not None else f"key {key!r}: ") from exc

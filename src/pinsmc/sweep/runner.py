@@ -1,0 +1,122 @@
+"""run_sweep: run the missing samples of a sweep, then consolidate rows, summary and figures.
+
+Resuming is the default: samples already in ``out/samples/`` (from an interrupted run of the same sweep)
+are not run again. Rows are built from the sample files in every case, so a resumed sweep, a fresh one,
+and any executor or worker count give the same Parquet table.
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from pinsmc.sweep.description import Sweep
+from pinsmc.sweep.executors import Executor, make_executor
+from pinsmc.sweep.rows import rows_table
+from pinsmc.sweep.store import FIGURES, SweepStore
+from pinsmc.sweep.summary import summarize
+
+log = logging.getLogger("pinsmc.sweep")
+
+
+@dataclass
+class SweepOutcome:
+    """What a finished sweep wrote.
+
+    Attributes:
+        out: the output folder.
+        rows: the rows (a :class:`pyarrow.Table`, also ``out/rows.parquet``).
+        summary: the summary (also ``out/summary.json``).
+        ran: samples simulated by this call (the others were on disk already).
+        figures: the PNG files written.
+    """
+
+    out: Path
+    rows: Any
+    summary: dict[str, Any]
+    ran: int
+    figures: list[Path]
+
+
+def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, executor: str | Executor | None = None,
+              workers: int | None = None, scheduler: str | None = None, progress: bool = True,
+              figures: bool = True, on_sample: Callable[[int, Mapping[str, Any]], None] | None = None) -> SweepOutcome:
+    """Run ``sweep`` into ``out`` (resuming what is there) and consolidate its results.
+
+    Args:
+        sweep: from :func:`pinsmc.sweep.load_sweep`.
+        out: output folder (see :mod:`pinsmc.sweep.store`).
+        executor: ``"local"`` (default: worker processes), ``"dask-local"`` (a loopback Dask LocalCluster),
+            ``"serial"`` (this process), or an executor object (left open, e.g. a warmed-up pool).
+        workers: worker processes (default: every core).
+        scheduler: address of an existing Dask scheduler (``tcp://HOST:PORT``): run there.
+        progress: show a progress bar over samples (tqdm).
+        figures: write the PNG figures.
+        on_sample: called with ``(index, record)`` after each sample is saved.
+
+    Raises:
+        SweepError: ``out`` holds another sweep's results. KeyboardInterrupt propagates after the
+            workers are stopped; the samples finished so far are on disk and a new call resumes.
+    """
+    store = SweepStore(out)
+    joint_names = sweep.base.robot().joint_names
+    done = store.open(sweep, joint_names)
+    missing = [i for i in range(sweep.total) if i not in done]
+    ran = 0
+    if missing:
+        runner = executor if executor is not None and not isinstance(executor, str) else \
+            make_executor(executor, workers, scheduler)
+        log.info("sweep %s: %d samples x %d controllers; %d on disk, running %d on %s", sweep.name, sweep.total,
+                 len(sweep.controllers), sweep.total - len(missing), len(missing), runner.name)
+        seen: set[int] = set()
+        bar = _progress_bar(sweep.total, sweep.total - len(missing), progress)
+
+        def on_done(index: int, record: Mapping[str, Any]) -> None:
+            if index in seen:
+                return
+            seen.add(index)
+            store.write_sample(record)
+            if bar is not None:
+                bar.update(1)
+            if on_sample is not None:
+                on_sample(index, record)
+
+        try:
+            if runner is executor:
+                runner.run(sweep, missing, on_done)
+            else:
+                with runner:
+                    runner.run(sweep, missing, on_done)
+        finally:
+            if bar is not None:
+                bar.close()
+        ran = len(seen)
+    return consolidate(sweep, store, joint_names, figures=figures, ran=ran)
+
+
+def consolidate(sweep: Sweep, store: SweepStore, joint_names: list[str], *, figures: bool = True,
+                ran: int = 0) -> SweepOutcome:
+    """Build ``rows.parquet``, ``summary.json`` and the figures from the sample files."""
+    table = rows_table(sweep, store.records(sweep.total), joint_names)
+    store.write_rows(table)
+    columns = table.to_pydict()
+    summary = summarize(columns, sweep, joint_names)
+    store.write_summary(summary)
+    written: list[Path] = []
+    if figures:
+        from pinsmc.sweep.plots import write_figures
+
+        written = write_figures(columns, summary, sweep, joint_names, store.out / FIGURES)
+    return SweepOutcome(store.out, table, summary, ran, written)
+
+
+def _progress_bar(total: int, initial: int, enabled: bool) -> Any:
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, desc="samples", unit="sample", dynamic_ncols=True)

@@ -1,0 +1,81 @@
+"""One sample of a sweep, run on a worker: draw, build, simulate every controller, measure.
+
+:func:`run_sample` never raises on a bad sample: an exception while building the sample's scenario makes
+every controller's row ``"failed"`` with the message, an exception in one simulation that controller's
+row; a blow-up is the simulator's ``"diverged"``. The record is JSON-friendly (plain floats, lists).
+"""
+
+from __future__ import annotations
+
+import time
+from typing import TYPE_CHECKING, Any
+
+from pinsmc import metrics
+from pinsmc.simulation import SimulationResult, simulate
+
+if TYPE_CHECKING:
+    from pinsmc.scenarios import Scenario
+    from pinsmc.sweep.description import Sweep
+
+METRIC_FUNCTIONS = {
+    "rms_error": metrics.rms_error,
+    "max_error": metrics.max_error,
+    "torque_total_variation": metrics.torque_total_variation,
+    "time_in_saturation": metrics.time_in_saturation,
+}
+"""The per-joint metrics of every row, over the scenario's metrics window (``[metrics] window``)."""
+
+
+def run_sample(sweep: Sweep, index: int) -> dict[str, Any]:
+    """The record of sample ``index``: its parameter values and one row per chosen controller."""
+    start = time.perf_counter()
+    values = sweep.draw(index)
+    record: dict[str, Any] = {"sample": index, "hash": sweep.hash, "parameters": values, "rows": []}
+    try:
+        scenario = sweep.scenario(index)
+        robot = scenario.robot()
+        reference = scenario.reference()
+        kwargs = scenario.simulate_kwargs(reference)
+        window = metrics_window(scenario)
+    except Exception as exc:  # a bad sampled value: every controller fails with the message
+        record["rows"] = [failed_row(label, exc) for label in sweep.controllers]
+    else:
+        for label in sweep.controllers:
+            try:
+                result = simulate(scenario.plant(robot), scenario.controller(label, robot), reference, **kwargs)
+                record["rows"].append(result_row(label, result, window))
+            except Exception as exc:
+                record["rows"].append(failed_row(label, exc))
+    record["elapsed_s"] = time.perf_counter() - start
+    return record
+
+
+def metrics_window(scenario: Scenario) -> tuple[float, float]:
+    """The scenario's ``[metrics] window`` [s], or the whole run."""
+    window = scenario.data.get("metrics", {}).get("window")
+    if window:
+        return float(window[0]), float(window[1])
+    return 0.0, float(scenario.data["simulation"]["duration"])
+
+
+def result_row(label: str, result: SimulationResult, window: tuple[float, float]) -> dict[str, Any]:
+    """Status and window metrics of one simulation (metrics ``None`` when no sample lies in the window)."""
+    start, end = window
+    values = None
+    if result.t.size and result.window(start, end).any():
+        values = {name: f(result, start, end, allow_diverged=True).tolist() for name, f in METRIC_FUNCTIONS.items()}
+    diverged_at = None if result.diverged_at is None else float(result.diverged_at)
+    return {"controller": label, "status": result.status, "message": result.message, "diverged_at": diverged_at,
+            "metrics": values}
+
+
+def failed_row(label: str, error: BaseException | str) -> dict[str, Any]:
+    """The row of a controller whose sample raised ``error``."""
+    message = error if isinstance(error, str) else f"{type(error).__name__}: {error}"
+    return {"controller": label, "status": "failed", "message": message, "diverged_at": None, "metrics": None}
+
+
+def failed_record(sweep: Sweep, index: int, message: str) -> dict[str, Any]:
+    """A record for a sample the executor could not run (e.g. its worker kept dying)."""
+    return {"sample": index, "hash": sweep.hash, "parameters": sweep.draw(index),
+            "rows": [failed_row(label, message) for label in sweep.controllers], "elapsed_s": None}
