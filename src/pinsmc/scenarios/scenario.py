@@ -34,7 +34,6 @@ import os
 import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
@@ -224,19 +223,12 @@ def _plain(value: Any) -> Any:
 # ---------------------------------------------------------------------------------------- loading
 def shipped_scenarios() -> list[str]:
     """Names of the scenarios shipped inside the package."""
-    return sorted(p.name.removesuffix(".toml") for p in resources.files(SHIPPED).iterdir()
-                  if p.name.endswith(".toml"))
+    return schema.shipped_names(SHIPPED)
 
 
 def load_scenario(source: str | os.PathLike[str]) -> Scenario:
     """Load and validate a scenario: a file path, or the name of a shipped one (see :func:`shipped_scenarios`)."""
-    path = Path(source).expanduser()
-    if not path.is_file():
-        if not isinstance(source, os.PathLike) and str(source) in shipped_scenarios():
-            path = Path(str(resources.files(SHIPPED) / f"{source}.toml"))
-        else:
-            raise UnknownNameError("scenario", str(source), shipped_scenarios(),
-                                   hint="Or pass the path of a scenario file")
+    path = schema.find_file(source, SHIPPED, "scenario")
     text = path.read_text(encoding="utf-8")
     return parse_scenario(text, path)
 

@@ -6,13 +6,15 @@ required key raises :class:`ScenarioError` naming the key, the file and (where i
 
 from __future__ import annotations
 
+import os
 import re
 from collections.abc import Mapping
 from dataclasses import dataclass
+from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from pinsmc.errors import PinsmcError
+from pinsmc.errors import PinsmcError, UnknownNameError
 
 NUMBER = "number"
 INTEGER = "integer"
@@ -143,22 +145,42 @@ class Locator:
 
 
 def check_table(table: Mapping[str, Any], spec: Mapping[str, Field], *, path: str, file: Path | str | None,
-                locator: Locator, table_name: str, index: int = 0) -> None:
-    """Raise ScenarioError on an unknown key, a missing required key or a value of the wrong kind."""
+                locator: Locator, table_name: str, index: int = 0, allowed: set[str] | None = None,
+                error: type[ScenarioError] = ScenarioError) -> None:
+    """Raise ``error`` on an unknown key (or one outside ``allowed``), a missing required key or a wrong kind."""
+    names = ", ".join(sorted(allowed if allowed is not None else spec))
     for key, value in table.items():
-        if key not in spec:
-            raise ScenarioError(f"unknown key '{path}{key}'; allowed keys in {_where(path)}: "
-                                f"{', '.join(sorted(spec))}", file=file, key=path + key,
-                                line=locator.line(table_name, key, index))
+        if key not in spec or (allowed is not None and key not in allowed):
+            raise error(f"unknown key '{path}{key}'; allowed keys in {_where(path)}: {names}", file=file,
+                        key=path + key, line=locator.line(table_name, key, index))
         if not accepts(spec[key], value):
-            raise ScenarioError(f"key '{path}{key}' must be a {' or a '.join(spec[key].kinds)}, received "
-                                f"{value!r} ({kind_of(value)})", file=file, key=path + key,
-                                line=locator.line(table_name, key, index))
+            raise error(f"key '{path}{key}' must be a {' or a '.join(spec[key].kinds)}, received "
+                        f"{value!r} ({kind_of(value)})", file=file, key=path + key,
+                        line=locator.line(table_name, key, index))
     for key, field in spec.items():
         if field.required and key not in table:
-            raise ScenarioError(f"missing required key '{path}{key}' in {_where(path)}; allowed keys: "
-                                f"{', '.join(sorted(spec))}", file=file, key=path + key,
-                                line=locator.line(table_name, None, index))
+            raise error(f"missing required key '{path}{key}' in {_where(path)}; allowed keys: {names}",
+                        file=file, key=path + key, line=locator.line(table_name, None, index))
+
+
+def shipped_names(package: str) -> list[str]:
+    """Names (stems) of the TOML files shipped in ``package``."""
+    return sorted(p.name.removesuffix(".toml") for p in resources.files(package).iterdir()
+                  if p.name.endswith(".toml"))
+
+
+def find_file(source: str | os.PathLike[str], package: str, kind: str) -> Path:
+    """The file ``source`` names: a path, else a shipped ``<source>.toml`` of ``package``.
+
+    Raises UnknownNameError listing the shipped names.
+    """
+    path = Path(source).expanduser()
+    if path.is_file():
+        return path
+    names = shipped_names(package)
+    if not isinstance(source, os.PathLike) and str(source) in names:
+        return Path(str(resources.files(package) / f"{source}.toml"))
+    raise UnknownNameError(kind, str(source), names, hint=f"Or pass the path of a {kind} file")
 
 
 def _where(path: str) -> str:

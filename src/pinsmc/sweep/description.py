@@ -36,13 +36,12 @@ import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
-from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from pinsmc.errors import PinsmcError, UnknownNameError
+from pinsmc.errors import PinsmcError
 from pinsmc.scenarios import Scenario, ScenarioError, load_scenario, validate_scenario_data
-from pinsmc.scenarios.schema import Locator
+from pinsmc.scenarios.schema import Locator, find_file, shipped_names
 from pinsmc.sweep import schema
 from pinsmc.sweep.parameters import Parameter, draw_sample, grid_size
 from pinsmc.sweep.schema import SweepError
@@ -124,18 +123,12 @@ def build_scenario(data: Mapping[str, Any], base: Scenario) -> Scenario:
 # -------------------------------------------------------------------------------------------- loading
 def shipped_sweeps() -> list[str]:
     """Names of the sweep files shipped inside the package."""
-    return sorted(p.name.removesuffix(".toml") for p in resources.files(SHIPPED).iterdir()
-                  if p.name.endswith(".toml"))
+    return shipped_names(SHIPPED)
 
 
 def load_sweep(source: str | os.PathLike[str]) -> Sweep:
     """Load and validate a sweep: a file path, or the name of a shipped one (see :func:`shipped_sweeps`)."""
-    path = Path(source).expanduser()
-    if not path.is_file():
-        if not isinstance(source, os.PathLike) and str(source) in shipped_sweeps():
-            path = Path(str(resources.files(SHIPPED) / f"{source}.toml"))
-        else:
-            raise UnknownNameError("sweep", str(source), shipped_sweeps(), hint="Or pass the path of a sweep file")
+    path = find_file(source, SHIPPED, "sweep")
     return parse_sweep(path.read_text(encoding="utf-8"), path)
 
 

@@ -11,6 +11,7 @@ from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
+from pinsmc.scenarios import schema as scenario_schema
 from pinsmc.scenarios.schema import (
     ANY,
     INTEGER,
@@ -22,8 +23,6 @@ from pinsmc.scenarios.schema import (
     Field,
     Locator,
     ScenarioError,
-    accepts,
-    kind_of,
 )
 
 TOP = {
@@ -60,17 +59,5 @@ class SweepError(ScenarioError):
 def check_table(table: Mapping[str, Any], spec: Mapping[str, Field], *, path: str, file: Path | None,
                 locator: Locator, table_name: str, index: int = 0, allowed: set[str] | None = None) -> None:
     """Raise SweepError on an unknown key (or one outside ``allowed``), a wrong kind or a missing key."""
-    names = sorted(allowed if allowed is not None else spec)
-    where = f"[{path.rstrip('.')}]" if path else "the top level"
-    for key, value in table.items():
-        if key not in spec or (allowed is not None and key not in allowed):
-            raise SweepError(f"unknown key '{path}{key}'; allowed keys in {where}: {', '.join(names)}",
-                             file=file, key=path + key, line=locator.line(table_name, key, index))
-        if not accepts(spec[key], value):
-            raise SweepError(f"key '{path}{key}' must be a {' or a '.join(spec[key].kinds)}, received "
-                             f"{value!r} ({kind_of(value)})", file=file, key=path + key,
-                             line=locator.line(table_name, key, index))
-    for key, field in spec.items():
-        if field.required and key not in table:
-            raise SweepError(f"missing required key '{path}{key}' in {where}; allowed keys: {', '.join(names)}",
-                             file=file, key=path + key, line=locator.line(table_name, None, index))
+    scenario_schema.check_table(table, spec, path=path, file=file, locator=locator, table_name=table_name,
+                                index=index, allowed=allowed, error=SweepError)
