@@ -19,11 +19,10 @@ import pinocchio as pin
 import pytest
 
 import pinsmc
+from pinsmc import viz  # the package itself never needs meshcat to import
 from pinsmc.errors import MissingDependencyError
 from pinsmc.references import Sinusoid
-
-viz = pytest.importorskip("pinsmc.viz")  # the package itself never needs meshcat to import
-
+from pinsmc.simulation.result import FaultOnset
 from viz_helpers import (  # noqa: E402
     chromium_missing_message,
     listening_sockets,
@@ -301,7 +300,7 @@ def test_locked_joint_playback_matches_forward_kinematics(panda_result):
 
 # ------------------------------------------------------------------------------------------ scene
 def test_fault_onsets_come_from_plant_effects_and_switch_the_hud(two_link_result):
-    assert viz.fault_onsets(two_link_result.metadata) == (viz.FaultOnset("LossOfEffectiveness", 1.0),)
+    assert two_link_result.fault_onsets() == (FaultOnset("LossOfEffectiveness", 1.0),)
     commands = viz.scene_commands(two_link_result, 30)
     animation = next(c for c in commands if c["type"] == "set_animation")
     hud = next(a["clip"] for a in animation["animations"] if a["path"].endswith("/hud/<object>"))

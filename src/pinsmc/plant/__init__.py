@@ -23,9 +23,12 @@ EFFECTS: dict[str, type[Effect]] = {
     "disturbance": Disturbance,
 }
 """Effects by name, for scenario files and the CLI (the same classes as the Python API)."""
+FAULT_TYPES = frozenset(cls.__name__ for cls in EFFECTS.values() if cls.is_fault)
+"""Class names of the fault effects, as they appear in a result's ``metadata["plant_effects"]``."""
 
 __all__ = [
     "EFFECTS",
+    "FAULT_TYPES",
     "BiasFault",
     "Disturbance",
     "Effect",

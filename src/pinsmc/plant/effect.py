@@ -54,6 +54,9 @@ class Effect(ABC):
     """
 
     stage: Stage
+    is_fault: bool = False
+    """True for actuator faults (loss of effectiveness, bias, stuck actuator, wrong wiring): their onsets are
+    marked in figures and playbacks."""
     constant_while_active: bool = False
     """True when ``apply`` depends on neither time nor state inside the window (only on ``tau``): the
     plant may then apply it once per held sample instead of at every integrator stage."""

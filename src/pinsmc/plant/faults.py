@@ -21,6 +21,7 @@ class LossOfEffectiveness(Effect):
     """
 
     stage = Stage.EFFECTIVENESS
+    is_fault = True
     constant_while_active = True
 
     def __init__(self, effectiveness: object, start: float = 0.0, end: float = math.inf) -> None:
@@ -49,6 +50,7 @@ class BiasFault(Effect):
     """
 
     stage = Stage.BIAS
+    is_fault = True
 
     def __init__(self, bias: object, start: float = 0.0, end: float = math.inf) -> None:
         super().__init__(start, end)
@@ -71,6 +73,7 @@ class StuckActuator(Effect):
     """
 
     stage = Stage.STUCK
+    is_fault = True
     constant_while_active = True
 
     def __init__(self, joint: str | int, value: float = 0.0, start: float = 0.0,

@@ -19,6 +19,7 @@ class Wiring(Effect):
     """
 
     stage = Stage.WIRING
+    is_fault = True
     constant_while_active = True
 
     def __init__(self, direction: object, start: float = 0.0, end: float = math.inf) -> None:

@@ -8,8 +8,6 @@ from typing import Any
 from pinsmc.errors import require
 from pinsmc.simulation.result import SimulationResult
 
-FAULT_TYPES = ("LossOfEffectiveness", "BiasFault", "StuckActuator", "Wiring", "Disturbance")
-
 
 def pyplot() -> Any:
     """matplotlib.pyplot, on the Agg backend when there is no display (raises naming the ``plot`` extra)."""
@@ -21,21 +19,11 @@ def pyplot() -> Any:
     return plt
 
 
-def fault_onsets(result: SimulationResult) -> list[tuple[float, str]]:
-    """``(time [s], effect type)`` of every effect of the plant that switches on after t = 0."""
-    onsets = []
-    for effect in result.metadata.get("plant_effects", []):
-        start = float(effect.get("start", 0.0))
-        if effect.get("type") in FAULT_TYPES and start > 0.0:
-            onsets.append((start, str(effect["type"])))
-    return sorted(set(onsets))
-
-
 def mark_faults(ax: Any, result: SimulationResult) -> None:
     """Draw a dashed vertical line at each fault onset, labelled with the faults starting then."""
     by_time: dict[float, list[str]] = {}
-    for start, kind in fault_onsets(result):
-        by_time.setdefault(start, []).append(kind)
+    for onset in result.fault_onsets(start=1e-12):  # a fault present from t = 0 needs no marker
+        by_time.setdefault(onset.start, []).append(onset.kind)
     for start, kinds in by_time.items():
         ax.axvline(start, color="0.35", linestyle="--", linewidth=1.0, label=f"onset: {', '.join(kinds)}")
 

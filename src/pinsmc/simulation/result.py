@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import math
 import os
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -14,6 +15,20 @@ from pinsmc.errors import InvalidParameterError
 from pinsmc.io import atomic_write
 
 Status = Literal["completed", "diverged"]
+
+
+@dataclass(frozen=True)
+class FaultOnset:
+    """A fault of the plant (from ``metadata["plant_effects"]``): its type and activation window [s]."""
+
+    kind: str
+    start: float
+    end: float = math.inf
+
+    @property
+    def label(self) -> str:
+        """Short text for a scene or a legend, e.g. ``"FAULT @ 2.00 s"``."""
+        return f"FAULT @ {self.start:.2f} s"
 
 UNITS = {
     "t": "s", "q": "rad (m for prismatic joints)", "v": "rad/s", "q_ref": "rad", "v_ref": "rad/s",
@@ -87,6 +102,18 @@ class SimulationResult:
     def saturation_limit(self) -> np.ndarray:
         """The plant's saturation limit per joint [N m] (``inf`` without a Saturation effect)."""
         return np.asarray(self.metadata.get("saturation_limit", np.full(self.v.shape[1], np.inf)), float)
+
+    def fault_onsets(self, start: float = -math.inf, end: float = math.inf) -> tuple[FaultOnset, ...]:
+        """The plant's faults whose onset lies in ``[start, end]`` [s], sorted by onset."""
+        from pinsmc.plant import FAULT_TYPES
+
+        onsets = []
+        for effect in self.metadata.get("plant_effects") or ():
+            if isinstance(effect, dict) and effect.get("type") in FAULT_TYPES:
+                onset, stop = float(effect.get("start", 0.0)), float(effect.get("end", math.inf))
+                if start - 1e-12 <= onset <= end + 1e-12:
+                    onsets.append(FaultOnset(str(effect["type"]), onset, stop))
+        return tuple(sorted(onsets, key=lambda f: (f.start, f.kind)))
 
     def window(self, start: float = -np.inf, end: float = np.inf) -> np.ndarray:
         """Boolean mask of the samples with ``start <= t <= end`` [s]."""

@@ -31,11 +31,10 @@ it, and without it the functions raise :class:`pinsmc.errors.MissingDependencyEr
 from pinsmc.viz.commands import LiveScene, animation_transforms, static_commands
 from pinsmc.viz.export import export_html, result_html, scene_commands, show_inline, static_html
 from pinsmc.viz.live import LiveServer, LiveServerError, PlaybackReport, default_server, play
-from pinsmc.viz.playback import FaultOnset, Playback, compute_playback, default_ee_frame, fault_onsets
+from pinsmc.viz.playback import Playback, compute_playback, default_ee_frame
 from pinsmc.viz.visuals import VisualItem, VisualModel, build_visual_model
 
 __all__ = [
-    "FaultOnset",
     "LiveScene",
     "LiveServer",
     "LiveServerError",
@@ -49,7 +48,6 @@ __all__ = [
     "default_ee_frame",
     "default_server",
     "export_html",
-    "fault_onsets",
     "play",
     "result_html",
     "scene_commands",

@@ -23,24 +23,11 @@ import pinocchio as pin
 
 from pinsmc.errors import InvalidParameterError, check_positive
 from pinsmc.model.robot_model import RobotModel
+from pinsmc.simulation.result import FaultOnset
 from pinsmc.viz.visuals import VisualModel, build_visual_model
 
 EE_FRAME_HINTS = ("tcp", "tool0", "tool", "ee_link", "end_effector", "ee")
 """Frame-name endings searched, in order, for the default end effector."""
-
-
-@dataclass(frozen=True)
-class FaultOnset:
-    """A fault from the plant's effects: its type and activation window [s]."""
-
-    kind: str
-    start: float
-    end: float = math.inf
-
-    @property
-    def label(self) -> str:
-        """Short text for the scene, e.g. ``"FAULT @ 2.00 s"``."""
-        return f"FAULT @ {self.start:.2f} s"
 
 
 @dataclass(frozen=True)
@@ -123,29 +110,6 @@ def default_ee_frame(robot: RobotModel) -> str:
     return str((bodies or [f for f in frames if int(f.parentJoint) == deepest])[-1].name)
 
 
-def fault_types() -> frozenset[str]:
-    """Names of the fault effect classes (those defined in :mod:`pinsmc.plant.faults`)."""
-    from pinsmc.plant import faults
-    from pinsmc.plant.effect import Effect
-
-    return frozenset(name for name, obj in vars(faults).items()
-                     if isinstance(obj, type) and issubclass(obj, Effect) and obj.__module__ == faults.__name__)
-
-
-def fault_onsets(metadata: dict[str, Any], start: float = -math.inf,
-                 end: float = math.inf) -> tuple[FaultOnset, ...]:
-    """Fault onsets from ``metadata["plant_effects"]`` with ``start <= onset <= end``, sorted by time."""
-    kinds = fault_types()
-    onsets = []
-    for effect in metadata.get("plant_effects") or ():
-        if not isinstance(effect, dict) or effect.get("type") not in kinds:
-            continue
-        onset = _float(effect.get("start", 0.0), 0.0)
-        if start - 1e-12 <= onset <= end + 1e-12:
-            onsets.append(FaultOnset(str(effect["type"]), onset, _float(effect.get("end"), math.inf)))
-    return tuple(sorted(onsets, key=lambda f: (f.start, f.kind)))
-
-
 def compute_playback(result: Any, fps: float = 30.0, *, robot: RobotModel | None = None,
                      visual_model: VisualModel | None = None, ee_frame: str | None = None,
                      ghost: bool = True, max_trace_points: int = 2000) -> Playback:
@@ -182,14 +146,5 @@ def compute_playback(result: Any, fps: float = 30.0, *, robot: RobotModel | None
     t = np.asarray(result.t, dtype=float)
     return Playback(fps=float(fps), frame_times=frame_times, sample_index=index, node_names=visual_model.names,
                     robot=robot_T, ghost=ghost_T, ee_frame=ee, trace_times=t[trace_index], trace=trace,
-                    trace_reference=trace_ref, faults=fault_onsets(result.metadata, t[0], t[-1]),
+                    trace_reference=trace_ref, faults=result.fault_onsets(t[0], t[-1]),
                     status=str(result.status), diverged_at=result.diverged_at)
-
-
-def _float(value: object, default: float) -> float:
-    if value is None:
-        return default
-    try:
-        return float(value)  # type: ignore[arg-type]  # "inf" strings from saved metadata too
-    except (TypeError, ValueError):
-        return default
