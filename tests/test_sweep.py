@@ -16,8 +16,6 @@ import pytest
 from pinsmc.sweep import SweepError, load_sweep, parse_sweep, read_rows, run_sweep, shipped_sweeps
 from pinsmc.sweep.targets import assign
 
-pa = pytest.importorskip("pyarrow")
-
 # A cheap version of paper000_faults: 1 s at dt = 1 ms, faults from 0.3 s; about 0.1 s per sample.
 SWEEP = """
 scenario = "paper000_faults"
