@@ -197,7 +197,7 @@ PAPER001 = (
               "correlation of tau_cmd with the healthy run's < 0 (second half, miswired joints)",
               (("paper001", "direction_asmc"), (scenario, "direction_asmc")), _sign_flip(scenario),
               lambda x: x < 0.0, ""),
-        Claim("001", f"Plain ASMC loses tracking when {text} are miswired", "ASMC diverges within 10 s "
+        Claim("001", f"Plain ASMC loses tracking with {text} miswired", "ASMC diverges within 10 s "
               "(value: time of divergence)", ((scenario, "asmc"),), _diverged_at(scenario, "asmc"),
               lambda x: x < 10.0, "s"),
     )),
