@@ -30,6 +30,7 @@ bench: setup
 
 lint: setup
 	$(VENV)/bin/ruff check src tests benchmarks
+	$(VENV)/bin/mypy src/pinsmc
 
 clean:
 	rm -rf $(VENV) $(OUT) build src/*.egg-info

@@ -33,9 +33,9 @@ def run_metrics(result: SimulationResult, window: tuple[float, float] | None = N
                 settling_tolerance: float = 0.01) -> dict[str, Any]:
     """Status and metrics of one result over ``window`` [s] (default: the whole run), JSON-friendly."""
     start, end = window if window is not None else (0.0, float(result.metadata.get("duration", result.t[-1])))
-    values: dict[str, Any] = {}
+    values: dict[str, Any] = {}  # metric name -> per-joint list (None where undefined)
     if result.t.size and result.t[-1] >= start:  # a run that diverged before the window has no metrics there
-        values = metrics.summary(result, start, end, allow_diverged=True)
+        values = dict(metrics.summary(result, start, end, allow_diverged=True))
         values["settling_time"] = [float(x) if np.isfinite(x) else None
                                    for x in metrics.settling_time(result, settling_tolerance, allow_diverged=True)]
     return {

@@ -8,6 +8,7 @@ exception a caller would naturally catch (``ValueError``, ``FileNotFoundError``,
 from __future__ import annotations
 
 from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
@@ -61,7 +62,7 @@ class MissingDependencyError(PinsmcError, ImportError):
     """An optional dependency is not installed; the message names the extra that provides it."""
 
 
-def require(module: str, extra: str) -> object:
+def require(module: str, extra: str) -> Any:
     """Import an optional module or raise :class:`MissingDependencyError` naming the pinsmc extra."""
     import importlib
 

@@ -91,13 +91,13 @@ def control_energy(result: SimulationResult, start: float = -np.inf, end: float 
 def summary(result: SimulationResult, start: float = -np.inf, end: float = np.inf, *,
             allow_diverged: bool = False) -> dict[str, list[float]]:
     """All window metrics at once, JSON-friendly (lists per joint)."""
-    kwargs = {"allow_diverged": allow_diverged}
+    allow = allow_diverged
     return {
-        "rms_error": rms_error(result, start, end, **kwargs).tolist(),
-        "max_error": max_error(result, start, end, **kwargs).tolist(),
-        "torque_total_variation": torque_total_variation(result, start, end, **kwargs).tolist(),
-        "time_in_saturation": time_in_saturation(result, start, end, **kwargs).tolist(),
-        "control_energy": control_energy(result, start, end, **kwargs).tolist(),
+        "rms_error": rms_error(result, start, end, allow_diverged=allow).tolist(),
+        "max_error": max_error(result, start, end, allow_diverged=allow).tolist(),
+        "torque_total_variation": torque_total_variation(result, start, end, allow_diverged=allow).tolist(),
+        "time_in_saturation": time_in_saturation(result, start, end, allow_diverged=allow).tolist(),
+        "control_energy": control_energy(result, start, end, allow_diverged=allow).tolist(),
     }
 
 

@@ -49,12 +49,13 @@ def summarize(robot: RobotModel) -> RobotSummary:
         joints.append(JointSummary(name, float(lower[index_q]), float(upper[index_q]),
                                    float(robot.velocity_limit[index_v]), float(robot.effort_limit[index_v]),
                                    float(inertia.mass), float(robot.armature[index_v]),
-                                   tuple(float(x) for x in principal)))
+                                   (float(principal[0]), float(principal[1]), float(principal[2]))))
         warnings += _inertia_warnings(name, float(inertia.mass), principal, float(robot.armature[index_v]))
         if not np.isfinite(robot.effort_limit[index_v]):
             warnings.append(f"{name}: no effort limit in the URDF (Saturation() will not clip this joint)")
-    return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass,
-                        tuple(float(g) for g in robot.gravity_vector), joints, warnings)
+    g = robot.gravity_vector
+    return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass, (float(g[0]), float(g[1]), float(g[2])),
+                        joints, warnings)
 
 
 def _inertia_warnings(name: str, mass: float, principal: np.ndarray, armature: float) -> list[str]:

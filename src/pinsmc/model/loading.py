@@ -70,7 +70,7 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
     locked = _locked_positions(model, lock_joints, references)
     if locked:
         model, references = _reduce(model, locked, references)
-    robot_name = name or (str(source) if _is_name(source) else ET.fromstring(xml).get("name", "robot"))
+    robot_name = name or (str(source) if _is_name(source) else str(ET.fromstring(xml).get("name", "robot")))
     friction = FrictionDefaults(
         viscous=_joint_vector(model, sides.viscous_friction, "friction.viscous", model.damping),
         coulomb=_joint_vector(model, sides.coulomb_friction, "friction.coulomb", model.friction),

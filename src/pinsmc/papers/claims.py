@@ -74,7 +74,7 @@ def _rms_second_half(scenario: str, label: str) -> Callable[[Runs], float]:
 def _diverged_at(scenario: str, label: str) -> Callable[[Runs], float]:
     def measure(runs: Runs) -> float:
         result = runs[scenario, label]
-        return float("inf") if result.success else float(result.diverged_at)
+        return float("inf") if result.success or result.diverged_at is None else float(result.diverged_at)
 
     return measure
 

@@ -46,7 +46,7 @@ class Plant:
         self._environment = tuple(e for e in ordered if not e.stage.on_actuator)
         self._model = robot.pin_model
         self._data = self._model.createData()
-        limits = [e.limit for e in ordered if isinstance(e, Saturation)]
+        limits: list[np.ndarray] = [np.asarray(e.limit, float) for e in ordered if isinstance(e, Saturation)]
         self.saturation_limit: np.ndarray = np.min(limits, axis=0) if limits else np.full(robot.nv, np.inf)
         """The tightest saturation limit of the plant's Saturation effects, ``inf`` if none [N m]."""
 
@@ -86,7 +86,8 @@ class Plant:
         (saturation, wiring, loss of effectiveness, stuck actuators) are applied once here instead of at
         every integrator stage; the acceleration is the same as :meth:`acceleration` with ``tau_cmd``.
         """
-        tau, rest = tau_cmd, ()
+        tau: np.ndarray = tau_cmd
+        rest: tuple[Effect, ...] = ()
         for i, effect in enumerate(self.effects):
             switches = t0 < effect.start < t1 or t0 < effect.end < t1
             if not effect.constant_while_active or switches:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from pinsmc.errors import InvalidParameterError, ShapeError
 from pinsmc.references.base import Reference, ReferenceSample
@@ -58,8 +59,8 @@ class Sinusoid(MultiSine):
         frequency: [rad/s]; phase: [rad]; offset: [rad].
     """
 
-    def __init__(self, amplitude: object, frequency: object = 1.0, phase: object = 0.0,
-                 offset: object = 0.0, size: int | None = None) -> None:
+    def __init__(self, amplitude: ArrayLike, frequency: ArrayLike = 1.0, phase: ArrayLike = 0.0,
+                 offset: ArrayLike = 0.0, size: int | None = None) -> None:
         sizes = {np.size(x) for x in (amplitude, frequency, phase, offset) if np.ndim(x) > 0}
         if size is not None:
             sizes.add(size)

@@ -34,6 +34,7 @@ import os
 import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from functools import partial
 from pathlib import Path
 from typing import Any
 
@@ -43,7 +44,7 @@ from pinsmc import controllers as controller_registry
 from pinsmc.controllers.base import Controller
 from pinsmc.errors import PinsmcError, UnknownNameError
 from pinsmc.model import Payload, RobotModel, load_robot
-from pinsmc.plant import EFFECTS, Plant
+from pinsmc.plant import EFFECTS, Effect, Plant
 from pinsmc.references import REFERENCES
 from pinsmc.references.base import Reference
 from pinsmc.scenarios import schema
@@ -90,14 +91,14 @@ class Scenario:
         for index, spec in enumerate(self.data.get("effects", [])):
             cls = EFFECTS[spec["type"]]
             params = {k: _signal(v) for k, v in spec.items() if k != "type"}
-            effect = self._wrap(f"effects[{index}]", lambda c=cls, p=params: c(**p).bind(true), ("effects", index))
-            effects.append(effect)
+            effects.append(self._wrap(f"effects[{index}]", partial(_bound_effect, cls, params, true),
+                                      ("effects", index)))
         return Plant(true, effects)
 
     def reference(self) -> Reference:
         """The reference trajectory."""
         spec = dict(self.data["reference"])
-        factory = REFERENCES[spec.pop("type")]
+        factory: Callable[..., Reference] = REFERENCES[spec.pop("type")]  # type: ignore[assignment]
         return self._wrap("reference", lambda: factory(**spec), ("reference", 0))
 
     def controller(self, label: str, robot: RobotModel | None = None, **overrides: Any) -> Controller:
@@ -145,8 +146,8 @@ class Scenario:
         results = {}
         for label in chosen:
             callback = progress(label) if progress else None
-            result = self._wrap("simulation", lambda lb=label, cb=callback: simulate(
-                self.plant(robot), controllers[lb], reference, progress=cb, **kwargs), ("simulation", 0))
+            result = self._wrap("simulation", partial(simulate, self.plant(robot), controllers[label], reference,
+                                                      progress=callback, **kwargs), ("simulation", 0))
             result.metadata["scenario"] = self.name
             result.metadata["controller_label"] = label
             results[label] = result
@@ -204,6 +205,10 @@ class Scenario:
                 line = Locator(self.path.read_text()).line(where[0], None, where[1])
             message = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
             raise ScenarioError(f"[{key}]: {message}", file=self.path, key=key, line=line) from exc
+
+
+def _bound_effect(cls: type[Effect], params: Mapping[str, Any], robot: RobotModel) -> Effect:
+    return cls(**params).bind(robot)
 
 
 def _signal(value: Any) -> Any:
@@ -348,5 +353,5 @@ def _check_typed(table: str, items: list[Mapping[str, Any]], registry: Mapping[s
 
 
 def _parameters(factory: Any) -> list[str]:
-    target = factory.__init__ if isinstance(factory, type) else factory
+    target = factory.__init__ if isinstance(factory, type) else factory  # type: ignore[misc]
     return [p for p in inspect.signature(target).parameters if p not in ("self", "robot")]

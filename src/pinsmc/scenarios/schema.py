@@ -117,7 +117,8 @@ class Locator:
     def __init__(self, text: str) -> None:
         self.entries: dict[tuple[str, int, str], int] = {}
         self.headers: dict[tuple[str, int], int] = {}
-        table, index, counts = "", 0, {}
+        table, index = "", 0
+        counts: dict[str, int] = {}
         for number, line in enumerate(text.splitlines(), 1):
             header = self._HEADER.match(line)
             if header:

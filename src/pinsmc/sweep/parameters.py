@@ -171,9 +171,9 @@ def draw_sample(parameters: Sequence[Parameter], seed: int, index: int) -> dict[
     point = index % grid_size(parameters)
     digits: dict[str, Any] = {}
     for p in reversed(grids):  # mixed radix, the first grid parameter varying slowest
-        values = p.grid_values
-        point, digit = divmod(point, len(values))
-        digits[p.name] = values[digit]
+        points = p.grid_values
+        point, digit = divmod(point, len(points))
+        digits[p.name] = points[digit]
     values: dict[str, Any] = {}
     for p in parameters:
         if p.is_grid:

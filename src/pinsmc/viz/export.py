@@ -77,7 +77,7 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 def viewer_script() -> str:
     """The meshcat viewer bundle (``main.min.js``), as meshcat's ``static_html()`` embeds it."""
     mc = meshcat()
-    path = Path(mc.__file__).parent / "viewer" / "dist" / "main.min.js"
+    path = Path(str(mc.__file__)).parent / "viewer" / "dist" / "main.min.js"
     return path.read_text(encoding="utf-8").replace("</script", "<\\/script")
 
 

@@ -40,7 +40,7 @@ def decode_typed_array(ext: Any) -> np.ndarray:
     """Inverse of :func:`typed_array` (used to read transforms back from commands)."""
     for dtype, (_, code) in _TYPED_ARRAYS.items():
         if code == ext.type:
-            return np.frombuffer(ext.data, dtype=dtype)
+            return np.frombuffer(ext.data, dtype=np.dtype(dtype))  # type: ignore[call-overload]
     raise ValueError(f"unknown typed-array extension code {ext.type:#x}")
 
 
@@ -122,7 +122,7 @@ class ObjectJSON:
     def mesh(self, geometry: str, material: str, transform: np.ndarray | None = None, name: str = "",
              render_order: int | None = None) -> dict[str, Any]:
         """A ``Mesh`` node of a stored geometry and material."""
-        node = {"uuid": self.uuid("mesh"), "type": "Mesh", "name": name, "geometry": geometry,
+        node: dict[str, Any] = {"uuid": self.uuid("mesh"), "type": "Mesh", "name": name, "geometry": geometry,
                 "material": material, "matrix": matrix(transform)}
         if render_order is not None:
             node["renderOrder"] = render_order
