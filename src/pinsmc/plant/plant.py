@@ -96,10 +96,9 @@ class Plant:
             if effect.start <= t0 < effect.end:
                 tau = effect.apply(t0, q, v, tau)
         model, data, aba = self._model, self._data, self._aba
-        actuator_rest = tuple(e for e in rest if e.stage.on_actuator)
-        applied = _apply(actuator_rest, t0, q, v, tau) if actuator_rest else tau
         if not rest:
-            return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, tau), applied)
+            return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, tau), tau)
+        applied = _apply([e for e in rest if e.stage.on_actuator], t0, q, v, tau)
         return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, _apply(rest, t, q_, v_, tau)), applied)
 
     def energy(self, q: np.ndarray, v: np.ndarray) -> float:
