@@ -14,7 +14,7 @@ from pinsmc.report import PAPERS, write_report
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     out = tmp_path_factory.mktemp("report")
-    return out, write_report(out, html=True, show_progress=False)
+    return out, write_report(out, html=True)
 
 
 @pytest.mark.slow

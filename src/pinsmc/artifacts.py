@@ -5,6 +5,7 @@ Layout written by :func:`write_scenario_results` under ``out``::
     <scenario>/<label>/result.npz       every logged array, signals, metadata with units
     <scenario>/<label>/metrics.json     status and the window metrics (units included)
     <scenario>/<label>/tracking.png     positions with the reference, error, torque
+    <scenario>/<label>/playback.html    the meshcat playback (on request)
     <scenario>/comparison_<q>.png       error, torque (and signals such as b_hat, eta_hat, N) of every controller
     <scenario>/metrics.json             the per-controller metrics together
 
@@ -22,6 +23,7 @@ import numpy as np
 
 from pinsmc import metrics
 from pinsmc.io import atomic_write
+from pinsmc.scenarios import Scenario
 from pinsmc.simulation.result import SimulationResult
 
 METRIC_UNITS = {"rms_error": "rad", "max_error": "rad", "torque_total_variation": "N m",
@@ -70,14 +72,24 @@ def write_run(result: SimulationResult, folder: Path, window: tuple[float, float
     return summary
 
 
-def write_scenario_results(name: str, results: Mapping[str, SimulationResult], out: Path,
-                           window: tuple[float, float] | None = None, figures: bool = True) -> dict[str, Any]:
-    """Write every controller's files and the scenario's comparison figures; return the metrics by label."""
-    folder = out / name
+def write_scenario_results(scenario: Scenario, results: Mapping[str, SimulationResult], out: Path,
+                           figures: bool = True, html_fps: float | None = None) -> dict[str, Any]:
+    """Write every controller's files (metrics over the scenario's window) and the comparison figures.
+
+    With ``html_fps`` each controller also gets a self-contained meshcat ``playback.html`` at that frame
+    rate [1/s]. Returns the metrics by label.
+    """
+    folder = out / scenario.name
+    window = scenario.metrics_window
     table = {label: write_run(result, folder / label, window, figures) for label, result in results.items()}
     write_json(folder / "metrics.json", table)
     if figures:
         write_comparison_figures(results, folder)
+    if html_fps is not None:
+        from pinsmc.viz import export_html
+
+        for label, result in results.items():
+            export_html(result, folder / label / "playback.html", fps=html_fps)
     return table
 
 

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import datetime
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -40,32 +40,29 @@ class ReportOutcome:
         return all(v.as_tested for v in self.verdicts)
 
 
-def run_scenarios(names: tuple[str, ...], out: Path, show_progress: bool = True, html: bool = False
-                  ) -> tuple[dict[tuple[str, str], SimulationResult], dict[str, dict[str, Any]]]:
-    """Run every controller of each scenario as ``pinsmc run`` does, writing its files under ``out``."""
-    from pinsmc.cli.running import simulate_scenario
+Progress = Callable[[str], Callable[[str], Callable[[float], None]]]
+"""``progress(scenario)(label)`` gives the progress callback of one run (see :func:`pinsmc.simulate`)."""
 
+
+def run_scenarios(names: tuple[str, ...], out: Path, progress: Progress | None = None, html: bool = False
+                  ) -> tuple[dict[tuple[str, str], SimulationResult], dict[str, dict[str, Any]]]:
+    """Run every controller of each scenario, writing its files under ``out`` as ``pinsmc run`` does."""
     runs, tables = {}, {}
     for name in names:
-        scenario, results = simulate_scenario(name, None, show_progress)
-        window = scenario.data.get("metrics", {}).get("window")
-        tables[name] = write_scenario_results(name, results, out, tuple(window) if window else None)
-        if html:
-            from pinsmc.viz import export_html
-
-            for label, result in results.items():
-                export_html(result, out / name / label / "playback.html")
+        scenario = load_scenario(name)
+        results = scenario.run(progress=progress(name) if progress else None)
+        tables[name] = write_scenario_results(scenario, results, out, html_fps=30.0 if html else None)
         runs.update({(name, label): result for label, result in results.items()})
     return runs, tables
 
 
-def write_report(out: Path, html: bool = False, show_progress: bool = True) -> ReportOutcome:
+def write_report(out: Path, html: bool = False, progress: Progress | None = None) -> ReportOutcome:
     """Run both papers' scenarios, judge every claim and write ``out/report.md`` (and ``claims.json``)."""
     names = tuple(n for _, scenarios in PAPERS.values() for n in scenarios)
     missing = set(needed_runs()) - set(names)
     if missing:
         raise RuntimeError(f"claims need scenarios the report does not run: {sorted(missing)}")
-    runs, tables = run_scenarios(names, out, show_progress, html)
+    runs, tables = run_scenarios(names, out, progress, html)
     out.mkdir(parents=True, exist_ok=True)
     verdicts = tuple(claim.evaluate(runs) for claim in CLAIMS)
     write_json(out / "claims.json", [{"paper": v.claim.paper, "claim": v.claim.statement, "check": v.claim.check,

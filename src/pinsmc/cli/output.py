@@ -45,3 +45,8 @@ def progress_bar(description: str) -> Callable[[float], None]:
             bar.close()
 
     return update
+
+
+def progress_bars(prefix: str) -> Callable[[str], Callable[[float], None]]:
+    """For :meth:`pinsmc.scenarios.Scenario.run`: a new bar named ``prefix/label`` per controller."""
+    return lambda label: progress_bar(f"{prefix}/{label}")

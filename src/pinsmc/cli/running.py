@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
-from pinsmc.cli.output import metrics_table, progress_bar, say
+from pinsmc.cli.output import metrics_table, progress_bars, say
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
@@ -39,13 +39,7 @@ def simulate_scenario(source: str, labels: list[str] | None, show_progress: bool
     from pinsmc.scenarios import load_scenario
 
     scenario = load_scenario(source)
-    bars = (lambda label: progress_bar(f"{scenario.name}/{label}")) if show_progress else None
-    return scenario, scenario.run(labels, progress=bars)
-
-
-def _window(scenario) -> tuple[float, float] | None:
-    window = scenario.data.get("metrics", {}).get("window")
-    return (float(window[0]), float(window[1])) if window else None
+    return scenario, scenario.run(labels, progress=progress_bars(scenario.name) if show_progress else None)
 
 
 def run_command(args: argparse.Namespace) -> int:
@@ -53,12 +47,8 @@ def run_command(args: argparse.Namespace) -> int:
     from pinsmc.artifacts import write_scenario_results
 
     scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet)
-    table = write_scenario_results(scenario.name, results, args.out, _window(scenario), not args.no_figures)
-    if args.html:
-        from pinsmc.viz import export_html
-
-        for label, result in results.items():
-            export_html(result, args.out / scenario.name / label / "playback.html", fps=args.fps)
+    table = write_scenario_results(scenario, results, args.out, figures=not args.no_figures,
+                                   html_fps=args.fps if args.html else None)
     rows = {label: {"status": m["status"], **m["metrics"]} for label, m in table.items()}
     say(metrics_table(rows))
     say(f"wrote {args.out / scenario.name}")
@@ -73,7 +63,7 @@ def compare_command(args: argparse.Namespace) -> int:
     rows, everything = {}, {}
     for source in args.scenarios:
         scenario, results = simulate_scenario(source, args.controllers, not args.quiet)
-        table = write_scenario_results(scenario.name, results, args.out, _window(scenario), figures=False)
+        table = write_scenario_results(scenario, results, args.out, figures=False)
         for label, m in table.items():
             rows[f"{scenario.name}/{label}"] = {"status": m["status"], **m["metrics"]}
             everything[f"{scenario.name}/{label}"] = results[label]

@@ -70,6 +70,14 @@ class Scenario:
         """Controller labels, in file order."""
         return [c.get("label", c["type"]) for c in self.data["controllers"]]
 
+    @property
+    def metrics_window(self) -> tuple[float, float]:
+        """The ``[metrics] window`` [s] over which runs are judged, or the whole run."""
+        window = self.data.get("metrics", {}).get("window")
+        if window:
+            return float(window[0]), float(window[1])
+        return 0.0, float(self.data["simulation"]["duration"])
+
     def robot(self) -> RobotModel:
         """The URDF model, unperturbed."""
         spec = self.data["robot"]

@@ -14,7 +14,6 @@ from pinsmc import metrics
 from pinsmc.simulation import SimulationResult, simulate
 
 if TYPE_CHECKING:
-    from pinsmc.scenarios import Scenario
     from pinsmc.sweep.description import Sweep
 
 METRIC_FUNCTIONS = {
@@ -36,7 +35,7 @@ def run_sample(sweep: Sweep, index: int) -> dict[str, Any]:
         robot = scenario.robot()
         reference = scenario.reference()
         kwargs = scenario.simulate_kwargs(reference)
-        window = metrics_window(scenario)
+        window = scenario.metrics_window
     except Exception as exc:  # a bad sampled value: every controller fails with the message
         record["rows"] = [failed_row(label, exc) for label in sweep.controllers]
     else:
@@ -48,14 +47,6 @@ def run_sample(sweep: Sweep, index: int) -> dict[str, Any]:
                 record["rows"].append(failed_row(label, exc))
     record["elapsed_s"] = time.perf_counter() - start
     return record
-
-
-def metrics_window(scenario: Scenario) -> tuple[float, float]:
-    """The scenario's ``[metrics] window`` [s], or the whole run."""
-    window = scenario.data.get("metrics", {}).get("window")
-    if window:
-        return float(window[0]), float(window[1])
-    return 0.0, float(scenario.data["simulation"]["duration"])
 
 
 def result_row(label: str, result: SimulationResult, window: tuple[float, float]) -> dict[str, Any]:
