@@ -121,3 +121,15 @@ def test_simulation_settings_are_checked():
         pinsmc.simulate(plant, ctrl, pinsmc.references.Sinusoid(0.1, size=3), duration=1.0)
     with pytest.raises(UnknownNameError, match="unknown integrator 'rk45'"):
         pinsmc.simulate(plant, ctrl, ref, duration=1.0, integrator="rk45")
+
+
+def test_continuous_mode_refuses_another_integrator():
+    robot = load("two_link")
+    plant, ctrl = pinsmc.Plant(robot), pinsmc.controllers.make("computed_torque", robot)
+    with pytest.raises(InvalidParameterError, match=r"integrator: continuous mode .* by RK4; received "
+                       r"'semi_implicit_euler'"):
+        pinsmc.simulate(plant, ctrl, pinsmc.references.Sinusoid(0.1, size=2), duration=0.1, mode="continuous",
+                        integrator="semi_implicit_euler")
+    with pytest.raises(UnknownNameError, match="unknown integrator 'rk45'"):
+        pinsmc.simulate(plant, ctrl, pinsmc.references.Sinusoid(0.1, size=2), duration=0.1, mode="continuous",
+                        integrator="rk45")

@@ -131,7 +131,7 @@ def test_registered_and_parameters_json_friendly():
     ({"p": 3, "q": 5}, InvalidParameterError, r"p/q = 0\.6"),
     ({"beta": 0.0}, InvalidParameterError, r"^beta: expected positive values"),
     ({"beta": [1.0, 1.0, 1.0]}, ShapeError, r"^beta: expected shape \(2,\)"),
-    ({"delta": 0.0}, InvalidParameterError, r"^delta: expected a positive number, received 0\.0"),
+    ({"delta": 0.0}, InvalidParameterError, r"^delta: expected a finite positive number, received 0\.0"),
     ({"smoothing": "tanh"}, InvalidParameterError, r"^smoothing: expected one of .*received 'tanh'"),
 ])
 def test_common_parameter_errors(kwargs, error, match):
@@ -148,7 +148,7 @@ def test_common_parameter_errors(kwargs, error, match):
     ({"b_hat0": (-0.1, 0.2, 0.3)}, InvalidParameterError, r"^b_hat0: expected non-negative values"),
     ({"b_max": (5.0, 0.1, 5.0)}, InvalidParameterError, r"^b_max: expected values >= b_hat0"),
     ({"adapt_on": "q"}, InvalidParameterError, r"^adapt_on: expected 's' or 'e', received 'q'"),
-    ({"dead_zone": -1.0}, InvalidParameterError, r"^dead_zone: expected a positive number"),
+    ({"dead_zone": -1.0}, InvalidParameterError, r"^dead_zone: expected a finite non-negative number, received -1\.0"),
 ])
 def test_antsmc_parameter_errors(kwargs, error, match):
     with pytest.raises(error, match=match):

@@ -60,7 +60,7 @@ def test_payload_adds_its_weight_at_the_frame():
 
 def test_bad_perturbations_are_named():
     robot = load("two_link")
-    with pytest.raises(InvalidParameterError, match=r"mass_scale: expected a positive number, received -1"):
+    with pytest.raises(InvalidParameterError, match=r"mass_scale: expected a finite positive number, received -1"):
         robot.perturbed(mass_scale=-1.0)
     with pytest.raises(InvalidParameterError, match="seed: random perturbations"):
         robot.perturbed(mass_spread=0.1)

@@ -98,15 +98,24 @@ def check_vector(name: str, value: object, size: int, *, positive: bool = False,
     return array.copy()
 
 
-def check_positive(name: str, value: object) -> float:
-    """Return ``value`` as a positive finite float or raise InvalidParameterError."""
+def check_number(name: str, value: object, *, positive: bool = False) -> float:
+    """Return ``value`` as a finite non-negative (or, with ``positive``, positive) float.
+
+    Raises InvalidParameterError naming ``name`` and the value received.
+    """
+    kind = "positive" if positive else "non-negative"
     try:
         number = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(f"{name}: expected a positive number, received {value!r}") from exc
-    if not (np.isfinite(number) and number > 0):
-        raise InvalidParameterError(f"{name}: expected a positive number, received {value!r}")
+        raise InvalidParameterError(f"{name}: expected a {kind} number, received {value!r}") from exc
+    if not np.isfinite(number) or number < 0 or (positive and number == 0):
+        raise InvalidParameterError(f"{name}: expected a finite {kind} number, received {value!r}")
     return number
+
+
+def check_positive(name: str, value: object) -> float:
+    """Return ``value`` as a positive finite float or raise InvalidParameterError."""
+    return check_number(name, value, positive=True)
 
 
 class SimulationDivergedError(PinsmcError, ArithmeticError):

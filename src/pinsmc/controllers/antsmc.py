@@ -9,7 +9,7 @@ import numpy as np
 from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput
 from pinsmc.controllers.registry import register
 from pinsmc.controllers.terminal_sliding import TerminalSlidingMode
-from pinsmc.errors import InvalidParameterError, check_positive, check_vector
+from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model import RobotModel
 
 ADAPT_ON = ("s", "e")
@@ -69,8 +69,8 @@ class ANTSMC(TerminalSlidingMode):
         if adapt_on not in ADAPT_ON:
             raise InvalidParameterError(f"adapt_on: expected 's' or 'e', received {adapt_on!r}")
         self.adapt_on = adapt_on
-        self.dead_zone = 0.0 if dead_zone == 0 else check_positive("dead_zone", dead_zone)
-        self.sigma = 0.0 if sigma == 0 else check_positive("sigma", sigma)
+        self.dead_zone = check_number("dead_zone", dead_zone)
+        self.sigma = check_number("sigma", sigma)
         self.b_max = None if b_max is None else self._check_b_max(b_max)
         self._upper = np.full(3, np.inf) if self.b_max is None else self.b_max
         self._lower = 0.0 if self.sigma > 0 else -np.inf

@@ -8,8 +8,8 @@ import numpy as np
 
 from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput
 from pinsmc.controllers.registry import register
-from pinsmc.controllers.sliding_mode import AdaptiveSlidingModeBase, check_number
-from pinsmc.errors import InvalidParameterError, check_vector
+from pinsmc.controllers.sliding_mode import AdaptiveSlidingModeBase
+from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model import RobotModel
 
 MODES = ("paper", "robust")

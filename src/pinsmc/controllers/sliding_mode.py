@@ -14,29 +14,15 @@ RNEA and one Coriolis matrix (Pinocchio's, with ``M' - 2C`` skew-symmetric, as t
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 import pinocchio as pin
 
 from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
 from pinsmc.controllers.registry import register
-from pinsmc.errors import InvalidParameterError, check_vector
+from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model import RobotModel
 
 BAND_RULES = ("decrease", "freeze")
-
-
-def check_number(name: str, value: object, *, positive: bool = False) -> float:
-    """Return ``value`` as a finite float, non-negative (or positive), else InvalidParameterError."""
-    try:
-        number = float(value)  # type: ignore[arg-type]
-    except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(f"{name}: expected a number, received {value!r}") from exc
-    if not math.isfinite(number) or number < 0 or (positive and number == 0):
-        kind = "positive" if positive else "non-negative"
-        raise InvalidParameterError(f"{name}: expected a finite {kind} number, received {value!r}")
-    return number
 
 
 def check_direction(name: str, value: object, size: int) -> np.ndarray:

@@ -19,7 +19,7 @@ from pinsmc.controllers.base import Controller
 from pinsmc.errors import InvalidParameterError, UnknownNameError
 from pinsmc.model import RobotModel
 from pinsmc.papers.case import Case, make_case, wiring_of, with_wiring
-from pinsmc.plant import Disturbance, Plant
+from pinsmc.plant import Disturbance
 from pinsmc.scenarios import Scenario, load_scenario
 from pinsmc.signals import Sine
 
@@ -84,12 +84,6 @@ def _scenario(wiring: str | Sequence[float]) -> Scenario:
 def _disturbance() -> Disturbance:
     return Disturbance(Sine(amplitude=tuple(-a for a in DISTURBANCE.amplitude),  # type: ignore[attr-defined]
                             frequency=DISTURBANCE.frequency))
-
-
-def make_plant(wiring: str | Sequence[float] = "healthy", *, disturbance: bool = False) -> Plant:
-    """The plant of a wiring case: friction and ``B``, optionally the stress disturbance."""
-    plant = _scenario(wiring).plant()
-    return Plant(plant.robot, [*plant.effects, _disturbance()]) if disturbance else plant
 
 
 def paper001_case(controller: str = "asmc", wiring: str | Sequence[float] = "healthy", *,

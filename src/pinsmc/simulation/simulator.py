@@ -112,7 +112,10 @@ class _Setup:
         self.mode, self.integrator_name, self.log_every = mode, integrator, log_every
         self.progress = progress
         self.progress_stride = max(1, self.samples // 100)
-        self.step = get_integrator("rk4" if mode == "continuous" else integrator)
+        self.step = get_integrator(integrator)
+        if mode == "continuous" and integrator != "rk4":
+            raise InvalidParameterError(f"integrator: continuous mode integrates the controller with the plant "
+                                        f"by RK4; received {integrator!r}")
         robot = plant.robot
         if robot.has_continuous_joints:
             model = robot.pin_model
@@ -143,7 +146,7 @@ class _Setup:
             "plant_effects": self.plant.describe(),
             "perturbation": robot.perturbation.as_dict() if robot.perturbation else None,
             "reference": self.reference.describe(),
-            "mode": self.mode, "integrator": self.integrator_name if self.mode == "sampled" else "rk4",
+            "mode": self.mode, "integrator": self.integrator_name,
             "dt": self.dt, "dt_control": self.dt_control, "duration": self.duration,
             "saturation_limit": self.plant.saturation_limit.tolist(),
         }
