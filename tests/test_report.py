@@ -4,22 +4,42 @@ from __future__ import annotations
 
 import json
 import re
+import shlex
+from pathlib import Path
 
 import pytest
 
+from pinsmc.cli import main
 from pinsmc.papers.claims import CLAIMS, PAPER000, PAPER001, needed_runs
-from pinsmc.report import PAPERS, write_report
+from pinsmc.report import PAPERS
+from pinsmc.scenarios import load_scenario
+
+MAKEFILE = Path(__file__).resolve().parent.parent / "Makefile"
+
+
+def make_run_arguments(out: Path) -> list[str]:
+    """The arguments ``make run`` gives the ``pinsmc`` command, with ``$(OUT)`` set to ``out``."""
+    recipe = MAKEFILE.read_text().split("\nrun:", 1)[1].split("\n\n", 1)[0]
+    line = next(part for part in recipe.splitlines() if "/bin/pinsmc " in part)
+    return [str(out) if word == "$(OUT)" else word for word in shlex.split(line.split("/bin/pinsmc ", 1)[1])]
 
 
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
+    """Run exactly the job of ``make run`` (into a temporary folder); its exit code and the claims."""
     out = tmp_path_factory.mktemp("report")
-    return out, write_report(out, html=True)
+    code = main(["-q", *make_run_arguments(out)])
+    return out, code, json.loads((out / "claims.json").read_text())
+
+
+def test_make_run_is_the_report_with_playbacks(tmp_path):
+    assert make_run_arguments(tmp_path) == ["report", "--out", str(tmp_path), "--html"]
 
 
 @pytest.mark.slow
 def test_report_has_both_papers_tables_figures_and_claims(report):
-    out, outcome = report
+    out, code, _ = report
+    assert code == 0
     text = (out / "report.md").read_text()
     for paper in PAPERS:
         assert f"## Paper {paper}" in text
@@ -31,27 +51,20 @@ def test_report_has_both_papers_tables_figures_and_claims(report):
         assert claim.statement.replace("|", "\\|") in text
     assert f"**{len(CLAIMS)} of {len(CLAIMS)} claim checks agree with the tests.**" in text
     links = re.findall(r"\(\./([^)]+/playback\.html)\)", text)
-    assert len(links) == len(outcome.results)  # every run links its 3-D playback ...
+    runs = sum(len(load_scenario(name).labels) for _, names in PAPERS.values() for name in names)
+    assert len(links) == len(list(out.glob("*/*/result.npz"))) == runs == 32  # every run links its playback ...
     assert all((out / link).stat().st_size > 100_000 for link in links)  # ... and the file is there
 
 
 @pytest.mark.slow
 def test_every_claim_verdict_is_what_the_controller_tests_assert(report):
-    _, outcome = report
-    disagreeing = [(v.claim.statement, v.value) for v in outcome.verdicts if not v.as_tested]
-    assert not disagreeing
-    assert outcome.all_claims_hold
-    # the paper-mode Nussbaum-ASMC is recorded as not reproduced, with its time of divergence
-    nussbaum = [v for v in outcome.verdicts if "paper mode" in v.claim.statement]
-    assert len(nussbaum) == 4 and all(not v.held and 0 < v.value < 1.0 for v in nussbaum)
-
-
-@pytest.mark.slow
-def test_claims_json_matches_the_verdicts(report):
-    out, outcome = report
-    rows = json.loads((out / "claims.json").read_text())
-    assert [r["held"] for r in rows] == [v.held for v in outcome.verdicts]
+    _, _, rows = report
+    assert [r["claim"] for r in rows] == [c.statement for c in CLAIMS]
+    assert [r["held"] for r in rows] == [c.expected for c in CLAIMS]  # what the tests assert, claim by claim
     assert all(r["as_tested"] for r in rows)
+    # the paper-mode Nussbaum-ASMC is recorded as not reproduced, with its time of divergence
+    nussbaum = [r for r in rows if "paper mode" in r["claim"]]
+    assert len(nussbaum) == 4 and all(not r["held"] and 0 < r["measured"] < 1.0 for r in nussbaum)
 
 
 def test_claims_cover_both_papers_and_name_their_runs():
