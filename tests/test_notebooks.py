@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import nbformat
@@ -13,7 +14,8 @@ NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("
 
 def test_the_tutorials_are_there():
     names = {p.name for p in NOTEBOOKS}
-    assert {"01_quick_start.ipynb", "02_paper000.ipynb", "03_paper001.ipynb", "04_your_robot.ipynb"} <= names
+    assert {"01_quick_start.ipynb", "02_paper000.ipynb", "03_paper001.ipynb", "04_your_robot.ipynb",
+            "05_sweep.ipynb"} <= names
 
 
 @pytest.mark.slow
@@ -26,3 +28,8 @@ def test_notebook_executes(path, tmp_path):
     assert any("image/png" in o.get("data", {}) for o in outputs), "a tutorial shows its figures inline"
     if path.stem in ("01_quick_start", "04_your_robot"):
         assert any("text/html" in o.get("data", {}) for o in outputs), "the 3-D playback is shown inline"
+    if path.stem == "05_sweep":  # the failure rate of each of paper 000's controllers, as a table
+        tables = [o["data"]["text/markdown"] for o in outputs if "text/markdown" in o.get("data", {})]
+        rates = [t for t in tables if "failure rate" in t]
+        assert rates and all(f"| {label} |" in rates[0] for label in ("ntsmc1", "ntsmc2", "antsmc"))
+        assert re.search(r"\| ntsmc1 \|( [^|]*\|){5} \d+(\.\d+)? ?% \|", rates[0]), rates[0]

@@ -271,11 +271,29 @@ def test_local_processes_and_a_dask_local_cluster_give_identical_rows(sweep_file
     check_complete(rows, 40, ["ntsmc2", "antsmc"])
     statuses = set(rows.column("status").to_pylist())
     assert statuses <= {"completed", "diverged"} and len(set(rows.column("max_abs_error").to_pylist())) == 80
-    outcome = run_sweep(load_sweep(sweep_file), tmp_path, executor="dask-local", workers=2, progress=False,
-                        figures=False)
+    from distributed import Client, LocalCluster, get_task_stream
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
+                      silence_logs=40) as cluster, Client(cluster) as client, get_task_stream(client) as tasks:
+        outcome = run_sweep(load_sweep(sweep_file), tmp_path, scheduler=cluster.scheduler_address, progress=False,
+                            figures=False)
     assert outcome.ran == 40
     assert outcome.rows.equals(rows, check_metadata=True)
     assert (tmp_path / "rows.parquet").read_bytes() == parquet
+    # ... and the samples really ran on the cluster: 40 sweep tasks, spread over both loopback workers
+    sweep_tasks = [t for t in tasks.data if str(t["key"]).startswith("pinsmc-sweep-")]
+    assert len({t["key"] for t in sweep_tasks}) == 40
+    workers = {t["worker"] for t in sweep_tasks}
+    assert len(workers) == 2 and all(w.startswith("tcp://127.0.0.1:") for w in workers)
+
+
+def test_dask_local_executor_starts_a_two_worker_loopback_cluster():
+    from pinsmc.sweep.executors import make_executor
+
+    with make_executor("dask-local", workers=2) as executor:
+        addresses = list(executor.client.scheduler_info()["workers"])
+        assert len(addresses) == 2 and all(a.startswith("tcp://127.0.0.1:") for a in addresses)
+        assert executor.client.scheduler.address.startswith("tcp://127.0.0.1:")
 
 
 def test_a_killed_dask_worker_loses_and_duplicates_no_sample(sweep_file, reference, tmp_path):
