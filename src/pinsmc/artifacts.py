@@ -26,8 +26,6 @@ from pinsmc.io import atomic_write
 from pinsmc.scenarios import Scenario
 from pinsmc.simulation.result import SimulationResult
 
-METRIC_UNITS = {"rms_error": "rad", "max_error": "rad", "torque_total_variation": "N m",
-                "time_in_saturation": "s", "control_energy": "N^2 m^2 s", "settling_time": "s"}
 SIGNALS_TO_PLOT = ("b_hat", "eta_hat", "N", "zeta", "b_est", "s")
 
 
@@ -36,7 +34,7 @@ def run_metrics(result: SimulationResult, window: tuple[float, float] | None = N
     """Status and metrics of one result over ``window`` [s] (default: the whole run), JSON-friendly."""
     start, end = window if window is not None else (0.0, float(result.metadata.get("duration", result.t[-1])))
     values: dict[str, Any] = {}  # metric name -> per-joint list (None where undefined)
-    if result.t.size and result.t[-1] >= start:  # a run that diverged before the window has no metrics there
+    if metrics.has_samples(result, start, end):  # a run that diverged before the window has no metrics there
         values = dict(metrics.summary(result, start, end, allow_diverged=True))
         values["settling_time"] = [float(x) if np.isfinite(x) else None
                                    for x in metrics.settling_time(result, settling_tolerance, allow_diverged=True)]
@@ -45,7 +43,7 @@ def run_metrics(result: SimulationResult, window: tuple[float, float] | None = N
                                                                                         result.metadata.get("controller")),
         "controller_type": result.metadata.get("controller"), "status": result.status, "message": result.message,
         "diverged_at": result.diverged_at, "window_s": [start, end], "settling_tolerance_rad": settling_tolerance,
-        "joint_names": result.metadata.get("joint_names"), "units": METRIC_UNITS, "metrics": values,
+        "joint_names": result.metadata.get("joint_names"), "units": metrics.UNITS, "metrics": values,
     }
 
 

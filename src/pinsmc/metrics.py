@@ -88,17 +88,24 @@ def control_energy(result: SimulationResult, start: float = -np.inf, end: float 
     return (tau * tau).sum(axis=0) * _sample_period(result)
 
 
+WINDOW_METRICS = {"rms_error": rms_error, "max_error": max_error, "torque_total_variation": torque_total_variation,
+                  "time_in_saturation": time_in_saturation, "control_energy": control_energy}
+"""The per-joint metrics over a window, by name (the keys of :func:`summary`)."""
+UNITS = {"rms_error": "rad", "max_error": "rad", "torque_total_variation": "N m", "time_in_saturation": "s",
+         "control_energy": "N^2 m^2 s", "settling_time": "s"}
+"""Unit of every metric."""
+
+
+def has_samples(result: SimulationResult, start: float, end: float) -> bool:
+    """Whether the log has a sample in ``[start, end]`` [s] (a run that diverged earlier has none)."""
+    return bool(result.t.size) and bool(result.window(start, end).any())
+
+
 def summary(result: SimulationResult, start: float = -np.inf, end: float = np.inf, *,
             allow_diverged: bool = False) -> dict[str, list[float]]:
-    """All window metrics at once, JSON-friendly (lists per joint)."""
-    allow = allow_diverged
-    return {
-        "rms_error": rms_error(result, start, end, allow_diverged=allow).tolist(),
-        "max_error": max_error(result, start, end, allow_diverged=allow).tolist(),
-        "torque_total_variation": torque_total_variation(result, start, end, allow_diverged=allow).tolist(),
-        "time_in_saturation": time_in_saturation(result, start, end, allow_diverged=allow).tolist(),
-        "control_energy": control_energy(result, start, end, allow_diverged=allow).tolist(),
-    }
+    """Every metric of :data:`WINDOW_METRICS` at once, JSON-friendly (lists per joint)."""
+    return {name: metric(result, start, end, allow_diverged=allow_diverged).tolist()  # type: ignore[operator]
+            for name, metric in WINDOW_METRICS.items()}
 
 
 def _sample_period(result: SimulationResult) -> float:

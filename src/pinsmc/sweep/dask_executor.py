@@ -4,8 +4,9 @@
 Each sample is one task (key ``pinsmc-sweep-<hash>-<index>``); the client writes the records as they
 arrive, so the workers need no shared file system, only pinsmc installed. A worker that dies mid-task has
 its tasks rescheduled by the scheduler; a sample that keeps killing its workers (``KilledWorker``, after
-``distributed.scheduler.allowed-failures`` deaths) becomes a ``"failed"`` row. Any other task error (e.g. a
-worker that cannot import pinsmc) stops the sweep without recording the sample.
+``distributed.scheduler.allowed-failures`` deaths) is not recorded (the cluster's health is not a result of
+the sample): the others finish, then the sweep stops with an error and a rerun retries it. Any other task
+error (e.g. a worker that cannot import pinsmc) stops the sweep at once, also without recording the sample.
 """
 
 from __future__ import annotations
@@ -16,7 +17,7 @@ from typing import TYPE_CHECKING, Any
 
 from pinsmc.errors import require
 from pinsmc.sweep.executors import OnDone, cpu_count
-from pinsmc.sweep.sample import failed_record, run_sample
+from pinsmc.sweep.sample import run_sample
 from pinsmc.sweep.schema import SweepError
 
 if TYPE_CHECKING:
@@ -86,19 +87,24 @@ class DaskExecutor:
         prefix = f"pinsmc-sweep-{sweep.hash[:16]}-"
         futures = [self.client.submit(run_sample, sweep, i, key=f"{prefix}{i}") for i in indices]
         index_of = {f.key: i for f, i in zip(futures, indices, strict=True)}
+        lost: list[int] = []  # samples whose workers kept dying: not results, so not recorded (a rerun retries)
         try:
             for future in as_completed(futures):
                 index = index_of[future.key]
-                if future.status == "finished":
-                    record = future.result()
-                else:
+                if future.status != "finished":
                     error = future.exception() if future.status == "error" else None
                     if not isinstance(error, KilledWorker):
                         raise SweepError(f"sample {index} could not run on the cluster ({future.status}: "
                                          f"{type(error).__name__}: {error}); the finished samples are saved, rerun "
                                          "to resume", file=sweep.path)
-                    record = failed_record(sweep, index, f"KilledWorker: {error}")
+                    lost.append(index)
+                    continue
+                record = future.result()
                 future.release()
                 on_done(index, record)
         finally:
             self.client.cancel([f for f in futures if not f.done()])
+        if lost:
+            raise SweepError(f"{len(lost)} samples kept killing their Dask workers (KilledWorker): "
+                             f"{sorted(lost)[:10]}; the finished samples are saved, rerun the same command to retry "
+                             "the others", file=sweep.path)

@@ -23,7 +23,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any, Protocol
 
 from pinsmc.errors import InvalidParameterError
-from pinsmc.sweep.sample import failed_record, run_sample
+from pinsmc.sweep.sample import run_sample
 from pinsmc.sweep.schema import SweepError
 
 if TYPE_CHECKING:
@@ -171,12 +171,9 @@ class LocalExecutor:
                 while waiting:
                     done, waiting = wait(waiting, return_when=FIRST_COMPLETED)
                     for future in sorted(done, key=futures.__getitem__):
-                        try:
-                            record = future.result()
-                        except BrokenProcessPool:
-                            raise
-                        except Exception as exc:  # e.g. a record that cannot be sent back
-                            record = failed_record(sweep, futures[future], f"{type(exc).__name__}: {exc}")
+                        # run_sample turns a sample's own errors into failed rows; an exception here is the
+                        # machinery's (a record that cannot be sent back): it stops the sweep, nothing is recorded
+                        record = future.result()
                         finished.add(futures[future])
                         self._ran = True
                         on_done(futures[future], record)

@@ -19,15 +19,16 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from pinsmc.errors import require
-from pinsmc.sweep.sample import METRIC_FUNCTIONS
+from pinsmc.metrics import UNITS as METRIC_UNITS
+from pinsmc.metrics import WINDOW_METRICS
+from pinsmc.sweep.schema import SweepError
 
 if TYPE_CHECKING:
     from pinsmc.sweep.description import Sweep
 
-METRICS = tuple(METRIC_FUNCTIONS)
+METRICS = tuple(WINDOW_METRICS)
 RESERVED = ("sample", "controller", "status", "success", "message", "diverged_at", "max_abs_error")
-UNITS = {"diverged_at": "s", "max_abs_error": "rad", "rms_error": "rad", "max_error": "rad",
-         "torque_total_variation": "N m", "time_in_saturation": "s"}
+UNITS = {"diverged_at": "s", "max_abs_error": "rad", **{name: METRIC_UNITS[name] for name in METRICS}}
 
 
 def record_rows(sweep: Sweep, record: Mapping[str, Any], joint_names: Sequence[str]) -> list[dict[str, Any]]:
@@ -48,7 +49,7 @@ def record_rows(sweep: Sweep, record: Mapping[str, Any], joint_names: Sequence[s
         for name in METRICS:
             per_joint = [None] * len(joint_names) if values is None else values[name]
             if len(per_joint) != len(joint_names):
-                raise ValueError(f"sample {record['sample']}: {len(per_joint)} joints in the metrics, the base "
+                raise SweepError(f"sample {record['sample']}: {len(per_joint)} joints in the metrics, the base "
                                  f"robot has {len(joint_names)} ({', '.join(joint_names)})")
             out.update({f"{name}.{joint}": value for joint, value in zip(joint_names, per_joint, strict=True)})
         rows.append(out)

@@ -16,15 +16,6 @@ from pinsmc.simulation import SimulationResult, simulate
 if TYPE_CHECKING:
     from pinsmc.sweep.description import Sweep
 
-METRIC_FUNCTIONS = {
-    "rms_error": metrics.rms_error,
-    "max_error": metrics.max_error,
-    "torque_total_variation": metrics.torque_total_variation,
-    "time_in_saturation": metrics.time_in_saturation,
-}
-"""The per-joint metrics of every row, over the scenario's metrics window (``[metrics] window``)."""
-
-
 def run_sample(sweep: Sweep, index: int) -> dict[str, Any]:
     """The record of sample ``index``: its parameter values and one row per chosen controller."""
     start = time.perf_counter()
@@ -52,9 +43,8 @@ def run_sample(sweep: Sweep, index: int) -> dict[str, Any]:
 def result_row(label: str, result: SimulationResult, window: tuple[float, float]) -> dict[str, Any]:
     """Status and window metrics of one simulation (metrics ``None`` when no sample lies in the window)."""
     start, end = window
-    values = None
-    if result.t.size and result.window(start, end).any():
-        values = {name: f(result, start, end, allow_diverged=True).tolist() for name, f in METRIC_FUNCTIONS.items()}
+    values = metrics.summary(result, start, end, allow_diverged=True) if metrics.has_samples(result, start, end) \
+        else None
     diverged_at = None if result.diverged_at is None else float(result.diverged_at)
     return {"controller": label, "status": result.status, "message": result.message, "diverged_at": diverged_at,
             "metrics": values}
@@ -64,9 +54,3 @@ def failed_row(label: str, error: BaseException | str) -> dict[str, Any]:
     """The row of a controller whose sample raised ``error``."""
     message = error if isinstance(error, str) else f"{type(error).__name__}: {error}"
     return {"controller": label, "status": "failed", "message": message, "diverged_at": None, "metrics": None}
-
-
-def failed_record(sweep: Sweep, index: int, message: str) -> dict[str, Any]:
-    """A record for a sample the executor could not run (e.g. its worker kept dying)."""
-    return {"sample": index, "hash": sweep.hash, "parameters": sweep.draw(index),
-            "rows": [failed_row(label, message) for label in sweep.controllers], "elapsed_s": None}
