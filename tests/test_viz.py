@@ -111,9 +111,12 @@ def test_export_html_renders_and_animates_in_headless_chromium(exports, tmp_path
             content = np.abs(pane - np.median(pane, axis=1, keepdims=True)).sum(axis=2) > 60
             assert content.mean() > 0.01, f"{name}: nothing drawn over the background ({content.mean():.4f})"
         changed = np.abs(early - late).sum(axis=2) > 30
-        below_hud = changed[int(0.25 * changed.shape[0]):]
+        height, width = changed.shape
+        below_hud = changed[int(0.25 * height):]
         assert below_hud.mean() > 0.003, f"{name}: the robot did not move between 0.2 s and 1.2 s"
-        assert changed[:int(0.25 * changed.shape[0])].any(), f"{name}: the displayed time did not change"
+        # The clock ("t = 0.2 s" -> "t = 1.2 s") sits in the top-left corner, away from the robot:
+        clock = changed[int(0.05 * height):int(0.14 * height), int(0.10 * width):int(0.35 * width)]
+        assert clock.sum() > 50, f"{name}: the displayed time did not change ({clock.sum()} pixels)"
 
 
 def test_export_is_self_contained_atomic_and_embeds_each_mesh_once(exports, panda_result):
@@ -268,11 +271,14 @@ def test_continuous_joint_playback_matches_forward_kinematics(pendulum_result):
     angles = np.array([robot.coordinates_from_configuration(q) for q in pendulum_result.q])
     assert angles.max() > 3.0 and angles.min() < -3.0, "the test run should wrap through +-pi"
     playback, _ = _check_animation_matches_kinematics(pendulum_result, robot)
-    ee = playback.ee_frame
-    expected = np.array([robot.frame_placement(pendulum_result.q[i], ee).translation
-                         for i in range(0, len(pendulum_result.t), 1)])
+    # The end-effector trace against Pinocchio on a model built afresh from the URDF (not RobotModel's call).
+    model = pin.buildModelFromXML(robot.source.urdf_xml)
+    data, frame = model.createData(), model.getFrameId(playback.ee_frame)
     index = np.searchsorted(pendulum_result.t, playback.trace_times)
-    np.testing.assert_allclose(playback.trace, expected[index], atol=1e-12)
+    np.testing.assert_array_equal(pendulum_result.t[index], playback.trace_times)  # the trace is at log samples
+    for point, i in zip(playback.trace, index, strict=True):
+        pin.framesForwardKinematics(model, data, pendulum_result.q[i])
+        np.testing.assert_allclose(point, data.oMf[frame].translation, atol=1e-12)
 
 
 def test_locked_joint_playback_matches_forward_kinematics(panda_result):
