@@ -29,7 +29,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.viz.playback import Playback
-from pinsmc.viz.threejs import ObjectJSON, decode_typed_array, typed_array
+from pinsmc.viz.threejs import ObjectJSON, color_hex, decode_typed_array, matrix, typed_array
 from pinsmc.viz.visuals import VisualModel
 
 ROOT = "/meshcat/pinsmc"
@@ -176,7 +176,7 @@ def _set_object(path: str, obj: dict[str, Any]) -> Command:
 
 
 def _set_transform(path: str, transform: np.ndarray) -> Command:
-    return {"type": "set_transform", "path": path, "matrix": [float(x) for x in np.asarray(transform).T.ravel()]}
+    return {"type": "set_transform", "path": path, "matrix": matrix(transform)}
 
 
 def _set_property(path: str, key: str, value: Any) -> Command:
@@ -194,7 +194,7 @@ def _view_commands(framing: Framing) -> list[Command]:
 
 
 def _item_material(color: Sequence[float]) -> dict[str, Any]:
-    material: dict[str, Any] = {"type": "MeshPhongMaterial", "color": _hex(color), "shininess": 30}
+    material: dict[str, Any] = {"type": "MeshPhongMaterial", "color": color_hex(color), "shininess": 30}
     if color[3] < 1.0:
         material.update(opacity=float(color[3]), transparent=True)
     return material
@@ -203,15 +203,10 @@ def _item_material(color: Sequence[float]) -> dict[str, Any]:
 def _ghost_material() -> dict[str, Any]:
     # Pushed back in depth: where the ghost coincides with the robot (perfect tracking) the robot hides it
     # instead of z-fighting with it; the ghost shows where the reference is away from the robot.
-    return {"type": "MeshPhongMaterial", "color": _hex(GHOST_RGBA), "opacity": GHOST_RGBA[3],
+    return {"type": "MeshPhongMaterial", "color": color_hex(GHOST_RGBA), "opacity": GHOST_RGBA[3],
             "transparent": True, "depthWrite": False, "shininess": 10, "polygonOffset": True,
             "polygonOffsetFactor": 2.0, "polygonOffsetUnits": 8.0}
 
-
-def _hex(color: Iterable[float]) -> int:
-    from pinsmc.viz.threejs import color_hex
-
-    return color_hex(color)
 
 
 def _item_nodes(visuals: VisualModel, playback: Playback) -> list[tuple[str, str, Any, dict[str, Any], int]]:

@@ -28,7 +28,6 @@ from pinsmc.model.robot_model import RobotModel
 from pinsmc.viz._deps import meshcat
 from pinsmc.viz.commands import Command, LiveScene
 from pinsmc.viz.playback import compute_playback
-from pinsmc.viz.server import LOOPBACK
 from pinsmc.viz.visuals import build_visual_model
 
 
@@ -83,11 +82,6 @@ class LiveServer:
     def pid(self) -> int:
         """Process id of the server."""
         return int(self.process.pid)
-
-    @property
-    def host(self) -> str:
-        """The address both sockets listen on (always 127.0.0.1)."""
-        return urlparse(self.web_url).hostname or LOOPBACK
 
     @property
     def ports(self) -> tuple[int, int]:

@@ -38,7 +38,6 @@ class Playback:
         fps: frame rate [1/s]; frame ``k`` is displayed ``k / fps`` seconds after the start.
         frame_times: simulated time displayed at each frame, ``t[0] + k / fps``, shape ``(F,)`` [s].
         sample_index: index into the result's arrays of the sample each frame shows, ``(F,)``.
-        node_names: names of the visual items (:attr:`VisualModel.names`).
         robot: world transforms of the items at ``q``, ``(F, K, 4, 4)``.
         ghost: world transforms of the items at ``q_ref``, ``(F, K, 4, 4)``, or None without a ghost.
         ee_frame: the traced frame.
@@ -51,7 +50,6 @@ class Playback:
     fps: float
     frame_times: np.ndarray
     sample_index: np.ndarray
-    node_names: tuple[str, ...]
     robot: np.ndarray
     ghost: np.ndarray | None
     ee_frame: str
@@ -144,7 +142,7 @@ def compute_playback(result: Any, fps: float = 30.0, *, robot: RobotModel | None
     trace = np.array([robot.frame_placement(q[i], ee).translation for i in trace_index])
     trace_ref = np.array([robot.frame_placement(q_ref[i], ee).translation for i in trace_index])
     t = np.asarray(result.t, dtype=float)
-    return Playback(fps=float(fps), frame_times=frame_times, sample_index=index, node_names=visual_model.names,
+    return Playback(fps=float(fps), frame_times=frame_times, sample_index=index,
                     robot=robot_T, ghost=ghost_T, ee_frame=ee, trace_times=t[trace_index], trace=trace,
                     trace_reference=trace_ref, faults=result.fault_onsets(t[0], t[-1]),
                     status=str(result.status), diverged_at=result.diverged_at)

@@ -98,11 +98,6 @@ class ObjectJSON:
             self._textures[key] = {"uuid": self.uuid("texture"), **spec}
         return self._textures[key]["uuid"]
 
-    @property
-    def geometry_count(self) -> int:
-        """Number of distinct geometries stored."""
-        return len(self._geometries)
-
     def to_json(self, root: dict[str, Any]) -> dict[str, Any]:
         """The object JSON of the tree ``root`` (what ``set_object`` carries)."""
         data: dict[str, Any] = {"metadata": {"version": 4.5, "type": "Object"},

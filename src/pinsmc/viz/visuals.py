@@ -17,7 +17,6 @@ share it. Nothing here imports meshcat.
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -94,11 +93,6 @@ class VisualModel:
         self._ids = geometry_ids
         self._data = robot.pin_model.createData()
         self._geometry_data = pin.GeometryData(geometry_model)
-
-    @property
-    def names(self) -> tuple[str, ...]:
-        """The node names of the items, in order."""
-        return tuple(item.name for item in self.items)
 
     def placements(self, q: np.ndarray) -> np.ndarray:
         """World placements of the items at configuration ``q`` (shape ``(nq,)``): ``(K, 4, 4)``."""
@@ -219,8 +213,3 @@ def _unique(name: str, used: set[str]) -> str:
         candidate, k = f"{name}_{k}", k + 1
     used.add(candidate)
     return candidate
-
-
-def mesh_keys(model: VisualModel) -> Iterable[str]:
-    """Keys of the mesh shapes (each embedded once in an export)."""
-    return (key for key, shape in model.shapes.items() if isinstance(shape, MeshShape | MeshFile))
