@@ -75,7 +75,7 @@ def make_case(scenario: str | Scenario, label: str, *, extra_effects: Sequence[E
     plant = scenario.plant(robot)
     if extra_effects:
         plant = Plant(plant.robot, [*plant.effects, *extra_effects])
-    settings = scenario.simulate_kwargs(reference)
+    settings = scenario.simulate_kwargs(reference, robot)
     if mode is not None:
         settings["mode"] = mode
     if dt is not None:

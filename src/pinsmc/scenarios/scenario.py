@@ -122,16 +122,20 @@ class Scenario:
         return self._wrap(f"controllers[{index}]", lambda: controller_registry.make(kind, nominal, **params),
                           ("controllers", index))
 
-    def simulate_kwargs(self, reference: Reference | None = None) -> dict[str, Any]:
-        """Keyword arguments of :func:`pinsmc.simulate`: the ``[simulation]`` and ``[initial]`` tables."""
+    def simulate_kwargs(self, reference: Reference | None = None, robot: RobotModel | None = None
+                        ) -> dict[str, Any]:
+        """Keyword arguments of :func:`pinsmc.simulate`: the ``[simulation]`` and ``[initial]`` tables.
+
+        ``reference`` and ``robot`` are built from the file when not given.
+        """
         kwargs: dict[str, Any] = dict(self.data["simulation"])
         initial = self.data.get("initial", {})
         if "q0" in initial:
             kwargs["q0"] = np.asarray(initial["q0"], dtype=float)
         elif "offset" in initial:
             start = (reference or self.reference()).sample(0.0).position
-            robot = self.robot()
-            kwargs["q0"] = robot.configuration_from_coordinates(start + np.asarray(initial["offset"], float))
+            kwargs["q0"] = (robot or self.robot()).configuration_from_coordinates(
+                start + np.asarray(initial["offset"], float))
         if "v0" in initial:
             kwargs["v0"] = np.asarray(initial["v0"], dtype=float)
         return kwargs
@@ -150,7 +154,7 @@ class Scenario:
         reference = self.reference()
         chosen = labels or self.labels
         controllers = {label: self.controller(label, robot) for label in chosen}  # bad labels fail up front
-        kwargs = self._wrap("simulation", lambda: self.simulate_kwargs(reference), ("simulation", 0))
+        kwargs = self._wrap("simulation", lambda: self.simulate_kwargs(reference, robot), ("simulation", 0))
         results = {}
         for label in chosen:
             callback = progress(label) if progress else None

@@ -102,9 +102,9 @@ class Sweep:
                 assign(data, target, values[parameter.name])
         return data
 
-    def scenario(self, index: int) -> Scenario:
-        """The validated scenario of sample ``index`` (raises on an invalid sampled value)."""
-        return build_scenario(self.sample_data(self.draw(index)), self.base)
+    def scenario(self, values: Mapping[str, Any]) -> Scenario:
+        """The validated scenario for the parameter ``values`` of a sample (raises on an invalid value)."""
+        return validate_scenario_data(self.sample_data(values), self.base.name, self.base.path)
 
     def with_samples(self, samples: int) -> Sweep:
         """The same sweep with another sample count (the same identity: its samples extend or truncate)."""
@@ -113,11 +113,6 @@ class Sweep:
         data = dict(self.data)
         data["samples"] = samples
         return dataclasses.replace(self, data=data, samples=samples)
-
-
-def build_scenario(data: Mapping[str, Any], base: Scenario) -> Scenario:
-    """Validate scenario ``data`` like a scenario file; relative paths are anchored to ``base``'s file."""
-    return validate_scenario_data(data, base.name, base.path)
 
 
 # -------------------------------------------------------------------------------------------- loading
@@ -252,11 +247,11 @@ def _check_probe(sweep: Sweep, path: Path | None, locator: Locator) -> None:
     values = {p.name: p.probe() for p in sweep.parameters}
 
     def build() -> None:
-        scenario = build_scenario(sweep.sample_data(values), sweep.base)
+        scenario = sweep.scenario(values)
         robot = scenario.robot()
         reference = scenario.reference()
         scenario.plant(robot)
-        scenario.simulate_kwargs(reference)
+        scenario.simulate_kwargs(reference, robot)
         for label in sweep.controllers:
             scenario.controller(label, robot)
 

@@ -22,10 +22,10 @@ def run_sample(sweep: Sweep, index: int) -> dict[str, Any]:
     values = sweep.draw(index)
     record: dict[str, Any] = {"sample": index, "hash": sweep.hash, "parameters": values, "rows": []}
     try:
-        scenario = sweep.scenario(index)
+        scenario = sweep.scenario(values)
         robot = scenario.robot()
         reference = scenario.reference()
-        kwargs = scenario.simulate_kwargs(reference)
+        kwargs = scenario.simulate_kwargs(reference, robot)
         window = scenario.metrics_window
     except Exception as exc:  # a bad sampled value: every controller fails with the message
         record["rows"] = [failed_row(label, exc) for label in sweep.controllers]
