@@ -24,7 +24,9 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
         "different sweep description is refused. The same seed gives the same rows on any executor.")
     sweep.add_argument("sweep", help="sweep file or shipped sweep name")
     sweep.add_argument("--out", type=Path, default=None, help="output folder (default: out/sweeps/<name>)")
-    sweep.add_argument("--executor", choices=["local", "dask-local", "serial"], default=None,
+    from pinsmc.sweep.executors import EXECUTORS
+
+    sweep.add_argument("--executor", choices=list(EXECUTORS), default=None,
                        help="local: worker processes (default); dask-local: a Dask LocalCluster on 127.0.0.1; "
                        "serial: this process")
     sweep.add_argument("--scheduler", metavar="tcp://HOST:PORT", default=None,
@@ -41,10 +43,6 @@ def sweep_command(args: argparse.Namespace) -> int:
     """Run (or resume) the sweep, print the success rates; 130 when interrupted (the samples done are kept)."""
     from pinsmc.sweep import load_sweep, rates_table, run_sweep
 
-    if args.executor is not None and args.scheduler is not None:
-        from pinsmc.errors import InvalidParameterError
-
-        raise InvalidParameterError("--scheduler runs on that Dask cluster; do not combine it with --executor")
     sweep = load_sweep(args.sweep)
     if args.samples is not None:
         sweep = sweep.with_samples(args.samples)

@@ -62,14 +62,14 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, executor: str | Exec
         SweepError: ``out`` holds another sweep's results. KeyboardInterrupt propagates after the
             workers are stopped; the samples finished so far are on disk and a new call resumes.
     """
+    runner = executor if executor is not None and not isinstance(executor, str) else \
+        make_executor(executor, workers, scheduler)  # bad executor arguments fail before anything is written
     store = SweepStore(out)
     joint_names = sweep.base.robot().joint_names
     done = store.open(sweep, joint_names)
     missing = [i for i in range(sweep.total) if i not in done]
     ran = 0
     if missing:
-        runner = executor if executor is not None and not isinstance(executor, str) else \
-            make_executor(executor, workers, scheduler)
         log.info("sweep %s: %d samples x %d controllers; %d on disk, running %d on %s", sweep.name, sweep.total,
                  len(sweep.controllers), sweep.total - len(missing), len(missing), runner.name)
         seen: set[int] = set()
