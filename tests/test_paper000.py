@@ -19,8 +19,8 @@ from pinsmc.controllers.ntsmc import NTSMC
 from pinsmc.controllers.registry import available, make
 from pinsmc.controllers.terminal_sliding import sig
 from pinsmc.errors import InvalidParameterError, ShapeError
-from pinsmc.papers import feng_case, nominal_robot, paper000_case
-from pinsmc.references.papers import paper001_reference
+from pinsmc.studies import feng_case, nominal_robot, paper000_case
+from pinsmc.studies.references import paper001_reference
 
 
 @pytest.fixture(scope="module")

@@ -17,7 +17,7 @@ from pinsmc import metrics
 from pinsmc.controllers.base import ControlInput
 from pinsmc.controllers.registry import available, make
 from pinsmc.errors import InvalidParameterError, ShapeError
-from pinsmc.papers import paper001 as P
+from pinsmc.studies import paper001 as P
 
 SECOND_HALF = (5.0, 10.0)
 SMC_ETA = np.array([30.0, 15.0, 15.0])  # Table 2: 15 diag(2, 1, 1)

@@ -20,6 +20,7 @@ from pinsmc.plant import (
     Wiring,
 )
 from pinsmc.signals import Sine
+from pinsmc.studies.references import paper000_reference
 
 Q, V = np.array([0.2, -0.4]), np.array([0.7, -1.5])
 
@@ -89,7 +90,7 @@ def test_simulation_logs_applied_torque_with_the_fault():
     robot = load("two_link")
     plant = Plant(robot, [Saturation(), LossOfEffectiveness([0.7, 0.8], start=0.05)])
     ctrl = pinsmc.controllers.make("computed_torque", robot)
-    result = pinsmc.simulate(plant, ctrl, pinsmc.references.paper000_reference(), duration=0.1, dt=1e-3)
+    result = pinsmc.simulate(plant, ctrl, paper000_reference(), duration=0.1, dt=1e-3)
     after = result.t >= 0.05
     expected = np.clip(result.tau_cmd, -50, 50) * np.where(after[:, None], [0.7, 0.8], 1.0)
     np.testing.assert_allclose(result.tau_applied, expected)

@@ -11,10 +11,8 @@ from pinsmc.references import (
     MultiSine,
     PointToPoint,
     Sinusoid,
-    feng_benchmark,
-    paper000_reference,
-    paper001_reference,
 )
+from pinsmc.studies.references import feng_benchmark, paper000_reference, paper001_reference
 
 REFERENCES = {
     "sinusoid": Sinusoid(amplitude=[0.5, 0.2], frequency=[1.0, 3.0], phase=[0.0, 1.0], offset=[0.1, -0.2]),

@@ -10,9 +10,9 @@ from pathlib import Path
 import pytest
 
 from pinsmc.cli import main
-from pinsmc.papers.claims import CLAIMS, PAPER000, PAPER001, needed_runs
-from pinsmc.report import PAPERS
 from pinsmc.scenarios import load_scenario
+from pinsmc.studies.claims import CLAIMS, PAPER000, PAPER001, needed_runs
+from pinsmc.studies.report import PAPERS
 
 MAKEFILE = Path(__file__).resolve().parent.parent / "Makefile"
 

@@ -21,7 +21,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 def report_command(args: argparse.Namespace) -> int:
     """Write the report; 1 if a claim that the tests hold failed."""
     from pinsmc.cli.output import progress_bars
-    from pinsmc.report import write_report
+    from pinsmc.studies.report import write_report
 
     outcome = write_report(args.out, html=args.html, progress=None if args.quiet else progress_bars)
     return 0 if outcome.all_claims_hold else 1

@@ -6,7 +6,6 @@ Contract: a :class:`Reference` has ``size`` (joint count) and returns a :class:`
 
 from pinsmc.references.base import Reference, ReferenceSample
 from pinsmc.references.exponential import ExponentialSum
-from pinsmc.references.papers import feng_benchmark, paper000_reference, paper001_reference
 from pinsmc.references.polynomial import PointToPoint
 from pinsmc.references.sines import MultiSine, Sinusoid
 
@@ -15,9 +14,6 @@ REFERENCES = {
     "multisine": MultiSine,
     "point_to_point": PointToPoint,
     "exponential": ExponentialSum,
-    "feng_benchmark": feng_benchmark,
-    "paper000": paper000_reference,
-    "paper001": paper001_reference,
 }
 """Reference trajectories by name, for scenario files and the CLI."""
 
@@ -29,7 +25,4 @@ __all__ = [
     "Reference",
     "ReferenceSample",
     "Sinusoid",
-    "feng_benchmark",
-    "paper000_reference",
-    "paper001_reference",
 ]

@@ -2,7 +2,7 @@
 
 ::
 
-    name = "paper000_faults"
+    name = "two_link_faults"
     [robot]
     source = "two_link"                  # URDF path (relative to this file), shipped arm or example-robot-data name
     nominal = { mass_scale = 0.8 }       # the controllers' model: the URDF perturbed (default: the URDF)
@@ -12,7 +12,8 @@
     effectiveness = [0.8, 0.7]
     start = 10.0                         # onset [s]
     [reference]
-    type = "paper000"
+    type = "sinusoid"
+    amplitude = [0.5, 0.5]               # q_d,i = 0.5 sin(t) [rad]
     [[controllers]]
     label = "antsmc"
     type = "antsmc"
@@ -53,7 +54,8 @@ from pinsmc.signals import Sine
 from pinsmc.simulation import SimulationResult, simulate
 
 _SINE_KEYS = {"offset", "amplitude", "frequency", "phase"}
-SHIPPED = "pinsmc.scenarios.data"
+SHIPPED = ("pinsmc.scenarios.data", "pinsmc.studies.data")
+"""Packages whose TOML files are shipped scenarios: the library's examples, then the papers' studies."""
 
 
 @dataclass(frozen=True)

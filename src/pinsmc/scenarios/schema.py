@@ -164,24 +164,33 @@ def check_table(table: Mapping[str, Any], spec: Mapping[str, Field], *, path: st
                         file=file, key=path + key, line=locator.line(table_name, None, index))
 
 
-def shipped_names(package: str) -> list[str]:
-    """Names (stems) of the TOML files shipped in ``package``."""
-    return sorted(p.name.removesuffix(".toml") for p in resources.files(package).iterdir()
-                  if p.name.endswith(".toml"))
+def shipped_files(packages: str | tuple[str, ...]) -> dict[str, Path]:
+    """Name (stem) -> path of the TOML files shipped in ``packages`` (the first package wins a clash)."""
+    found: dict[str, Path] = {}
+    for package in (packages,) if isinstance(packages, str) else packages:
+        for entry in resources.files(package).iterdir():
+            if entry.name.endswith(".toml"):
+                found.setdefault(entry.name.removesuffix(".toml"), Path(str(entry)))
+    return dict(sorted(found.items()))
 
 
-def find_file(source: str | os.PathLike[str], package: str, kind: str) -> Path:
-    """The file ``source`` names: a path, else a shipped ``<source>.toml`` of ``package``.
+def shipped_names(packages: str | tuple[str, ...]) -> list[str]:
+    """Names (stems) of the TOML files shipped in ``packages``."""
+    return list(shipped_files(packages))
+
+
+def find_file(source: str | os.PathLike[str], packages: str | tuple[str, ...], kind: str) -> Path:
+    """The file ``source`` names: a path, else a shipped ``<source>.toml`` of one of ``packages``.
 
     Raises UnknownNameError listing the shipped names.
     """
     path = Path(source).expanduser()
     if path.is_file():
         return path
-    names = shipped_names(package)
-    if not isinstance(source, os.PathLike) and str(source) in names:
-        return Path(str(resources.files(package) / f"{source}.toml"))
-    raise UnknownNameError(kind, str(source), names, hint=f"Or pass the path of a {kind} file")
+    shipped = shipped_files(packages)
+    if not isinstance(source, os.PathLike) and str(source) in shipped:
+        return shipped[str(source)]
+    raise UnknownNameError(kind, str(source), list(shipped), hint=f"Or pass the path of a {kind} file")
 
 
 def _where(path: str) -> str:

@@ -2,7 +2,7 @@
 
 They are built from the shipped scenarios ``paper001`` (B = I), ``paper001_joint1``, ``paper001_joints12``,
 ``paper001_all`` (one, two, three actuators reversed) and our UR5 extension ``paper001_ur5``
-(``src/pinsmc/scenarios/data``), which hold every number with its tag from ``../shared/seeds/EQUATIONS.md``.
+(``src/pinsmc/studies/data``), which hold every number with its tag (docs/paper001.md).
 
 The controllers know M, C, G exactly (their nominal model is the same URDF, loaded separately); the plant
 adds the friction of ``three_link.toml`` and the wiring ``B``. Use::
@@ -12,28 +12,23 @@ adds the friction of ``three_link.toml`` and the wiring ``B``. Use::
 
 from __future__ import annotations
 
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
+from functools import cache
 from typing import Any
 
 from pinsmc.controllers.base import Controller
 from pinsmc.errors import InvalidParameterError, UnknownNameError
 from pinsmc.model import RobotModel
-from pinsmc.papers.case import Case, make_case, wiring_of, with_wiring
 from pinsmc.plant import Disturbance
 from pinsmc.scenarios import Scenario, load_scenario
 from pinsmc.signals import Sine
+from pinsmc.studies.case import Case, make_case, wiring_of, with_wiring
 
 SCENARIOS = {"healthy": "paper001", "joint1": "paper001_joint1", "joints12": "paper001_joints12",
              "all": "paper001_all"}
 """Wiring case -> shipped scenario (Section 4 [V])."""
 MISWIRED_CASES = ("joint1", "joints12", "all")
-WIRING_CASES: dict[str, tuple[float, ...]] = {case: wiring_of(load_scenario(name)) for case, name in SCENARIOS.items()}
-"""``B = diag(...)``: ``I`` (simulation 1), then one, two and three actuators reversed."""
-SAMPLING_PERIOD = float(load_scenario("paper001").data["simulation"]["dt_control"])
-"""The controller's sampling time [s] (Section 4.1 [V])."""
 UR5_SCENARIO = "paper001_ur5"
-UR5_MISWIRED = wiring_of(load_scenario(UR5_SCENARIO))
-"""Joints 1 and 3 (shoulder pan, elbow) reversed [C]."""
 DISTURBANCE = Sine(amplitude=(1.0, 0.5, 0.5), frequency=2.0)
 """The optional stress case ``d = [1.0, 0.5, 0.5] sin 2t`` [N m] [C]. The paper writes ``+ d`` on the
 left-hand side of the dynamics, so the plant applies ``-d``."""
@@ -47,10 +42,28 @@ def _controller_table(name: str) -> dict[str, tuple[str, dict[str, Any]]]:
     return table
 
 
-CONTROLLERS = _controller_table("paper001")
-"""Label -> (registry name, parameters): Table 2 [V] and our two robust variants [C] (see ``paper001.toml``)."""
-UR5_CONTROLLERS = _controller_table(UR5_SCENARIO)
-"""Our gains for the UR5 [C] (see ``paper001_ur5.toml``)."""
+_LAZY: dict[str, Callable[[], Any]] = {
+    "WIRING_CASES": lambda: {case: wiring_of(load_scenario(name)) for case, name in SCENARIOS.items()},
+    "SAMPLING_PERIOD": lambda: float(load_scenario("paper001").data["simulation"]["dt_control"]),
+    "UR5_MISWIRED": lambda: wiring_of(load_scenario(UR5_SCENARIO)),
+    "CONTROLLERS": lambda: _controller_table("paper001"),
+    "UR5_CONTROLLERS": lambda: _controller_table(UR5_SCENARIO),
+}
+"""Values read from the scenario files on first use (importing this module reads no file):
+
+* ``WIRING_CASES``: wiring case -> ``B = diag(...)``: ``I`` (simulation 1), then one, two, three actuators reversed.
+* ``SAMPLING_PERIOD``: the controller's sampling time [s] (Section 4.1 [V]).
+* ``UR5_MISWIRED``: the UR5 extension's wiring, joints 1 and 3 (shoulder pan, elbow) reversed [C].
+* ``CONTROLLERS``: label -> (registry name, parameters): Table 2 [V] and our two robust variants [C].
+* ``UR5_CONTROLLERS``: our gains for the UR5 [C] (``paper001_ur5.toml``).
+"""
+
+
+@cache
+def __getattr__(name: str) -> Any:
+    if name not in _LAZY:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return _LAZY[name]()
 
 
 def robot() -> RobotModel:
@@ -59,11 +72,12 @@ def robot() -> RobotModel:
 
 
 def make_controller(label: str, nominal: RobotModel | None = None, *,
-                    table: Mapping[str, tuple[str, Mapping[str, Any]]] = CONTROLLERS,
+                    table: Mapping[str, tuple[str, Mapping[str, Any]]] | None = None,
                     **overrides: Any) -> Controller:
     """Controller ``label`` (a key of :data:`CONTROLLERS`) on ``nominal`` (default: the 3-DOF arm)."""
     from pinsmc.controllers import make
 
+    table = table if table is not None else __getattr__("CONTROLLERS")
     if label not in table:
         raise UnknownNameError("paper 001 controller", label, table)
     name, params = table[label]
@@ -106,10 +120,10 @@ def paper001_case(controller: str = "asmc", wiring: str | Sequence[float] = "hea
                      **overrides)
 
 
-def ur5_case(controller: str = "direction_asmc", wiring: Sequence[float] = UR5_MISWIRED, *,
+def ur5_case(controller: str = "direction_asmc", wiring: Sequence[float] | None = None, *,
              duration: float | None = None, **overrides: Any) -> Case:
-    """Our extension [C]: the UR5 of ``paper001_ur5`` with the given wiring, 1 kHz."""
+    """Our extension [C]: the UR5 of ``paper001_ur5`` with the given wiring (default: its own), 1 kHz."""
     scenario = load_scenario(UR5_SCENARIO)
-    if tuple(wiring) != UR5_MISWIRED:
+    if wiring is not None and tuple(wiring) != wiring_of(scenario):
         scenario = with_wiring(scenario, wiring)
     return make_case(scenario, controller, duration=duration, **overrides)

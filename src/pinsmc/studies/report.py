@@ -12,9 +12,9 @@ import numpy as np
 
 from pinsmc.artifacts import write_json, write_scenario_results
 from pinsmc.io import atomic_write
-from pinsmc.papers.claims import CLAIMS, Verdict, needed_runs
 from pinsmc.scenarios import load_scenario
 from pinsmc.simulation import SimulationResult
+from pinsmc.studies.claims import CLAIMS, Verdict, needed_runs
 
 PAPERS = {
     "000": ("Adaptive nonsingular terminal sliding mode control for robot manipulator with parameter uncertainty "
@@ -97,7 +97,7 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
              f"Written by `pinsmc report` (`make run`) on {datetime.date.today().isoformat()}. Every number below "
              "was measured by this run; the thresholds are those the test suite asserts "
              "(`tests/test_paper000.py`, `tests/test_paper001.py`). Mathematics and every choice of ours: "
-             "`../shared/seeds/EQUATIONS.md`, the scenario files in `src/pinsmc/scenarios/data/`.", ""]
+             "`docs/paper000.md`, `docs/paper001.md`, the scenario files in `src/pinsmc/studies/data/`.", ""]
     agree = sum(v.as_tested for v in verdicts)
     lines += [f"**{agree} of {len(verdicts)} claim checks agree with the tests.**", ""]
     for paper, (title, scenarios) in PAPERS.items():

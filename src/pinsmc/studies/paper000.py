@@ -1,7 +1,7 @@
 """Paper 000's cases: ANTSMC vs NTSMC on Feng's two-link arm (Section 5, eqs. 32-44).
 
 They are built from the shipped scenarios ``paper000``, ``paper000_faults`` and ``feng2002``
-(``src/pinsmc/scenarios/data``), which hold every number with its tag from ``../shared/seeds/EQUATIONS.md``:
+(``src/pinsmc/studies/data``), which hold every number with its tag (docs/paper000.md):
 [V] verbatim, [R] reconstructed, [C] our choice.
 
 The true plant is the URDF arm (m1 = 0.5 kg, m2 = 1.5 kg [V]); the controllers' model has both masses at 80 %
@@ -16,10 +16,10 @@ import math
 from typing import Any
 
 from pinsmc.model import RobotModel
-from pinsmc.papers.case import Case, make_case
 from pinsmc.plant import Disturbance
 from pinsmc.scenarios import load_scenario
 from pinsmc.signals import Sine
+from pinsmc.studies.case import Case, make_case
 
 LABELS = ("ntsmc1", "ntsmc2", "antsmc")
 """The three controllers of Section 5: NTSMC with a low and a high bound, and ANTSMC."""
