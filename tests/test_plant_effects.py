@@ -64,7 +64,7 @@ def test_friction_viscous_coulomb_and_smooth():
     v = np.array([0.5, -0.2, 0.0])
     expected = -(np.array([1.0, 0.5, 0.5]) * v + np.array([2.0, 1.0, 1.0]) * np.sign(v))
     np.testing.assert_allclose(plant.joint_torque(0.0, np.zeros(3), v, np.zeros(3)), expected)
-    smooth = Friction(viscous=0.0, coulomb=2.0, smoothing=0.01).bind(load("three_link"))
+    smooth = Friction(viscous=0.0, coulomb=2.0, velocity_scale=0.01).bind(load("three_link"))
     np.testing.assert_allclose(smooth.torque(v), 2.0 * np.tanh(v / 0.01))
 
 
@@ -98,7 +98,7 @@ def test_simulation_logs_applied_torque_with_the_fault():
 
 @pytest.mark.parametrize("effect, error, match", [
     (lambda: LossOfEffectiveness([1.3, 1.0]), InvalidParameterError, r"effectiveness: expected values in \[0, 1\]"),
-    (lambda: Wiring([1, 0]), InvalidParameterError, "Wiring.direction: expected non-zero"),
+    (lambda: Wiring([1, 0]), InvalidParameterError, "Wiring.signs: expected non-zero"),
     (lambda: Saturation(limit=[1.0, 2.0, 3.0]), ShapeError, r"Saturation.limit: expected a scalar, shape \(2,\)"),
     (lambda: StuckActuator("wrist"), UnknownNameError, "unknown joint 'wrist'; known joints: elbow, shoulder"),
     (lambda: Friction(coulomb=-1.0), InvalidParameterError, "Friction.coulomb: expected non-negative"),

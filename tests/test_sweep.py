@@ -42,7 +42,7 @@ low = [0.4, 0.4]
 high = [1.0, 1.0]
 [[parameters]]
 name = "wiring"
-target = "effects.wiring.direction"
+target = "effects.wiring.signs"
 distribution = "choice"
 values = [[1, 1], [-1, 1]]
 weights = [0.8, 0.2]
@@ -103,7 +103,7 @@ def test_importing_pinsmc_and_the_sweep_package_loads_no_dask():
     (('"robot.true.mass_scale"', '"robot.true.mass_scal"'), r"line 14: .*unknown key 'robot.true.mass_scal'"),
     (('[fixed]\n', '[fixed]\n"simulation.duratoin" = 2.0\n'), r"unknown key 'simulation.duratoin'"),
     (('low = 0.8', 'low = 1.8'), r"parameters\[0\]: parameter 'mass_scale': low 1.8 exceeds high 1.4"),
-    (('"effects.wiring.direction"', '"effects[9].start"'), r"index \[9\] out of range"),
+    (('"effects.wiring.signs"', '"effects[9].start"'), r"index \[9\] out of range"),
     (('scenario = "paper000_faults"', 'scenario = "paper999"'), r"unknown scenario 'paper999'"),
 ])
 def test_an_invalid_sweep_file_names_key_file_and_line(tmp_path, change, message):
@@ -135,13 +135,13 @@ def test_targets_address_tables_effects_by_type_lists_and_controllers():
             "controllers": [{"type": "antsmc", "label": "a"}], "initial": {"offset": [0.0, 0.0]}}
     assign(data, "robot.true.payload.mass", 0.3)
     assign(data, "effects.bias.start", 2.0)
-    assign(data, "effects.wiring.direction", [-1, 1])
+    assign(data, "effects.wiring.signs", [-1, 1])
     assign(data, "effects[2].value", 5.0)
     assign(data, "initial.offset[1]", 0.25)
     assign(data, "controllers.a.gamma", [1.0, 2.0, 3.0])
     assert data["robot"]["true"] == {"payload": {"mass": 0.3}}
     assert data["effects"][0] == {"type": "bias", "bias": 1.0, "start": 2.0}
-    assert data["effects"][3] == {"type": "wiring", "direction": [-1, 1]} and data["effects"][2]["value"] == 5.0
+    assert data["effects"][3] == {"type": "wiring", "signs": [-1, 1]} and data["effects"][2]["value"] == 5.0
     assert data["initial"]["offset"] == [0.0, 0.25] and data["controllers"][0]["gamma"] == [1.0, 2.0, 3.0]
     for target, message in (("effects.stuck.value", "2 effects of type 'stuck'"), ("controllers.b.kp", "no controller"),
                             ("initial.offset[2]", "out of range"), ("robot.source.x", "not a table"),

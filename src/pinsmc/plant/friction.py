@@ -17,21 +17,21 @@ class Friction(Effect):
         viscous: ``Fv`` per joint [N m s/rad]; default: the robot's friction defaults (side file or URDF
             ``<dynamics damping>``).
         coulomb: ``Fc`` per joint [N m]; default: the robot's defaults (side file or URDF ``friction``).
-        smoothing: velocity scale [rad/s] of the smooth form ``Fc tanh(q'/smoothing)``; 0 (default) uses
+        velocity_scale: [rad/s] of the smooth form ``Fc tanh(q'/velocity_scale)``; 0 (default) uses
             ``sign(q')`` exactly.
     """
 
     stage = Stage.FRICTION
 
-    def __init__(self, viscous: object = None, coulomb: object = None, smoothing: float = 0.0,
+    def __init__(self, viscous: object = None, coulomb: object = None, velocity_scale: float = 0.0,
                  start: float = 0.0, end: float = math.inf) -> None:
         super().__init__(start, end)
-        if not (math.isfinite(smoothing) and smoothing >= 0.0):
-            raise InvalidParameterError(f"Friction.smoothing: expected a velocity >= 0 [rad/s], "
-                                        f"received {smoothing!r}")
+        if not (math.isfinite(velocity_scale) and velocity_scale >= 0.0):
+            raise InvalidParameterError(f"Friction.velocity_scale: expected a velocity >= 0 [rad/s], "
+                                        f"received {velocity_scale!r}")
         self.viscous = viscous
         self.coulomb = coulomb
-        self.smoothing = float(smoothing)
+        self.velocity_scale = float(velocity_scale)
 
     def _bind(self, robot) -> None:
         self.viscous = robot.friction.viscous.copy() if self.viscous is None else \
@@ -45,8 +45,8 @@ class Friction(Effect):
 
     def torque(self, v: np.ndarray) -> np.ndarray:
         """The friction torque ``F(q')`` [N m] at joint velocity ``v`` [rad/s]."""
-        if self.smoothing > 0.0:
-            return self.viscous * v + self.coulomb * np.tanh(v / self.smoothing)
+        if self.velocity_scale > 0.0:
+            return self.viscous * v + self.coulomb * np.tanh(v / self.velocity_scale)
         return self.viscous * v + self.coulomb * np.sign(v)
 
     def apply(self, t, q, v, tau):

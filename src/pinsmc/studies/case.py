@@ -41,16 +41,16 @@ class Case:
 
 
 def wiring_of(scenario: Scenario) -> tuple[float, ...]:
-    """The ``direction`` of the scenario's wiring effect (all +1 when it has none)."""
+    """The ``signs`` of the scenario's wiring effect (all +1 when it has none)."""
     for effect in scenario.data.get("effects", []):
         if effect["type"] == "wiring":
-            return tuple(float(b) for b in effect["direction"])
+            return tuple(float(b) for b in effect["signs"])
     return (1.0,) * scenario.robot().nv
 
 
-def with_wiring(scenario: Scenario, direction: Sequence[float]) -> Scenario:
-    """The scenario with its wiring effect's direction replaced."""
-    effects = [dict(e, direction=list(direction)) if e["type"] == "wiring" else dict(e)
+def with_wiring(scenario: Scenario, signs: Sequence[float]) -> Scenario:
+    """The scenario with its wiring effect's signs replaced."""
+    effects = [dict(e, signs=list(signs)) if e["type"] == "wiring" else dict(e)
                for e in scenario.data.get("effects", [])]
     return scenario.replace(effects=effects)
 

@@ -118,7 +118,7 @@ def _direction_mismatch(scenario: str) -> Callable[[Runs], float]:
     """Number of joints whose final direction estimate differs from the true wiring."""
     def measure(runs: Runs) -> float:
         result = runs[scenario, "direction_asmc"]
-        truth = next(e["direction"] for e in result.metadata["plant_effects"] if e["type"] == "Wiring")
+        truth = next(e["signs"] for e in result.metadata["plant_effects"] if e["type"] == "Wiring")
         return float(np.sum(result.signals["b_hat"][-1] != np.asarray(truth)))
 
     return measure
@@ -128,7 +128,7 @@ def _sign_flip(scenario: str) -> Callable[[Runs], float]:
     """Largest correlation, over the miswired joints, of tau_cmd with the healthy run's (second half)."""
     def measure(runs: Runs) -> float:
         healthy, miswired = runs["paper001", "direction_asmc"], runs[scenario, "direction_asmc"]
-        truth = next(e["direction"] for e in miswired.metadata["plant_effects"] if e["type"] == "Wiring")
+        truth = next(e["signs"] for e in miswired.metadata["plant_effects"] if e["type"] == "Wiring")
         window = healthy.window(healthy.metadata["duration"] / 2, np.inf)
         correlations = [np.corrcoef(healthy.tau_cmd[window, j], miswired.tau_cmd[window, j])[0, 1]
                         for j, b in enumerate(truth) if b < 0]

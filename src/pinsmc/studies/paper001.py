@@ -89,10 +89,10 @@ def _scenario(wiring: str | Sequence[float]) -> Scenario:
         if wiring not in SCENARIOS:
             raise UnknownNameError("paper 001 wiring case", wiring, SCENARIOS)
         return load_scenario(SCENARIOS[wiring])
-    direction = [float(b) for b in wiring]
-    if len(direction) != 3:
-        raise InvalidParameterError(f"wiring: expected 3 gains, received {len(direction)}")
-    return with_wiring(load_scenario("paper001"), direction)
+    signs = [float(b) for b in wiring]
+    if len(signs) != 3:
+        raise InvalidParameterError(f"wiring: expected 3 gains, received {len(signs)}")
+    return with_wiring(load_scenario("paper001"), signs)
 
 
 def _disturbance() -> Disturbance:
