@@ -1,224 +1,554 @@
 """The papers' claims as checks on simulation results: what the paper says, what we measure, the verdict.
 
-Each :class:`Claim` names the shipped scenario runs it needs, computes one number from them and compares it
-with the threshold that the tests of the controllers (``tests/test_paper000.py``, ``tests/test_paper001.py``)
-assert. ``expected`` records what those tests hold: ``True`` where the claim is reproduced, ``False`` where
-the tests pin that it is not (the paper-mode Nussbaum-ASMC). The report prints them side by side.
+A :class:`Claim` is one statement of a paper (or of ours, ``source="ours"``), judged by one or more
+:class:`Check` s, each a number measured on named runs and compared with a threshold defined here once: the
+report and the tests (``tests/test_claims.py``) use these definitions. A claim is *reproduced* when every
+check holds, *partly reproduced* when some do, *not reproduced* when none does. Checks are judged in the
+simulation mode of the paper's setting (both papers give a fixed step or a sampling time: ``"sampled"``);
+where the other mode (``"continuous"``) gives a different outcome the check also measures it, for the
+report to show (docs/simulation.md). The chattering checks take a measure from :data:`CHATTER_MEASURES`
+(one check per measure). ``expected`` is the outcome the test suite pins.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping
-from dataclasses import dataclass
+import operator
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
 from pinsmc import metrics
 from pinsmc.simulation import SimulationResult
 
-Runs = Mapping[tuple[str, str], SimulationResult]
+REPRODUCED, PARTLY, NOT_REPRODUCED = "reproduced", "partly reproduced", "not reproduced"
+OUTCOMES = (REPRODUCED, PARTLY, NOT_REPRODUCED)
+SAMPLED, CONTINUOUS = "sampled", "continuous"
+CONTINUOUS_DT = {"paper000": 5e-4, "paper001": 5e-5}
+"""Plant step [s] of a continuous-mode run, by paper family: paper 000's own step; 50 us for paper 001's
+1 kHz sign terms (docs/simulation.md) [C]."""
+
+
+@dataclass(frozen=True)
+class Run:
+    """One simulation a claim needs: a controller of a shipped scenario, optionally varied.
+
+    ``mode`` ``"sampled"`` is the scenario's own setting; ``"continuous"`` uses :data:`CONTINUOUS_DT`.
+    ``duration`` [s] shortens (or lengthens) the run; ``overrides`` replace controller parameters;
+    ``without`` removes plant effects by type (e.g. ``("saturation",)``).
+    """
+
+    scenario: str
+    label: str
+    mode: str = SAMPLED
+    duration: float | None = None
+    overrides: tuple[tuple[str, Any], ...] = ()
+    without: tuple[str, ...] = ()
+
+    def case(self) -> Any:
+        """The :class:`~pinsmc.studies.case.Case` that simulates this run."""
+        from pinsmc.scenarios import load_scenario
+        from pinsmc.studies.case import make_case
+
+        scenario = load_scenario(self.scenario)
+        if self.without:
+            scenario = scenario.replace(effects=[dict(e) for e in scenario.data.get("effects", [])
+                                                 if e["type"] not in self.without])
+        dt = None
+        if self.mode == CONTINUOUS:
+            dt = CONTINUOUS_DT[self.scenario.split("_")[0]]
+        return make_case(scenario, self.label, mode=self.mode, dt=dt, duration=self.duration,
+                         **dict(self.overrides))
+
+    def simulate(self) -> SimulationResult:
+        """Simulate (continuous runs are logged every millisecond at most)."""
+        case = self.case()
+        every = max(1, round(1e-3 / case.dt)) if self.mode == CONTINUOUS else 1
+        result = case.run(log_every=every)
+        result.metadata["scenario"], result.metadata["controller_label"] = self.scenario, self.label
+        return result
+
+
+Runs = Mapping[Run, SimulationResult]
+Measure = Callable[[Runs], float]
+_COMPARE = {"<=": operator.le, ">=": operator.ge, "<": operator.lt, ">": operator.gt, "==": operator.eq}
+
+
+@dataclass(frozen=True)
+class Check:
+    """One measured number of a claim and the threshold it must meet."""
+
+    text: str
+    runs: tuple[Run, ...]
+    measure: Measure
+    compare: str
+    threshold: float
+    unit: str = ""
+    other_mode: Check | None = None
+    """The same measure in the other simulation mode: shown next to the verdict, never judged."""
+
+    @property
+    def condition(self) -> str:
+        """The threshold as text, e.g. ``">= 10 x"``."""
+        return f"{self.compare} {self.threshold:g} {self.unit}".strip()
+
+    def holds(self, value: float) -> bool:
+        """True when ``value`` meets the threshold (NaN never does)."""
+        return not np.isnan(value) and bool(_COMPARE[self.compare](value, self.threshold))
 
 
 @dataclass(frozen=True)
 class Claim:
-    """One claim of a paper and the check that tests it."""
+    """One claim and the checks that judge it."""
 
+    key: str
     paper: str
     statement: str
-    check: str
-    runs: tuple[tuple[str, str], ...]
-    measure: Callable[[Runs], float]
-    holds: Callable[[float], bool]
-    unit: str = ""
-    expected: bool = True
+    checks: tuple[Check, ...]
+    expected: str
+    source: str = "paper"
+    note: str = ""
+    observe: Callable[[Runs], str] | None = None
+    """A sentence describing what the runs show (e.g. when tracking was lost), for the report."""
+
+    @property
+    def runs(self) -> tuple[Run, ...]:
+        """Every run the checks need (the other mode's included), in first-use order."""
+        needed: list[Run] = []
+        for check in self.checks:
+            for other in (check, check.other_mode):
+                for run in other.runs if other is not None else ():
+                    if run not in needed:
+                        needed.append(run)
+        return tuple(needed)
 
     def evaluate(self, runs: Runs) -> Verdict:
-        """Measure and judge the claim on ``runs`` (keyed by (scenario, controller label))."""
-        value = float(self.measure(runs))
-        return Verdict(self, value, bool(self.holds(value)))
+        """Measure and judge every check on ``runs``."""
+        values = tuple(_safe(check.measure, runs) for check in self.checks)
+        others = tuple(_safe(c.other_mode.measure, runs) if c.other_mode is not None else None for c in self.checks)
+        return Verdict(self, values, tuple(c.holds(v) for c, v in zip(self.checks, values, strict=True)), others,
+                       self.observe(runs) if self.observe is not None else "")
 
 
 @dataclass(frozen=True)
 class Verdict:
-    """A measured claim: the number and whether the claim held."""
+    """A judged claim: each check's number and outcome."""
 
     claim: Claim
-    value: float
-    held: bool
+    values: tuple[float, ...]
+    held: tuple[bool, ...]
+    other_values: tuple[float | None, ...] = ()
+    observed: str = ""
 
     @property
-    def as_tested(self) -> bool:
-        """True when the verdict is the one the controller tests assert."""
-        return self.held == self.claim.expected
+    def outcome(self) -> str:
+        """``"reproduced"``, ``"partly reproduced"`` or ``"not reproduced"``."""
+        return REPRODUCED if all(self.held) else PARTLY if any(self.held) else NOT_REPRODUCED
+
+    @property
+    def as_expected(self) -> bool:
+        """True when the outcome is the one the tests pin."""
+        return self.outcome == self.claim.expected
 
 
-def _max_error(scenario: str, label: str, start: float, end: float) -> Callable[[Runs], float]:
-    return lambda runs: float(metrics.max_error(runs[scenario, label], start, end, allow_diverged=True).max())
+def _safe(measure: Measure, runs: Runs) -> float:
+    value = float(measure(runs))
+    return value if not np.isnan(value) else float("nan")
 
 
-def _ratio(numerator: Callable[[Runs], float], denominator: Callable[[Runs], float]) -> Callable[[Runs], float]:
-    return lambda runs: numerator(runs) / denominator(runs)
+# ------------------------------------------------------------------------------------------ measures
+def _result(runs: Runs, run: Run) -> SimulationResult:
+    return runs[run]
 
 
-def _rms_second_half(scenario: str, label: str) -> Callable[[Runs], float]:
+def worst_error(run: Run, start: float, end: float) -> Measure:
+    """Largest |e_i| [rad] over joints and ``[start, end]`` (inf when the run diverged before ``end``)."""
     def measure(runs: Runs) -> float:
-        result = runs[scenario, label]
-        if not result.success:
+        result = _result(runs, run)
+        if not result.success and (result.diverged_at or 0.0) < min(end, result.metadata["duration"]):
             return float("inf")
-        half = result.metadata["duration"] / 2
-        return float(metrics.rms_error(result, half, result.metadata["duration"]).max())
+        return float(metrics.max_error(result, start, end).max())
 
     return measure
 
 
-def _diverged_at(scenario: str, label: str) -> Callable[[Runs], float]:
+def ratio(numerator: Measure, denominator: Measure) -> Measure:
+    """``numerator / denominator``."""
+    return lambda runs: numerator(runs) / denominator(runs)
+
+
+def convergence_time(run: Run, tolerance: float) -> Measure:
+    """First time [s] at which every |e_i| is below ``tolerance`` [rad] (inf: never)."""
     def measure(runs: Runs) -> float:
-        result = runs[scenario, label]
+        result = _result(runs, run)
+        below = np.abs(result.error).max(axis=1) < tolerance
+        return float(result.t[np.argmax(below)]) if below.any() else float("inf")
+
+    return measure
+
+
+def rms_second_half(run: Run) -> Measure:
+    """Largest per-joint RMS |e| [rad] over the second half of the run (inf when it diverged)."""
+    def measure(runs: Runs) -> float:
+        result = _result(runs, run)
+        if not result.success:
+            return float("inf")
+        duration = result.metadata["duration"]
+        return float(metrics.rms_error(result, duration / 2, duration).max())
+
+    return measure
+
+
+def diverged_at(run: Run) -> Measure:
+    """Time of divergence [s] (inf when the run completed)."""
+    def measure(runs: Runs) -> float:
+        result = _result(runs, run)
         return float("inf") if result.success or result.diverged_at is None else float(result.diverged_at)
 
     return measure
 
 
-def _tv_ratio(scenario: str, label: str, reference: str, start: float, end: float) -> Callable[[Runs], float]:
-    """Smallest per-joint ratio of torque total variations, label / reference."""
+ChatterMeasure = Callable[[SimulationResult, float, float], np.ndarray]
+CHATTER_MEASURES: dict[str, ChatterMeasure] = {
+    "torque total variation": lambda result, start, end: metrics.torque_total_variation(result, start, end),
+}
+"""Per-joint chattering measures of the commanded torque over ``[start, end]`` [s]: each chattering claim has
+one check per entry (docs/metrics.md)."""
+
+
+def chatter_ratio(name: str, run: Run, reference: Run, start: float, end: float, combine: str) -> Measure:
+    """Per-joint ratio of chattering measure ``name``, run / reference, reduced by ``combine`` ("min", "max")."""
+    chatter = CHATTER_MEASURES[name]
+
     def measure(runs: Runs) -> float:
-        tv = metrics.torque_total_variation(runs[scenario, label], start, end)
-        return float(np.min(tv / metrics.torque_total_variation(runs[scenario, reference], start, end)))
+        a, b = _result(runs, run), _result(runs, reference)
+        if not (a.success and b.success):
+            return float("nan")
+        return float(getattr(np, combine)(chatter(a, start, end) / chatter(b, start, end)))
 
     return measure
 
 
-def _estimate_rise(runs: Runs) -> float:
-    b_hat = runs["paper000", "antsmc"].signals["b_hat"]
-    return float(np.min(b_hat[-1] - b_hat[0]))
+def saturated_time(run: Run, start: float, end: float) -> Measure:
+    """Shortest per-joint time [s] at the saturation limit over ``[start, end]``."""
+    return lambda runs: float(np.min(metrics.time_in_saturation(_result(runs, run), start, end)))
 
 
-def _saturation(runs: Runs) -> float:
-    return float(np.min(metrics.time_in_saturation(runs["paper000", "ntsmc2"], 0.0, 1.5)))
-
-
-def _settling(runs: Runs) -> float:
-    return float(np.max(metrics.settling_time(runs["feng2002", "ntsmc1"], 0.01)))
-
-
-def _asmc_over_smc_tv(runs: Runs) -> float:
-    smc, asmc = runs["paper001", "smc"], runs["paper001", "asmc"]
-    half, end = smc.metadata["duration"] / 2, smc.metadata["duration"]
-    return float(np.max(metrics.torque_total_variation(asmc, half, end)
-                        / metrics.torque_total_variation(smc, half, end)))
-
-
-def _eta_ratio(runs: Runs) -> float:
-    eta_hat = runs["paper001", "asmc"].signals["eta_hat"][-1]
-    eta = np.asarray(runs["paper001", "smc"].metadata["controller_parameters"]["eta"], dtype=float)
-    return float(np.max(eta_hat / eta))
-
-
-def _direction_mismatch(scenario: str) -> Callable[[Runs], float]:
-    """Number of joints whose final direction estimate differs from the true wiring."""
+def estimate_growth(run: Run, signal: str) -> Measure:
+    """Smallest final / initial ratio of an adaptive estimate's components."""
     def measure(runs: Runs) -> float:
-        result = runs[scenario, "direction_asmc"]
-        truth = next(e["signs"] for e in result.metadata["plant_effects"] if e["type"] == "Wiring")
-        return float(np.sum(result.signals["b_hat"][-1] != np.asarray(truth)))
+        values = _result(runs, run).signals[signal]
+        return float(np.min(values[-1] / values[0]))
 
     return measure
 
 
-def _sign_flip(scenario: str) -> Callable[[Runs], float]:
+def late_growth(run: Run, signal: str, start: float) -> Measure:
+    """Largest share of an estimate's total change made after ``start`` [s] (0: settled, 1: all of it late)."""
+    def measure(runs: Runs) -> float:
+        result = _result(runs, run)
+        values = result.signals[signal]
+        late = values[-1] - values[np.searchsorted(result.t, start)]
+        return float(np.max(late / np.maximum(values[-1] - values[0], 1e-12)))
+
+    return measure
+
+
+def gain_over_fixed(run: Run, fixed: Run, start: float = 0.0) -> Measure:
+    """Largest ratio of the ASMC gain eta_hat after ``start`` [s] to the SMC's fixed eta."""
+    def measure(runs: Runs) -> float:
+        result = _result(runs, run)
+        eta = np.asarray(_result(runs, fixed).metadata["controller_parameters"]["eta"], dtype=float)
+        return float(np.max(result.signals["eta_hat"][result.t >= start].max(axis=0) / eta))
+
+    return measure
+
+
+def wiring_signs(result: SimulationResult) -> np.ndarray:
+    """The plant's true wiring ``B`` (all +1 without a wiring effect)."""
+    for effect in result.metadata["plant_effects"]:
+        if effect["type"] == "Wiring":
+            return np.asarray(effect["signs"], dtype=float)
+    return np.ones(result.tau_cmd.shape[1])
+
+
+def direction_estimate(result: SimulationResult) -> np.ndarray:
+    """The controller's final estimate of sign(B_ii), from its logged ``direction`` or sign(N) (Nussbaum).
+
+    ``b_hat`` is the name ``direction_asmc`` logs its estimate under before the glossary's rename.
+    """
+    for name in ("direction", "b_hat", "N"):
+        if name in result.signals:
+            return np.sign(result.signals[name][-1])
+    raise KeyError(f"{result.metadata.get('controller_label')}: no direction estimate logged")
+
+
+def direction_mismatch(run: Run) -> Measure:
+    """Joints whose final direction estimate differs from the true wiring (all of them when it diverged)."""
+    def measure(runs: Runs) -> float:
+        result = _result(runs, run)
+        truth = wiring_signs(result)
+        if not result.success:
+            return float(truth.size)
+        return float(np.sum(direction_estimate(result) != truth))
+
+    return measure
+
+
+def sign_correlation(healthy: Run, miswired: Run) -> Measure:
     """Largest correlation, over the miswired joints, of tau_cmd with the healthy run's (second half)."""
     def measure(runs: Runs) -> float:
-        healthy, miswired = runs["paper001", "direction_asmc"], runs[scenario, "direction_asmc"]
-        truth = next(e["signs"] for e in miswired.metadata["plant_effects"] if e["type"] == "Wiring")
-        window = healthy.window(healthy.metadata["duration"] / 2, np.inf)
-        correlations = [np.corrcoef(healthy.tau_cmd[window, j], miswired.tau_cmd[window, j])[0, 1]
-                        for j, b in enumerate(truth) if b < 0]
-        return float(np.max(correlations))
+        a, b = _result(runs, healthy), _result(runs, miswired)
+        if not (a.success and b.success):
+            return float("nan")
+        window = a.window(a.metadata["duration"] / 2, np.inf)
+        truth = wiring_signs(b)
+        return float(max(np.corrcoef(a.tau_cmd[window, j], b.tau_cmd[window, j])[0, 1]
+                         for j in np.flatnonzero(truth < 0)))
 
     return measure
+
+
+def torque_difference(run: Run, other: Run) -> Measure:
+    """Largest |tau_cmd| difference [N m] between two runs of the same case (inf when either diverged)."""
+    def measure(runs: Runs) -> float:
+        a, b = _result(runs, run), _result(runs, other)
+        if not (a.success and b.success) or a.tau_cmd.shape != b.tau_cmd.shape:
+            return float("inf")
+        return float(np.abs(a.tau_cmd - b.tau_cmd).max())
+
+    return measure
+
+
+def lost_tracking(run: Run, level: float) -> Callable[[Runs], str]:
+    """A sentence: the intervals in which max |e_i| exceeded ``level`` [rad], and the peak."""
+    def observe(runs: Runs) -> str:
+        result = _result(runs, run)
+        above = np.abs(result.error).max(axis=1) > level
+        after_start = np.flatnonzero(~above)
+        if not after_start.size:
+            return f"{run.label}: max |e| above {level:g} rad throughout"
+        first = after_start[0]
+        edges = np.flatnonzero(np.diff(above[first:].astype(int))) + first + 1
+        spans = [(result.t[i], result.t[j - 1] if j < result.t.size else result.t[-1])
+                 for i, j in zip(edges[::2], [*edges[1::2], result.t.size], strict=False)]
+        peak = first + int(np.argmax(np.abs(result.error[first:]).max(axis=1)))
+        text = ", ".join(f"{a:.2f}-{b:.2f} s" for a, b in spans) or "never"
+        return (f"{run.label}: max |e| first below {level:g} rad at {result.t[first]:.2f} s; above it again "
+                f"{text}; peak {np.abs(result.error[peak]).max():.3g} rad at {result.t[peak]:.2f} s")
+
+    return observe
+
+
+# ------------------------------------------------------------------------------------------ paper 000
+def _check(text: str, runs: Iterable[Run], measure: Measure, compare: str, threshold: float, unit: str = "",
+           other_mode: Check | None = None) -> Check:
+    return Check(text, tuple(runs), measure, compare, threshold, unit, other_mode)
+
+
+def _continuous(run: Run) -> Run:
+    return replace(run, mode=CONTINUOUS)
+
+
+P0 = {label: Run("paper000", label) for label in ("ntsmc1", "ntsmc2", "antsmc")}
+P0F = {label: Run("paper000_faults", label) for label in ("ntsmc1", "ntsmc2", "antsmc")}
+FENG = Run("feng2002", "ntsmc1")
+CONVERGED = 0.02
+"""Tracking [rad]: every |e_i| below it (our threshold for the papers' "converge" and "track") [C]."""
+ABOUT_2_S = 2.5
+"""The latest convergence time [s] we accept as the paper's "within about 2 s" [C]."""
+LOST = 0.1
+"""Lost tracking [rad]: max |e_i| above it (five times :data:`CONVERGED`) [C]."""
+
+
+def _chatter_checks(run: Run, reference: Run, start: float, end: float, compare: str, threshold: float,
+                    combine: str) -> tuple[Check, ...]:
+    checks = []
+    for name in CHATTER_MEASURES:
+        text = f"{run.label} / {reference.label} {name} over {start:g}-{end:g} s ({combine} over joints)"
+        other_runs = (_continuous(run), _continuous(reference))
+        other = _check(text, other_runs, chatter_ratio(name, *other_runs, start, end, combine), compare, threshold,
+                       "x")
+        checks.append(_check(text, (run, reference), chatter_ratio(name, run, reference, start, end, combine),
+                             compare, threshold, "x", other))
+    return tuple(checks)
+
+
+SMOOTH = 3.0
+"""Smooth torque: a chattering measure at most this many times the continuous-mode run's [C]."""
+
+
+def _smooth_checks(run: Run, start: float, end: float) -> tuple[Check, ...]:
+    where = "with faults" if "faults" in run.scenario else "fault-free"
+    return tuple(_check(f"{run.label} ({where}) {name} over {start:g}-{end:g} s, sampled / continuous (worst joint)",
+                        (run, _continuous(run)), chatter_ratio(name, run, _continuous(run), start, end, "max"), "<=",
+                        SMOOTH, "x") for name in CHATTER_MEASURES)
+
+
+def _converges(run: Run) -> Check:
+    return _check(f"{run.label}: first time every |e_i| < {CONVERGED:g} rad", (run,),
+                  convergence_time(run, CONVERGED), "<=", ABOUT_2_S, "s")
 
 
 PAPER000 = (
-    Claim("000", "Feng's NTSMC converges in finite time on his benchmark",
-          "NTSMC (1, 2, 3): |e| settles below 0.01 rad within 3 s", (("feng2002", "ntsmc1"),), _settling,
-          lambda x: x <= 3.0, "s"),
-    Claim("000", "ANTSMC tracks, converging within about 2 s", "ANTSMC max |e| over 2-20 s <= 0.02 rad",
-          (("paper000", "antsmc"),), _max_error("paper000", "antsmc", 2.0, 20.0), lambda x: x <= 0.02, "rad"),
-    Claim("000", "NTSMC1 (bound too low) loses tracking in about 2.5-5.8 s",
-          "NTSMC1 max |e| over 2.5-5.8 s >= 10x ANTSMC's", (("paper000", "ntsmc1"), ("paper000", "antsmc")),
-          _ratio(_max_error("paper000", "ntsmc1", 2.5, 5.8), _max_error("paper000", "antsmc", 2.5, 5.8)),
-          lambda x: x >= 10.0, "x"),
-    Claim("000", "NTSMC2 (bound high) chatters in the first 1.5 s",
-          "NTSMC2 torque total variation over 0-1.5 s >= 3x ANTSMC's (every joint)",
-          (("paper000", "ntsmc2"), ("paper000", "antsmc")), _tv_ratio("paper000", "ntsmc2", "antsmc", 0.0, 1.5),
-          lambda x: x >= 3.0, "x"),
-    Claim("000", "NTSMC2 saturates in the first 1.5 s", "NTSMC2 time at the 50 N m limit over 0-1.5 s > 0",
-          (("paper000", "ntsmc2"),), _saturation, lambda x: x > 0.0, "s"),
-    Claim("000", "ANTSMC's estimates start low and rise", "every b_hat ends above its initial value",
-          (("paper000", "antsmc"),), _estimate_rise, lambda x: x > 0.0, ""),
-    Claim("000", "After the faults at 10 s, ANTSMC recovers tracking", "ANTSMC max |e| over 12-20 s <= 0.05 rad",
-          (("paper000_faults", "antsmc"),), _max_error("paper000_faults", "antsmc", 12.0, 20.0),
-          lambda x: x <= 0.05, "rad"),
-    Claim("000", "After the faults at 10 s, NTSMC2 recovers tracking", "NTSMC2 max |e| over 12-20 s <= 0.05 rad",
-          (("paper000_faults", "ntsmc2"),), _max_error("paper000_faults", "ntsmc2", 12.0, 20.0),
-          lambda x: x <= 0.05, "rad"),
-    Claim("000", "After the faults, NTSMC1 keeps an error", "NTSMC1 max |e| over 12-20 s >= 10x ANTSMC's",
-          (("paper000_faults", "ntsmc1"), ("paper000_faults", "antsmc")),
-          _ratio(_max_error("paper000_faults", "ntsmc1", 12.0, 20.0),
-                 _max_error("paper000_faults", "antsmc", 12.0, 20.0)), lambda x: x >= 10.0, "x"),
+    Claim("000.feng", "000", "Feng's NTSMC converges in finite time on his benchmark (Feng, Yu & Man 2002)",
+          (_check("NTSMC (1, 2, 3): settling time below 0.01 rad", (FENG,),
+                  lambda runs: float(np.max(metrics.settling_time(runs[FENG], 0.01))), "<=", 3.0, "s"),),
+          REPRODUCED),
+    Claim("000.all_converge", "000", "All three controllers converge within about 2 s",
+          tuple(_converges(P0[label]) for label in ("ntsmc1", "ntsmc2", "antsmc")), PARTLY),
+    Claim("000.antsmc_tracks", "000", "ANTSMC tracks after converging",
+          (_check("ANTSMC max |e| over 2-20 s", (P0["antsmc"],), worst_error(P0["antsmc"], 2.0, 20.0), "<=",
+                  CONVERGED, "rad"),), REPRODUCED),
+    Claim("000.ntsmc1_window", "000", "NTSMC1 (bound too low) converges, then loses tracking in about 2.5-5.8 s",
+          (_converges(P0["ntsmc1"]),
+           _check("NTSMC1 / ANTSMC max |e| over 2.5-5.8 s", (P0["ntsmc1"], P0["antsmc"]),
+                  ratio(worst_error(P0["ntsmc1"], 2.5, 5.8), worst_error(P0["antsmc"], 2.5, 5.8)), ">=", 10.0, "x"),
+           _check("NTSMC1 max |e| over 6.5-10 s (tracking regained after the window)", (P0["ntsmc1"],),
+                  worst_error(P0["ntsmc1"], 6.5, 10.0), "<=", LOST, "rad")),
+          PARTLY, observe=lost_tracking(P0["ntsmc1"], LOST)),
+    Claim("000.ntsmc2_chatters", "000", "NTSMC2 (bound high) chatters in the first 1.5 s",
+          _chatter_checks(P0["ntsmc2"], P0["antsmc"], 0.0, 1.5, ">=", 3.0, "min"), REPRODUCED,
+          note="the other mode: continuous, the controller evaluated in every RK4 stage (docs/simulation.md)"),
+    Claim("000.ntsmc2_saturates", "000", "NTSMC2 saturates in the first 1.5 s",
+          (_check("NTSMC2 time at the 50 N m limit over 0-1.5 s (shortest joint)", (P0["ntsmc2"],),
+                  saturated_time(P0["ntsmc2"], 0.0, 1.5), ">=", 0.15, "s"),), REPRODUCED,
+          note="threshold: 10 % of the window on every joint [C]"),
+    Claim("000.antsmc_smooth", "000", "ANTSMC's torque is smooth over 1-20 s (with and without the faults)",
+          _smooth_checks(P0["antsmc"], 1.0, 10.0) + _smooth_checks(P0F["antsmc"], 10.0, 20.0), NOT_REPRODUCED,
+          note=f"smooth: at most {SMOOTH:g} x the chattering of the same law evaluated continuously, i.e. without "
+               "the sampling artefact [C]"),
+    Claim("000.estimates", "000", "ANTSMC's estimates start low and rise, levelling off",
+          (_check("smallest final / initial b_hat", (P0["antsmc"],), estimate_growth(P0["antsmc"], "b_hat"),
+                  ">=", 5.0, "x"),
+           _check("largest share of the rise made in 10-20 s", (P0["antsmc"],),
+                  late_growth(P0["antsmc"], "b_hat", 10.0), "<=", 0.05)), REPRODUCED),
+    Claim("000.faults_antsmc", "000", "After the faults at 10 s, ANTSMC recovers tracking",
+          (_check("ANTSMC max |e| over 12-20 s with faults", (P0F["antsmc"],), worst_error(P0F["antsmc"], 12.0, 20.0),
+                  "<=", 0.05, "rad"),), REPRODUCED),
+    Claim("000.faults_ntsmc2", "000", "After the faults at 10 s, NTSMC2 recovers tracking",
+          (_check("NTSMC2 max |e| over 12-20 s with faults", (P0F["ntsmc2"],), worst_error(P0F["ntsmc2"], 12.0, 20.0),
+                  "<=", 0.05, "rad"),), REPRODUCED),
+    Claim("000.faults_ntsmc1", "000", "After the faults, NTSMC1 keeps an error",
+          (_check("NTSMC1 / ANTSMC max |e| over 12-20 s with faults", (P0F["ntsmc1"], P0F["antsmc"]),
+                  ratio(worst_error(P0F["ntsmc1"], 12.0, 20.0), worst_error(P0F["antsmc"], 12.0, 20.0)), ">=", 10.0,
+                  "x"),
+           _check("NTSMC1 max |e| over 12-20 s, with / without the faults", (P0F["ntsmc1"], P0["ntsmc1"]),
+                  ratio(worst_error(P0F["ntsmc1"], 12.0, 20.0), worst_error(P0["ntsmc1"], 12.0, 20.0)), ">=", 2.0,
+                  "x")), REPRODUCED),
 )
 
-_MISWIRED = (("paper001_joint1", "actuator 1"), ("paper001_joints12", "actuators 1, 2"),
-             ("paper001_all", "all three actuators"))
+# ------------------------------------------------------------------------------------------ paper 001
+P1 = {label: Run("paper001", label) for label in ("smc", "asmc", "nussbaum_asmc", "nussbaum_robust",
+                                                  "direction_asmc")}
+BANDED_ASMC = Run("paper001", "asmc", overrides=(("band_period", 1e-3),))
+"""The ASMC with our sampling-aware band (docs/paper001.md), the law both robust variants reduce to with B = I."""
+ASMC_30S = Run("paper001", "asmc", duration=30.0)
+MISWIRED = (("paper001_joint1", "actuator 1"), ("paper001_joints12", "actuators 1, 2"),
+            ("paper001_all", "all three actuators"))
+TRACKS = 0.01
+"""Tracking [rad]: RMS |e_i| over the second half below it, every joint [C]."""
 
+
+def _tracks(run: Run, who: str) -> Check:
+    return _check(f"{who}: RMS |e| over the second half (worst joint)", (run,), rms_second_half(run), "<=", TRACKS,
+                  "rad")
+
+
+def _completes(run: Run) -> Check:
+    return _check(f"{run.label}: time of divergence", (run,), diverged_at(run), "==", float("inf"), "s")
+
+
+def _miswired_claims(scenario: str, text: str) -> tuple[Claim, ...]:
+    nussbaum, ours, asmc = Run(scenario, "nussbaum_asmc"), Run(scenario, "direction_asmc"), Run(scenario, "asmc")
+    name = scenario.removeprefix("paper001_")
+    return (
+        Claim(f"001.{name}.proposed", "001", f"With {text} miswired, the proposed Nussbaum-ASMC tracks, N turns to -1 "
+              "on exactly the miswired joints and their control signal has the opposite sign (paper mode)",
+              (_completes(nussbaum),
+               _check("joints whose final sign N differs from B", (nussbaum,), direction_mismatch(nussbaum), "==", 0,
+                      "joints"),
+               _check("correlation of tau_cmd with the healthy run's (second half, miswired joints)",
+                      (P1["nussbaum_asmc"], nussbaum), sign_correlation(P1["nussbaum_asmc"], nussbaum), "<", 0.0)),
+              NOT_REPRODUCED),
+        Claim(f"001.{name}.asmc_fails", "001", f"Plain ASMC loses tracking with {text} miswired",
+              (_check("ASMC: time of divergence", (asmc,), diverged_at(asmc), "<", 10.0, "s"),), REPRODUCED),
+        Claim(f"001.{name}.ours", "001", f"With {text} miswired, the direction-estimating ASMC tracks and its "
+              "estimate turns to -1 on exactly the miswired joints",
+              (_tracks(ours, "direction_asmc"),
+               _check("joints whose final estimate differs from B", (ours,), direction_mismatch(ours), "==", 0,
+                      "joints"),
+               _check("correlation of tau_cmd with the healthy run's (second half, miswired joints)",
+                      (P1["direction_asmc"], ours), sign_correlation(P1["direction_asmc"], ours), "<", 0.0)),
+              REPRODUCED, source="ours",
+              note="the opposite torque follows from the estimate by construction (u = diag(b) u0)"),
+    )
+
+
+UR5 = Run("paper001_ur5", "direction_asmc")
 PAPER001 = (
-    Claim("001", "With B = I, SMC tracks", "SMC RMS |e| over the second half <= 0.01 rad (every joint)",
-          (("paper001", "smc"),), _rms_second_half("paper001", "smc"), lambda x: x <= 0.01, "rad"),
-    Claim("001", "With B = I, ASMC tracks", "ASMC RMS |e| over the second half <= 0.01 rad (every joint)",
-          (("paper001", "asmc"),), _rms_second_half("paper001", "asmc"), lambda x: x <= 0.01, "rad"),
-    Claim("001", "ASMC chatters much less than SMC", "ASMC torque total variation <= 1/3 of SMC's (every joint)",
-          (("paper001", "smc"), ("paper001", "asmc")), _asmc_over_smc_tv, lambda x: x <= 1 / 3, "x"),
-    Claim("001", "The adaptive gain stays below the SMC's fixed gain", "ASMC final eta_hat / SMC eta < 1",
-          (("paper001", "smc"), ("paper001", "asmc")), _eta_ratio, lambda x: x < 1.0, "x"),
-    Claim("001", "With B = I the proposed Nussbaum-ASMC tracks (paper mode, 1 kHz)",
-          "runs 10 s without diverging (value: time of divergence)", (("paper001", "nussbaum_asmc"),),
-          _diverged_at("paper001", "nussbaum_asmc"), lambda x: x == np.inf, "s",
-          expected=False),
-    *(claim for scenario, text in _MISWIRED for claim in (
-        Claim("001", f"With {text} miswired the proposed controller tracks (paper mode)",
-              "runs 10 s without diverging (value: time of divergence)", ((scenario, "nussbaum_asmc"),),
-              _diverged_at(scenario, "nussbaum_asmc"), lambda x: x == np.inf, "s", expected=False),
-        Claim("001", f"With {text} miswired, the direction-estimating ASMC (ours) tracks",
-              "RMS |e| over the second half <= 0.01 rad", ((scenario, "direction_asmc"),),
-              _rms_second_half(scenario, "direction_asmc"), lambda x: x <= 0.01, "rad"),
-        Claim("001", f"The direction estimate turns to -1 on exactly the miswired joints ({text})",
-              "joints whose final estimate differs from B", ((scenario, "direction_asmc"),),
-              _direction_mismatch(scenario), lambda x: x == 0, "joints"),
-        Claim("001", f"The control signal of a miswired joint has the opposite sign ({text})",
-              "correlation of tau_cmd with the healthy run's < 0 (second half, miswired joints)",
-              (("paper001", "direction_asmc"), (scenario, "direction_asmc")), _sign_flip(scenario),
-              lambda x: x < 0.0, ""),
-        Claim("001", f"Plain ASMC loses tracking with {text} miswired", "ASMC diverges within 10 s "
-              "(value: time of divergence)", ((scenario, "asmc"),), _diverged_at(scenario, "asmc"),
-              lambda x: x < 10.0, "s"),
-    )),
-    Claim("001", "Our extension: UR5 with joints 1 and 3 miswired, the direction-estimating ASMC tracks",
-          "RMS |e| over the second half <= 0.01 rad", (("paper001_ur5", "direction_asmc"),),
-          _rms_second_half("paper001_ur5", "direction_asmc"), lambda x: x <= 0.01, "rad"),
-    Claim("001", "Our extension: UR5 direction estimates end at -1 on exactly joints 1 and 3",
-          "joints whose final estimate differs from B", (("paper001_ur5", "direction_asmc"),),
-          _direction_mismatch("paper001_ur5"), lambda x: x == 0, "joints"),
+    Claim("001.smc", "001", "With B = I, SMC tracks", (_tracks(P1["smc"], "SMC"),), REPRODUCED),
+    Claim("001.asmc", "001", "With B = I, ASMC tracks", (_tracks(P1["asmc"], "ASMC"),), REPRODUCED),
+    Claim("001.asmc_chatters_less", "001", "ASMC chatters much less than SMC",
+          _chatter_checks(P1["asmc"], P1["smc"], 5.0, 10.0, "<=", 1 / 3, "max"), REPRODUCED,
+          note="the other mode: continuous at 50 us (docs/simulation.md)"),
+    Claim("001.asmc_gain", "001", "The adaptive gain stays below the SMC's fixed gain",
+          (_check("ASMC max eta_hat / SMC eta over the paper's 10 s", (P1["asmc"], P1["smc"]),
+                  gain_over_fixed(P1["asmc"], P1["smc"]), "<", 1.0, "x"),
+           _check("the same over 20-30 s of a 30 s run (where a settled gain would stay)", (ASMC_30S, P1["smc"]),
+                  gain_over_fixed(ASMC_30S, P1["smc"], 20.0), "<", 1.0, "x")), PARTLY,
+          note="the gain is still rising at 10 s; our sampling-aware band keeps it below 4 N m (docs/paper001.md)"),
+    Claim("001.proposed", "001", "With B = I the proposed Nussbaum-ASMC tracks (paper mode, 1 kHz)",
+          (_completes(P1["nussbaum_asmc"]), _tracks(P1["nussbaum_asmc"], "nussbaum_asmc")), NOT_REPRODUCED),
+    Claim("001.reduce_to_banded", "001", "With B = I, nussbaum_robust and direction_asmc are the ASMC with the "
+          "sampling-aware band: their edge over `asmc` comes from the band, not from their direction logic",
+          tuple(_check(f"{label}: max |tau_cmd - banded ASMC's tau_cmd|", (P1[label], BANDED_ASMC),
+                       torque_difference(P1[label], BANDED_ASMC), "<=", 1e-9, "N m")
+                for label in ("nussbaum_robust", "direction_asmc")), REPRODUCED, source="ours"),
+    *(claim for scenario, text in MISWIRED for claim in _miswired_claims(scenario, text)),
+    Claim("001.ur5", "001", "Our extension: UR5 with joints 1 and 3 miswired, the direction-estimating ASMC tracks "
+          "and its estimates end at -1 on exactly joints 1 and 3",
+          (_tracks(UR5, "direction_asmc"),
+           _check("joints whose final estimate differs from B", (UR5,), direction_mismatch(UR5), "==", 0, "joints")),
+          REPRODUCED, source="ours"),
 )
 
 CLAIMS = PAPER000 + PAPER001
 """Every claim, paper 000's first."""
+BY_KEY = {claim.key: claim for claim in CLAIMS}
 
 
-def needed_runs(claims: tuple[Claim, ...] = CLAIMS) -> dict[str, list[str]]:
-    """Scenario -> controller labels the claims need, in first-use order."""
-    needed: dict[str, list[str]] = {}
+def needed_runs(claims: Iterable[Claim] = CLAIMS) -> list[Run]:
+    """Every run the claims need, in first-use order."""
+    needed: list[Run] = []
     for claim in claims:
-        for scenario, label in claim.runs:
-            labels = needed.setdefault(scenario, [])
-            if label not in labels:
-                labels.append(label)
+        needed.extend(run for run in claim.runs if run not in needed)
     return needed
+
+
+def simulate_runs(runs: Iterable[Run], known: Mapping[Run, SimulationResult] | None = None
+                  ) -> dict[Run, SimulationResult]:
+    """Results of ``runs``, simulating those not in ``known``."""
+    results = dict(known or {})
+    for run in runs:
+        if run not in results:
+            results[run] = run.simulate()
+    return results
+
+
+def headline(verdicts: Iterable[Verdict]) -> str:
+    """The report's first line: the outcome counts of the papers' claims, then of ours, then the tests' agreement."""
+    verdicts = list(verdicts)
+    parts = []
+    for source, title in (("paper", "The papers' claims"), ("ours", "Our extensions")):
+        chosen = [v for v in verdicts if v.claim.source == source]
+        counts = ", ".join(f"{sum(v.outcome == o for v in chosen)} {o}" for o in OUTCOMES)
+        parts.append(f"{title}: {counts} (of {len(chosen)}).")
+    agree = sum(v.as_expected for v in verdicts)
+    parts.append(f"{agree} of {len(verdicts)} outcomes are the ones the tests pin.")
+    return "**" + " ".join(parts) + "**"
+
+
+__all__ = ["BY_KEY", "CHATTER_MEASURES", "CLAIMS", "OUTCOMES", "PAPER000", "PAPER001", "Check", "Claim", "Run",
+           "Verdict", "headline", "needed_runs", "simulate_runs"]
