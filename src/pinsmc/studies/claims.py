@@ -61,11 +61,11 @@ class Run:
         return make_case(scenario, self.label, mode=self.mode, dt=dt, duration=self.duration,
                          **dict(self.overrides))
 
-    def simulate(self) -> SimulationResult:
-        """Simulate (continuous runs are logged every millisecond at most)."""
+    def simulate(self, progress: Callable[[float], None] | None = None) -> SimulationResult:
+        """Simulate (continuous runs are logged every millisecond at most); ``progress`` as in :func:`simulate`."""
         case = self.case()
         every = max(1, round(1e-3 / case.dt)) if self.mode == CONTINUOUS else 1
-        result = case.run(log_every=every)
+        result = case.run(log_every=every, progress=progress)
         result.metadata["scenario"], result.metadata["controller_label"] = self.scenario, self.label
         return result
 
@@ -113,6 +113,11 @@ class Claim:
     """A sentence describing what the runs show (e.g. when tracking was lost), for the report."""
 
     @property
+    def judged_runs(self) -> tuple[Run, ...]:
+        """The runs the verdict depends on (the other mode's left out)."""
+        return tuple(dict.fromkeys(run for check in self.checks for run in check.runs))
+
+    @property
     def runs(self) -> tuple[Run, ...]:
         """Every run the checks need (the other mode's included), in first-use order."""
         needed: list[Run] = []
@@ -124,9 +129,11 @@ class Claim:
         return tuple(needed)
 
     def evaluate(self, runs: Runs) -> Verdict:
-        """Measure and judge every check on ``runs``."""
+        """Measure and judge every check on ``runs`` (the other mode's numbers only where its runs are given)."""
         values = tuple(_safe(check.measure, runs) for check in self.checks)
-        others = tuple(_safe(c.other_mode.measure, runs) if c.other_mode is not None else None for c in self.checks)
+        others = tuple(_safe(c.other_mode.measure, runs)
+                       if c.other_mode is not None and all(r in runs for r in c.other_mode.runs) else None
+                       for c in self.checks)
         return Verdict(self, values, tuple(c.holds(v) for c, v in zip(self.checks, values, strict=True)), others,
                        self.observe(runs) if self.observe is not None else "")
 

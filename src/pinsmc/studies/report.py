@@ -14,16 +14,19 @@ from pinsmc.artifacts import write_json, write_scenario_results
 from pinsmc.io import atomic_write
 from pinsmc.scenarios import load_scenario
 from pinsmc.simulation import SimulationResult
-from pinsmc.studies.claims import CLAIMS, Verdict, needed_runs
+from pinsmc.studies.claims import CLAIMS, REPRODUCED, Run, Runs, Verdict, headline, needed_runs
 
 PAPERS = {
     "000": ("Adaptive nonsingular terminal sliding mode control for robot manipulator with parameter uncertainty "
-            "and actuator faults (ANTSMC vs the NTSMC of Feng, Yu & Man 2002), two-link arm",
-            ("feng2002", "paper000", "paper000_faults")),
-    "001": ("Adaptive sliding mode control for a robotic manipulator with unknown friction and unknown control "
-            "direction (Nussbaum-ASMC vs SMC and ASMC), 3-DOF arm",
+            "and actuator faults (Mathematical Problems in Engineering, 2021): ANTSMC vs the NTSMC of Feng, Yu & Man "
+            "(Automatica, 2002), two-link arm", ("feng2002", "paper000", "paper000_faults")),
+    "001": ("Han, Tran & Tran, Adaptive sliding mode control for a robotic manipulator with unknown friction and "
+            "unknown control direction (Applied Sciences, 2021): Nussbaum-ASMC vs SMC and ASMC, 3-DOF arm",
             ("paper001", "paper001_joint1", "paper001_joints12", "paper001_all", "paper001_ur5")),
 }
+"""Paper -> (title line, scenarios the report runs and tabulates)."""
+SECTIONS: dict[str, tuple[Callable[[Runs, Path], list[str]], ...]] = {"000": (), "001": ()}
+"""Paper -> extra report sections, each ``section(runs, out)`` giving markdown lines (after the claims)."""
 
 
 @dataclass(frozen=True)
@@ -32,12 +35,12 @@ class ReportOutcome:
 
     path: Path
     verdicts: tuple[Verdict, ...]
-    results: Mapping[tuple[str, str], SimulationResult]
+    results: Runs
 
     @property
     def all_claims_hold(self) -> bool:
-        """True when every verdict is the one the controller tests assert."""
-        return all(v.as_tested for v in self.verdicts)
+        """True when every outcome is the one the tests pin."""
+        return all(v.as_expected for v in self.verdicts)
 
 
 Progress = Callable[[str], Callable[[str], Callable[[float], None]]]
@@ -45,32 +48,43 @@ Progress = Callable[[str], Callable[[str], Callable[[float], None]]]
 
 
 def run_scenarios(names: tuple[str, ...], out: Path, progress: Progress | None = None, html: bool = False
-                  ) -> tuple[dict[tuple[str, str], SimulationResult], dict[str, dict[str, Any]]]:
+                  ) -> tuple[dict[Run, SimulationResult], dict[str, dict[str, Any]]]:
     """Run every controller of each scenario, writing its files under ``out`` as ``pinsmc run`` does."""
     runs, tables = {}, {}
     for name in names:
         scenario = load_scenario(name)
         results = scenario.run(progress=progress(name) if progress else None)
         tables[name] = write_scenario_results(scenario, results, out, html_fps=30.0 if html else None)
-        runs.update({(name, label): result for label, result in results.items()})
+        runs.update({Run(name, label): result for label, result in results.items()})
     return runs, tables
 
 
 def write_report(out: Path, html: bool = False, progress: Progress | None = None) -> ReportOutcome:
-    """Run both papers' scenarios, judge every claim and write ``out/report.md`` (and ``claims.json``)."""
+    """Run both papers' scenarios and the claims' extra runs, judge every claim, write ``out/report.md``.
+
+    Also writes ``out/claims.json`` (every check's number) and each scenario's files.
+    """
     names = tuple(n for _, scenarios in PAPERS.values() for n in scenarios)
-    missing = set(needed_runs()) - set(names)
-    if missing:
-        raise RuntimeError(f"claims need scenarios the report does not run: {sorted(missing)}")
     runs, tables = run_scenarios(names, out, progress, html)
+    for run in needed_runs():
+        if run not in runs:
+            callback = progress(f"{run.scenario} ({run.mode})")(run.label) if progress else None
+            runs[run] = run.simulate(progress=callback)
     out.mkdir(parents=True, exist_ok=True)
     verdicts = tuple(claim.evaluate(runs) for claim in CLAIMS)
-    write_json(out / "claims.json", [{"paper": v.claim.paper, "claim": v.claim.statement, "check": v.claim.check,
-                                      "measured": _json_number(v.value), "unit": v.claim.unit, "held": v.held,
-                                      "as_tested": v.as_tested} for v in verdicts])
-    text = _markdown(tables, verdicts, html, out)
+    write_json(out / "claims.json", [_claim_json(v) for v in verdicts])
+    text = _markdown(tables, verdicts, runs, html, out)
     path = atomic_write(out / "report.md", lambda stream: stream.write(text.encode()))
     return ReportOutcome(path, verdicts, runs)
+
+
+def _claim_json(v: Verdict) -> dict[str, Any]:
+    checks = [{"check": c.text, "measured": _json_number(value), "condition": c.condition, "held": held,
+               "other_mode": None if other is None else _json_number(other)}
+              for c, value, held, other in zip(v.claim.checks, v.values, v.held, v.other_values, strict=True)]
+    return {"key": v.claim.key, "paper": v.claim.paper, "source": v.claim.source, "claim": v.claim.statement,
+            "outcome": v.outcome, "expected": v.claim.expected, "as_expected": v.as_expected, "checks": checks,
+            "note": v.claim.note, "observed": v.observed}
 
 
 def _escape(text: str) -> str:
@@ -81,9 +95,13 @@ def _json_number(value: float) -> float | str:
     return value if np.isfinite(value) else str(value)
 
 
-def _format(value: float, unit: str) -> str:
+def _format(value: float | None, unit: str) -> str:
+    if value is None:
+        return ""
+    if np.isnan(value):
+        return "n/a (diverged)"
     if not np.isfinite(value):
-        return "never (completed)" if unit == "s" else "inf"
+        return "never (completed)" if unit == "s" else "inf (diverged)"
     return f"{value:.4g} {unit}".strip()
 
 
@@ -91,33 +109,58 @@ def _cell(values: Any, fmt: str) -> str:
     return " / ".join(format(v, fmt) for v in values) if isinstance(values, list) else str(values)
 
 
-def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, ...], html: bool,
+def _claims_table(verdicts: list[Verdict]) -> list[str]:
+    lines = ["| claim | verdict | check | measured (sampled) | needed | check holds | continuous mode |",
+             "|---|---|---|---|---|---|---|"]
+    for v in verdicts:
+        verdict = v.outcome if v.outcome == REPRODUCED else f"**{v.outcome}**"
+        if not v.as_expected:
+            verdict += f" (the tests expect {v.claim.expected})"
+        for i, (check, value, held, other) in enumerate(zip(v.claim.checks, v.values, v.held, v.other_values,
+                                                            strict=True)):
+            first = i == 0
+            other_text = ""
+            if check.other_mode is not None and other is not None:
+                other_text = f"{_format(other, check.unit)} ({'holds' if check.holds(other) else 'fails'})"
+            lines.append(f"| {_escape(v.claim.statement) if first else ''} | {verdict if first else ''} | "
+                         f"{_escape(check.text)} | {_format(value, check.unit)} | {_escape(check.condition)} | "
+                         f"{'yes' if held else '**no**'} | {other_text} |")
+    lines.append("")
+    for v in verdicts:
+        for text in (v.observed, v.claim.note):
+            if text:
+                lines.append(f"- *{v.claim.statement}*: {text}.")
+    return [*lines, ""]
+
+
+def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, ...], runs: Runs, html: bool,
               out: Path) -> str:
-    lines = ["# pinsmc: the two papers reproduced", "",
+    lines = ["# pinsmc: the two papers reproduced", "", headline(verdicts), "",
              f"Written by `pinsmc report` (`make run`) on {datetime.date.today().isoformat()}. Every number below "
-             "was measured by this run; the thresholds are those the test suite asserts "
-             "(`tests/test_paper000.py`, `tests/test_paper001.py`). Mathematics and every choice of ours: "
-             "`docs/paper000.md`, `docs/paper001.md`, the scenario files in `src/pinsmc/studies/data/`.", ""]
-    agree = sum(v.as_tested for v in verdicts)
-    lines += [f"**{agree} of {len(verdicts)} claim checks agree with the tests.**", ""]
+             "was measured by this run. A claim is *reproduced* when every check holds, *partly reproduced* when "
+             "some do, *not reproduced* when none does. Checks are judged in the papers' setting (the controller "
+             "sampled at the paper's step, zero-order hold); the continuous-mode column shows the same number with "
+             "the controller evaluated in every integrator stage, where it was measured. The thresholds are "
+             "defined once, in `pinsmc.studies.claims`, for this report and the tests. Mathematics and every choice "
+             "of ours: [docs/paper000.md](../docs/paper000.md), [docs/paper001.md](../docs/paper001.md); the "
+             "scenario files are in `src/pinsmc/studies/data/`.", ""]
     for paper, (title, scenarios) in PAPERS.items():
-        lines += [f"## Paper {paper}: {title}", "", "### Claims and what this run measured", "",
-                  "| paper's claim | our check | measured | verdict | as the tests assert |",
-                  "|---|---|---|---|---|"]
-        for v in (v for v in verdicts if v.claim.paper == paper):
-            verdict = "reproduced" if v.held else "**not reproduced**"
-            lines.append(f"| {_escape(v.claim.statement)} | {_escape(v.claim.check)} | "
-                         f"{_format(v.value, v.claim.unit)} | {verdict} | {'yes' if v.as_tested else '**no**'} |")
-        lines.append("")
+        chosen = [v for v in verdicts if v.claim.paper == paper]
+        lines += [f"## Paper {paper}: {title}", "", "### The paper's claims and what this run measured", "",
+                  *_claims_table([v for v in chosen if v.claim.source == "paper"])]
+        ours = [v for v in chosen if v.claim.source == "ours"]
+        if ours:
+            lines += ["### Our extensions (claims of ours, not the paper's)", "", *_claims_table(ours)]
+        for section in SECTIONS.get(paper, ()):
+            lines += section(runs, out)
         for name in scenarios:
             lines += _scenario_section(name, tables[name], html, out)
     lines += ["## Notes", "",
-              "- Torque total variation is summed sample to sample over the log (0.5 ms or 1 ms); a sampled "
-              "sliding-mode law alternates at the sampling rate, so these totals are larger than those of a "
-              "decimated log (EQUATIONS.md's ~1966 and ~261 for NTSMC2 and ANTSMC match every 10th and 2nd "
-              "sample); the ratios, which the claims use, are robust to that.",
-              "- `nussbaum_robust` and `direction_asmc` are our designs, deviations from paper 001 documented "
-              "in their docstrings; `nussbaum_asmc` is the paper's law literally.", ""]
+              "- Torque total variation is summed sample to sample over the log (0.5 ms or 1 ms). A sampled "
+              "sliding-mode law alternates at the sampling rate, so most of a sampled run's total is that "
+              "alternation; the continuous-mode column shows how much (docs/simulation.md).",
+              "- `nussbaum_robust` and `direction_asmc` are our designs, deviations from paper 001 "
+              "([docs/paper001.md](../docs/paper001.md)); `nussbaum_asmc` is the paper's law literally.", ""]
     return "\n".join(lines)
 
 
