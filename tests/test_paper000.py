@@ -1,8 +1,8 @@
-"""Paper 000 (ANTSMC vs NTSMC, Feng, Yu & Man 2002): the controllers' law and the paper's claims, in numbers.
+"""Paper 000 (ANTSMC vs NTSMC, Feng, Yu & Man 2002): the controllers' law and its runs, in numbers.
 
-Every 20 s run (0.5 ms, sampled, RK4 plant) is simulated once per session through the ``run`` fixture.
-Measured values (pinocchio 4.1, numpy 2.4) are recorded next to each assertion; an independent plain-numpy
-reimplementation (closed-form model, explicit Euler) agreed with them to about 1 %.
+The paper's claims are judged in tests/test_claims.py (pinsmc.studies.claims). Measured values (pinocchio
+4.1, numpy 2.4) are recorded next to each assertion; an independent plain-numpy reimplementation
+(closed-form model, explicit Euler) agreed with them to about 1 %.
 """
 
 from __future__ import annotations
@@ -23,28 +23,13 @@ from pinsmc.studies import feng_case, nominal_robot, paper000_case
 from pinsmc.studies.references import paper001_reference
 
 
-@pytest.fixture(scope="module")
-def run():
-    """``run(label, faults)``: the 20 s paper-000 result, simulated at most once per session."""
-    runs: dict[tuple[str, bool], pinsmc.SimulationResult] = {}
-
-    def get(label: str, faults: bool) -> pinsmc.SimulationResult:
-        if (label, faults) not in runs:
-            result = paper000_case(label, faults).run()
-            assert result.success, result.message
-            runs[label, faults] = result
-        return runs[label, faults]
-
-    return get
-
-
 def worst(values: np.ndarray) -> float:
     return float(np.max(values))
 
 
 # ------------------------------------------------------------------------------------------ the law
 def nominal_closed_form(q, v):
-    """EQUATIONS.md's closed form with the estimated masses (0.4, 1.2 kg): mass terms x 0.8, J exact."""
+    """The closed form (docs/paper000.md) with the estimated masses (0.4, 1.2 kg): mass terms x 0.8, J exact."""
     rotor = np.diag([5.0, 5.0])
     return (0.8 * (two_link_mass(q) - rotor) + rotor, 0.8 * two_link_coriolis_times_v(q, v),
             0.8 * two_link_gravity(q))
@@ -58,7 +43,7 @@ X = control_input([0.5, -0.4], [0.2, -0.1], [0.45, -0.45], [0.1, 0.3], [0.0, 0.1
 
 
 def reference_law(x, bound, p=5, q=3, beta=1.0, delta=1e-5):
-    """EQUATIONS.md's NTSMC (eqs. 5-8, squared smoothing) written out with numpy, independently."""
+    """The NTSMC of docs/paper000.md (eqs. 5-8, squared smoothing) written out with numpy, independently."""
     r = p / q
     e, de = x.q - x.q_ref, x.v - x.v_ref
     s = e + np.sign(de) * np.abs(de) ** r / beta
@@ -162,59 +147,25 @@ def test_ntsmc_bound_errors():
         NTSMC(nominal_robot(), bound=(1.0, -2.0, 3.0))
 
 
-# ------------------------------------------------------------------------------------------ Feng 2002
+# ------------------------------------------------------------------------------------------ Section 5
+# The paper's claims (convergence, NTSMC1's window, chattering, saturation, faults) are judged by
+# pinsmc.studies.claims, with their thresholds, in tests/test_claims.py and the report.
 @pytest.mark.slow
-def test_feng_benchmark_converges_within_3_s():
+def test_feng_benchmark_settles_and_stays():
     result = feng_case("ntsmc1").run()  # 10 s, (b0, b1, b2) = (1, 2, 3)
     assert result.success
     # measured: settling times (2.60, 1.46) s; max |e| over 3-10 s (0.0039, 0.0074) rad
-    assert np.all(metrics.settling_time(result, 0.01) <= 3.0)
+    np.testing.assert_allclose(metrics.settling_time(result, 0.01), [2.60, 1.46], atol=0.02)
     assert worst(metrics.max_error(result, 3.0, 10.0)) < 0.01
 
 
-# ------------------------------------------------------------------------------------------ paper 000
 @pytest.mark.slow
-def test_antsmc_tracks_after_2_s(run):
-    # measured: (0.0084, 0.0051) rad over 2-20 s (max |e| over 0-2 s is the 0.5 rad start)
-    assert worst(metrics.max_error(run("antsmc", False), 2.0, 20.0)) <= 0.02
-
-
-@pytest.mark.slow
-def test_ntsmc1_loses_tracking_in_2_5_to_5_8_s(run):
-    low = worst(metrics.max_error(run("ntsmc1", False), 2.5, 5.8))  # measured 0.754 rad
-    adaptive = worst(metrics.max_error(run("antsmc", False), 2.5, 5.8))  # measured 0.0057 rad (ratio ~130)
-    assert low >= 10 * adaptive
-
-
-@pytest.mark.slow
-def test_ntsmc2_chatters_and_saturates_in_the_first_1_5_s(run):
-    high, adaptive = run("ntsmc2", False), run("antsmc", False)
-    # measured TV(0-1.5 s): NTSMC2 (134391, 213329) N m, ANTSMC (7834, 12805) N m (ratio ~17 per joint).
-    # (EQUATIONS.md's ~1966 and ~261 match the sample-to-sample TV only after decimating the log: most
-    # of it is period-2 sampling chatter; our independent numpy Euler loop gives our numbers.)
-    tv_high = metrics.torque_total_variation(high, 0.0, 1.5)
-    tv_adaptive = metrics.torque_total_variation(adaptive, 0.0, 1.5)
-    assert np.all(tv_high >= 3 * tv_adaptive)
-    # measured: (0.516, 0.567) s at the 50 N m limit
-    assert np.all(metrics.time_in_saturation(high, 0.0, 1.5) > 0)
-
-
-@pytest.mark.slow
-def test_antsmc_estimates_rise(run):
-    b_hat = run("antsmc", False).signals["b_hat"]
-    # measured: (0.1, 0.2, 0.3) -> (7.336, 5.857, 2.196), levelling off (7.330, 5.850, 2.192 at 10 s)
-    assert np.all(b_hat[-1] > b_hat[0])
+def test_antsmc_estimates_start_at_b_hat0_and_never_decrease():
+    b_hat = paper000_case("antsmc").run(duration=5.0).signals["b_hat"]
     np.testing.assert_array_equal(b_hat[0], [0.1, 0.2, 0.3])
-    assert np.all(np.diff(b_hat, axis=0) >= 0)
-
-
-@pytest.mark.slow
-def test_faults_antsmc_and_ntsmc2_recover_ntsmc1_does_not(run):
-    adaptive = worst(metrics.max_error(run("antsmc", True), 12.0, 20.0))  # measured 0.0129 rad
-    high = worst(metrics.max_error(run("ntsmc2", True), 12.0, 20.0))  # measured 0.0060 rad
-    low = worst(metrics.max_error(run("ntsmc1", True), 12.0, 20.0))  # measured 1.165 rad (ratio ~90)
-    assert adaptive <= 0.05 and high <= 0.05
-    assert low >= 10 * adaptive
+    assert np.all(np.diff(b_hat, axis=0) >= 0)  # the laws' rates are non-negative
+    # measured at 5 s: (7.328, 5.847, 2.190); (7.336, 5.857, 2.196) at 20 s
+    np.testing.assert_allclose(b_hat[-1], [7.328, 5.847, 2.190], rtol=0.01)
 
 
 # ------------------------------------------------------------------------------------------ modes, n-DOF

@@ -1,9 +1,11 @@
 """Paper 001 (Han, Tran & Tran 2021): SMC, ASMC, the Nussbaum-ASMC and our robust variants, in numbers.
 
-Every run is simulated at most once per module (the ``run`` fixture). The measured values (pinocchio 4.1,
-numpy 2.4, RK4 plant, zero-order hold at 1 kHz unless said otherwise) are recorded next to each assertion;
-the assertions pin what was observed, so a change of behaviour fails a test. Sections follow the brief:
-5 (B = I), 6 (miswired actuators), 7 (the sign of the torque a miswired actuator receives).
+Every run is simulated at most once per module (the ``run`` fixture). The paper's claims are judged in
+tests/test_claims.py (pinsmc.studies.claims), whose tracking threshold ``TRACKS`` the assertions here share.
+The measured values (pinocchio 4.1, numpy 2.4, RK4 plant, zero-order hold at 1 kHz unless said otherwise)
+are recorded next to each assertion; the assertions pin what was observed, so a change of behaviour fails a
+test. Sections follow the brief: 5 (B = I), 6 (miswired actuators), 7 (the sign of the torque a miswired
+actuator receives).
 """
 
 from __future__ import annotations
@@ -18,6 +20,7 @@ from pinsmc.controllers.base import ControlInput
 from pinsmc.controllers.registry import available, make
 from pinsmc.errors import InvalidParameterError, ShapeError
 from pinsmc.studies import paper001 as P
+from pinsmc.studies.claims import TRACKS
 
 SECOND_HALF = (5.0, 10.0)
 SMC_ETA = np.array([30.0, 15.0, 15.0])  # Table 2: 15 diag(2, 1, 1)
@@ -156,25 +159,19 @@ def test_smc_and_asmc_track_with_correct_wiring(run, label: str) -> None:
     result = run(label)
     assert result.success
     # smc: (1.56, 2.61, 7.69)e-3 rad; asmc: (0.62, 0.84, 1.08)e-3 rad
-    assert np.all(second_half_rms(result) <= 0.01)
-
-
-def test_asmc_chatters_less_than_smc(run) -> None:
-    smc_tv = metrics.torque_total_variation(run("smc"), *SECOND_HALF)  # (2.84, 1.45, 1.46)e5 N m
-    asmc_tv = metrics.torque_total_variation(run("asmc"), *SECOND_HALF)  # (3.12, 4.43, 2.16)e4 N m
-    assert np.all(asmc_tv <= smc_tv / 3)  # ratios 0.110, 0.307, 0.148
+    assert np.all(second_half_rms(result) <= TRACKS)
 
 
 def test_asmc_gain_stays_below_the_smc_gain(run) -> None:
     eta_hat = run("asmc").signals["eta_hat"]
     assert np.all(eta_hat.max(axis=0) < SMC_ETA)  # max over 10 s = final value
-    np.testing.assert_allclose(eta_hat[-1], [6.40, 8.26, 4.61], rtol=0.01)  # EQUATIONS.md: ~(6.4, 8.3, 4.6)
+    np.testing.assert_allclose(eta_hat[-1], [6.40, 8.26, 4.61], rtol=0.01)  # docs/paper001.md: ~(6.4, 8.3, 4.6)
     # ... but it is still rising at 10 s: (4.48, 3.46, 2.16) N m at t = 5 s.
     assert np.all(eta_hat[-1] > eta_hat[5000] + 1.0)
 
 
 def test_reproduces_the_numbers_of_equations_md(run) -> None:
-    """EQUATIONS.md, "Numerical findings": SMC and ASMC second-half RMS and total variation."""
+    """docs/paper001.md, "Numerical findings": SMC and ASMC second-half RMS and total variation."""
     smc, asmc = run("smc"), run("asmc")
     np.testing.assert_allclose(second_half_rms(smc), [1.6e-3, 2.6e-3, 7.7e-3], rtol=0.05)
     np.testing.assert_allclose(second_half_rms(asmc), [0.6e-3, 0.8e-3, 1.1e-3], rtol=0.08)
@@ -191,7 +188,7 @@ def test_literal_asmc_gain_runs_away_after_the_paper_horizon(run) -> None:
     assert literal.success and np.all(eta_30 > 100.0)
     banded = run("asmc", duration=30.0, band_period=P.SAMPLING_PERIOD)  # our sampling-aware band
     assert np.all(banded.signals["eta_hat"].max(axis=0) < 4.0)  # max (3.90, 2.09, 1.25) N m
-    assert np.all(metrics.rms_error(banded, 20.0, 30.0) <= 0.01)  # (0.2, 1.2, 1.5)e-3 rad
+    assert np.all(metrics.rms_error(banded, 20.0, 30.0) <= TRACKS)  # (0.2, 1.2, 1.5)e-3 rad
 
 
 def test_nussbaum_paper_mode_diverges_at_1khz_with_correct_wiring(run) -> None:
@@ -235,7 +232,7 @@ def test_direction_estimator_tracks_miswired_three_link(run, wiring: str) -> Non
     direction = np.array(P.WIRING_CASES[wiring])
     assert result.success
     # second-half RMS: joint1 (0.2, 0.4, 2.1)e-3, joints12 (0.2, 0.4, 2.2)e-3, all (0.2, 0.5, 2.2)e-3 rad
-    assert np.all(second_half_rms(result) <= 0.01)
+    assert np.all(second_half_rms(result) <= TRACKS)
     b_hat = result.signals["b_hat"]
     np.testing.assert_array_equal(b_hat[-1], direction)  # -1 on exactly the miswired joints
     assert np.all(b_hat[2:] == direction)  # found at the second update (t = 2 ms), never changed after
@@ -245,14 +242,14 @@ def test_direction_estimator_tracks_miswired_three_link(run, wiring: str) -> Non
 def test_direction_estimator_keeps_the_healthy_direction(run) -> None:
     result = run("direction_asmc")
     assert np.all(result.signals["b_hat"] == 1.0)
-    assert np.all(second_half_rms(result) <= 0.01)  # (0.2, 0.4, 2.1)e-3 rad
+    assert np.all(second_half_rms(result) <= TRACKS)  # (0.2, 0.4, 2.1)e-3 rad
 
 
 @pytest.mark.parametrize("wiring", P.MISWIRED_CASES)
 def test_direction_estimator_tracks_miswired_with_disturbance(run, wiring: str) -> None:
     """The stress case d = [1.0, 0.5, 0.5] sin 2t N m [C] on top of the friction."""
     result = run("direction_asmc", wiring, disturbance=True)
-    assert np.all(second_half_rms(result) <= 0.01)
+    assert np.all(second_half_rms(result) <= TRACKS)
     np.testing.assert_array_equal(result.signals["b_hat"][-1], P.WIRING_CASES[wiring])
 
 
@@ -260,7 +257,7 @@ def test_direction_estimator_tracks_miswired_ur5(run) -> None:
     """UR5, joints 1 and 3 reversed; gains P.UR5_CONTROLLERS (Table 2's, scalar kappa1 = 1e-2, band T)."""
     result = run("direction_asmc", P.UR5_MISWIRED, ur5=True)
     assert result.success
-    assert np.all(second_half_rms(result) <= 0.01)  # (0.1, 0.1, 0.4, 0.2, 0.1, 0.6)e-3 rad
+    assert np.all(second_half_rms(result) <= TRACKS)  # (0.1, 0.1, 0.4, 0.2, 0.1, 0.6)e-3 rad
     b_hat = result.signals["b_hat"]
     np.testing.assert_array_equal(b_hat[-1], P.UR5_MISWIRED)
     # the weakly excited joints hesitate at first (the pan joint 17 flips until 0.924 s, wrist 2 eight
@@ -270,14 +267,14 @@ def test_direction_estimator_tracks_miswired_ur5(run) -> None:
 
 def test_direction_estimator_keeps_the_healthy_ur5_direction(run) -> None:
     result = run("direction_asmc", UR5_HEALTHY, ur5=True)
-    assert np.all(second_half_rms(result) <= 0.01)
+    assert np.all(second_half_rms(result) <= TRACKS)
     assert np.all(result.signals["b_hat"][result.t >= 1.0] == 1.0)  # last wrong sample at 0.925 s
 
 
 def test_direction_estimator_without_the_band_diverges_after_35_s(run) -> None:
     """Table 2's gains with the paper's fixed band: fine over the paper's 10 s, then the ASMC gain runaway."""
     result = run("direction_asmc", "all", duration=40.0, band_period=0.0)
-    assert np.all(second_half_rms(result) <= 0.01)  # (0.7, 1.0, 1.2)e-3 rad
+    assert np.all(second_half_rms(result) <= TRACKS)  # (0.7, 1.0, 1.2)e-3 rad
     assert not result.success and 30.0 <= result.diverged_at <= 38.0  # diverged at 34.46 s
 
 
@@ -333,7 +330,7 @@ def test_robust_nussbaum_mode_outcome_on_the_three_link(run, wiring: str, diverg
     result = run("nussbaum_robust", wiring)
     if diverged_at is None:
         assert result.success
-        assert np.all(second_half_rms(result) <= 0.01)  # healthy (0.2, 0.4, 2.1)e-3, joint1 (., ., 8.5)e-3
+        assert np.all(second_half_rms(result) <= TRACKS)  # healthy (0.2, 0.4, 2.1)e-3, joint1 (., ., 8.5)e-3
         np.testing.assert_array_equal(result.signals["N"][-1], P.WIRING_CASES[wiring])
     else:  # the flips overshoot the next plateau while the arm is still moving away: N ends wrong
         assert not result.success and result.diverged_at == pytest.approx(diverged_at, abs=0.1)
@@ -341,7 +338,7 @@ def test_robust_nussbaum_mode_outcome_on_the_three_link(run, wiring: str, diverg
 
 def test_robust_nussbaum_mode_handles_the_miswired_ur5(run) -> None:
     result = run("nussbaum_robust", P.UR5_MISWIRED, ur5=True)
-    assert np.all(second_half_rms(result) <= 0.01)  # max 3.8e-3 rad (elbow)
+    assert np.all(second_half_rms(result) <= TRACKS)  # max 3.8e-3 rad (elbow)
     np.testing.assert_array_equal(result.signals["N"][-1], P.UR5_MISWIRED)
 
 

@@ -1,4 +1,4 @@
-"""The main job: the report runs both papers, and its claims table agrees with the controller tests."""
+"""The main job: the report runs both papers, and its claims' outcomes are the ones the tests pin."""
 
 from __future__ import annotations
 
@@ -11,7 +11,7 @@ import pytest
 
 from pinsmc.cli import main
 from pinsmc.scenarios import load_scenario
-from pinsmc.studies.claims import CLAIMS, PAPER000, PAPER001, needed_runs
+from pinsmc.studies.claims import CLAIMS, OUTCOMES, PAPER000, PAPER001, needed_runs
 from pinsmc.studies.report import PAPERS
 
 MAKEFILE = Path(__file__).resolve().parent.parent / "Makefile"
@@ -36,9 +36,20 @@ def test_make_run_is_the_report_with_playbacks(tmp_path):
     assert make_run_arguments(tmp_path) == ["report", "--out", str(tmp_path), "--html"]
 
 
+def headline_of(rows: list[dict]) -> str:
+    """The headline the report must open with, counted from ``claims.json`` (format pinned in test_claims)."""
+    parts = []
+    for source, title in (("paper", "The papers' claims"), ("ours", "Our extensions")):
+        chosen = [r for r in rows if r["source"] == source]
+        counts = ", ".join(f"{sum(r['outcome'] == o for r in chosen)} {o}" for o in OUTCOMES)
+        parts.append(f"{title}: {counts} (of {len(chosen)}).")
+    parts.append(f"{sum(r['as_expected'] for r in rows)} of {len(rows)} outcomes are the ones the tests pin.")
+    return "**" + " ".join(parts) + "**"
+
+
 @pytest.mark.slow
 def test_report_has_both_papers_tables_figures_and_claims(report):
-    out, code, _ = report
+    out, code, rows = report
     assert code == 0
     text = (out / "report.md").read_text()
     for paper in PAPERS:
@@ -49,7 +60,7 @@ def test_report_has_both_papers_tables_figures_and_claims(report):
         assert (out / scenario / "metrics.json").is_file()
     for claim in CLAIMS:
         assert claim.statement.replace("|", "\\|") in text
-    assert f"**{len(CLAIMS)} of {len(CLAIMS)} claim checks agree with the tests.**" in text
+    assert text.splitlines()[2] == headline_of(rows)
     links = re.findall(r"\(\./([^)]+/playback\.html)\)", text)
     runs = sum(len(load_scenario(name).labels) for _, names in PAPERS.values() for name in names)
     assert len(links) == len(list(out.glob("*/*/result.npz"))) == runs == 32  # every run links its playback ...
@@ -57,18 +68,26 @@ def test_report_has_both_papers_tables_figures_and_claims(report):
 
 
 @pytest.mark.slow
-def test_every_claim_verdict_is_what_the_controller_tests_assert(report):
+def test_every_claim_outcome_is_what_the_tests_pin(report):
     _, _, rows = report
-    assert [r["claim"] for r in rows] == [c.statement for c in CLAIMS]
-    assert [r["held"] for r in rows] == [c.expected for c in CLAIMS]  # what the tests assert, claim by claim
-    assert all(r["as_tested"] for r in rows)
+    assert [r["key"] for r in rows] == [c.key for c in CLAIMS]
+    assert [r["outcome"] for r in rows] == [c.expected for c in CLAIMS]
+    assert all(r["as_expected"] for r in rows)
+    by_key = {r["key"]: r for r in rows}
     # the paper-mode Nussbaum-ASMC is recorded as not reproduced, with its time of divergence
-    nussbaum = [r for r in rows if "paper mode" in r["claim"]]
-    assert len(nussbaum) == 4 and all(not r["held"] and 0 < r["measured"] < 1.0 for r in nussbaum)
+    nussbaum = [by_key[k] for k in ("001.proposed", "001.joint1.proposed", "001.joints12.proposed", "001.all.proposed")]
+    assert all(r["outcome"] == "not reproduced" and 0 < r["checks"][0]["measured"] < 1.0 for r in nussbaum)
+    # NTSMC1's shape: the window's error holds, converging by about 2 s and regaining tracking do not
+    assert [c["held"] for c in by_key["000.ntsmc1_window"]["checks"]] == [False, True, False]
+    assert "peak" in by_key["000.ntsmc1_window"]["observed"]
+    # the chattering claims carry the continuous-mode number next to the sampled one
+    for key in ("000.ntsmc2_chatters", "001.asmc_chatters_less"):
+        assert all(isinstance(c["other_mode"], float) for c in by_key[key]["checks"])
 
 
 def test_claims_cover_both_papers_and_name_their_runs():
-    assert len(PAPER000) == 9 and len(PAPER001) >= 17
-    needed = needed_runs()
-    assert set(needed) <= {s for _, names in PAPERS.values() for s in names}
-    assert needed["paper000"] == ["antsmc", "ntsmc1", "ntsmc2"]
+    assert len(PAPER000) == 11 and len(PAPER001) >= 16
+    scenarios = {s for _, names in PAPERS.values() for s in names}
+    assert {run.scenario for run in needed_runs()} <= scenarios
+    assert [r.label for r in needed_runs() if r.scenario == "paper000" and r.mode == "sampled"
+            and not r.overrides][:3] == ["ntsmc1", "ntsmc2", "antsmc"]
