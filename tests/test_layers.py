@@ -49,3 +49,24 @@ def test_importing_pinsmc_loads_no_face():
             "('matplotlib', 'meshcat', 'dask', 'distributed', 'yourdfpy', 'IPython')]; print(bad)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "[]"
+
+
+@pytest.mark.parametrize("module", ["pinsmc", "pinsmc.studies", "pinsmc.studies.report"])
+def test_importing_reads_no_data_file(module):
+    """Importing opens no file of the package but its code: no scenario, robot or data file is parsed."""
+    code = (f"import sys\nopened = []\n"
+            f"sys.addaudithook(lambda event, args: opened.append(str(args[0])) if event == 'open' else None)\n"
+            f"import {module}\n"
+            f"print([p for p in opened if p.startswith({str(SRC)!r}) and not p.endswith(('.py', '.pyc'))])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert out.strip() == "[]"
+
+
+def test_the_audit_hook_sees_a_data_file_read():
+    """The check above would see a scenario file being read (here: on purpose, after the import)."""
+    code = ("import sys\nopened = []\n"
+            "sys.addaudithook(lambda event, args: opened.append(str(args[0])) if event == 'open' else None)\n"
+            "import pinsmc.studies.paper001 as P\nP.SAMPLING_PERIOD\n"
+            "print([p for p in opened if p.endswith('.toml')])")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
+    assert "paper001.toml" in out
