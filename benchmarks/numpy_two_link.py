@@ -1,6 +1,6 @@
 """A straightforward numpy port of the two-link closed-loop step, as a user would write it from the paper.
 
-Closed-form M, C, G of Feng's arm (EQUATIONS.md), computed torque, RK4 plant with ``np.linalg.solve``.
+Closed-form M, C, G of Feng's arm (docs/paper000.md), computed torque, RK4 plant with ``np.linalg.solve``.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Closed-form dynamics of the papers' arms (../shared/seeds/EQUATIONS.md), the known answers of the tests."""
+"""Closed-form dynamics of the papers' arms (docs/paper000.md, docs/paper001.md), the known answers of the tests."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""The shipped arms reproduce the closed-form models of EQUATIONS.md to 1e-10."""
+"""The shipped arms reproduce the closed-form models of docs/paper000.md and docs/paper001.md to 1e-10."""
 
 from __future__ import annotations
 

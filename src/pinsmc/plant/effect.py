@@ -7,7 +7,7 @@ which they were given:
     --stuck actuators--> --bias f(t)--> tau_applied          (what the actuators deliver)
     tau_joint = tau_applied - friction(q') + disturbance(t)  (what the rigid body feels)
 
-This is EQUATIONS.md's ``tau_act = Phi(t) sat(tau) + f(t)`` (paper 000) with paper 001's ``B u`` and
+This is paper 000's ``tau_act = Phi(t) sat(tau) + f(t)`` (docs/plant.md) with paper 001's ``B u`` and
 ``F(q') + d(t)``; B, Phi and sat are diagonal, so their relative order only matters for asymmetric limits.
 Effects of the same stage act in the order given.
 """

@@ -221,7 +221,7 @@ CHATTER_MEASURES: dict[str, ChatterMeasure] = {
     "torque total variation": lambda result, start, end: metrics.torque_total_variation(result, start, end),
 }
 """Per-joint chattering measures of the commanded torque over ``[start, end]`` [s]: each chattering claim has
-one check per entry (docs/metrics.md)."""
+one check per entry (docs/simulation.md)."""
 
 
 def chatter_ratio(name: str, run: Run, reference: Run, start: float, end: float, combine: str) -> Measure:
