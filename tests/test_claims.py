@@ -126,7 +126,9 @@ def test_a_check_compares_with_its_threshold_and_nan_never_holds():
     check = C.Check("x", (), lambda runs: 0.0, ">=", 10.0, "x")
     assert check.condition == ">= 10 x"
     assert check.holds(10.0) and not check.holds(9.99) and not check.holds(float("nan"))
-    assert C.Check("x", (), lambda runs: 0.0, "==", float("inf"), "s").holds(float("inf"))
+    never = C.Check("x", (), lambda runs: 0.0, "==", float("inf"), "s")
+    assert never.holds(float("inf")) and not never.holds(0.43) and never.condition == "never (completes)"
+    assert C.Check("x", (), lambda runs: 0.0, "<=", 1 / 3, "x").condition == "<= 0.333 x"
 
 
 def test_chattering_checks_have_one_check_per_measure_and_the_other_mode():

@@ -90,8 +90,10 @@ class Check:
 
     @property
     def condition(self) -> str:
-        """The threshold as text, e.g. ``">= 10 x"``."""
-        return f"{self.compare} {self.threshold:g} {self.unit}".strip()
+        """The threshold as text, e.g. ``">= 10 x"`` (``"never (completes)"`` for a time that must be infinite)."""
+        if self.compare == "==" and self.threshold == float("inf"):
+            return "never (completes)"
+        return f"{self.compare} {self.threshold:.3g} {self.unit}".strip()
 
     def holds(self, value: float) -> bool:
         """True when ``value`` meets the threshold (NaN never does)."""
