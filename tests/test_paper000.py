@@ -182,7 +182,7 @@ def test_generic_three_dof():
     """A 3-DOF arm (the SVD branch of ||A||), sampled at 0.5 ms for 1 s, started 0.1 rad off."""
     true = pinsmc.load_robot("three_link")
     nominal = true.perturbed(mass_scale=0.9)
-    reference = paper001_reference(3)
+    reference = paper001_reference()
     # gamma = 1: with the paper's gamma = 50 (or 10) the estimates run away on this arm at 0.5 ms (the
     # law's gain scales with M0^-1); measured max |e| over 0.8-1 s: NTSMC (0.036, 0.041, 0.002),
     # ANTSMC (0.048, 0.037, 0.018) rad.

@@ -20,7 +20,9 @@ from typing import Any
 import numpy as np
 
 from pinsmc import metrics
+from pinsmc.scenarios import load_scenario
 from pinsmc.simulation import SimulationResult
+from pinsmc.studies.case import Case, make_case
 
 REPRODUCED, PARTLY, NOT_REPRODUCED = "reproduced", "partly reproduced", "not reproduced"
 OUTCOMES = (REPRODUCED, PARTLY, NOT_REPRODUCED)
@@ -46,11 +48,8 @@ class Run:
     overrides: tuple[tuple[str, Any], ...] = ()
     without: tuple[str, ...] = ()
 
-    def case(self) -> Any:
+    def case(self) -> Case:
         """The :class:`~pinsmc.studies.case.Case` that simulates this run."""
-        from pinsmc.scenarios import load_scenario
-        from pinsmc.studies.case import make_case
-
         scenario = load_scenario(self.scenario)
         if self.without:
             scenario = scenario.replace(effects=[dict(e) for e in scenario.data.get("effects", [])
@@ -132,8 +131,8 @@ class Claim:
 
     def evaluate(self, runs: Runs) -> Verdict:
         """Measure and judge every check on ``runs`` (the other mode's numbers only where its runs are given)."""
-        values = tuple(_safe(check.measure, runs) for check in self.checks)
-        others = tuple(_safe(c.other_mode.measure, runs)
+        values = tuple(float(check.measure(runs)) for check in self.checks)
+        others = tuple(float(c.other_mode.measure(runs))
                        if c.other_mode is not None and all(r in runs for r in c.other_mode.runs) else None
                        for c in self.checks)
         return Verdict(self, values, tuple(c.holds(v) for c, v in zip(self.checks, values, strict=True)), others,
@@ -159,11 +158,6 @@ class Verdict:
     def as_expected(self) -> bool:
         """True when the outcome is the one the tests pin."""
         return self.outcome == self.claim.expected
-
-
-def _safe(measure: Measure, runs: Runs) -> float:
-    value = float(measure(runs))
-    return value if not np.isnan(value) else float("nan")
 
 
 # ------------------------------------------------------------------------------------------ measures
