@@ -120,7 +120,7 @@ def test_list_and_inspect(caplog):
     assert "robot panda: 7 DOF" in caplog.text and "total mass" in caplog.text
 
 
-def test_inspect_warns_about_implausible_inertia(tmp_path, caplog):
+def test_inspect_refuses_implausible_inertia_unless_allowed(tmp_path, caplog, capsys):
     caplog.set_level("INFO")
     urdf = tmp_path / "bad.urdf"
     urdf.write_text("""<robot name="bad"><link name="base"/>
@@ -128,7 +128,10 @@ def test_inspect_warns_about_implausible_inertia(tmp_path, caplog):
 <limit effort="5" velocity="1" lower="-1" upper="1"/></joint>
 <link name="l"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.5" ixy="0" ixz="0" iyz="0"/>
 </inertial></link></robot>""")
-    assert main(["inspect", str(urdf)]) == 0
+    assert main(["inspect", str(urdf)]) == 2
+    error = capsys.readouterr().err
+    assert "link 'l' has principal moments [0.01, 0.01, 0.5] kg m^2 that violate the triangle" in error
+    assert main(["inspect", str(urdf), "--allow-unphysical-inertia"]) == 0
     assert "violate the triangle inequality" in caplog.text
 
 

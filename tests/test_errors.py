@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import pinsmc
@@ -16,12 +17,14 @@ from pinsmc.errors import (
     SingularMassMatrixError,
     UnknownNameError,
     URDFParseError,
+    URDFPhysicsError,
 )
+from pinsmc.model import ModelSource
 
 ONE_JOINT = """<robot name="r"><link name="base"/>
 <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
 <limit effort="5" velocity="1" lower="-1" upper="1"/></joint>
-<link name="l1"><inertial><mass value="{mass}"/><inertia ixx="0" iyy="0" izz="{izz}" ixy="0" ixz="0" iyz="0"/>
+<link name="l1"><inertial><mass value="{mass}"/><inertia ixx="{izz}" iyy="{izz}" izz="{izz}" ixy="0" ixz="0" iyz="0"/>
 </inertial></link></robot>"""
 
 
@@ -71,7 +74,12 @@ def test_non_positive_mass():
 
 
 def test_singular_mass_matrix_names_the_massless_joint():
-    robot = pinsmc.load_robot(ONE_JOINT.format(mass=0, izz=0))
+    with pytest.raises(URDFPhysicsError, match=r"joint\(s\) \['j1'\] move a subtree with zero mass and no rotor "
+                       r"inertia \(singular mass matrix\)"):
+        pinsmc.load_robot(ONE_JOINT.format(mass=0, izz=0))
+    # A model built around load_robot's checks still names the massless joint when M is factorized.
+    xml = ONE_JOINT.format(mass=0, izz=0)
+    robot = pinsmc.RobotModel(pin.buildModelFromXML(xml), name="r", source=ModelSource(xml))
     with pytest.raises(SingularMassMatrixError, match=r"mass matrix of robot 'r' is singular .* joints carrying "
                        r"no mass: j1 \(give their links mass or rotor inertia"):
         robot.check_mass_matrix(np.zeros(1))

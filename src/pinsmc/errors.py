@@ -29,8 +29,20 @@ class RobotFileNotFoundError(PinsmcError, FileNotFoundError):
     """A URDF, side file or mesh directory named by the caller does not exist."""
 
 
-class URDFParseError(PinsmcError, ValueError):
-    """A URDF (file or XML string) or its side file cannot be parsed."""
+class URDFError(PinsmcError, ValueError):
+    """A URDF describes no robot pinsmc can simulate (the base of the URDF errors; see docs/validation.md)."""
+
+
+class URDFParseError(URDFError):
+    """A URDF (file or XML string) or its side file cannot be parsed: encoding, XML, a non-numeric value."""
+
+
+class URDFStructureError(URDFError):
+    """The kinematic tree is wrong: a missing link, an unknown joint type, a loop, a bad mimic, no DOF."""
+
+
+class URDFPhysicsError(URDFError, InvalidParameterError):
+    """Inertial or joint data are not physical: negative or zero moving mass, bad inertia, zero axis, limits."""
 
 
 class UnknownNameError(PinsmcError, KeyError):

@@ -27,6 +27,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
                          help="joints to lock at the reference posture (e.g. the Panda's fingers)")
     inspect.add_argument("--package-dir", action="append", default=[], metavar="DIR",
                          help="folder searched for package:// meshes (repeatable)")
+    inspect.add_argument("--allow-unphysical-inertia", action="store_true",
+                         help="accept link inertias that break the triangle inequality (shown as warnings)")
     inspect.set_defaults(handler=inspect_command)
 
 
@@ -58,6 +60,7 @@ def inspect_command(args: argparse.Namespace) -> int:
     from pinsmc.model import load_robot
     from pinsmc.model.inspection import format_summary, summarize
 
-    robot = load_robot(args.robot, lock_joints=args.lock, package_dirs=args.package_dir)
+    robot = load_robot(args.robot, lock_joints=args.lock, package_dirs=args.package_dir,
+                       allow_unphysical_inertia=args.allow_unphysical_inertia)
     say(format_summary(summarize(robot)))
     return 0

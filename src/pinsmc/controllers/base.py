@@ -21,6 +21,7 @@ import pinocchio as pin
 
 from pinsmc.errors import InvalidParameterError
 from pinsmc.model import RobotModel
+from pinsmc.model.mimic import minverse_function
 
 
 class ControlInput(NamedTuple):
@@ -68,6 +69,7 @@ class Controller(ABC):
         self.nv = robot.nv
         self._model = robot.pin_model
         self._data = self._model.createData()  # our own: never shared with the robot or a plant
+        self._minverse = minverse_function(self._model)  # pin.computeMinverse, or via CRBA with mimic joints
         self._euclidean = not robot.has_continuous_joints
         self._state: np.ndarray | None = None
 

@@ -172,7 +172,7 @@ class AdaptiveSlidingModeBase(SlidingModeBase):
         """``eta_hat'`` of eq. 13 with the in-band rule [N m/s]."""
         abs_s = np.abs(s)
         if self.band_period > 0.0:
-            upper = np.abs(np.triu(pin.computeMinverse(self._model, self._data, q)))  # the part always filled
+            upper = np.abs(np.triu(self._minverse(self._model, self._data, q)))  # the part always filled
             spread = upper @ eta_hat + eta_hat @ upper - upper.diagonal() * eta_hat  # |M^-1| eta_hat
             outside = (abs_s / np.maximum(self.eps1, self._band_scale * spread)).max() >= 1.0
         else:

@@ -109,7 +109,7 @@ class TerminalSlidingMode(Controller):
         s = e + self._inv_beta * (de * power)  # sig^r(e') = e' |e'|^(r-1)
         accel = x.a_ref - self._ff_gain * np.copysign(ade ** self._two_minus_r, de)  # sig^(2-r)(e')
         tau0 = pin.rnea(self._model, self._data, x.q, x.v, accel)
-        m_inv = pin.computeMinverse(self._model, self._data, x.q)  # full symmetric (Python binding)
+        m_inv = self._minverse(self._model, self._data, x.q)  # full symmetric (Python binding)
         a = (self._a_gain * power)[:, None] * m_inv
         return s, tau0, a.T @ s, math.sqrt(s @ s), spectral_norm(a)
 

@@ -34,6 +34,8 @@ class RobotSummary:
     gravity: tuple[float, float, float]
     joints: list[JointSummary]
     warnings: list[str] = field(default_factory=list)
+    mimics: list[str] = field(default_factory=list)
+    """The mimic relations, e.g. ``"finger2 = 1 * finger1 + 0"`` [rad or m]."""
 
 
 def summarize(robot: RobotModel) -> RobotSummary:
@@ -41,7 +43,8 @@ def summarize(robot: RobotModel) -> RobotSummary:
     model = robot.pin_model
     lower, upper = robot.position_limits
     joints, warnings = [], []
-    for i, name in enumerate(robot.joint_names, 1):
+    for name in robot.joint_names:
+        i = model.getJointId(name)
         joint = model.joints[i]
         inertia = model.inertias[i]
         principal = np.linalg.eigvalsh(inertia.inertia)
@@ -55,7 +58,7 @@ def summarize(robot: RobotModel) -> RobotSummary:
             warnings.append(f"{name}: no effort limit in the URDF (Saturation() will not clip this joint)")
     g = robot.gravity_vector
     return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass, (float(g[0]), float(g[1]), float(g[2])),
-                        joints, warnings)
+                        joints, warnings, [str(r) for r in robot.mimic_joints])
 
 
 def _inertia_warnings(name: str, mass: float, principal: np.ndarray, armature: float) -> list[str]:
@@ -86,5 +89,6 @@ def format_summary(summary: RobotSummary) -> str:
     for j in summary.joints:
         lines.append(f"{j.name:<22}{j.lower:>9.3g}{j.upper:>9.3g}{j.velocity_limit:>8.3g}{j.effort_limit:>9.4g}"
                      f"{j.body_mass:>9.4g}{j.armature:>8.3g}{max(j.principal_inertia):>13.4g}")
+    lines += [f"mimic joint (not a DOF): {m}" for m in summary.mimics]
     lines += [f"warning: {w}" for w in summary.warnings] or ["no warnings"]
     return "\n".join(lines)

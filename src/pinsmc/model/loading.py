@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import contextlib
 import os
-import xml.etree.ElementTree as ET
-from collections.abc import Iterable, Mapping, Sequence
+import re
+import sys
+import tempfile
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
 
 import numpy as np
@@ -16,9 +19,12 @@ from pinsmc.errors import (
     RobotFileNotFoundError,
     UnknownNameError,
     URDFParseError,
+    URDFStructureError,
 )
+from pinsmc.model.mimic import mimic_relations
 from pinsmc.model.robot_model import FrictionDefaults, ModelSource, RobotModel
 from pinsmc.model.side_file import SideFile, read_side_file
+from pinsmc.model.validation import check_dynamics, check_urdf, decode
 
 ROBOTS_DIR = Path(__file__).resolve().parent.parent / "robots"
 """The arms shipped with pinsmc (``two_link``, ``three_link``): the repository's ``robots/`` folder."""
@@ -41,7 +47,7 @@ def example_robot_data_names() -> list[str]:
 def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, float] | Sequence[str] = (),
                package_dirs: Iterable[str | os.PathLike[str]] = (),
                side_file: str | os.PathLike[str] | bool = True, fix_base: bool = False,
-               name: str | None = None) -> RobotModel:
+               name: str | None = None, allow_unphysical_inertia: bool = False) -> RobotModel:
     """Load a fixed-base robot.
 
     Args:
@@ -55,6 +61,13 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
         fix_base: weld a floating base (URDF ``floating``/``planar`` root joint, or a floating-base
             example-robot-data robot) to the world at the origin instead of rejecting the model.
         name: the model's name (default: the URDF's robot name, or the name given as ``source``).
+        allow_unphysical_inertia: accept moving links whose inertia tensor has a negative principal moment or
+            breaks the triangle inequality (placeholder data in many published URDFs); the mass matrix must
+            still be finite and positive definite. See docs/validation.md.
+
+    Raises:
+        URDFError: (a subclass) when the URDF is not a robot pinsmc can simulate; the message names the link or
+            joint, the value and what is expected (docs/validation.md lists every check).
     """
     urdf_path, xml, dirs, srdf, floating_loader = _resolve_source(source)
     dirs = dirs + [_existing_dir(d) for d in package_dirs]
@@ -62,7 +75,9 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
         raise FloatingBaseError(
             f"robot {str(source)!r} has a floating base; pinsmc simulates fixed-base arms. Pass "
             "fix_base=True to weld its base to the world at the origin.")
-    model = _build_model(xml, str(source) if urdf_path is None else str(urdf_path))
+    origin = _origin(source, urdf_path)
+    checked = check_urdf(xml, origin, check_inertia=not allow_unphysical_inertia)
+    model = _build_model(xml, origin, checked.mimics)
     model = _fix_base(model, fix_base, str(source))
     references = _reference_configurations(model, srdf)
     sides = _side_file(side_file, urdf_path)
@@ -70,7 +85,8 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
     locked = _locked_positions(model, lock_joints, references)
     if locked:
         model, references = _reduce(model, locked, references)
-    robot_name = name or (str(source) if _is_name(source) else str(ET.fromstring(xml).get("name", "robot")))
+    check_dynamics(model, origin)
+    robot_name = name or (str(source) if _is_name(source) else checked.name or "robot")
     friction = FrictionDefaults(
         viscous=_joint_vector(model, sides.viscous_friction, "friction.viscous", model.damping),
         coulomb=_joint_vector(model, sides.coulomb_friction, "friction.coulomb", model.friction),
@@ -83,6 +99,14 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
 
 
 # --------------------------------------------------------------------------------------- sources
+def _origin(source: str | os.PathLike[str], urdf_path: Path | None) -> str:
+    """How messages name the URDF: its path, else the start of the XML string."""
+    if urdf_path is not None:
+        return str(urdf_path)
+    text = " ".join(str(source).split())
+    return text if len(text) <= 60 else text[:57] + "..."
+
+
 def _is_name(source: str | os.PathLike[str]) -> bool:
     text = str(source)
     return not isinstance(source, os.PathLike) and "<" not in text and "/" not in text \
@@ -100,13 +124,13 @@ def _resolve_source(source: str | os.PathLike[str]) -> tuple[Path | None, str, l
     path = Path(text).expanduser()
     if not path.is_file():
         raise RobotFileNotFoundError(f"source: URDF file {str(path)!r} does not exist")
-    return path.resolve(), path.read_text(encoding="utf-8"), [path.resolve().parent], None, False
+    return path.resolve(), _read(path), [path.resolve().parent], None, False
 
 
 def _resolve_name(name: str) -> tuple[Path | None, str, list[Path], Path | None, bool]:
     shipped = ROBOTS_DIR / f"{name}.urdf"
     if shipped.is_file():
-        return shipped, shipped.read_text(encoding="utf-8"), [ROBOTS_DIR], None, False
+        return shipped, _read(shipped), [ROBOTS_DIR], None, False
     from example_robot_data.robots_loader import ROBOTS
     from example_robot_data.utils import getModelPath
 
@@ -119,8 +143,16 @@ def _resolve_name(name: str) -> tuple[Path | None, str, list[Path], Path | None,
     urdf = model_dir / relative
     srdf = model_dir / loader.path / loader.srdf_subpath / loader.srdf_filename \
         if loader.srdf_filename else None
-    return urdf, urdf.read_text(encoding="utf-8"), [model_dir.parent.parent, model_dir], \
+    return urdf, _read(urdf), [model_dir.parent.parent, model_dir], \
         srdf if srdf and srdf.is_file() else None, bool(loader.free_flyer)
+
+
+def _read(path: Path) -> str:
+    try:
+        data = path.read_bytes()
+    except OSError as exc:
+        raise RobotFileNotFoundError(f"source: URDF file {str(path)!r} cannot be read ({exc.strerror})") from exc
+    return decode(data, str(path))
 
 
 def _existing_dir(directory: str | os.PathLike[str]) -> Path:
@@ -131,22 +163,62 @@ def _existing_dir(directory: str | os.PathLike[str]) -> Path:
 
 
 # --------------------------------------------------------------------------------------- building
-def _build_model(xml: str, origin: str) -> pin.Model:
+def _build_model(xml: str, origin: str, mimics: Sequence[tuple[str, str]]) -> pin.Model:
+    """Pinocchio's model of a checked URDF; when urdfdom refuses it, its reason (printed on fd 2) is kept."""
     try:
-        root = ET.fromstring(xml)
-    except ET.ParseError as exc:
-        raise URDFParseError(f"URDF {origin}: malformed XML ({exc})") from exc
-    if root.tag != "robot":
-        raise URDFParseError(f"URDF {origin}: root element is <{root.tag}>, expected <robot>")
-    for link in root.iter("link"):
-        mass = link.find("inertial/mass")
-        if mass is not None and float(mass.get("value", "0")) < 0:
-            raise InvalidParameterError(f"URDF {origin}: link {link.get('name')!r} has mass "
-                                        f"{mass.get('value')} kg, expected a non-negative mass")
+        with _captured_stderr() as captured:
+            return pin.buildModelFromXML(xml, mimic=bool(mimics))
+    except (RuntimeError, ValueError) as error:
+        reason = "; ".join(_urdfdom_reasons(captured.text) or _pinocchio_reasons(str(error))) or str(error)
+        failure = error
+    if mimics and "mimic joint is not in the kinematic tree" in reason:
+        order = [str(n) for n in pin.buildModelFromXML(xml).names]  # the same tree, mimic joints independent
+        early = [f"{joint!r} (mimics {leader!r})" for joint, leader in mimics
+                 if order.index(joint) < order.index(leader)]
+        raise URDFStructureError(f"URDF {origin}: mimic joint(s) {', '.join(early) or '?'} come before the joint they "
+                                 "mimic in Pinocchio's depth-first order, which Pinocchio cannot model; expected each "
+                                 "mimicked joint earlier in the tree than its mimic joints")
+    raise URDFParseError(f"URDF {origin}: Pinocchio could not build a model: {reason}") from failure
+
+
+class _Captured:
+    text = ""
+
+
+@contextlib.contextmanager
+def _captured_stderr() -> Iterator[_Captured]:
+    """Collect what C++ code writes on file descriptor 2; pass it on to stderr when the block succeeds."""
+    captured = _Captured()
+    sys.stderr.flush()
+    saved = os.dup(2)
+    failed = False
     try:
-        return pin.buildModelFromXML(xml)
-    except (RuntimeError, ValueError) as exc:
-        raise URDFParseError(f"URDF {origin}: Pinocchio could not build a model: {exc}") from exc
+        with tempfile.TemporaryFile() as sink:
+            os.dup2(sink.fileno(), 2)
+            try:
+                yield captured
+            except BaseException:
+                failed = True  # the caller reports the text in its error instead
+                raise
+            finally:
+                os.dup2(saved, 2)
+                sink.seek(0)
+                captured.text = sink.read().decode("utf-8", "replace")
+    finally:
+        os.close(saved)
+        if captured.text and not failed:
+            sys.stderr.write(captured.text)
+
+
+def _urdfdom_reasons(text: str) -> list[str]:
+    """The ``Error: ...`` lines urdfdom printed, without their source locations."""
+    return [" ".join(m.split()) for m in re.findall(r"Error:\s*(.*?)\s*(?:\n\s*at line [^\n]*|$)", text, re.M)]
+
+
+def _pinocchio_reasons(text: str) -> list[str]:
+    """The ``message:`` and ``hint:`` of a Pinocchio exception (its file and function lines dropped)."""
+    parts = re.findall(r"^(?:message|hint):\s*\n?(.*)$", text, re.M)
+    return [" ".join(p.split()) for p in parts if p.strip()] if parts else []
 
 
 def _fix_base(model: pin.Model, fix_base: bool, origin: str) -> pin.Model:
@@ -205,7 +277,9 @@ def _joint_vector(model: pin.Model, table: Mapping[str, float], key: str,
 # --------------------------------------------------------------------------------------- locking
 def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Sequence[str],
                       references: Mapping[str, np.ndarray]) -> dict[str, float]:
+    """Positions of the joints to weld; a locked joint's mimic joints are locked with it, where they follow."""
     names = [str(n) for n in model.names[1:]]
+    followers = {r.joint: r for r in mimic_relations(model)}
     if isinstance(lock_joints, str):
         lock_joints = [lock_joints]
     if isinstance(lock_joints, Mapping):
@@ -214,27 +288,43 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
         posture = next(iter(references.values()), pin.neutral(model))
         requested = {}
         for joint in lock_joints:
-            if joint in names:
+            if joint in names and joint not in followers:
                 requested[joint] = float(posture[model.joints[model.getJointId(joint)].idx_q])
-            else:
+            elif joint not in followers:
                 requested[joint] = 0.0
     for joint, value in requested.items():
         if joint not in names:
             raise UnknownNameError("joint", joint, names, hint="Check lock_joints")
+        if joint in followers:
+            continue
         coordinates = model.joints[model.getJointId(joint)].nq
         if coordinates != 1:
             raise InvalidParameterError(f"lock_joints: joint {joint!r} has {coordinates} configuration coordinates; "
                                         "only one-coordinate joints can be locked at a value")
         if not np.isfinite(float(value)):
             raise InvalidParameterError(f"lock_joints: position of {joint!r} must be finite, received {value!r}")
-    return {joint: float(value) for joint, value in requested.items()}
+    locked = {joint: float(value) for joint, value in requested.items() if joint not in followers}
+    for relation in followers.values():
+        if relation.mimicked in locked:
+            follows = relation.multiplier * locked[relation.mimicked] + relation.offset
+            given = requested.get(relation.joint, follows)
+            if not np.isfinite(float(given)) or abs(float(given) - follows) > 1e-9 * max(1.0, abs(follows)):
+                raise InvalidParameterError(f"lock_joints: joint {relation.joint!r} mimics ({relation}), so it is "
+                                            f"locked at {follows:g}; received {given!r}")
+            locked[relation.joint] = follows
+        elif relation.joint in lock_joints:
+            raise InvalidParameterError(f"lock_joints: joint {relation.joint!r} mimics {relation.mimicked!r} "
+                                        f"({relation}); lock {relation.mimicked!r} instead (its mimic joints follow)")
+    return locked
 
 
 def _reduce(model: pin.Model, locked: Mapping[str, float],
             references: Mapping[str, np.ndarray]) -> tuple[pin.Model, dict[str, np.ndarray]]:
     q_locked = next(iter(references.values()), pin.neutral(model)).copy()
+    followers = {r.joint for r in mimic_relations(model)}
     for joint, value in locked.items():
-        q_locked[model.joints[model.getJointId(joint)].idx_q] = value
+        if joint not in followers:  # a mimic joint's position follows from its mimicked joint's
+            q_locked[model.joints[model.getJointId(joint)].idx_q] = value
     joint_ids = [model.getJointId(joint) for joint in locked]
     reduced = pin.buildReducedModel(model, joint_ids, q_locked)
     kept = [model.getJointId(str(n)) for n in reduced.names[1:]]

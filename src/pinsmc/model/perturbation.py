@@ -110,7 +110,7 @@ def perturb(robot: RobotModel, *, mass_scale: float | Mapping[str, float] = 1.0,
         com_spread: half-width of a uniform random centre-of-mass offset per axis [m].
         seed: seed of the random part (required when any spread is non-zero).
     """
-    bodies = robot.joint_names
+    bodies = robot.body_joint_names
     if any(s != 0.0 for s in (mass_spread, inertia_spread, com_spread)) and seed is None:
         raise InvalidParameterError("seed: random perturbations (a non-zero spread) need a seed, received None")
     for name, spread in (("mass_spread", mass_spread), ("inertia_spread", inertia_spread)):
@@ -148,17 +148,17 @@ def perturb(robot: RobotModel, *, mass_scale: float | Mapping[str, float] = 1.0,
 
 
 def _body_index(robot: RobotModel, name: str, argument: str) -> int:
-    if name in robot.joint_names:
-        return robot.joint_names.index(name)
+    if name in robot.body_joint_names:
+        return robot.body_joint_names.index(name)
     model = robot.pin_model
     if model.existBodyName(name):
         return int(model.frames[model.getBodyId(name)].parentJoint) - 1
-    raise UnknownNameError("body", name, robot.joint_names, hint=f"{argument}: name a joint or a link")
+    raise UnknownNameError("body", name, robot.body_joint_names, hint=f"{argument}: name a joint or a link")
 
 
 def _per_body(argument: str, value: float | Mapping[str, float], robot: RobotModel,
               positive: bool) -> np.ndarray:
-    factors = np.ones(len(robot.joint_names))
+    factors = np.ones(len(robot.body_joint_names))
     items = value.items() if isinstance(value, Mapping) else [(None, value)]
     for body, factor in items:
         number = check_positive(f"{argument}[{body}]" if body else argument, factor) if positive else factor
@@ -170,7 +170,7 @@ def _per_body(argument: str, value: float | Mapping[str, float], robot: RobotMod
 
 
 def _per_body_vector(argument: str, value: Any, robot: RobotModel) -> np.ndarray:
-    offsets = np.zeros((len(robot.joint_names), 3))
+    offsets = np.zeros((len(robot.body_joint_names), 3))
     if value is None:
         return offsets
     items = value.items() if isinstance(value, Mapping) else [(None, value)]

@@ -15,7 +15,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.errors import ShapeError, SingularMassMatrixError, UnknownNameError
+from pinsmc.errors import ShapeError, SingularMassMatrixError, UnknownNameError, URDFStructureError
+from pinsmc.model.mimic import MimicRelation, aba_function, mimic_relations, potential_energy
 
 if TYPE_CHECKING:
     from pinsmc.model.perturbation import Payload, PerturbationRecord
@@ -52,8 +53,15 @@ class RobotModel:
                  friction: FrictionDefaults | None = None,
                  reference_configurations: Mapping[str, np.ndarray] | None = None,
                  perturbation: PerturbationRecord | None = None) -> None:
+        if model.nv == 0:
+            raise URDFStructureError(f"robot {name!r} has no degree of freedom to control (nv = 0); expected at "
+                                     "least one revolute, continuous or prismatic joint")
         self._model = model
         self._data = model.createData()
+        self._mimics = mimic_relations(model)
+        followers = {r.joint for r in self._mimics}
+        self._joint_names = [str(n) for n in model.names[1:] if str(n) not in followers]
+        self._aba = aba_function(model)
         self.name = name
         self.source = source
         self.friction = friction or FrictionDefaults(np.zeros(model.nv), np.zeros(model.nv))
@@ -80,8 +88,18 @@ class RobotModel:
 
     @property
     def joint_names(self) -> list[str]:
-        """Names of the movable joints, in the order of the velocity vector."""
+        """Names of the independent joints (the degrees of freedom), in the order of the velocity vector."""
+        return list(self._joint_names)
+
+    @property
+    def body_joint_names(self) -> list[str]:
+        """Names of every joint that carries a body, in Pinocchio's order (mimic joints included)."""
         return [str(n) for n in self._model.names[1:]]
+
+    @property
+    def mimic_joints(self) -> list[MimicRelation]:
+        """The joints that follow another (``q = multiplier * q_mimicked + offset``); not degrees of freedom."""
+        return list(self._mimics)
 
     @property
     def has_continuous_joints(self) -> bool:
@@ -117,8 +135,8 @@ class RobotModel:
 
     @property
     def link_masses(self) -> dict[str, float]:
-        """Mass carried by each joint's body (fixed children merged), by joint name [kg]."""
-        return {name: float(self._model.inertias[i].mass) for i, name in enumerate(self.joint_names, 1)}
+        """Mass carried by each joint's body (fixed children merged; mimic joints included), by joint name [kg]."""
+        return {name: float(self._model.inertias[i].mass) for i, name in enumerate(self.body_joint_names, 1)}
 
     @property
     def total_mass(self) -> float:
@@ -127,7 +145,7 @@ class RobotModel:
 
     def joint_index(self, name: str) -> int:
         """Velocity index of the one-DOF joint ``name``; raises UnknownNameError listing the joints."""
-        if not self._model.existJointName(name):
+        if name not in self._joint_names:
             raise UnknownNameError("joint", name, self.joint_names)
         return int(self._model.joints[self._model.getJointId(name)].idx_v)
 
@@ -205,7 +223,7 @@ class RobotModel:
         q = self._vector("q", q, self.nq)
         v = self._vector("v", v, self.nv)
         tau = self._vector("tau", tau, self.nv)
-        a = pin.aba(self._model, self._data, q, v, tau).copy()
+        a = self._aba(self._model, self._data, q, v, tau).copy()
         if not np.all(np.isfinite(a)):
             self._raise_singular(q)
         return a
@@ -225,7 +243,7 @@ class RobotModel:
     def potential_energy(self, q: np.ndarray) -> float:
         """Gravitational potential energy relative to the world origin [J]."""
         q = self._vector("q", q, self.nq)
-        return float(pin.computePotentialEnergy(self._model, self._data, q))
+        return potential_energy(self._model, self._data, q)
 
     def frame_placement(self, q: np.ndarray, frame: str) -> pin.SE3:
         """World placement of ``frame`` at configuration ``q`` (a copy)."""

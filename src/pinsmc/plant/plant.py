@@ -6,10 +6,10 @@ from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
 import numpy as np
-import pinocchio as pin
 
 from pinsmc.errors import InvalidParameterError
 from pinsmc.model import RobotModel
+from pinsmc.model.mimic import aba_function
 from pinsmc.plant.effect import Effect
 from pinsmc.plant.saturation import Saturation
 
@@ -46,6 +46,7 @@ class Plant:
         self._environment = tuple(e for e in ordered if not e.stage.on_actuator)
         self._model = robot.pin_model
         self._data = self._model.createData()
+        self._aba = aba_function(self._model)  # pin.aba, or a CRBA solve for a model with mimic joints
         limits: list[np.ndarray] = [np.asarray(e.limit, float) for e in ordered if isinstance(e, Saturation)]
         self.saturation_limit: np.ndarray = np.min(limits, axis=0) if limits else np.full(robot.nv, np.inf)
         """The tightest saturation limit of the plant's Saturation effects, ``inf`` if none [N m]."""
@@ -71,8 +72,6 @@ class Plant:
     def acceleration(self, t: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> np.ndarray:
         """Joint acceleration ``q''`` [rad/s^2] under the command ``tau_cmd`` [N m]."""
         return self._aba(self._model, self._data, q, v, _apply(self.effects, t, q, v, tau_cmd))
-
-    _aba = staticmethod(pin.aba)
 
     @property
     def has_environment_effects(self) -> bool:

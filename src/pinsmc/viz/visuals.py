@@ -24,6 +24,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.errors import InvalidParameterError, RobotFileNotFoundError, URDFParseError
+from pinsmc.model.mimic import mimic_relations
 from pinsmc.model.robot_model import RobotModel
 
 
@@ -116,7 +117,7 @@ def build_visual_model(robot: RobotModel) -> VisualModel:
     """The visual model of ``robot`` (meshes through ``robot.source.package_dirs``); see the module doc."""
     source = robot.source
     try:
-        full = pin.buildModelFromXML(source.urdf_xml)
+        full = pin.buildModelFromXML(source.urdf_xml, mimic=bool(robot.mimic_joints))
     except (RuntimeError, ValueError) as exc:
         raise URDFParseError(f"robot {robot.name!r}: Pinocchio could not rebuild the URDF model: {exc}") from exc
     try:
@@ -151,13 +152,14 @@ def build_visual_model(robot: RobotModel) -> VisualModel:
 def _reduce(full: pin.Model, geometry: pin.GeometryModel,
             robot: RobotModel) -> tuple[pin.Model, pin.GeometryModel]:
     """Weld the joints of ``full`` that ``robot`` does not have; check the result matches the robot."""
-    kept = set(robot.joint_names)
+    kept = set(robot.body_joint_names)
     lock = [j for j in range(1, full.njoints) if str(full.names[j]) not in kept]
     reduced = full
     if lock:
         q_lock = pin.neutral(full)
+        followers = {r.joint for r in mimic_relations(full)}  # their position follows their mimicked joint's
         for joint, value in robot.source.locked_joints.items():
-            if full.existJointName(joint):
+            if full.existJointName(joint) and joint not in followers:
                 jid = full.getJointId(joint)
                 q_lock[full.joints[jid].idx_q] = float(value)
         reduced, geometry = pin.buildReducedModel(full, geometry, lock, q_lock)
