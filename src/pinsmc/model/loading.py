@@ -164,13 +164,19 @@ def _existing_dir(directory: str | os.PathLike[str]) -> Path:
 
 # --------------------------------------------------------------------------------------- building
 def _build_model(xml: str, origin: str, mimics: Sequence[tuple[str, str]]) -> pin.Model:
-    """Pinocchio's model of a checked URDF; when urdfdom refuses it, its reason (printed on fd 2) is kept."""
-    try:
-        with _captured_stderr() as captured:
-            return pin.buildModelFromXML(xml, mimic=bool(mimics))
-    except (RuntimeError, ValueError) as error:
-        reason = "; ".join(_urdfdom_reasons(captured.text) or _pinocchio_reasons(str(error))) or str(error)
-        failure = error
+    """Pinocchio's model of a checked URDF; urdfdom's complaints (printed on fd 2) become the error message."""
+    with _captured_stderr() as captured:
+        try:
+            model = pin.buildModelFromXML(xml, mimic=bool(mimics))
+        except (RuntimeError, ValueError) as error:
+            model, failure = None, error
+    complaints = _urdfdom_reasons(captured.text)
+    if model is not None:
+        if complaints:  # urdfdom skipped an element it could not read (an inertial, a visual) and went on
+            raise URDFParseError(f"URDF {origin}: urdfdom could not read part of it: {'; '.join(complaints)}")
+        sys.stderr.write(captured.text)  # anything else it said (warnings) is passed on
+        return model
+    reason = "; ".join(complaints or _pinocchio_reasons(str(failure))) or str(failure)
     if mimics and "mimic joint is not in the kinematic tree" in reason:
         order = [str(n) for n in pin.buildModelFromXML(xml).names]  # the same tree, mimic joints independent
         early = [f"{joint!r} (mimics {leader!r})" for joint, leader in mimics
@@ -187,27 +193,21 @@ class _Captured:
 
 @contextlib.contextmanager
 def _captured_stderr() -> Iterator[_Captured]:
-    """Collect what C++ code writes on file descriptor 2; pass it on to stderr when the block succeeds."""
+    """Collect what C++ code writes on file descriptor 2 during the block (into ``captured.text``)."""
     captured = _Captured()
     sys.stderr.flush()
     saved = os.dup(2)
-    failed = False
     try:
         with tempfile.TemporaryFile() as sink:
             os.dup2(sink.fileno(), 2)
             try:
                 yield captured
-            except BaseException:
-                failed = True  # the caller reports the text in its error instead
-                raise
             finally:
                 os.dup2(saved, 2)
                 sink.seek(0)
                 captured.text = sink.read().decode("utf-8", "replace")
     finally:
         os.close(saved)
-        if captured.text and not failed:
-            sys.stderr.write(captured.text)
 
 
 def _urdfdom_reasons(text: str) -> list[str]:

@@ -86,6 +86,8 @@ def _check_numbers(root: ET.Element, origin: str) -> None:
     """Every numeric attribute urdfdom reads must parse as finite numbers (of the right count and sign)."""
     for link in root.findall("link"):
         where = f"link {link.get('name')!r}"
+        if link.get("name") is None:
+            raise URDFStructureError(f"URDF {origin}: a <link> has no name; expected <link name=\"...\">")
         inertial = link.find("inertial")
         if inertial is not None:
             _origin_numbers(inertial, f"{where} <inertial>", origin)
@@ -98,14 +100,30 @@ def _check_numbers(root: ET.Element, origin: str) -> None:
                 raise URDFPhysicsError(f"URDF {origin}: {where} has mass {mass.get('value')} kg, expected a "
                                        "non-negative mass")
             inertia = inertial.find("inertia")
-            if inertia is not None:
-                for key in _INERTIA_KEYS:
-                    _numbers(inertia, key, 1, f"{where} <inertia>", origin, default="0")
+            if inertia is None:
+                raise URDFStructureError(f"URDF {origin}: {where} has <inertial> without <inertia>; expected "
+                                         "<inertia ixx=... ixy=... ixz=... iyy=... iyz=... izz=.../> [kg m^2]")
+            for key in _INERTIA_KEYS:
+                _numbers(inertia, key, 1, f"{where} <inertia>", origin)
         for kind in ("visual", "collision"):
             for element in link.findall(kind):
                 _origin_numbers(element, f"{where} <{kind}>", origin)
+                _geometry_numbers(element, f"{where} <{kind}>", origin)
+    for material in root.iter("material"):
+        color = material.find("color")
+        if color is not None:
+            _numbers(color, "rgba", 4, f"material {material.get('name')!r} <color>", origin, default="1 1 1 1")
     for joint in root.findall("joint"):
         where = f"joint {joint.get('name')!r}"
+        for key in ("name", "type"):
+            if joint.get(key) is None:
+                raise URDFStructureError(f"URDF {origin}: a <joint> ({where}) has no {key!r} attribute; expected "
+                                         f"<joint name=\"...\" type=\"...\">")
+        for role in ("parent", "child"):
+            element = joint.find(role)
+            if element is None or element.get("link") is None:
+                raise URDFStructureError(f"URDF {origin}: {where} has no <{role} link=\"...\"/>; expected the name "
+                                         "of a link")
         _origin_numbers(joint, where, origin)
         axis = joint.find("axis")
         if axis is not None:
@@ -128,6 +146,25 @@ def _check_numbers(root: ET.Element, origin: str) -> None:
         if mimic is not None:
             _numbers(mimic, "multiplier", 1, f"{where} <mimic>", origin, default="1")
             _numbers(mimic, "offset", 1, f"{where} <mimic>", origin, default="0")
+
+
+def _geometry_numbers(parent: ET.Element, where: str, origin: str) -> None:
+    """Shape sizes [m] must be finite and non-negative; a mesh needs a file name."""
+    geometry = parent.find("geometry")
+    if geometry is None:
+        raise URDFStructureError(f"URDF {origin}: {where} has no <geometry>; expected a box, cylinder, sphere or mesh")
+    for shape, keys in (("box", (("size", 3),)), ("cylinder", (("radius", 1), ("length", 1))),
+                        ("sphere", (("radius", 1),))):
+        for element in geometry.findall(shape):
+            for key, count in keys:
+                if min(_numbers(element, key, count, f"{where} <{shape}>", origin)) < 0:
+                    raise URDFPhysicsError(f"URDF {origin}: {where} <{shape}> {key}={element.get(key)!r}, expected "
+                                           "non-negative sizes [m]")
+    for mesh in geometry.findall("mesh"):
+        if not mesh.get("filename"):
+            raise URDFStructureError(f"URDF {origin}: {where} <mesh> has no 'filename'; expected a mesh file name")
+        if mesh.get("scale") is not None:
+            _numbers(mesh, "scale", 3, f"{where} <mesh>", origin)
 
 
 def _origin_numbers(parent: ET.Element, where: str, origin: str) -> None:
@@ -188,7 +225,7 @@ def _check_moving_inertias(robot: Any, links: dict[str, Any], root: str, origin:
                 welded.add(joint.child)
                 stack.append(joint.child)
     for name, link in links.items():
-        if name not in welded and link.inertial is not None:
+        if name not in welded and link.inertial is not None and link.inertial.inertia is not None:
             _check_inertia(name, np.asarray(link.inertial.inertia, float), origin)
 
 

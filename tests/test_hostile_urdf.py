@@ -1,0 +1,60 @@
+"""The hostile URDF corpus (tests/hostile/urdf/cases.toml): each file raises its error class with its message,
+or, marked "ok", loads as a valid model; ``pinsmc inspect`` answers each with exit 2 and one line, no traceback."""
+
+from __future__ import annotations
+
+import tomllib
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import pinsmc
+from pinsmc import errors
+from pinsmc.cli import main
+
+CORPUS = Path(__file__).parent / "hostile" / "urdf"
+CASES = tomllib.loads((CORPUS / "cases.toml").read_text())["case"]
+
+
+def test_the_corpus_is_large_and_every_file_is_listed():
+    assert len([c for c in CASES if c["error"] != "ok"]) >= 40
+    assert sorted(c["file"] for c in CASES) == sorted(p.name for p in CORPUS.glob("*.urdf"))
+
+
+def assert_valid_model(robot: pinsmc.RobotModel) -> None:
+    rng = np.random.default_rng(7)
+    for q in (robot.neutral(), robot.random_configuration(rng)):
+        mass = robot.mass_matrix(q)
+        assert np.all(np.isfinite(mass)) and np.linalg.eigvalsh(mass).min() > 0
+        v, tau = rng.uniform(-1, 1, robot.nv), rng.uniform(-1, 1, robot.nv)
+        a = robot.forward_dynamics(q, v, tau)
+        np.testing.assert_allclose(robot.inverse_dynamics(q, v, a), tau, atol=1e-9)
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c["file"] for c in CASES])
+def test_hostile_urdf(case):
+    path = CORPUS / case["file"]
+    if case["error"] == "ok":
+        robot = pinsmc.load_robot(path)
+        assert_valid_model(robot)
+        assert case["fragment"] in " ".join(str(m) for m in robot.mimic_joints)
+        return
+    cls = getattr(errors, case["error"])
+    with pytest.raises(cls) as caught:
+        pinsmc.load_robot(path)
+    message = str(caught.value)
+    assert case["fragment"] in message
+    assert "\n" not in message and str(path) in message
+
+
+@pytest.mark.parametrize("case", CASES, ids=[c["file"] for c in CASES])
+def test_inspect_answers_each_file_in_one_line(case, capsys):
+    code = main(["inspect", str(CORPUS / case["file"])])
+    err = capsys.readouterr().err
+    if case["error"] == "ok":
+        assert code == 0
+        return
+    assert code == 2
+    assert err.count("\n") == 1 and err.startswith("pinsmc inspect: error: ") and "Traceback" not in err
+    assert case["fragment"] in err
