@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import io
 import math
+import re
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable
 from dataclasses import dataclass
@@ -23,6 +24,7 @@ from pinsmc.errors import URDFParseError, URDFPhysicsError, URDFStructureError
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 _MOVING_1DOF = ("revolute", "continuous", "prismatic")
 _LIMITED = ("revolute", "prismatic")
+_XML_DECLARATION = re.compile(r"^\s*<\?xml[^>]*\?>")
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _TOLERANCE = 1e-6  # relative, for the inertia eigenvalue and triangle checks
 _ABSOLUTE_INERTIA = 1e-12  # [kg m^2]: moments below this are numerical noise (e.g. -2e-35 in a rotated tensor)
@@ -195,7 +197,8 @@ def _parse_yourdfpy(xml: str, origin: str) -> Any:
     import yourdfpy
 
     try:
-        urdf = yourdfpy.URDF.load(io.BytesIO(xml.encode("utf-8")), build_scene_graph=False, load_meshes=False,
+        body = _XML_DECLARATION.sub("", xml, count=1)  # already decoded; lxml would re-read version and encoding
+        urdf = yourdfpy.URDF.load(io.BytesIO(body.encode("utf-8")), build_scene_graph=False, load_meshes=False,
                                   build_collision_scene_graph=False, load_collision_meshes=False)
     except Exception as exc:  # yourdfpy raises anything from AttributeError to lxml errors on odd input
         raise URDFParseError(f"URDF {origin}: yourdfpy could not parse it ({type(exc).__name__}: {exc})") from exc
