@@ -1,0 +1,92 @@
+"""Mimic joints are modelled, not ignored: q3 = 2 q2 + 0.1 on the three-link arm, checked against the same arm
+built with joint3 independent (the coupling is q_full = (q1, q2, 2 q2 + 0.1), so v_full = J v with J below)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+import pinsmc
+from pinsmc.cli import main
+
+ARM = (pinsmc.model.loading.ROBOTS_DIR / "three_link.urdf").read_text()
+LIMIT3 = '<limit lower="-6.2832" upper="6.2832" effort="150" velocity="10"/>'
+MIMIC = ARM.replace(LIMIT3, LIMIT3 + '<mimic joint="joint2" multiplier="2" offset="0.1"/>')
+J = np.array([[1.0, 0.0], [0.0, 1.0], [0.0, 2.0]])
+
+
+@pytest.fixture(scope="module")
+def robots() -> tuple[pinsmc.RobotModel, pin.Model]:
+    return pinsmc.load_robot(MIMIC), pin.buildModelFromXML(ARM)
+
+
+def full_configuration(q: np.ndarray) -> np.ndarray:
+    return np.array([q[0], q[1], 2.0 * q[1] + 0.1])
+
+
+def test_the_mimic_joint_is_not_a_degree_of_freedom(robots):
+    robot, _ = robots
+    assert (robot.nq, robot.nv) == (2, 2) and robot.joint_names == ["joint1", "joint2"]
+    assert [str(r) for r in robot.mimic_joints] == ["joint3 = 2 * joint2 + 0.1"]
+    assert robot.body_joint_names == ["joint1", "joint2", "joint3"] and robot.total_mass == pytest.approx(6.0)
+    with pytest.raises(pinsmc.errors.UnknownNameError, match="unknown joint 'joint3'"):
+        robot.joint_index("joint3")
+
+
+def test_dynamics_match_the_coupled_full_model(robots, rng):
+    robot, full = robots
+    data = full.createData()
+    for _ in range(5):
+        q, v, a = rng.uniform(-2, 2, 2), rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+        qf, vf = full_configuration(q), J @ v
+        mass_full = pin.crba(full, data, qf)
+        mass_full = np.triu(mass_full) + np.triu(mass_full, 1).T
+        np.testing.assert_allclose(robot.mass_matrix(q), J.T @ mass_full @ J, atol=1e-10)
+        np.testing.assert_allclose(robot.gravity(q), J.T @ pin.computeGeneralizedGravity(full, data, qf), atol=1e-10)
+        # tau = J^T (M_full (J a) + h_full): the mimic's acceleration is 2 a2 (no J' term: J is constant)
+        tau = J.T @ pin.rnea(full, data, qf, vf, J @ a)
+        np.testing.assert_allclose(robot.inverse_dynamics(q, v, a), tau, atol=1e-9)
+        np.testing.assert_allclose(robot.forward_dynamics(q, v, tau), a, atol=1e-9)
+        assert robot.potential_energy(q) == pytest.approx(pin.computePotentialEnergy(full, data, qf), abs=1e-10)
+        assert robot.kinetic_energy(q, v) == pytest.approx(pin.computeKineticEnergy(full, data, qf, vf), abs=1e-10)
+
+
+def test_a_mimic_robot_simulates_and_conserves_energy(robots):
+    robot, _ = robots
+    plant = pinsmc.Plant(robot)
+    result = pinsmc.simulate(plant, pinsmc.controllers.make("open_loop", robot),
+                             pinsmc.references.Sinusoid(amplitude=0.0, offset=[0.3, 0.2]), duration=1.0, dt=1e-3,
+                             q0=np.array([0.3, 0.2]), v0=np.array([0.5, -0.5]), integrator="rk4")
+    assert result.success
+    energy = np.array([plant.energy(q, v) for q, v in zip(result.q, result.v, strict=True)])
+    assert np.ptp(result.q) > 0.1 and np.abs(energy - energy[0]).max() < 1e-6 * abs(energy[0])
+
+
+def test_controllers_that_invert_m_run_on_a_mimic_robot(robots):
+    robot, _ = robots
+    reference = pinsmc.references.Sinusoid(amplitude=0.2, offset=[0.3, 0.2], size=2)
+    for name in ("ntsmc", "antsmc"):
+        result = pinsmc.simulate(pinsmc.Plant(robot), pinsmc.controllers.make(name, robot), reference,
+                                 duration=0.3, dt=1e-3)
+        assert result.success, name
+
+
+def test_locking_the_mimicked_joint_locks_its_mimic(robots):
+    robot = pinsmc.load_robot(MIMIC, lock_joints={"joint2": 0.5})
+    assert robot.joint_names == ["joint1"] and robot.mimic_joints == []
+    assert robot.source.locked_joints == {"joint2": 0.5, "joint3": pytest.approx(1.1)}
+    tool = robot.frame_placement(np.array([0.0]), "tool").translation
+    # links of 1 m about -y: link 2 at 0.5 rad, link 3 at 0.5 + (2 * 0.5 + 0.1) = 1.6 rad from the horizontal
+    np.testing.assert_allclose(tool[[0, 2]], [1.0 + np.cos(0.5) + np.cos(1.6), np.sin(0.5) + np.sin(1.6)], atol=1e-12)
+    with pytest.raises(pinsmc.errors.InvalidParameterError, match="joint 'joint3' mimics 'joint2'.*lock 'joint2'"):
+        pinsmc.load_robot(MIMIC, lock_joints=["joint3"])
+
+
+def test_inspect_shows_the_relation(tmp_path, caplog):
+    caplog.set_level("INFO")
+    urdf = tmp_path / "mimic.urdf"
+    urdf.write_text(MIMIC)
+    assert main(["inspect", str(urdf)]) == 0
+    assert "robot three_link: 2 DOF" in caplog.text
+    assert "mimic joint (not a DOF): joint3 = 2 * joint2 + 0.1" in caplog.text
