@@ -8,6 +8,7 @@ one degree of freedom, and a finite, positive-definite mass matrix. What is chec
 
 from __future__ import annotations
 
+import functools
 import io
 import math
 import re
@@ -53,10 +54,12 @@ def decode(data: bytes, origin: str) -> str:
                              "not UTF-8; expected a UTF-8 text file") from exc
 
 
+@functools.lru_cache(maxsize=64)
 def check_urdf(xml: str, origin: str, *, check_inertia: bool = True) -> CheckedURDF:
     """Check the URDF text ``xml`` (``origin`` names it in messages); raise a URDFError on the first problem.
 
-    ``check_inertia=False`` skips the physical-consistency test of the moving links' inertia tensors.
+    ``check_inertia=False`` skips the physical-consistency test of the moving links' inertia tensors. A text that
+    passed is remembered (the last 64), so loading the same robot again does not parse it again.
     """
     root = _parse_xml(xml, origin)
     _check_numbers(root, origin)
@@ -81,6 +84,8 @@ def _parse_xml(xml: str, origin: str) -> ET.Element:
         raise URDFParseError(f"URDF {origin}: malformed XML ({exc})") from exc
     if root.tag != "robot":
         raise URDFParseError(f"URDF {origin}: root element is <{root.tag}>, expected <robot>")
+    if not root.get("name"):
+        raise URDFStructureError(f"URDF {origin}: <robot> has no name; expected <robot name=\"...\">")
     return root
 
 
@@ -241,7 +246,7 @@ def _check_inertia(name: str, inertia: np.ndarray, origin: str) -> None:
                                "expected a positive semi-definite tensor (no negative moment); fix the URDF, or pass "
                                "allow_unphysical_inertia=True to accept it")
     a, b, c = sorted(principal)
-    if c > (a + b) * (1 + _TOLERANCE) + _TOLERANCE * scale:
+    if c > (a + b) + _TOLERANCE * c + _ABSOLUTE_INERTIA:
         raise URDFPhysicsError(f"{where} has principal moments {_g(principal)} kg m^2 that violate the triangle "
                                f"inequality ({c:.4g} > {a:.4g} + {b:.4g}); expected each moment at most the sum "
                                "of the other two (a physical rigid body); fix the URDF, or pass "
