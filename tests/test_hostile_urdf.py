@@ -7,6 +7,7 @@ import tomllib
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import pinsmc
@@ -58,3 +59,21 @@ def test_inspect_answers_each_file_in_one_line(case, capsys):
     assert code == 2
     assert err.count("\n") == 1 and err.startswith("pinsmc inspect: error: ") and "Traceback" not in err
     assert case["fragment"] in err
+
+
+def test_nothing_to_control_is_refused_however_it_arises():
+    with pytest.raises(errors.URDFStructureError, match=r"two_link.urdf: the robot has no degree of freedom to "
+                       r"control \(nv = 0\): every joint is fixed \(or locked\)"):
+        pinsmc.load_robot("two_link", lock_joints=["shoulder", "elbow"])
+    fixed = pinsmc.load_robot("two_link").pin_model.copy()
+    welded = pin.buildReducedModel(fixed, [1, 2], np.zeros(2))
+    with pytest.raises(errors.URDFStructureError, match="robot 'welded' has no degree of freedom to control"):
+        pinsmc.RobotModel(welded, name="welded", source=pinsmc.model.ModelSource(""))
+
+
+def test_urdfdom_complaints_on_stderr_are_not_lost(capfd):
+    with pytest.raises(errors.URDFParseError, match=r"joint \[shoulder\]: limit has no effort"):
+        pinsmc.load_robot(CORPUS / "limit_without_effort.urdf")
+    assert "limit has no effort" not in capfd.readouterr().err  # in the message, not printed as well
+    pinsmc.load_robot("two_link")
+    assert capfd.readouterr().err == ""

@@ -196,7 +196,11 @@ def _captured_stderr() -> Iterator[_Captured]:
     """Collect what C++ code writes on file descriptor 2 during the block (into ``captured.text``)."""
     captured = _Captured()
     sys.stderr.flush()
-    saved = os.dup(2)
+    try:
+        saved = os.dup(2)
+    except OSError:  # no stderr at all (a detached process): nothing to capture
+        yield captured
+        return
     try:
         with tempfile.TemporaryFile() as sink:
             os.dup2(sink.fileno(), 2)

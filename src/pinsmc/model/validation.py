@@ -47,7 +47,7 @@ class CheckedURDF:
 def decode(data: bytes, origin: str) -> str:
     """UTF-8 text of a URDF file; raise URDFParseError naming the byte offset and line of an undecodable byte."""
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8-sig")  # a byte-order mark is dropped
     except UnicodeDecodeError as exc:
         line = data[:exc.start].count(b"\n") + 1
         raise URDFParseError(f"URDF {origin}: byte {data[exc.start]:#04x} at offset {exc.start} (line {line}) is "
@@ -61,14 +61,13 @@ def check_urdf(xml: str, origin: str, *, check_inertia: bool = True) -> CheckedU
     ``check_inertia=False`` skips the physical-consistency test of the moving links' inertia tensors. A text that
     passed is remembered (the last 64), so loading the same robot again does not parse it again.
     """
-    root = _parse_xml(xml, origin)
-    _check_numbers(root, origin)
+    _check_numbers(_parse_xml(xml, origin), origin)
     robot = _parse_yourdfpy(xml, origin)
     links = _check_links(robot, origin)
     joints = _check_joints(robot, links, origin)
-    root = _check_tree(robot, links, origin)
+    root_link = _check_tree(robot, links, origin)
     if check_inertia:
-        _check_moving_inertias(robot, links, root, origin)
+        _check_moving_inertias(robot, links, root_link, origin)
     _check_mimics(robot, joints, origin)
     return CheckedURDF(str(robot.name), tuple((str(j.name), str(j.mimic.joint)) for j in robot.joints
                                               if j.mimic is not None and j.type != "fixed"))
@@ -127,8 +126,8 @@ def _check_numbers(root: ET.Element, origin: str) -> None:
                 raise URDFStructureError(f"URDF {origin}: a <joint> ({where}) has no {key!r} attribute; expected "
                                          f"<joint name=\"...\" type=\"...\">")
         for role in ("parent", "child"):
-            element = joint.find(role)
-            if element is None or element.get("link") is None:
+            end = joint.find(role)
+            if end is None or end.get("link") is None:
                 raise URDFStructureError(f"URDF {origin}: {where} has no <{role} link=\"...\"/>; expected the name "
                                          "of a link")
         _origin_numbers(joint, where, origin)
