@@ -177,6 +177,12 @@ def cases() -> list[tuple[str, str | bytes, str, str]]:
          "is not UTF-8; expected a UTF-8 text file"),
         ("nul_byte", TWO.replace('<link name="tool"/>', '<link name="to\x00ol"/>'), "URDFParseError",
          "contains a NUL character"),
+        ("external_entity", '<?xml version="1.0"?>\n<!DOCTYPE robot [<!ENTITY secret SYSTEM "file:///etc/hostname">]>\n'
+         '<robot name="&secret;"><link name="a"/></robot>\n', "URDFParseError", "reference to external entity"),
+        ("entity_expansion_bomb", '<?xml version="1.0"?>\n<!DOCTYPE robot [<!ENTITY a "aaaaaaaaaa">'
+         + "".join(f'<!ENTITY {chr(98 + i)} "' + f"&{chr(97 + i)};" * 10 + '">' for i in range(8))
+         + ']>\n<robot name="&i;"><link name="x"/></robot>\n', "URDFParseError",
+         "limit on input amplification factor"),
         # --- odd but valid: these load, with a valid model
         ("ok_mimic", edit(THREE, (J3_LIMIT, J3_LIMIT + '<mimic joint="joint2" multiplier="2" offset="0.1"/>')),
          "ok", "joint3 = 2 * joint2 + 0.1"),
