@@ -178,12 +178,14 @@ def _build_model(xml: str, origin: str, mimics: Sequence[tuple[str, str]]) -> pi
         return model
     reason = "; ".join(complaints or _pinocchio_reasons(str(failure))) or str(failure)
     if mimics and "mimic joint is not in the kinematic tree" in reason:
-        order = [str(n) for n in pin.buildModelFromXML(xml).names]  # the same tree, mimic joints independent
+        with _captured_stderr():
+            order = [str(n) for n in pin.buildModelFromXML(xml).names]  # the same tree, mimic joints independent
         early = [f"{joint!r} (mimics {leader!r})" for joint, leader in mimics
                  if order.index(joint) < order.index(leader)]
-        raise URDFStructureError(f"URDF {origin}: mimic joint(s) {', '.join(early) or '?'} come before the joint they "
-                                 "mimic in Pinocchio's depth-first order, which Pinocchio cannot model; expected each "
-                                 "mimicked joint earlier in the tree than its mimic joints")
+        if early:
+            raise URDFStructureError(f"URDF {origin}: mimic joint(s) {', '.join(early)} come before the joint they "
+                                     "mimic in Pinocchio's depth-first order, which Pinocchio cannot model; expected "
+                                     "each mimicked joint earlier in the tree than its mimic joints")
     raise URDFParseError(f"URDF {origin}: Pinocchio could not build a model: {reason}") from failure
 
 
