@@ -100,7 +100,9 @@ def urdf_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return tmp_path_factory.mktemp("fuzz") / "mutant.urdf"
 
 
-@settings(max_examples=500, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+# Derandomized (the same 500 examples every run, no example database): the suite stays deterministic.
+@settings(max_examples=500, deadline=None, derandomize=True, database=None,
+          suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=mutated(), seed=st.integers(0, 2**32 - 1))
 def test_a_mutated_urdf_loads_as_a_valid_model_or_raises_a_pinsmc_error(urdf_path, data, seed):
     urdf_path.write_bytes(data)
