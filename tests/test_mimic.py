@@ -90,3 +90,13 @@ def test_inspect_shows_the_relation(tmp_path, caplog):
     assert main(["inspect", str(urdf)]) == 0
     assert "robot three_link: 2 DOF" in caplog.text
     assert "mimic joint (not a DOF): joint3 = 2 * joint2 + 0.1" in caplog.text
+
+
+def test_a_side_file_entry_for_a_mimic_joint_is_refused(tmp_path):
+    urdf = tmp_path / "mimic.urdf"
+    urdf.write_text(MIMIC)
+    (tmp_path / "mimic.toml").write_text("[armature]\njoint3 = 0.1\n")
+    with pytest.raises(pinsmc.errors.InvalidParameterError, match=r"side file \[armature\]: joint 'joint3' is a "
+                       r"mimic joint \(joint3 = 2 \* joint2 \+ 0.1\), not a degree of freedom; give the value to "
+                       r"'joint2'"):
+        pinsmc.load_robot(urdf)

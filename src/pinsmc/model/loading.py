@@ -272,9 +272,13 @@ def _joint_vector(model: pin.Model, table: Mapping[str, float], key: str,
                   default: np.ndarray) -> np.ndarray:
     vector = np.array(default, dtype=float).copy()
     names = [str(n) for n in model.names[1:]]
+    followers = {r.joint: r for r in mimic_relations(model)}
     for joint, value in table.items():
         if joint not in names:
             raise UnknownNameError("joint", joint, names, hint=f"Check the side file table [{key}]")
+        if joint in followers:
+            raise InvalidParameterError(f"side file [{key}]: joint {joint!r} is a mimic joint ({followers[joint]}), "
+                                        f"not a degree of freedom; give the value to {followers[joint].mimicked!r}")
         index = model.joints[model.getJointId(joint)]
         vector[index.idx_v:index.idx_v + index.nv] = value
     return vector
