@@ -243,13 +243,13 @@ def _check_inertia(name: str, inertia: np.ndarray, origin: str) -> None:
     if principal.min() < -_TOLERANCE * scale:
         raise URDFPhysicsError(f"{where} has an inertia tensor with principal moments {_g(principal)} kg m^2; "
                                "expected a positive semi-definite tensor (no negative moment); fix the URDF, or pass "
-                               "allow_unphysical_inertia=True to accept it")
+                               "allow_unphysical_inertia=True (pinsmc inspect --allow-unphysical-inertia) to accept it")
     a, b, c = sorted(principal)
     if c > (a + b) + _TOLERANCE * c + _ABSOLUTE_INERTIA:
         raise URDFPhysicsError(f"{where} has principal moments {_g(principal)} kg m^2 that violate the triangle "
                                f"inequality ({c:.4g} > {a:.4g} + {b:.4g}); expected each moment at most the sum "
                                "of the other two (a physical rigid body); fix the URDF, or pass "
-                               "allow_unphysical_inertia=True to accept it")
+                               "allow_unphysical_inertia=True (pinsmc inspect --allow-unphysical-inertia) to accept it")
 
 
 def _check_joints(robot: Any, links: dict[str, Any], origin: str) -> dict[str, Any]:
