@@ -38,11 +38,6 @@ class CheckedURDF:
     name: str
     mimics: tuple[tuple[str, str], ...]
 
-    @property
-    def has_mimic(self) -> bool:
-        """True when some moving joint mimics another."""
-        return bool(self.mimics)
-
 
 def decode(data: bytes, origin: str) -> str:
     """UTF-8 text of a URDF file; raise URDFParseError naming the byte offset and line of an undecodable byte."""
