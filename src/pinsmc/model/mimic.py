@@ -44,7 +44,8 @@ def has_mimic(model: pin.Model) -> bool:
     return len(model.mimicking_joints) > 0
 
 
-def _mass_matrix(model: pin.Model, data: pin.Data, q: np.ndarray) -> np.ndarray:
+def symmetric_mass_matrix(model: pin.Model, data: pin.Data, q: np.ndarray) -> np.ndarray:
+    """M(q) from CRBA with both triangles filled, shape ``(nv, nv)`` [kg m^2] (mimic couplings included)."""
     upper = np.triu(pin.crba(model, data, q))
     return upper + np.triu(upper, 1).T
 
@@ -52,7 +53,7 @@ def _mass_matrix(model: pin.Model, data: pin.Data, q: np.ndarray) -> np.ndarray:
 def _aba_by_crba(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """Forward dynamics ``M(q)^-1 (tau - C(q, v) v - G(q))`` through CRBA and RNEA [rad/s^2]."""
     bias = pin.rnea(model, data, q, v, np.zeros(model.nv))
-    mass = _mass_matrix(model, data, q)
+    mass = symmetric_mass_matrix(model, data, q)
     try:
         factor = np.linalg.cholesky(mass)
     except np.linalg.LinAlgError:
@@ -61,7 +62,7 @@ def _aba_by_crba(model: pin.Model, data: pin.Data, q: np.ndarray, v: np.ndarray,
 
 
 def _minverse_by_crba(model: pin.Model, data: pin.Data, q: np.ndarray) -> np.ndarray:
-    return np.linalg.inv(_mass_matrix(model, data, q))
+    return np.linalg.inv(symmetric_mass_matrix(model, data, q))
 
 
 def aba_function(model: pin.Model) -> Callable[[pin.Model, pin.Data, np.ndarray, np.ndarray, np.ndarray],

@@ -16,7 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.errors import ShapeError, SingularMassMatrixError, UnknownNameError, URDFStructureError
-from pinsmc.model.mimic import MimicRelation, aba_function, mimic_relations, potential_energy
+from pinsmc.model.mimic import MimicRelation, aba_function, mimic_relations, potential_energy, symmetric_mass_matrix
 
 if TYPE_CHECKING:
     from pinsmc.model.perturbation import Payload, PerturbationRecord
@@ -197,9 +197,7 @@ class RobotModel:
     # ----------------------------------------------------------------------------- dynamics
     def mass_matrix(self, q: np.ndarray) -> np.ndarray:
         """Joint-space inertia matrix M(q), full symmetric, shape ``(nv, nv)`` [kg m^2]."""
-        q = self._vector("q", q, self.nq)
-        upper = np.triu(pin.crba(self._model, self._data, q))
-        return upper + np.triu(upper, 1).T
+        return symmetric_mass_matrix(self._model, self._data, self._vector("q", q, self.nq))
 
     def coriolis_matrix(self, q: np.ndarray, v: np.ndarray) -> np.ndarray:
         """Coriolis/centrifugal matrix C(q, v) with Mdot - 2C skew-symmetric, shape ``(nv, nv)``."""

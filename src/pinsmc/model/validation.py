@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.errors import URDFParseError, URDFPhysicsError, URDFStructureError
+from pinsmc.model.mimic import symmetric_mass_matrix
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
 _MOVING_1DOF = ("revolute", "continuous", "prismatic")
@@ -358,8 +359,7 @@ def check_dynamics(model: pin.Model, origin: str) -> None:
     if model.nq != model.nv:
         sample = pin.integrate(model, pin.neutral(model), np.random.default_rng(0).uniform(-np.pi, np.pi, model.nv))
     for q in (pin.neutral(model), sample):
-        upper_m = np.triu(pin.crba(model, data, q))
-        mass = upper_m + np.triu(upper_m, 1).T
+        mass = symmetric_mass_matrix(model, data, q)
         if not np.all(np.isfinite(mass)):
             bad = _joint_names_of(model, np.flatnonzero(~np.isfinite(mass).all(axis=0)))
             raise URDFPhysicsError(f"URDF {origin}: the mass matrix is not finite at q={np.round(q, 4).tolist()} "
