@@ -120,3 +120,11 @@ def check_positive(name: str, value: object) -> float:
 
 class SimulationDivergedError(PinsmcError, ArithmeticError):
     """A simulation left the finite range (raised on request, e.g. ``result.raise_if_diverged()``)."""
+
+
+class GainWarning(UserWarning):
+    """Gains that a sampled loop cannot realise (sampled-data bound violated, a joint too light for the period).
+
+    Issued before a run by :meth:`pinsmc.controllers.Controller.prepare`; the CLI prints it. Filter it with
+    ``warnings.simplefilter("error", GainWarning)`` to make such a run fail instead.
+    """

@@ -12,6 +12,7 @@ a controller with a genuinely discrete law overrides it). The controller works o
 
 from __future__ import annotations
 
+import warnings
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
 from typing import Any, ClassVar, NamedTuple
@@ -19,7 +20,7 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import GainWarning, InvalidParameterError
 from pinsmc.model import RobotModel
 
 
@@ -113,15 +114,34 @@ class Controller(ABC):
         """
 
     def update(self, x: ControlInput, z: np.ndarray, output: ControlOutput, dt: float) -> np.ndarray:
-        """The internal state one sample of ``dt`` [s] later (sampled mode): forward Euler by default."""
+        """The internal state one sample of ``dt`` [s] later (sampled mode): forward Euler by default.
+
+        The simulator applies :meth:`project_state` to the result; an override need not.
+        """
         if z.size == 0:
             return z
         return z + dt * output.state_derivative
 
+    def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
+        """The bounds of the internal state: ``z_next`` (one sample or integration step after ``z``) projected.
+
+        Both simulation modes call it after every sample (sampled) or step (continuous), so adaptive
+        estimates obey the same projections however the loop is run. The default keeps ``z_next``.
+        """
+        return z_next
+
+    def prepare(self, dt: float) -> None:
+        """Get ready to run with control period ``dt`` [s]: called by :func:`pinsmc.simulate` before a run.
+
+        Controllers whose gains are designed from the period (see :mod:`pinsmc.tuning`) complete their
+        design here, and controllers check their gains against the sampled-data bounds, warning with
+        :class:`pinsmc.errors.GainWarning`. The default does nothing.
+        """
+
     def step(self, x: ControlInput, dt: float) -> np.ndarray:
         """Stateful use: the torque for ``x`` from ``self.state``, then advance the state by ``dt`` [s]."""
         output = self.compute(x, self.state)
-        self.state = self.update(x, self.state, output, dt)
+        self.state = self.project_state(self.update(x, self.state, output, dt), self.state)
         return output.tau
 
     # ---------------------------------------------------------------------------------- helpers
@@ -140,3 +160,93 @@ class Controller(ABC):
 
     def __repr__(self) -> str:
         return f"{type(self).__name__}(robot={self.robot.name!r})"
+
+
+FORMS = ("designed", "paper")
+"""``"designed"``: the robot-independent acceleration-space law, gains from :mod:`pinsmc.tuning` (default);
+``"paper"``: the paper's literal torque-level law with the paper's numbers (docs/design.md)."""
+
+
+def sat(x: np.ndarray) -> np.ndarray:
+    """The unit saturation ``clip(x, -1, 1)`` of a boundary layer, element-wise."""
+    return np.clip(x, -1.0, 1.0)
+
+
+class TwoForms(Controller):
+    """Base of a law with a ``"paper"`` and a ``"designed"`` form (see :data:`FORMS`); not registered.
+
+    A subclass lists the defaults of its paper form in ``PAPER_DEFAULTS`` and the parameters of its designed
+    form in ``DESIGNED``, calls :meth:`setup_form` from ``__init__`` with the parameters the caller gave (the
+    ones not ``None``), and implements :meth:`configure` (validate and store a complete parameter set).
+
+    Designed parameters the caller leaves out come from :func:`pinsmc.tuning.design` for the control period:
+    ``make(name, robot, dt=...)`` designs at once; otherwise the design waits for :meth:`prepare`, which
+    :func:`pinsmc.simulate` calls with its control period (and designs again if a later run uses another
+    period). Given parameters always win. :meth:`parameters` returns exactly the values in use, so
+    ``make(name, robot, **controller.parameters())`` rebuilds the controller.
+    """
+
+    PAPER_DEFAULTS: ClassVar[dict[str, Any]] = {}
+    DESIGNED: ClassVar[tuple[str, ...]] = ()
+
+    def setup_form(self, form: str, given: Mapping[str, Any]) -> None:
+        """Check ``given`` against ``form``; configure now (paper form, or all designed gains given)."""
+        if form not in FORMS:
+            raise InvalidParameterError(f"form: expected one of {list(FORMS)}, received {form!r}")
+        self.form = form
+        accepted = set(self.PAPER_DEFAULTS) if form == "paper" else set(self.DESIGNED)
+        foreign = sorted(set(given) - accepted)
+        if foreign:
+            raise InvalidParameterError(f"{self.name}: parameter(s) {foreign} do not belong to form={form!r}; "
+                                        f"it accepts {sorted(accepted)}")
+        self._given = dict(given)
+        self._params: dict[str, Any] | None = None
+        self.designed_for: float | None = None
+        if form == "paper":
+            self._apply({**self.PAPER_DEFAULTS, **given})
+        elif accepted <= set(given):
+            self._apply(dict(given))
+
+    def _apply(self, params: dict[str, Any]) -> None:
+        self.configure(params)
+        self._params = params
+
+    @abstractmethod
+    def configure(self, params: dict[str, Any]) -> None:
+        """Validate and store a complete parameter set of the current form."""
+
+    @property
+    def configured(self) -> bool:
+        """True once every parameter is known (the designed form may wait for the control period)."""
+        return self._params is not None
+
+    def prepare(self, dt: float) -> None:
+        """Complete the design for period ``dt`` [s] if gains are missing; warn if the gains break a bound."""
+        missing = self.form == "designed" and not set(self.DESIGNED) <= set(self._given)
+        if missing and self.designed_for != dt:
+            from pinsmc.tuning import design
+
+            self._apply({**design(self.name, self.robot, dt).params, **self._given})
+            self.designed_for = dt
+            self._state = None
+        elif self.designed_for is not None and self.designed_for != dt:
+            warnings.warn(f"{self.name}: gains designed for dt={self.designed_for} s, run at dt={dt} s",
+                          GainWarning, stacklevel=3)
+        from pinsmc.tuning import check_gains
+
+        for message in check_gains(self.name, self.form, self.parameters(), self.robot, dt):
+            warnings.warn(message, GainWarning, stacklevel=3)
+
+    def require_configured(self) -> None:
+        """Raise a clear error when the designed gains are still waiting for the control period."""
+        if self._params is None:
+            raise InvalidParameterError(
+                f"{self.name}: the designed gains need the control period; give it with "
+                f"make({self.name!r}, robot, dt=...), call prepare(dt), or run the controller through simulate()")
+
+    def parameters(self) -> dict[str, Any]:
+        """The parameters in use (with ``form``), JSON-friendly; empty until configured."""
+        if self._params is None:
+            return {"form": self.form}
+        values = {"form": self.form, **self._params}
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in values.items()}

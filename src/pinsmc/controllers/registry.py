@@ -34,10 +34,14 @@ def parameter_names(name: str) -> list[str]:
     return [p for p in inspect.signature(cls.__init__).parameters if p not in ("self", "robot")]
 
 
-def make(name: str | type[Controller], robot: RobotModel, **params: Any) -> Controller:
+def make(name: str | type[Controller], robot: RobotModel, dt: float | None = None, **params: Any) -> Controller:
     """Build controller ``name`` (or a Controller class) on the nominal ``robot`` with ``params``.
 
-    Unknown parameters are an error naming them and listing those accepted.
+    The sliding-mode laws default to their designed form: the gains not given come from
+    :func:`pinsmc.tuning.design` for the control period ``dt`` [s], at once when ``dt`` is given, else when
+    :func:`pinsmc.simulate` first runs the controller (its control period). Given parameters always win.
+    With ``dt`` the controller is also checked against the sampled-data bounds
+    (:class:`pinsmc.errors.GainWarning`). Unknown parameters are an error naming them and listing those accepted.
     """
     cls = name if isinstance(name, type) else _lookup(name)
     accepted = [p for p in inspect.signature(cls.__init__).parameters if p not in ("self", "robot")]
@@ -45,7 +49,10 @@ def make(name: str | type[Controller], robot: RobotModel, **params: Any) -> Cont
     if unknown:
         raise InvalidParameterError(f"{cls.name or cls.__name__}: unknown parameter(s) {unknown}; "
                                     f"accepted: {accepted}")
-    return cls(robot, **params)
+    controller = cls(robot, **params)
+    if dt is not None:
+        controller.prepare(dt)
+    return controller
 
 
 def _lookup(name: str) -> type[Controller]:

@@ -17,12 +17,16 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
+from typing import Any
+
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput, TwoForms, sat
 from pinsmc.controllers.registry import register
 from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model import RobotModel
 
 BAND_RULES = ("decrease", "freeze")
+CEILING_OF_FIXED = 1.0
+"""The integral of the fixed-gain SMC may ask for up to one ``eta`` through ``k`` [C]."""
 
 
 def check_direction(name: str, value: object, size: int) -> np.ndarray:
@@ -71,43 +75,120 @@ class SlidingModeBase(Controller):
         return np.sign(s)
 
 
-@register
-class SlidingModeControl(SlidingModeBase):
-    """SMC of paper 001, eqs. 6-11.
+class DesignedSlidingMode(TwoForms):
+    """The designed (acceleration-space) first-order sliding mode shared by smc and asmc; not registered.
 
     ::
+
+        s = e' + 2 lam e + lam^2 int(e)            (integral = True; else s = e' + lam e)
+        a = q_d'' - 2 lam e' - lam^2 e - k s - eta sat(s / boundary_layer)
+        tau = B^-1 (M0(q) a + h0(q, q'))           (one RNEA on the nominal model)
+
+    Every gain is in closed-loop units: ``lam`` [1/s], ``k`` [1/s], ``eta`` [rad/s^2], ``boundary_layer``
+    [rad/s]; docs/design.md derives them from the robot and the period [C].
+    """
+
+    def configure_surface(self, params: dict[str, Any]) -> None:
+        """Validate the designed surface and linear gains, and the known direction."""
+        self.lam = check_vector("lam", params["lam"], self.nv, positive=True)
+        self.k = check_vector("k", params["k"], self.nv, positive=True)
+        self.boundary_layer = check_vector("boundary_layer", params["boundary_layer"], self.nv, positive=True)
+        self.integral = bool(params["integral"])
+        self.known_direction = check_direction("known_direction", params["known_direction"], self.nv)
+        self._inverse_b = 1.0 / self.known_direction
+        self._inv_layer = 1.0 / self.boundary_layer
+        self._two_lam, self._lam2 = 2.0 * self.lam, self.lam * self.lam
+        self._integral_size = self.nv if self.integral else 0
+
+    def designed_surface(self, x: ControlInput, integral: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``e``, ``s`` and the acceleration ``a`` before the switching term [rad/s^2]."""
+        e, de = self.tracking_error(x)
+        if self.integral:
+            s = de + self._two_lam * e + self._lam2 * integral
+            a = x.a_ref - self._two_lam * de - self._lam2 * e - self.k * s
+        else:
+            s = de + self.lam * e
+            a = x.a_ref - self.lam * de - self.k * s
+        return e, s, a
+
+    def torque(self, x: ControlInput, a: np.ndarray) -> np.ndarray:
+        """``B^-1 (M0(q) a + h0(q, q'))`` [N m]."""
+        return pin.rnea(self._model, self._data, x.q, x.v, a) * self._inverse_b
+
+    def integral_limit(self, eta_max: np.ndarray) -> np.ndarray:
+        """``|int(e)|`` bound [rad s]: the integral never asks for more than ``eta_max`` through ``k``."""
+        return eta_max / (self.k * self._lam2)
+
+
+@register
+class SlidingModeControl(SlidingModeBase, DesignedSlidingMode):
+    """SMC: paper 001's law (eqs. 6-11, ``form="paper"``) or its designed acceleration-space form (default).
+
+    ``form="paper"``, the paper's torque-level law with Table 2's numbers as defaults::
 
         s = e' + lambda e                                                            (6)
         u_eq = B^-1 [M (q_d'' - lambda e') + C(q, q') (q_d' - lambda e) + G - k s]    (10)
         u_r = -B^-1 eta sign(s)                                                      (11)
         u = u_eq + u_r                                                               (9)
 
-    The paper's parameters: ``lam``, ``k``, ``eta`` (Table 2: ``lambda = 10``, ``k = 3``,
-    ``eta = 15 diag(2, 1, 1)``) and the known ``B`` (``direction``, the identity in its simulation 1).
-    Our choice: ``smoothing`` (off by default). No internal state.
+    The paper's parameters: ``lam`` [1/s], ``k`` [N m s/rad], ``eta`` [N m] (Table 2: ``lambda = 10``,
+    ``k = 3``, ``eta = 15 diag(2, 1, 1)``) and the known ``B`` (``known_direction``, the identity in its
+    simulation 1). Our choice [C]: ``boundary_layer`` [rad/s] (0, off: ``sign(s)``; positive: ``tanh(s /
+    boundary_layer)``).
 
-    Args:
-        robot: the nominal model.
-        lam: ``lambda`` [1/s], positive, scalar or ``(nv,)``.
-        k: [N m s/rad], positive.
-        eta: switching gain [N m], positive; the paper asks ``eta_i >= |d_i|`` (friction and disturbance).
-        direction: the known ``B = diag(direction)``, non-zero (default 1: correctly wired).
-        smoothing: see :class:`SlidingModeBase`.
+    ``form="designed"`` [C] (docs/design.md): the law of :class:`DesignedSlidingMode` with ``lam`` [1/s],
+    ``k`` [1/s], ``eta`` [rad/s^2], ``boundary_layer`` [rad/s], ``integral`` and ``known_direction``; the
+    gains left out come from :func:`pinsmc.tuning.design`. State: ``integral`` (``int(e)`` [rad s]) when
+    ``integral`` is on, else none.
     """
 
     name = "smc"
+    PAPER_DEFAULTS = {"lam": 10.0, "k": 3.0, "eta": 15.0, "known_direction": 1.0, "boundary_layer": 0.0}
+    DESIGNED = ("lam", "k", "eta", "boundary_layer", "integral", "known_direction")
 
-    def __init__(self, robot: RobotModel, *, lam: object = 10.0, k: object = 3.0, eta: object = 15.0,
-                 direction: object = 1.0, smoothing: float = 0.0) -> None:
-        super().__init__(robot, lam=lam, k=k, smoothing=smoothing)
-        self.eta = check_vector("eta", eta, self.nv, positive=True)
-        self.direction = check_direction("direction", direction, self.nv)
-        self._inverse_b = 1.0 / self.direction
+    def __init__(self, robot: RobotModel, *, form: str = "designed", lam: object = None, k: object = None,
+                 eta: object = None, boundary_layer: object = None, integral: object = None,
+                 known_direction: object = None) -> None:
+        Controller.__init__(self, robot)
+        given = {"lam": lam, "k": k, "eta": eta, "boundary_layer": boundary_layer, "integral": integral,
+                 "known_direction": known_direction}
+        given = {key: value for key, value in given.items() if value is not None}
+        if form == "designed":
+            given.setdefault("known_direction", 1.0)
+        self.setup_form(form, given)
+
+    def configure(self, params: dict[str, Any]) -> None:
+        if self.form == "paper":
+            SlidingModeBase.__init__(self, self.robot, lam=params["lam"], k=params["k"],
+                                     smoothing=params["boundary_layer"])
+            self.boundary_layer = self.smoothing
+            self.known_direction = check_direction("known_direction", params["known_direction"], self.nv)
+            self._inverse_b = 1.0 / self.known_direction
+            self._integral_size = 0
+        else:
+            self.configure_surface(params)
+        self.eta = check_vector("eta", params["eta"], self.nv, positive=True)
+        self._empty = np.zeros(0)
+        self._integral_bound = self.integral_limit(CEILING_OF_FIXED * self.eta) if self.form == "designed" else None
+
+    def state_layout(self) -> dict[str, int]:
+        self.require_configured()
+        return {"integral": self._integral_size} if self._integral_size else {}
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        _, de, s = self.surface(x)
-        tau = (self.model_torque(x, de, s) - self.eta * self.switch(s)) * self._inverse_b
-        return ControlOutput(tau, self._empty, {"s": s} if log else NO_SIGNALS)
+        self.require_configured()
+        if self.form == "paper":
+            _, de, s = self.surface(x)
+            tau = (self.model_torque(x, de, s) - self.eta * self.switch(s)) * self._inverse_b
+            return ControlOutput(tau, self._empty, {"s": s} if log else NO_SIGNALS)
+        e, s, a = self.designed_surface(x, z)
+        tau = self.torque(x, a - self.eta * sat(s * self._inv_layer))
+        return ControlOutput(tau, e if self.integral else self._empty, {"s": s} if log else NO_SIGNALS)
+
+    def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
+        if z_next.size:
+            np.clip(z_next, -self._integral_bound, self._integral_bound, out=z_next)
+        return z_next
 
 
 class AdaptiveSlidingModeBase(SlidingModeBase):
@@ -189,43 +270,107 @@ class AdaptiveSlidingModeBase(SlidingModeBase):
 
 
 @register
-class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase):
-    """ASMC of paper 001, eqs. 9-21: the SMC with an adaptive switching gain.
+class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase, DesignedSlidingMode):
+    """ASMC: paper 001's law (eqs. 9-21, ``form="paper"``) or its designed acceleration-space form (default).
 
-    ::
+    ``form="paper"``: the SMC with the adaptive switching gain of eq. 13::
 
         u = B^-1 [M (q_d'' - lambda e') + C(q, q') (q_d' - lambda e) + G - k s]
             - B^-1 eta_hat sign(s)                                                   (9, 10, 12)
         eta_hat' as in eq. 13 (see AdaptiveSlidingModeBase)
 
     The paper's parameters: ``lam``, ``k``, ``eps1``, ``kappa1``, ``kappa2`` (Table 2) and the known ``B``
-    (``direction``). Our choices, each a parameter: ``eta_hat0`` (0, the literal default), ``band_rule``
-    (``"decrease"``), ``mu`` (0), ``band_period`` (0: off), ``smoothing`` (0: off). State: ``eta_hat``.
-    In sampled mode the gain advances by forward Euler, and the decrease rule stops at ``mu``.
+    (``known_direction``). Our choices, each a parameter [C]: ``eta_hat0`` (0, the literal default),
+    ``band_rule`` (``"decrease"``), ``mu`` (0), ``band_period`` (0: off), ``boundary_layer`` (0: off).
+    State: ``eta_hat``; the decrease rule stops at ``mu`` (in :meth:`project_state`, both simulation modes).
+
+    ``form="designed"`` [C] (docs/design.md): the law of :class:`DesignedSlidingMode` with the switching gain
+    ``eta_hat`` [rad/s^2] adapted per joint outside the boundary layer, pulled back by leakage::
+
+        eta_hat_i' = adaptation eta_hat0_i sat(|s_i| / boundary_layer_i - 1)^+ - leakage (eta_hat_i - eta_hat0_i)
+
+    and projected onto ``[0, eta_max]``. Parameters: ``lam``, ``k``, ``boundary_layer``, ``integral``,
+    ``known_direction`` as for smc, ``eta_hat0`` and ``eta_max`` [rad/s^2], ``adaptation`` and ``leakage``
+    [1/s]. State: ``eta_hat`` and (with ``integral``) ``integral``.
     """
 
     name = "asmc"
+    PAPER_DEFAULTS = {"lam": 10.0, "k": 3.0, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4, "eta_hat0": 0.0,
+                      "band_rule": "decrease", "mu": 0.0, "band_period": 0.0, "band_factor": 1.0,
+                      "known_direction": 1.0, "boundary_layer": 0.0}
+    DESIGNED = ("lam", "k", "boundary_layer", "integral", "known_direction", "eta_hat0", "eta_max", "adaptation",
+                "leakage")
 
-    def __init__(self, robot: RobotModel, *, lam: object = 10.0, k: object = 3.0, eps1: float = 1e-3,
-                 kappa1: object = 1e-2, kappa2: object = 5e-4, eta_hat0: object = 0.0,
-                 band_rule: str = "decrease", mu: float = 0.0, band_period: float = 0.0,
-                 band_factor: float = 1.0, direction: object = 1.0, smoothing: float = 0.0) -> None:
-        super().__init__(robot, lam=lam, k=k, eps1=eps1, kappa1=kappa1, kappa2=kappa2, eta_hat0=eta_hat0,
-                         band_rule=band_rule, mu=mu, band_period=band_period, band_factor=band_factor,
-                         smoothing=smoothing)
-        self.direction = check_direction("direction", direction, self.nv)
-        self._inverse_b = 1.0 / self.direction
+    def __init__(self, robot: RobotModel, *, form: str = "designed", lam: object = None, k: object = None,
+                 eps1: object = None, kappa1: object = None, kappa2: object = None, eta_hat0: object = None,
+                 band_rule: object = None, mu: object = None, band_period: object = None,
+                 band_factor: object = None, known_direction: object = None, boundary_layer: object = None,
+                 integral: object = None, eta_max: object = None, adaptation: object = None,
+                 leakage: object = None) -> None:
+        Controller.__init__(self, robot)
+        given = {"lam": lam, "k": k, "eps1": eps1, "kappa1": kappa1, "kappa2": kappa2, "eta_hat0": eta_hat0,
+                 "band_rule": band_rule, "mu": mu, "band_period": band_period, "band_factor": band_factor,
+                 "known_direction": known_direction, "boundary_layer": boundary_layer, "integral": integral,
+                 "eta_max": eta_max, "adaptation": adaptation, "leakage": leakage}
+        given = {key: value for key, value in given.items() if value is not None}
+        if form == "designed":
+            given.setdefault("known_direction", 1.0)
+        self.setup_form(form, given)
+
+    def configure(self, params: dict[str, Any]) -> None:
+        self.known_direction = check_direction("known_direction", params["known_direction"], self.nv)
+        if self.form == "paper":
+            AdaptiveSlidingModeBase.__init__(
+                self, self.robot, lam=params["lam"], k=params["k"], eps1=params["eps1"], kappa1=params["kappa1"],
+                kappa2=params["kappa2"], eta_hat0=params["eta_hat0"], band_rule=params["band_rule"],
+                mu=params["mu"], band_period=params["band_period"], band_factor=params["band_factor"],
+                smoothing=params["boundary_layer"])
+            self.boundary_layer = self.smoothing
+            self._inverse_b = 1.0 / self.known_direction
+            self._integral_size = 0
+            return
+        self.configure_surface(params)
+        self.eta_hat0 = check_vector("eta_hat0", params["eta_hat0"], self.nv, nonnegative=True)
+        self.eta_max = check_vector("eta_max", params["eta_max"], self.nv, positive=True)
+        if np.any(self.eta_max < self.eta_hat0):
+            raise InvalidParameterError(f"eta_max: expected values >= eta_hat0={self.eta_hat0.tolist()}, "
+                                        f"received {self.eta_max.tolist()}")
+        self.adaptation = check_number("adaptation", params["adaptation"])
+        self.leakage = check_number("leakage", params["leakage"])
+        self._growth = self.adaptation * self.eta_hat0
+        self._integral_bound = self.integral_limit(self.eta_max)
 
     def state_layout(self) -> dict[str, int]:
-        return {"eta_hat": self.nv}
+        self.require_configured()
+        layout = {"eta_hat": self.nv}
+        if self._integral_size:
+            layout["integral"] = self._integral_size
+        return layout
 
     def initial_state(self) -> np.ndarray:
-        return self.eta_hat0.copy()
+        self.require_configured()
+        return np.concatenate([self.eta_hat0, np.zeros(self._integral_size)])
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        _, de, s = self.surface(x)
-        tau = (self.model_torque(x, de, s) - z * self.switch(s)) * self._inverse_b
-        return ControlOutput(tau, self.gain_rate(x.q, s, z), {"s": s} if log else NO_SIGNALS)
+        self.require_configured()
+        if self.form == "paper":
+            _, de, s = self.surface(x)
+            tau = (self.model_torque(x, de, s) - z * self.switch(s)) * self._inverse_b
+            return ControlOutput(tau, self.gain_rate(x.q, s, z), {"s": s} if log else NO_SIGNALS)
+        n = self.nv
+        eta_hat = z[:n]
+        e, s, a = self.designed_surface(x, z[n:])
+        ratio = np.abs(s) * self._inv_layer
+        tau = self.torque(x, a - eta_hat * sat(s * self._inv_layer))
+        rate = self._growth * np.clip(ratio - 1.0, 0.0, 1.0) - self.leakage * (eta_hat - self.eta_hat0)
+        derivative = np.concatenate([rate, e]) if self.integral else rate
+        return ControlOutput(tau, derivative, {"s": s} if log else NO_SIGNALS)
 
-    def update(self, x: ControlInput, z: np.ndarray, output: ControlOutput, dt: float) -> np.ndarray:
-        return self.floor_gain(z, z + dt * output.state_derivative)
+    def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
+        n = self.nv
+        if self.form == "paper":
+            return self.floor_gain(z, z_next)
+        np.clip(z_next[:n], 0.0, self.eta_max, out=z_next[:n])
+        if self.integral:
+            np.clip(z_next[n:], -self._integral_bound, self._integral_bound, out=z_next[n:])
+        return z_next

@@ -56,6 +56,7 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
     """
     setup = _Setup(plant, controller, reference, duration, dt, dt_control, mode, integrator, log_every, progress)
     q, v = _initial_state(plant, reference, q0, v0)
+    controller.prepare(setup.dt_control)
     controller.reset()
     z = controller.initial_state()
     if mode == "sampled":
@@ -185,7 +186,7 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance = s.plant, s.controller, s.step, s.advance
     joint, hold = plant.joint_torque, plant.hold
     environment = plant.has_environment_effects
-    compute, update = controller.compute, controller.update
+    compute, update, project = controller.compute, controller.update, controller.project_state
     times = np.arange(s.samples + 1) * s.dt_control
     q_ref, v_ref, a_ref = s.reference_grid(times)
     every = s.log_every
@@ -210,7 +211,7 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
                 break
             if progress is not None and k % stride == 0:
                 progress(k / last)
-            z = update(x, z, out, dt_control)
+            z = project(update(x, z, out, dt_control), z)
             accel = held.acceleration
             for i in range(substeps):
                 q, v = step(accel, advance, t + i * h, q, v, h)
@@ -220,7 +221,7 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
 def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, advance = s.plant, s.controller, s.advance
     accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
-    compute = controller.compute
+    compute, project = controller.compute, controller.project_state
     h = s.dt
     steps = s.samples
     half_times = np.arange(2 * steps + 1) * (0.5 * h)  # t_k and t_k + h/2
@@ -259,5 +260,5 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
             a4, dz4, _, _ = derivative(j + 2, advance(q, h * v3), v4, z4)
             q = advance(q, sixth * (v + 2.0 * (v2 + v3) + v4))
             v = v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
-            z = z + sixth * (dz1 + 2.0 * (dz2 + dz3) + dz4)
+            z = project(z + sixth * (dz1 + 2.0 * (dz2 + dz3) + dz4), z)
     return log.completed(z)

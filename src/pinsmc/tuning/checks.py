@@ -1,0 +1,51 @@
+"""Sampled-data checks of given gains, before a run (the messages of :class:`pinsmc.errors.GainWarning`)."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from pinsmc.model import RobotModel
+from pinsmc.tuning.workspace import workspace
+
+LINEAR_BOUND = 1.0
+"""A per-joint linear gain g [1/s] (acceleration per rad/s) is flagged when ``g dt`` exceeds it (instability
+sets in at 2 for a first-order loop under a zero-order hold; 1 keeps a margin)."""
+TERMINAL_BOUND = 0.5
+"""A terminal layer is flagged when its natural frequency times ``dt`` exceeds this."""
+
+
+def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: RobotModel, dt: float) -> list[str]:
+    """The sampled-data bounds ``params`` of ``controller`` (in ``form``) violate at period ``dt`` [s].
+
+    Paper form of smc/asmc (torque-level gain ``k`` [N m s/rad]): ``k dt max_q (M^-1)_jj <= 1`` per joint j.
+    Designed first-order forms: ``(k + eta / boundary_layer) dt <= 1``; designed terminal forms:
+    ``sqrt(eta / boundary_layer) dt <= 0.5``. One message per violating joint, naming it and the bound.
+    """
+    names = robot.joint_names
+    n = robot.nv
+    messages = []
+    if form == "paper" and controller in ("smc", "asmc") and "k" in params:
+        inverse = workspace(robot).inverse_diag_max
+        k = np.broadcast_to(np.asarray(params["k"], float), (n,))
+        value = k * dt * inverse
+        for j in np.flatnonzero(value > LINEAR_BOUND):
+            messages.append(f"{controller}: joint {names[j]!r} (index {j}) violates the sampled-data bound "
+                            f"k dt (M^-1)_jj <= {LINEAR_BOUND:g}: k = {k[j]:g} N m s/rad, dt = {dt:g} s, max (M^-1)_jj = {inverse[j]:.4g} 1/(kg m^2) gives "
+                            f"{value[j]:.3g}; the joint is too light for these gains at this period (use the "
+                            "designed form, or pinsmc tune)")
+    elif form == "designed" and {"eta", "boundary_layer"} <= set(params):
+        eta = np.broadcast_to(np.asarray(params["eta"], float), (n,))
+        layer = np.broadcast_to(np.asarray(params["boundary_layer"], float), (n,))
+        if "k" in params:
+            value = (np.broadcast_to(np.asarray(params["k"], float), (n,)) + eta / layer) * dt
+            bound, text = LINEAR_BOUND, "(k + eta / boundary_layer) dt"
+        else:
+            value = np.sqrt(eta / layer) * dt
+            bound, text = TERMINAL_BOUND, "sqrt(eta / boundary_layer) dt"
+        for j in np.flatnonzero(value > bound):
+            messages.append(f"{controller}: joint {names[j]!r} (index {j}) violates the sampled-data bound "
+                            f"{text} <= {bound:g}: {value[j]:.3g} at dt = {dt:g} s")
+    return messages

@@ -1,0 +1,115 @@
+"""The robot matrix of docs/design.md: one designed controller on one arm against a perturbed, faulty plant.
+
+Plant: masses x1.2, viscous + Coulomb friction of 5 % / 10 % of each joint's largest nominal torque along the
+reference, saturation at the URDF effort limits, a 30 % loss of effectiveness on the second joint from 5 s.
+Reference: per joint a 0.25 Hz sinusoid of min(0.3 rad, range / 6) around the posture chosen by
+:func:`posture` (the rule is the robot's, never per robot by hand). Sampled at ``dt``, 10 s.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+import pinsmc
+from pinsmc import metrics
+from pinsmc.plant import Friction, LossOfEffectiveness, Plant, Saturation
+from pinsmc.references import Sinusoid
+
+PANDA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
+MATRIX_ROBOTS = ["two_link", "three_link", "ur5", "panda", "ur10", "stress_arm"]
+MATRIX_CONTROLLERS = ["smc", "asmc", "ntsmc", "antsmc"]
+"""Extend by name: any registered controller whose defaults are designed."""
+FREQUENCY = 2 * np.pi * 0.25  # [rad/s]
+DURATION = 10.0
+FAULT_START = 5.0
+TORQUE_SHARE = 0.4
+ADAPTIVE_STATES = ("eta_hat", "b_hat", "gain_hat")
+
+
+def load_matrix_robot(name: str) -> pinsmc.RobotModel:
+    return pinsmc.load_robot(name, lock_joints=PANDA_FINGERS if name == "panda" else ())
+
+
+def amplitudes(robot: pinsmc.RobotModel) -> np.ndarray:
+    """min(0.3 rad, a sixth of the joint range) per joint (0.3 rad for continuous joints)."""
+    lower, upper = robot.position_limits
+    if robot.has_continuous_joints:
+        lower, upper = _coordinate_limits(robot)
+    span = np.where(np.isfinite(upper - lower), upper - lower, np.inf)
+    return np.minimum(0.3, span / 6.0)
+
+
+def _coordinate_limits(robot: pinsmc.RobotModel) -> tuple[np.ndarray, np.ndarray]:
+    model = robot.pin_model
+    lower, upper = np.full(robot.nv, -np.inf), np.full(robot.nv, np.inf)
+    for joint in model.joints[1:]:
+        if joint.nq == joint.nv:
+            lower[joint.idx_v] = model.lowerPositionLimit[joint.idx_q]
+            upper[joint.idx_v] = model.upperPositionLimit[joint.idx_q]
+    return lower, upper
+
+
+def posture(robot: pinsmc.RobotModel, samples: int = 256, seed: int = 0) -> np.ndarray:
+    """The rule: among the mid-range posture and ``samples`` seeded postures whose sinusoid stays inside the
+    limits, the one with the smallest gravity load ``max_i |G_i(q)| / effort_i`` (joint coordinates [rad])."""
+    lower, upper = _coordinate_limits(robot)
+    amp = amplitudes(robot)
+    low = np.where(np.isfinite(lower), lower + amp, -np.pi)
+    high = np.where(np.isfinite(upper), upper - amp, np.pi)
+    rng = np.random.default_rng(seed)
+    candidates = [0.5 * (low + high)] + [rng.uniform(low, high) for _ in range(samples)]
+    effort = robot.effort_limit
+
+    def load(theta: np.ndarray) -> float:
+        return float(np.max(np.abs(robot.gravity(robot.configuration_from_coordinates(theta))) / effort))
+
+    return min(candidates, key=load)
+
+
+def reference(robot: pinsmc.RobotModel) -> Sinusoid:
+    return Sinusoid(amplitude=amplitudes(robot), frequency=FREQUENCY, offset=posture(robot))
+
+
+def nominal_torques(robot: pinsmc.RobotModel, ref: Sinusoid) -> np.ndarray:
+    """|M(q_d) q_d'' + C q_d' + G| along the reference, on a 10 ms grid, shape (N, nv) [N m]."""
+    grid = ref.sample_grid(np.arange(0.0, DURATION, 0.01))
+    return np.array([np.abs(robot.inverse_dynamics(robot.configuration_from_coordinates(p), v, a))
+                     for p, v, a in zip(grid.position, grid.velocity, grid.acceleration, strict=True)])
+
+
+def plant(robot: pinsmc.RobotModel, ref: Sinusoid) -> Plant:
+    peak = nominal_torques(robot, ref).max(axis=0)
+    speed = np.abs(ref.sample_grid(np.arange(0.0, DURATION, 0.01)).velocity).max(axis=0)
+    effectiveness = np.ones(robot.nv)
+    effectiveness[1] = 0.7
+    effects = [Saturation(), Friction(viscous=0.05 * peak / speed, coulomb=0.10 * peak),
+               LossOfEffectiveness(effectiveness=effectiveness, start=FAULT_START)]
+    return Plant(robot.perturbed(mass_scale=1.2), effects)
+
+
+@dataclass
+class Outcome:
+    status: str
+    max_error: np.ndarray  # over 6-10 s [rad]
+    saturated: np.ndarray  # fraction of the run per joint
+    growth: dict[str, np.ndarray]  # estimate at 10 s / at 5 s
+    result: object
+
+
+def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.RobotModel | None = None) -> Outcome:
+    robot = robot or load_matrix_robot(robot_name)
+    ref = reference(robot)
+    ctrl = pinsmc.controllers.make(controller, robot)
+    result = pinsmc.simulate(plant(robot, ref), ctrl, ref, duration=DURATION, dt=dt, dt_control=dt)
+    if result.status != "completed":
+        return Outcome(result.status, np.full(robot.nv, np.inf), np.ones(robot.nv), {}, result)
+    growth = {}
+    for name in ADAPTIVE_STATES:
+        if name in result.signals:
+            values = np.abs(result.signals[name])
+            at5 = values[np.searchsorted(result.t, FAULT_START)]
+            growth[name] = values[-1] / np.maximum(at5, 1e-300)
+    saturated = metrics.time_in_saturation(result) / DURATION
+    return Outcome(result.status, metrics.max_error(result, 6.0, DURATION), saturated, growth, result)
