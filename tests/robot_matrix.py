@@ -3,7 +3,7 @@
 Plant: masses x1.2, viscous + Coulomb friction of 5 % / 10 % of each joint's largest nominal torque along the
 reference, saturation at the URDF effort limits, a 30 % loss of effectiveness on the second joint from 5 s.
 Reference: per joint a 0.25 Hz sinusoid of min(0.3 rad, range / 6) around the posture chosen by
-:func:`posture` (the rule is the robot's, never per robot by hand). Sampled at ``dt``, 10 s.
+:func:`pinsmc.tuning.posture.quiet_posture` (the rule is the robot's, never per robot by hand). Sampled at ``dt``, 10 s.
 """
 
 from __future__ import annotations
@@ -16,6 +16,7 @@ import pinsmc
 from pinsmc import metrics
 from pinsmc.plant import Friction, LossOfEffectiveness, Plant, Saturation
 from pinsmc.references import Sinusoid
+from pinsmc.tuning.posture import quiet_posture, sinusoid_amplitudes
 
 PANDA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
 MATRIX_ROBOTS = ["two_link", "three_link", "ur5", "panda", "ur10", "stress_arm"]
@@ -32,44 +33,8 @@ def load_matrix_robot(name: str) -> pinsmc.RobotModel:
     return pinsmc.load_robot(name, lock_joints=PANDA_FINGERS if name == "panda" else ())
 
 
-def amplitudes(robot: pinsmc.RobotModel) -> np.ndarray:
-    """min(0.3 rad, a sixth of the joint range) per joint (0.3 rad for continuous joints)."""
-    lower, upper = robot.position_limits
-    if robot.has_continuous_joints:
-        lower, upper = _coordinate_limits(robot)
-    span = np.where(np.isfinite(upper - lower), upper - lower, np.inf)
-    return np.minimum(0.3, span / 6.0)
-
-
-def _coordinate_limits(robot: pinsmc.RobotModel) -> tuple[np.ndarray, np.ndarray]:
-    model = robot.pin_model
-    lower, upper = np.full(robot.nv, -np.inf), np.full(robot.nv, np.inf)
-    for joint in model.joints[1:]:
-        if joint.nq == joint.nv:
-            lower[joint.idx_v] = model.lowerPositionLimit[joint.idx_q]
-            upper[joint.idx_v] = model.upperPositionLimit[joint.idx_q]
-    return lower, upper
-
-
-def posture(robot: pinsmc.RobotModel, samples: int = 256, seed: int = 0) -> np.ndarray:
-    """The rule: among the mid-range posture and ``samples`` seeded postures whose sinusoid stays inside the
-    limits, the one with the smallest gravity load ``max_i |G_i(q)| / effort_i`` (joint coordinates [rad])."""
-    lower, upper = _coordinate_limits(robot)
-    amp = amplitudes(robot)
-    low = np.where(np.isfinite(lower), lower + amp, -np.pi)
-    high = np.where(np.isfinite(upper), upper - amp, np.pi)
-    rng = np.random.default_rng(seed)
-    candidates = [0.5 * (low + high)] + [rng.uniform(low, high) for _ in range(samples)]
-    effort = robot.effort_limit
-
-    def load(theta: np.ndarray) -> float:
-        return float(np.max(np.abs(robot.gravity(robot.configuration_from_coordinates(theta))) / effort))
-
-    return min(candidates, key=load)
-
-
 def reference(robot: pinsmc.RobotModel) -> Sinusoid:
-    return Sinusoid(amplitude=amplitudes(robot), frequency=FREQUENCY, offset=posture(robot))
+    return Sinusoid(amplitude=sinusoid_amplitudes(robot), frequency=FREQUENCY, offset=quiet_posture(robot))
 
 
 def nominal_torques(robot: pinsmc.RobotModel, ref: Sinusoid) -> np.ndarray:

@@ -44,7 +44,7 @@ def test_every_controller_is_registered():
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_contract(name, robot_name):
     robot = load(robot_name)
-    ctrl = make(name, robot)
+    ctrl = make(name, robot, dt=1e-3)  # the period completes a designed form's gains
     taus, signals = run_steps(ctrl, robot, seed=1)
     assert taus.shape == (6, robot.nv) and np.all(np.isfinite(taus))
     for logged in signals:
@@ -80,7 +80,7 @@ def test_no_controller_module_can_reach_the_plant():
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_controllers_use_their_own_model_data(name):
     robot = load("two_link")
-    ctrl = make(name, robot)
+    ctrl = make(name, robot, dt=1e-3)
     assert ctrl.robot is robot and ctrl._data is not robot._data
 
 

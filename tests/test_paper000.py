@@ -58,7 +58,7 @@ X = control_input([0.5, -0.4], [0.2, -0.1], [0.45, -0.45], [0.1, 0.3], [0.0, 0.1
 
 
 def reference_law(x, bound, p=5, q=3, beta=1.0, delta=1e-5):
-    """EQUATIONS.md's NTSMC (eqs. 5-8, squared smoothing) written out with numpy, independently."""
+    """EQUATIONS.md's NTSMC (eqs. 5-8, the squared chattering form) written out with numpy, independently."""
     r = p / q
     e, de = x.q - x.q_ref, x.v - x.v_ref
     s = e + np.sign(de) * np.abs(de) ** r / beta
@@ -72,7 +72,7 @@ def reference_law(x, bound, p=5, q=3, beta=1.0, delta=1e-5):
 
 
 def test_ntsmc_matches_the_equations():
-    ctrl = NTSMC(nominal_robot(), bound=(1.0, 2.0, 3.0))
+    ctrl = NTSMC(nominal_robot(), form="paper", bound=(1.0, 2.0, 3.0))
     out = ctrl.compute(X, ctrl.initial_state(), log=True)
     tau, s, _ = reference_law(X, (1.0, 2.0, 3.0))
     np.testing.assert_allclose(out.tau, tau, rtol=1e-10)
@@ -81,7 +81,7 @@ def test_ntsmc_matches_the_equations():
 
 
 def test_antsmc_matches_the_equations():
-    ctrl = ANTSMC(nominal_robot(), b_hat0=(0.1, 0.2, 0.3), gamma=(50.0, 40.0, 30.0))
+    ctrl = ANTSMC(nominal_robot(), form="paper", b_hat0=(0.1, 0.2, 0.3), gamma=(50.0, 40.0, 30.0))
     z = np.array([1.0, 2.0, 3.0])
     out = ctrl.compute(X, z, log=True)
     tau, _, s_a = reference_law(X, z)
@@ -93,12 +93,13 @@ def test_antsmc_matches_the_equations():
     np.testing.assert_array_equal(ctrl.initial_state(), [0.1, 0.2, 0.3])
 
 
-@pytest.mark.parametrize("smoothing", ["squared", "piecewise", "boundary_layer"])
+@pytest.mark.parametrize("chattering_form", ["squared", "piecewise", "unit_vector"])
 @pytest.mark.parametrize("de", [[0.0, 0.0], [0.0, 0.3], [-0.2, 0.0]])
-def test_finite_where_a_loses_rank(smoothing, de):
-    """A = 0 (or rank-deficient) when some e'_i = 0: the smoothing turns 0/0 into a finite torque."""
+def test_finite_where_a_loses_rank(chattering_form, de):
+    """A = 0 (or rank-deficient) when some e'_i = 0: the chattering form turns 0/0 into a finite torque."""
     x = control_input([0.5, -0.4], np.array([0.1, 0.3]) + de, [0.45, -0.45], [0.1, 0.3], [0.0, 0.1])
-    for ctrl in (NTSMC(nominal_robot(), smoothing=smoothing), ANTSMC(nominal_robot(), smoothing=smoothing)):
+    for ctrl in (NTSMC(nominal_robot(), form="paper", chattering_form=chattering_form),
+                 ANTSMC(nominal_robot(), form="paper", chattering_form=chattering_form)):
         out = ctrl.compute(x, ctrl.initial_state(), log=True)
         assert np.all(np.isfinite(out.tau)) and np.all(np.isfinite(out.state_derivative))
         if de == [0.0, 0.0]:  # on e' = 0 the robust part vanishes: tau = M0 q_d'' + C0 q' + G0
@@ -113,31 +114,33 @@ def test_signed_power_is_finite_at_zero():
 
 def test_registered_and_parameters_json_friendly():
     assert {"ntsmc", "antsmc"} <= set(available())
-    ctrl = make("antsmc", nominal_robot(), gamma=10.0, beta=[1.0, 2.0])
+    ctrl = make("antsmc", nominal_robot(), form="paper", gamma=10.0, beta=[1.0, 2.0])
     params = ctrl.parameters()
-    assert params["gamma"] == [10.0, 10.0, 10.0] and params["beta"] == [1.0, 2.0] and params["p"] == 5
-    assert make("ntsmc", nominal_robot()).parameters()["bound"] == [1.0, 2.0, 3.0]
+    assert params["gamma"] == [10.0, 10.0, 10.0] and params["beta"] == [1.0, 2.0] and params["p_num"] == 5
+    assert make("ntsmc", nominal_robot(), form="paper").parameters()["bound"] == [1.0, 2.0, 3.0]
 
 
 # ------------------------------------------------------------------------------------------ validation
 @pytest.mark.parametrize(("kwargs", "error", "match"), [
-    ({"p": 4}, InvalidParameterError, r"^p: expected a positive odd integer, received 4$"),
-    ({"q": 2}, InvalidParameterError, r"^q: expected a positive odd integer, received 2$"),
-    ({"p": -5}, InvalidParameterError, r"^p: expected a positive odd integer, received -5$"),
-    ({"p": 5.0}, InvalidParameterError, r"^p: expected a positive odd integer, received 5\.0$"),
-    ({"p": True}, InvalidParameterError, r"^p: expected a positive odd integer, received True$"),
-    ({"p": 7, "q": 3}, InvalidParameterError, r"^p, q: expected 1 < p/q < 2, received p=7, q=3"),
-    ({"p": 3, "q": 3}, InvalidParameterError, r"^p, q: expected 1 < p/q < 2, received p=3, q=3"),
-    ({"p": 3, "q": 5}, InvalidParameterError, r"p/q = 0\.6"),
+    ({"p_num": 4}, InvalidParameterError, r"^p_num: expected a positive odd integer, received 4$"),
+    ({"q_den": 2}, InvalidParameterError, r"^q_den: expected a positive odd integer, received 2$"),
+    ({"p_num": -5}, InvalidParameterError, r"^p_num: expected a positive odd integer, received -5$"),
+    ({"p_num": 5.0}, InvalidParameterError, r"^p_num: expected a positive odd integer, received 5\.0$"),
+    ({"p_num": True}, InvalidParameterError, r"^p_num: expected a positive odd integer, received True$"),
+    ({"p_num": 7, "q_den": 3}, InvalidParameterError,
+     r"^p_num, q_den: expected 1 < p_num / q_den < 2, received p_num=7, q_den=3"),
+    ({"p_num": 3, "q_den": 3}, InvalidParameterError,
+     r"^p_num, q_den: expected 1 < p_num / q_den < 2, received p_num=3, q_den=3"),
+    ({"p_num": 3, "q_den": 5}, InvalidParameterError, r"p_num / q_den = 0\.6"),
     ({"beta": 0.0}, InvalidParameterError, r"^beta: expected positive values"),
     ({"beta": [1.0, 1.0, 1.0]}, ShapeError, r"^beta: expected shape \(2,\)"),
     ({"delta": 0.0}, InvalidParameterError, r"^delta: expected a finite positive number, received 0\.0"),
-    ({"smoothing": "tanh"}, InvalidParameterError, r"^smoothing: expected one of .*received 'tanh'"),
+    ({"chattering_form": "tanh"}, InvalidParameterError, r"^chattering_form: expected one of .*received 'tanh'"),
 ])
 def test_common_parameter_errors(kwargs, error, match):
     for cls in (NTSMC, ANTSMC):
         with pytest.raises(error, match=match):
-            cls(nominal_robot(), **kwargs)
+            cls(nominal_robot(), form="paper", **kwargs)
 
 
 @pytest.mark.parametrize(("kwargs", "error", "match"), [
@@ -152,14 +155,14 @@ def test_common_parameter_errors(kwargs, error, match):
 ])
 def test_antsmc_parameter_errors(kwargs, error, match):
     with pytest.raises(error, match=match):
-        ANTSMC(nominal_robot(), **kwargs)
+        ANTSMC(nominal_robot(), form="paper", **kwargs)
 
 
 def test_ntsmc_bound_errors():
     with pytest.raises(ShapeError, match=r"^bound: expected shape \(3,\) or a scalar, received shape \(2,\)"):
-        NTSMC(nominal_robot(), bound=(1.0, 2.0))
+        NTSMC(nominal_robot(), form="paper", bound=(1.0, 2.0))
     with pytest.raises(InvalidParameterError, match=r"^bound: expected non-negative values"):
-        NTSMC(nominal_robot(), bound=(1.0, -2.0, 3.0))
+        NTSMC(nominal_robot(), form="paper", bound=(1.0, -2.0, 3.0))
 
 
 # ------------------------------------------------------------------------------------------ Feng 2002
@@ -235,7 +238,7 @@ def test_generic_three_dof():
     # gamma = 1: with the paper's gamma = 50 (or 10) the estimates run away on this arm at 0.5 ms (the
     # law's gain scales with M0^-1); measured max |e| over 0.8-1 s: NTSMC (0.036, 0.041, 0.002),
     # ANTSMC (0.048, 0.037, 0.018) rad.
-    for ctrl in (NTSMC(nominal, bound=(5.0, 1.0, 1.0)), ANTSMC(nominal, gamma=1.0)):
+    for ctrl in (NTSMC(nominal, form="paper", bound=(5.0, 1.0, 1.0)), ANTSMC(nominal, form="paper", gamma=1.0)):
         result = pinsmc.simulate(pinsmc.Plant(true), ctrl, reference, duration=1.0, dt=5e-4,
                                  q0=reference.sample(0.0).position + 0.1)
         assert result.success and result.signals["s"].shape == (result.t.size, 3)
@@ -249,7 +252,8 @@ def test_continuous_joints_use_the_manifold_error():
     q_ref = nominal.configuration_from_coordinates(np.array([-3.0, 3.0]))
     x = ControlInput(0.0, q, np.array([0.1, 0.0]), q_ref, np.zeros(2), np.zeros(2))
     wrapped = np.array([6.0 - 2 * np.pi, 2 * np.pi - 6.0])
-    for ctrl in (NTSMC(nominal, bound=(0.05, 0.01, 0.01)), ANTSMC(nominal, b_hat0=0.01, gamma=1.0)):
+    for ctrl in (NTSMC(nominal, form="paper", bound=(0.05, 0.01, 0.01)),
+                 ANTSMC(nominal, form="paper", b_hat0=0.01, gamma=1.0)):
         out = ctrl.compute(x, ctrl.initial_state(), log=True)
         np.testing.assert_allclose(out.signals["s"], wrapped + np.array([0.1 ** (5 / 3), 0.0]), atol=1e-12)
         assert np.all(np.isfinite(out.tau)) and np.all(np.isfinite(out.state_derivative))

@@ -63,7 +63,7 @@ def test_the_controllers_are_registered() -> None:
 def test_smc_law_applies_coriolis_to_the_reference_vector() -> None:
     """u = M (q_d'' - lam e') + C(q, q') (q_d' - lam e) + G - k s - eta sign(s), against the closed form."""
     arm = P.robot()
-    smc = make("smc", arm, lam=10.0, k=3.0, eta=(30.0, 15.0, 15.0))
+    smc = make("smc", arm, form="paper", lam=10.0, k=3.0, eta=(30.0, 15.0, 15.0))
     rng = np.random.default_rng(7)
     for _ in range(5):
         q, v, q_ref, v_ref, a_ref = (rng.uniform(-1.5, 1.5, 3) for _ in range(5))
@@ -97,9 +97,9 @@ def test_direction_estimator_is_discrete_only() -> None:
     ("smc", {"lam": -1.0}, InvalidParameterError, r"lam: expected positive values"),
     ("smc", {"k": 0.0}, InvalidParameterError, r"k: expected positive values"),
     ("smc", {"eta": [1.0, 2.0]}, ShapeError, r"eta: expected shape \(3,\)"),
-    ("smc", {"direction": [1.0, 0.0, 1.0]}, InvalidParameterError, r"direction: expected non-zero"),
+    ("smc", {"known_direction": [1.0, 0.0, 1.0]}, InvalidParameterError, r"known_direction: expected non-zero"),
     ("smc", {"lambda_": 10.0}, InvalidParameterError, r"unknown parameter\(s\) \['lambda_'\]"),
-    ("smc", {"smoothing": -0.1}, InvalidParameterError, r"smoothing: expected a finite non-negative"),
+    ("smc", {"boundary_layer": -0.1}, InvalidParameterError, r"boundary_layer: expected a finite non-negative"),
     ("asmc", {"eps1": 0.0}, InvalidParameterError, r"eps1: expected a finite positive number"),
     ("asmc", {"kappa1": [0.01, 0.02]}, ShapeError, r"kappa1: expected shape \(3,\)"),
     ("asmc", {"kappa2": -5e-4}, InvalidParameterError, r"kappa2: expected positive values"),
@@ -118,20 +118,22 @@ def test_direction_estimator_is_discrete_only() -> None:
     ("direction_asmc", {"b_hat0": [1.0, 1.0]}, ShapeError, r"b_hat0: expected shape \(3,\)"),
 ])
 def test_parameter_validation(name: str, params: dict, error: type, match: str) -> None:
+    form = {"form": "paper"} if name in ("smc", "asmc") else {}
     with pytest.raises(error, match=match):
-        make(name, P.robot(), **params)
+        make(name, P.robot(), **form, **params)
 
 
 def test_scalar_parameters_broadcast_per_joint() -> None:
-    ctrl = make("asmc", P.robot(), lam=5.0, kappa1=0.02, eta_hat0=1.0)
+    ctrl = make("asmc", P.robot(), form="paper", lam=5.0, kappa1=0.02, eta_hat0=1.0)
     assert ctrl.lam.shape == ctrl.kappa1.shape == ctrl.eta_hat0.shape == (3,)
     np.testing.assert_array_equal(ctrl.initial_state(), [1.0, 1.0, 1.0])
 
 
 def test_smooth_sign_option() -> None:
-    smc = make("smc", P.robot(), smoothing=0.1)
+    smc = make("smc", P.robot(), form="paper", boundary_layer=0.1)
     np.testing.assert_allclose(smc.switch(np.array([0.05, -1.0, 0.0])), np.tanh([0.5, -10.0, 0.0]))
-    np.testing.assert_array_equal(make("smc", P.robot()).switch(np.array([0.05, -1.0, 0.0])), [1.0, -1.0, 0.0])
+    literal = make("smc", P.robot(), form="paper")
+    np.testing.assert_array_equal(literal.switch(np.array([0.05, -1.0, 0.0])), [1.0, -1.0, 0.0])
 
 
 def test_adaptation_law_outside_and_inside_the_band() -> None:

@@ -8,23 +8,24 @@ from __future__ import annotations
 import argparse
 import logging
 import sys
+import warnings
 from collections.abc import Sequence
 
-from pinsmc.errors import PinsmcError
+from pinsmc.errors import GainWarning, PinsmcError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
-    from pinsmc.cli import inspecting, plotting, reporting, running, sweeping
+    from pinsmc.cli import inspecting, plotting, reporting, running, sweeping, tuning
 
     parser = argparse.ArgumentParser(
         prog="pinsmc", description="Robust control of URDF robot arms: controllers on a nominal model against "
         "a perturbed, faulty plant (friction, actuator faults, miswired actuators, saturation).")
     parser.add_argument("-q", "--quiet", action="store_true", help="print only errors (no progress, no tables)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (inspecting, running, plotting, reporting, sweeping):
+    for module in (inspecting, running, plotting, reporting, sweeping, tuning):
         module.add_commands(sub)
     return parser
 
@@ -38,13 +39,27 @@ def main(argv: Sequence[str] | None = None) -> int:
         return int(exc.code or 0)
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, format="%(message)s")
     try:
-        return int(args.handler(args))
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", GainWarning)
+            warnings.showwarning = _print_warning(args.command, warnings.showwarning)
+            return int(args.handler(args))
     except PinsmcError as exc:
         print(f"pinsmc {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except FileNotFoundError as exc:
         print(f"pinsmc {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+
+
+def _print_warning(command: str, default):  # type: ignore[no-untyped-def]
+    """Print our GainWarnings as one line on stderr; other warnings as Python would."""
+    def show(message, category, filename, lineno, file=None, line=None):  # type: ignore[no-untyped-def]
+        if issubclass(category, GainWarning):
+            print(f"pinsmc {command}: warning: {message}", file=sys.stderr)
+        else:
+            default(message, category, filename, lineno, file, line)
+
+    return show
 
 
 def run() -> None:

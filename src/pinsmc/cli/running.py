@@ -51,8 +51,18 @@ def run_command(args: argparse.Namespace) -> int:
                                    html_fps=args.fps if args.html else None)
     rows = {label: {"status": m["status"], **m["metrics"]} for label, m in table.items()}
     say(metrics_table(rows))
+    report_findings(results)
     say(f"wrote {args.out / scenario.name}")
     return 0 if all(r.success for r in results.values()) else 1
+
+
+def report_findings(results: dict) -> None:
+    """Print each run's findings (wind-up, saturation, chattering) on stderr."""
+    import sys
+
+    for label, result in results.items():
+        for finding in result.metadata.get("findings", []):
+            print(f"pinsmc: {label}: {finding}", file=sys.stderr)
 
 
 def compare_command(args: argparse.Namespace) -> int:
@@ -67,6 +77,7 @@ def compare_command(args: argparse.Namespace) -> int:
         for label, m in table.items():
             rows[f"{scenario.name}/{label}"] = {"status": m["status"], **m["metrics"]}
             everything[f"{scenario.name}/{label}"] = results[label]
+        report_findings({f"{scenario.name}/{label}": result for label, result in results.items()})
     same_size = len({r.v.shape[1] for r in everything.values()}) == 1
     if same_size:
         save_figure(plot_comparison(everything, "error", title="tracking error"), args.out / "comparison_error.png")

@@ -49,7 +49,8 @@ class ANTSMC(TerminalSlidingMode):
         b_hat' = gamma b_hat0 w sat(x)^+ - leakage (b_hat - b_hat0),   w_k = b_hat0_k phi_k / (b_hat0 . phi)
 
     with ``phi = (1, ||q'||, ||q'||^2)``, projected onto ``[0, b_max]``. Parameters: ``p_num``, ``q_den``,
-    ``beta``, ``eta``, ``boundary_layer``, ``integral_rate`` as for the designed NTSMC, ``b_hat0``, ``b_max``, ``gamma`` and
+    ``beta``, ``eta``, ``boundary_layer``, ``integral_rate``, ``velocity_layer`` as for the designed NTSMC,
+    ``b_hat0``, ``b_max``, ``gamma`` and
     ``leakage`` [1/s], ``rho_ceiling``.
 
     Internal state: ``b_hat`` (3,). Logged signals: ``s`` (``(nv,)``) and ``rho_hat`` ([N m] in the paper
@@ -57,22 +58,24 @@ class ANTSMC(TerminalSlidingMode):
     """
 
     name = "antsmc"
+    ADAPTIVE_STATES = ("b_hat",)
     PAPER_DEFAULTS = {"p_num": 5, "q_den": 3, "beta": 1.0, "b_hat0": (0.1, 0.2, 0.3), "gamma": (50.0, 50.0, 50.0),
                       "delta": 1e-5, "chattering_form": "squared", "adapt_on": "s", "dead_zone": 0.0,
                       "sigma": 0.0, "b_max": None}
-    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "integral_rate", "b_hat0", "b_max", "gamma",
-                "leakage", "rho_ceiling")
+    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "integral_rate", "velocity_layer", "b_hat0",
+                "b_max", "gamma", "leakage", "rho_ceiling")
 
     def __init__(self, robot: RobotModel, *, form: str = "designed", p_num: object = None, q_den: object = None,
                  beta: object = None, b_hat0: object = None, gamma: object = None, delta: object = None,
                  chattering_form: object = None, adapt_on: object = None, dead_zone: object = None,
                  sigma: object = None, b_max: object = None, eta: object = None, boundary_layer: object = None,
-                 leakage: object = None, rho_ceiling: object = None, integral_rate: object = None) -> None:
+                 leakage: object = None, rho_ceiling: object = None, integral_rate: object = None,
+                 velocity_layer: object = None) -> None:
         super().__init__(robot)
         given = {"p_num": p_num, "q_den": q_den, "beta": beta, "b_hat0": b_hat0, "gamma": gamma, "delta": delta,
                  "chattering_form": chattering_form, "adapt_on": adapt_on, "dead_zone": dead_zone, "sigma": sigma,
                  "b_max": b_max, "eta": eta, "boundary_layer": boundary_layer, "leakage": leakage,
-                 "rho_ceiling": rho_ceiling, "integral_rate": integral_rate}
+                 "rho_ceiling": rho_ceiling, "integral_rate": integral_rate, "velocity_layer": velocity_layer}
         self.setup_form(form, {key: value for key, value in given.items() if value is not None})
 
     def configure(self, params: dict[str, Any]) -> None:

@@ -60,6 +60,8 @@ class Controller(ABC):
 
     name: ClassVar[str] = ""
     continuous: ClassVar[bool] = True
+    ADAPTIVE_STATES: ClassVar[tuple[str, ...]] = ()
+    """Names of the internal states that are adaptive estimates (checked for wind-up after a run)."""
 
     def __init__(self, robot: RobotModel) -> None:
         if not isinstance(robot, RobotModel):
@@ -137,6 +139,7 @@ class Controller(ABC):
         design here, and controllers check their gains against the sampled-data bounds, warning with
         :class:`pinsmc.errors.GainWarning`. The default does nothing.
         """
+        return None
 
     def step(self, x: ControlInput, dt: float) -> np.ndarray:
         """Stateful use: the torque for ``x`` from ``self.state``, then advance the state by ``dt`` [s]."""
@@ -248,5 +251,5 @@ class TwoForms(Controller):
         """The parameters in use (with ``form``), JSON-friendly; empty until configured."""
         if self._params is None:
             return {"form": self.form}
-        values = {"form": self.form, **self._params}
+        values = {"form": self.form, **{key: getattr(self, key, value) for key, value in self._params.items()}}
         return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in values.items()}

@@ -50,15 +50,16 @@ class NTSMC(TerminalSlidingMode):
     name = "ntsmc"
     PAPER_DEFAULTS = {"p_num": 5, "q_den": 3, "beta": 1.0, "bound": (1.0, 2.0, 3.0), "delta": 1e-5,
                       "chattering_form": "squared"}
-    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "integral_rate")
+    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "integral_rate", "velocity_layer")
 
     def __init__(self, robot: RobotModel, *, form: str = "designed", p_num: object = None, q_den: object = None,
                  beta: object = None, bound: object = None, delta: object = None, chattering_form: object = None,
-                 eta: object = None, boundary_layer: object = None, integral_rate: object = None) -> None:
+                 eta: object = None, boundary_layer: object = None, integral_rate: object = None,
+                 velocity_layer: object = None) -> None:
         super().__init__(robot)
         given = {"p_num": p_num, "q_den": q_den, "beta": beta, "bound": bound, "delta": delta,
                  "chattering_form": chattering_form, "eta": eta, "boundary_layer": boundary_layer,
-                 "integral_rate": integral_rate}
+                 "integral_rate": integral_rate, "velocity_layer": velocity_layer}
         self.setup_form(form, {key: value for key, value in given.items() if value is not None})
 
     def configure(self, params: dict[str, Any]) -> None:

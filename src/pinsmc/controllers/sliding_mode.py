@@ -14,10 +14,10 @@ RNEA and one Coriolis matrix (Pinocchio's, with ``M' - 2C`` skew-symmetric, as t
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 import pinocchio as pin
-
-from typing import Any
 
 from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput, TwoForms, sat
 from pinsmc.controllers.registry import register
@@ -160,7 +160,7 @@ class SlidingModeControl(SlidingModeBase, DesignedSlidingMode):
     def configure(self, params: dict[str, Any]) -> None:
         if self.form == "paper":
             SlidingModeBase.__init__(self, self.robot, lam=params["lam"], k=params["k"],
-                                     smoothing=params["boundary_layer"])
+                                     smoothing=check_number("boundary_layer", params["boundary_layer"]))
             self.boundary_layer = self.smoothing
             self.known_direction = check_direction("known_direction", params["known_direction"], self.nv)
             self._inverse_b = 1.0 / self.known_direction
@@ -295,6 +295,7 @@ class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase, DesignedSlidingMode):
     """
 
     name = "asmc"
+    ADAPTIVE_STATES = ("eta_hat",)
     PAPER_DEFAULTS = {"lam": 10.0, "k": 3.0, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4, "eta_hat0": 0.0,
                       "band_rule": "decrease", "mu": 0.0, "band_period": 0.0, "band_factor": 1.0,
                       "known_direction": 1.0, "boundary_layer": 0.0}
@@ -324,7 +325,7 @@ class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase, DesignedSlidingMode):
                 self, self.robot, lam=params["lam"], k=params["k"], eps1=params["eps1"], kappa1=params["kappa1"],
                 kappa2=params["kappa2"], eta_hat0=params["eta_hat0"], band_rule=params["band_rule"],
                 mu=params["mu"], band_period=params["band_period"], band_factor=params["band_factor"],
-                smoothing=params["boundary_layer"])
+                smoothing=check_number("boundary_layer", params["boundary_layer"]))
             self.boundary_layer = self.smoothing
             self._inverse_b = 1.0 / self.known_direction
             self._integral_size = 0

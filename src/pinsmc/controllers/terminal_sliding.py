@@ -32,7 +32,6 @@ import pinocchio as pin
 
 from pinsmc.controllers.base import ControlInput, TwoForms, sat
 from pinsmc.errors import InvalidParameterError, check_number, check_positive, check_vector
-from pinsmc.model import RobotModel
 
 CHATTERING_FORMS = ("squared", "piecewise", "unit_vector")
 """Chattering-removal forms of ``tau1`` (Remark 4), with ``n = ||s^T A||`` and ``g = ||s|| ||A|| rho``:
@@ -83,8 +82,9 @@ def spectral_norm(a: np.ndarray) -> float:
 
 
 class TerminalSlidingMode(TwoForms):
-    """Base of NTSMC and ANTSMC: the manifold, the paper's ``tau0``, ``A`` and ``tau1``, and the designed
-    acceleration-space form (not registered).
+    """Base of NTSMC and ANTSMC: the manifold, the paper's terms and the designed form (not registered).
+
+    The paper's ``tau0``, ``A`` and ``tau1``; the designed acceleration-space law.
 
     :meth:`configure_manifold` takes ``p_num``, ``q_den`` (terminal exponents, positive odd integers,
     ``1 < p_num / q_den < 2``) and ``beta`` (manifold gain per joint, positive); the paper form also
@@ -102,6 +102,7 @@ class TerminalSlidingMode(TwoForms):
         else:
             self.boundary_layer = check_vector("boundary_layer", params["boundary_layer"], self.nv, positive=True)
             self.integral_rate = check_number("integral_rate", params["integral_rate"])
+            self.velocity_layer = check_vector("velocity_layer", params["velocity_layer"], self.nv, nonnegative=True)
             self._inv_layer = 1.0 / self.boundary_layer
             self._integral_size = self.nv if self.integral_rate > 0.0 else 0
         r = self.p_num / self.q_den
@@ -109,6 +110,8 @@ class TerminalSlidingMode(TwoForms):
         self._two_minus_r = 2.0 - r
         self._inv_beta = 1.0 / self.beta
         self._ff_gain = self.beta / r  # (1/r) beta
+        if self.form == "designed":  # slope of the velocity term below the velocity layer
+            self._slope = self._ff_gain * np.where(self.velocity_layer > 0, self.velocity_layer, 1.0) ** (1.0 - r)
         self._a_gain = r / self.beta  # diagonal of r beta^-1
         self._empty = np.zeros(0)
 
@@ -136,16 +139,24 @@ class TerminalSlidingMode(TwoForms):
         return -factor * sta
 
     def _designed(self, x: ControlInput) -> tuple[np.ndarray, np.ndarray]:
-        """``s`` [rad] and the acceleration before the switching term, ``q_d'' - (1/r) beta sig^(2-r)(e')``."""
+        """``s`` [rad] and the acceleration before the switching term, ``q_d'' - (1/r) beta sig^(2-r)(e')``.
+
+        Below ``|e'| = velocity_layer`` the velocity term continues linearly, with the slope it has there:
+        ``sig^(2-r)`` has an infinite slope at 0, which a sampled loop turns into a period-2 oscillation.
+        """
         e, de = self.tracking_error(x)
         ade = np.abs(de)
         s = e + self._inv_beta * (de * ade ** self._r_minus_1)
-        return s, x.a_ref - self._ff_gain * np.copysign(ade ** self._two_minus_r, de)
+        term = np.where(ade < self.velocity_layer, self._slope * de,
+                        self._ff_gain * np.copysign(ade ** self._two_minus_r, de))
+        return s, x.a_ref - term
 
     def _designed_torque(self, x: ControlInput, a: np.ndarray, s: np.ndarray, rho: np.ndarray,
                          sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """``M0(q) (a - rho sat(S / boundary_layer)) + h0(q, q')`` [N m] with ``S = s + k0 sigma``, and the
-        conditional integrator's ``sigma' = -k0 sigma + boundary_layer sat(S / boundary_layer)`` [rad].
+        """The designed torque [N m] and the conditional integrator's derivative [rad/s].
+
+        ``tau = M0(q) (a - rho sat(S / boundary_layer)) + h0(q, q')`` with ``S = s + k0 sigma``, and
+        ``sigma' = -k0 sigma + boundary_layer sat(S / boundary_layer)`` [rad/s].
 
         ``sigma`` stays within ``boundary_layer / k0`` by construction and moves only inside the layer
         (Seshagiri & Khalil 2005): on the layer's equilibrium ``s = 0`` however large the constant part of

@@ -23,6 +23,7 @@ from pinsmc.controllers.base import ControlInput, Controller
 from pinsmc.errors import InvalidParameterError, ShapeError, check_positive
 from pinsmc.plant import Plant
 from pinsmc.references.base import Reference, ReferenceSample
+from pinsmc.simulation.findings import findings
 from pinsmc.simulation.integrators import get_integrator
 from pinsmc.simulation.log import Log
 from pinsmc.simulation.result import SimulationResult
@@ -68,6 +69,8 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
     controller.state = log.final_controller_state
     result = log.result(setup.metadata(), plant.robot)
     result.robot = plant.robot
+    result.metadata["findings"] = findings(result.t, result.tau_cmd, plant.saturation_limit, result.signals,
+                                           controller.ADAPTIVE_STATES, plant.robot.joint_names)
     return result
 
 

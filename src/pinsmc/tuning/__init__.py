@@ -7,6 +7,8 @@
 
 from pinsmc.tuning.checks import check_gains
 from pinsmc.tuning.design import DEFAULT_UNCERTAINTY, DESIGNABLE, Design, design
+from pinsmc.tuning.posture import quiet_posture, sinusoid_amplitudes
 from pinsmc.tuning.workspace import Workspace, workspace
 
-__all__ = ["DEFAULT_UNCERTAINTY", "DESIGNABLE", "Design", "Workspace", "check_gains", "design", "workspace"]
+__all__ = ["DEFAULT_UNCERTAINTY", "DESIGNABLE", "Design", "Workspace", "check_gains", "design", "quiet_posture",
+           "sinusoid_amplitudes", "workspace"]

@@ -33,7 +33,8 @@ def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: Ro
         value = k * dt * inverse
         for j in np.flatnonzero(value > LINEAR_BOUND):
             messages.append(f"{controller}: joint {names[j]!r} (index {j}) violates the sampled-data bound "
-                            f"k dt (M^-1)_jj <= {LINEAR_BOUND:g}: k = {k[j]:g} N m s/rad, dt = {dt:g} s, max (M^-1)_jj = {inverse[j]:.4g} 1/(kg m^2) gives "
+                            f"k dt (M^-1)_jj <= {LINEAR_BOUND:g}: k = {k[j]:g} N m s/rad, dt = {dt:g} s, "
+                            f"max (M^-1)_jj = {inverse[j]:.4g} 1/(kg m^2) gives "
                             f"{value[j]:.3g}; the joint is too light for these gains at this period (use the "
                             "designed form, or pinsmc tune)")
     elif form == "designed" and {"eta", "boundary_layer"} <= set(params):

@@ -19,13 +19,13 @@ DEFAULT_UNCERTAINTY = 0.5
 """Default uncertainty: half of the model torque (gravity over the workspace) [C]."""
 LAYER_GAIN_PERIOD = 0.2
 """``Gamma T``: the total linear gain of a first-order boundary layer times the period [C] (stable below 2)."""
-SURFACE_RATIO = 10.0
+SURFACE_RATIO = 5.0
 """``Gamma / lambda``: the surface is ten times slower than the boundary layer [C]."""
-TERMINAL_LAYER_PERIOD = 0.1
+TERMINAL_LAYER_PERIOD = 0.15
 """``omega T``: the natural frequency of the second-order terminal layer times the period [C]."""
 ACCELERATION_FLOOR = 1.0
 """[rad/s^2]: the uncertainty never falls below ``uncertainty * ACCELERATION_FLOOR`` [C]."""
-AUTHORITY_SHARE = 0.5
+AUTHORITY_SHARE = 1.0
 """The switching gain is at most this share of what the joint's actuator can accelerate it [C]."""
 CEILING = 4.0
 """Adaptive estimates stay within ``[0, CEILING x their designed value]`` (and the effort bound) [C]."""
@@ -33,6 +33,8 @@ ADAPTATION = 2.0
 """[1/s]: an estimate grows at most by this many designed values per second [C]."""
 LEAKAGE = 0.2
 """[1/s]: the pull of an adaptive estimate back towards its designed value [C]."""
+DAMPING_PERIOD = 0.5
+"""``K_v T``: the largest slope of the terminal laws' velocity term times the period [C]."""
 INTEGRAL_RATIO = 10.0
 """``omega / k0``: the conditional integrator of the terminal laws is ten times slower than their layer [C]."""
 TERMINAL_EXPONENTS = (5, 3)
@@ -122,7 +124,7 @@ def _switching_gain(space: Workspace, u: float) -> tuple[np.ndarray, str]:
     demand = u * (space.inverse_abs_max @ space.gravity_abs_max + ACCELERATION_FLOOR)
     cap = AUTHORITY_SHARE * space.acceleration_authority
     return np.minimum(demand, cap), (f"{u:g} x (max |M^-1| . max |G| + {ACCELERATION_FLOOR:g} rad/s^2) over "
-                                     f"{space.samples} configurations, at most {AUTHORITY_SHARE:g} of "
+                                     f"{space.samples} configurations, capped at {AUTHORITY_SHARE:g} x "
                                      "effort / max M_ii [rad/s^2]")
 
 
@@ -165,15 +167,19 @@ def _terminal(period: float, eta: np.ndarray) -> tuple[dict[str, Any], dict[str,
     omega = TERMINAL_LAYER_PERIOD / period
     layer = eta / omega ** 2
     beta = 2.0 * r * omega * (omega * layer) ** (r - 1.0)
+    velocity_layer = (beta / r * period / DAMPING_PERIOD) ** (1.0 / (r - 1.0))  # (beta / r) v^(1-r) = K_v
     params = {"p_num": p_num, "q_den": q_den, "beta": _rounded(beta), "eta": _rounded(eta),
-              "boundary_layer": _rounded(layer), "integral_rate": float(f"{omega / INTEGRAL_RATIO:.4g}")}
+              "boundary_layer": _rounded(layer), "integral_rate": float(f"{omega / INTEGRAL_RATIO:.4g}"),
+              "velocity_layer": _rounded(velocity_layer)}
     reasons = {"p_num": "terminal exponent numerator (r = p_num / q_den = 5/3)",
                "q_den": "terminal exponent denominator",
                "beta": "critical damping of the layer at its own scale: beta = 2 r omega (omega phi)^(r-1)",
                "boundary_layer": f"[rad] = eta / omega^2, omega = {TERMINAL_LAYER_PERIOD:g} / dt: the layer's "
                                  f"natural frequency times dt is {TERMINAL_LAYER_PERIOD:g}",
                "integral_rate": f"[1/s] = omega / {INTEGRAL_RATIO:g}: conditional integrator, no steady error "
-                                "under constant matched uncertainty"}
+                                "under constant matched uncertainty",
+               "velocity_layer": f"[rad/s]: below it the velocity term is linear with slope {DAMPING_PERIOD:g} / dt "
+                                 "(its sampled-data bound)"}
     return params, reasons
 
 

@@ -1,0 +1,47 @@
+"""Findings after a run: what a control engineer would flag in the logs (wind-up, saturation, chattering)."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+SATURATED_SHARE = 0.05
+"""A joint is flagged when its command sits at the saturation limit for more than this share of the run."""
+WIND_UP_GROWTH = 10.0
+"""An adaptive estimate is flagged when it grows by more than this factor over the second half of the run."""
+CHATTER_SHARE = 0.2
+"""A joint chatters when its torque increment reverses sign on more than this share of the samples ..."""
+CHATTER_STEP = 0.01
+"""... each reversal a step above this share of the joint's torque scale (limit, or largest command)."""
+
+
+def findings(t: np.ndarray, tau_cmd: np.ndarray, limit: np.ndarray, signals: dict[str, np.ndarray],
+             adaptive: Sequence[str], joint_names: Sequence[str]) -> list[str]:
+    """Messages about the run logged at times ``t`` [s] (commands ``tau_cmd`` [N m], ``limit`` [N m])."""
+    messages = []
+    if t.size < 4:
+        return messages
+    share = (np.abs(tau_cmd) >= limit).mean(axis=0)
+    for j in np.flatnonzero(share > SATURATED_SHARE):
+        messages.append(f"saturated: joint {joint_names[j]!r} at its torque limit {limit[j]:g} N m for "
+                        f"{100 * share[j]:.1f} % of the run (more than {100 * SATURATED_SHARE:g} %)")
+    half = int(np.searchsorted(t, 0.5 * t[-1]))
+    for name in adaptive:
+        values = signals.get(name)
+        if values is None or values.shape[0] <= half:
+            continue
+        start, end = np.abs(values[half]), np.abs(values[-1])
+        grown = end > WIND_UP_GROWTH * np.maximum(start, 1e-12)
+        for i in np.flatnonzero(grown & (end > 1e-9)):
+            messages.append(f"wind-up: adaptive estimate {name}[{i}] grew from {start[i]:.3g} to {end[i]:.3g} over "
+                            f"the second half of the run (more than {WIND_UP_GROWTH:g} times)")
+    step = np.diff(tau_cmd, axis=0)
+    scale = np.where(np.isfinite(limit), limit, np.abs(tau_cmd).max(axis=0))
+    big = np.abs(step) > CHATTER_STEP * np.maximum(scale, 1e-12)
+    reversal = (np.sign(step[1:]) * np.sign(step[:-1]) < 0) & big[1:] & big[:-1]
+    chatter = reversal.mean(axis=0)
+    for j in np.flatnonzero(chatter > CHATTER_SHARE):
+        messages.append(f"chattering: joint {joint_names[j]!r} torque reverses by more than "
+                        f"{100 * CHATTER_STEP:g} % of {scale[j]:.3g} N m on {100 * chatter[j]:.0f} % of the samples")
+    return messages

@@ -1,0 +1,53 @@
+"""Designed gains on every arm of the matrix (docs/design.md, "The robot matrix"): each case must complete with
+max |e| over 6-10 s <= 0.02 rad on every joint, at most 5 % of the run saturated, and every adaptive estimate
+bounded (at 10 s below 10 times its value at 5 s). Add a controller by name to MATRIX_CONTROLLERS."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+
+from pinsmc.errors import GainWarning
+from robot_matrix import MATRIX_CONTROLLERS, MATRIX_ROBOTS, load_matrix_robot, run_case
+
+TOLERANCE = 0.02  # [rad]
+SATURATED = 0.05  # fraction of the run
+GROWTH = 10.0
+_ROBOTS: dict = {}
+
+
+def robot(name: str):
+    if name not in _ROBOTS:
+        _ROBOTS[name] = load_matrix_robot(name)
+    return _ROBOTS[name]
+
+
+def check(robot_name: str, controller: str, dt: float) -> None:
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GainWarning)  # designed gains never violate a sampled-data bound
+        outcome = run_case(robot_name, controller, dt, robot=robot(robot_name))
+    label = f"{controller} on {robot_name} at dt = {dt}"
+    assert outcome.status == "completed", f"{label}: {outcome.result.message}"
+    assert np.all(outcome.max_error <= TOLERANCE), f"{label}: max |e| over 6-10 s {outcome.max_error.tolist()}"
+    assert np.all(outcome.saturated <= SATURATED), f"{label}: saturated fraction {outcome.saturated.tolist()}"
+    for name, growth in outcome.growth.items():
+        assert np.all(growth < GROWTH), f"{label}: {name} grew {growth.tolist()} times from 5 s to 10 s"
+    designed = outcome.result.metadata["controller_parameters"]
+    assert designed["form"] == "designed" and len(designed) > 3  # the designed values are in the metadata
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", MATRIX_CONTROLLERS)
+@pytest.mark.parametrize("robot_name", MATRIX_ROBOTS)
+def test_designed_gains_at_1_khz(robot_name: str, controller: str) -> None:
+    check(robot_name, controller, 1e-3)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", MATRIX_CONTROLLERS)
+@pytest.mark.parametrize("dt", [2e-3, 5e-4])
+@pytest.mark.parametrize("robot_name", ["ur5", "panda"])
+def test_the_design_follows_the_period(robot_name: str, dt: float, controller: str) -> None:
+    check(robot_name, controller, dt)
