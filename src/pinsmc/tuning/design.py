@@ -16,15 +16,18 @@ from pinsmc.model import RobotModel
 from pinsmc.tuning.workspace import Workspace, workspace
 
 DEFAULT_UNCERTAINTY = 0.5
-"""Default uncertainty: half of the model torque (gravity over the workspace) [C]."""
+"""Default uncertainty: half of the model torque (the gravity load over the workspace) [C]."""
 LAYER_GAIN_PERIOD = 0.2
 """``Gamma T``: the total linear gain of a first-order boundary layer times the period [C] (stable below 2)."""
 SURFACE_RATIO = 5.0
 """``Gamma / lambda``: the surface is ten times slower than the boundary layer [C]."""
 TERMINAL_LAYER_PERIOD = 0.15
 """``omega T``: the natural frequency of the second-order terminal layer times the period [C]."""
+EFFORT_SHARE = 0.1
+"""Besides the gravity load, every joint carries an uncertainty of this share of its effort limit (friction,
+actuator effects: a few per cent of the rated torque), scaled by ``uncertainty`` [C]."""
 ACCELERATION_FLOOR = 1.0
-"""[rad/s^2]: the uncertainty never falls below ``uncertainty * ACCELERATION_FLOOR`` [C]."""
+"""[rad/s^2]: the same for a joint without an effort limit, directly as an acceleration [C]."""
 AUTHORITY_SHARE = 1.0
 """The switching gain is at most this share of what the joint's actuator can accelerate it [C]."""
 CEILING = 4.0
@@ -121,11 +124,13 @@ def design(controller: str, robot: RobotModel, dt: float, *, uncertainty: float 
 
 def _switching_gain(space: Workspace, u: float) -> tuple[np.ndarray, str]:
     """The uncertainty bound in acceleration [rad/s^2] per joint, capped by the actuator's authority."""
-    demand = u * (space.inverse_abs_max @ space.gravity_abs_max + ACCELERATION_FLOOR)
-    cap = AUTHORITY_SHARE * space.acceleration_authority
-    return np.minimum(demand, cap), (f"{u:g} x (max |M^-1| . max |G| + {ACCELERATION_FLOOR:g} rad/s^2) over "
-                                     f"{space.samples} configurations, capped at {AUTHORITY_SHARE:g} x "
-                                     "effort / max M_ii [rad/s^2]")
+    authority = space.acceleration_authority
+    finite = np.isfinite(authority)
+    base = np.where(finite, EFFORT_SHARE * np.where(finite, authority, 0.0), ACCELERATION_FLOOR)
+    demand = u * (space.gravity_acceleration_max + base)
+    eta = np.where(finite, np.minimum(demand, AUTHORITY_SHARE * np.where(finite, authority, 0.0)), demand)
+    return eta, (f"[rad/s^2] = {u:g} x (max_q |M^-1(q)| |G(q)| + {EFFORT_SHARE:g} effort / max M_ii) over "
+                 f"{space.samples} configurations, capped at {AUTHORITY_SHARE:g} x effort / max M_ii")
 
 
 def _first_order(period: float, eta: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:

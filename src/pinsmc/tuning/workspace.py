@@ -20,6 +20,8 @@ class Workspace:
         inverse_abs_max: element-wise maximum of ``|M^-1(q)|``, shape ``(nv, nv)``: how strongly a torque on
             joint j accelerates joint i, at worst.
         gravity_abs_max: maximum of ``|G_i(q)|`` [N m], shape ``(nv,)``.
+        gravity_acceleration_max: maximum of ``(|M^-1(q)| |G(q)|)_i`` [rad/s^2], shape ``(nv,)``: the largest
+            acceleration the gravity load, moved to any joint's torque, could give joint i.
         effort_limit: the URDF effort limits [N m] (``inf`` where none), shape ``(nv,)``.
         samples, seed: how the configurations were drawn.
     """
@@ -30,6 +32,7 @@ class Workspace:
     inverse_diag_max: np.ndarray
     inverse_abs_max: np.ndarray
     gravity_abs_max: np.ndarray
+    gravity_acceleration_max: np.ndarray
     effort_limit: np.ndarray
     samples: int
     seed: int
@@ -48,7 +51,7 @@ def workspace(robot: RobotModel, *, samples: int = 64, seed: int = 0) -> Workspa
     rng = np.random.default_rng(seed)
     model, data = robot.pin_model, robot.pin_model.createData()
     configurations = [robot.neutral()] + [robot.random_configuration(rng) for _ in range(max(samples, 1) - 1)]
-    diag, inv_diag, inv_abs, gravity = [], [], [], []
+    diag, inv_diag, inv_abs, gravity, reach = [], [], [], [], []
     for q in configurations:
         mass = np.triu(pin.crba(model, data, q))
         mass = mass + np.triu(mass, 1).T
@@ -57,8 +60,10 @@ def workspace(robot: RobotModel, *, samples: int = 64, seed: int = 0) -> Workspa
         inv_diag.append(inverse.diagonal())
         inv_abs.append(np.abs(inverse))
         gravity.append(np.abs(pin.computeGeneralizedGravity(model, data, q)))
+        reach.append(inv_abs[-1] @ gravity[-1])
     diag_a, inv_a = np.array(diag), np.array(inv_diag)
     return Workspace(mass_diag_min=diag_a.min(0), mass_diag_max=diag_a.max(0), inverse_diag_min=inv_a.min(0),
                      inverse_diag_max=inv_a.max(0), inverse_abs_max=np.max(inv_abs, axis=0),
-                     gravity_abs_max=np.max(gravity, axis=0), effort_limit=robot.effort_limit,
+                     gravity_abs_max=np.max(gravity, axis=0),
+                     gravity_acceleration_max=np.max(reach, axis=0), effort_limit=robot.effort_limit,
                      samples=len(configurations), seed=seed)

@@ -1,0 +1,191 @@
+"""pinsmc.tuning: the workspace summary, the design rules, designed defaults, the sampled-data warnings,
+bounded adaptation in both simulation modes, findings after a run, and ``pinsmc tune``."""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+import pytest
+
+import pinsmc
+from conftest import load
+from pinsmc.controllers import make
+from pinsmc.errors import GainWarning, InvalidParameterError, UnknownNameError
+from pinsmc.references import Sinusoid
+from pinsmc.simulation.findings import findings
+from pinsmc.tuning import check_gains, design, quiet_posture, sinusoid_amplitudes, workspace
+from pinsmc.tuning.design import LAYER_GAIN_PERIOD, TERMINAL_LAYER_PERIOD
+
+
+def test_workspace_matches_the_two_link_closed_form():
+    """Feng's arm: M22 = m2 r2^2 + J2 and M11 = (m1+m2) r1^2 + m2 r2^2 + 2 m2 r1 r2 cos q2 + J1."""
+    space = workspace(load("two_link"), samples=400)
+    m2, r1, r2 = 1.5, 1.0, 0.8
+    np.testing.assert_allclose([space.mass_diag_min[1], space.mass_diag_max[1]], m2 * r2 ** 2 + 5.0)
+    m11 = (0.5 + m2) * r1 ** 2 + m2 * r2 ** 2 + 5.0
+    assert m11 + 2 * m2 * r1 * r2 == pytest.approx(space.mass_diag_max[0])  # the neutral posture is sampled
+    assert m11 - 2 * m2 * r1 * r2 <= space.mass_diag_min[0] < m11 - 1.9 * m2 * r1 * r2  # cos q2 near -1 is drawn
+    g = 9.8 * np.array([(0.5 + m2) * r1 + m2 * r2, m2 * r2])  # the largest |G_i|
+    assert np.all(space.gravity_abs_max <= g + 1e-9) and np.all(space.gravity_abs_max > 0.99 * g)
+    assert np.all(space.inverse_diag_max >= 1.0 / space.mass_diag_max)
+    np.testing.assert_array_equal(space.effort_limit, [50.0, 50.0])
+    again = workspace(load("two_link"), samples=400)
+    np.testing.assert_array_equal(space.inverse_abs_max, again.inverse_abs_max)  # seeded
+
+
+@pytest.mark.parametrize("controller", ["smc", "asmc", "ntsmc", "antsmc"])
+@pytest.mark.parametrize("dt", [5e-4, 1e-3, 2e-3])
+def test_designed_gains_respect_the_sampled_data_bounds(controller, dt):
+    robot = load("ur5")
+    result = design(controller, robot, dt)
+    params = result.params
+    assert set(result.reasons) >= set(params) and all(result.reasons.values())
+    assert not check_gains(controller, "designed", params, robot, dt)
+    layer = np.asarray(params["boundary_layer"])
+    eta = np.asarray(params.get("eta", params.get("eta_hat0")))
+    if controller in ("smc", "asmc"):
+        np.testing.assert_allclose((params["k"] + eta / layer) * dt, LAYER_GAIN_PERIOD, rtol=1e-3)
+        assert params["lam"] * dt < 0.1 and np.all(layer >= 5 * dt * eta)  # far below Nyquist; phi >= c dt eta
+    else:
+        np.testing.assert_allclose(np.sqrt(eta / layer) * dt, TERMINAL_LAYER_PERIOD, rtol=1e-3)
+    space = workspace(robot)
+    assert np.all(eta <= space.acceleration_authority * (1 + 1e-3))  # the effort limits bound the gains
+    if controller == "asmc":
+        assert np.all(np.asarray(params["eta_max"]) <= space.acceleration_authority * (1 + 1e-3))
+
+
+def test_the_design_follows_the_period_and_the_uncertainty():
+    robot = load("panda")
+    fast, slow = design("smc", robot, 5e-4), design("smc", robot, 2e-3)
+    assert fast.params["lam"] == pytest.approx(4 * slow.params["lam"], rel=1e-3)
+    low, high = design("ntsmc", robot, 1e-3, uncertainty=0.01), design("ntsmc", robot, 1e-3, uncertainty=0.03)
+    assert np.all(np.asarray(high.params["eta"]) >= np.asarray(low.params["eta"]))
+    assert np.asarray(high.params["eta"])[0] == pytest.approx(3 * np.asarray(low.params["eta"])[0], rel=1e-3)
+
+
+def test_design_rejects_what_it_cannot_design():
+    with pytest.raises(UnknownNameError, match="computed_torque"):
+        design("computed_torque", load("two_link"), 1e-3)
+    with pytest.raises(InvalidParameterError, match=r"^dt: expected a finite positive number, received 0"):
+        design("smc", load("two_link"), 0.0)
+    with pytest.raises(InvalidParameterError, match=r"unknown option\(s\) \['margin'\]"):
+        design("smc", load("two_link"), 1e-3, margin=2.0)
+
+
+def test_design_snippet_is_a_controllers_table():
+    import tomllib
+
+    result = design("antsmc", load("three_link"), 1e-3)
+    table = tomllib.loads(result.to_toml())["controllers"][0]
+    assert table == result.controller_table()
+    assert make("antsmc", load("three_link"), **{k: v for k, v in table.items() if k not in ("label", "type")})
+
+
+def reference_for(robot):
+    return Sinusoid(amplitude=sinusoid_amplitudes(robot), frequency=2 * math.pi * 0.25, offset=quiet_posture(robot))
+
+
+def test_make_without_gains_designs_for_the_simulators_period_and_records_them():
+    robot = load("three_link")
+    ctrl = make("asmc", robot)
+    assert ctrl.parameters() == {"form": "designed"} and not ctrl.configured
+    with pytest.raises(InvalidParameterError, match=r"asmc: the designed gains need the control period"):
+        ctrl.initial_state()
+    ref = reference_for(robot)
+    result = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3, dt_control=2e-3)
+    used = result.metadata["controller_parameters"]
+    expected = design("asmc", robot, 2e-3).params
+    assert used["lam"] == pytest.approx([expected["lam"]] * 3) and used["eta_max"] == pytest.approx(expected["eta_max"])
+    rebuilt = make("asmc", robot, **used)  # the metadata rebuilds the run
+    again = pinsmc.simulate(pinsmc.Plant(robot), rebuilt, ref, duration=0.05, dt=1e-3, dt_control=2e-3)
+    np.testing.assert_array_equal(result.tau_cmd, again.tau_cmd)
+    other = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3, dt_control=1e-3)
+    assert other.metadata["controller_parameters"]["lam"] == pytest.approx(2 * np.array(used["lam"]))  # designed again
+
+
+def test_given_parameters_win_and_foreign_ones_are_named():
+    robot = load("two_link")
+    ctrl = make("smc", robot, dt=1e-3, lam=3.0)
+    k = design("smc", robot, 1e-3).params["k"]
+    assert ctrl.parameters()["lam"] == [3.0, 3.0] and ctrl.parameters()["k"] == [k, k]
+    with pytest.raises(InvalidParameterError, match=r"asmc: parameter\(s\) \['eps1'\] do not belong to form='designed'"):
+        make("asmc", robot, eps1=1e-3)
+    with pytest.raises(InvalidParameterError, match=r"ntsmc: parameter\(s\) \['eta'\] do not belong to form='paper'"):
+        make("ntsmc", robot, form="paper", eta=1.0)
+    with pytest.raises(InvalidParameterError, match=r"form: expected one of \['designed', 'paper'\]"):
+        make("antsmc", robot, form="literal")
+
+
+def test_paper_001_gains_on_the_stress_arm_warn_before_the_run():
+    """k dt (M^-1)_jj = 3 x 1e-3 x 5110 = 15 on the light wrist: the warning names the joint and the bound.
+
+    Table 2's gains, on four joints (the per-joint diag(2, 1, 1) factors are for the paper's three)."""
+    robot = pinsmc.load_robot("stress_arm")
+    table2 = {"smc": {"lam": 10.0, "k": 3.0, "eta": 15.0},
+              "asmc": {"lam": 10.0, "k": 3.0, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4}}
+    for kind, gains in table2.items():
+        params = {"form": "paper", **gains}
+        with pytest.warns(GainWarning, match=r"joint 'wrist_roll' \(index 3\) violates the sampled-data bound "
+                                             r"k dt \(M\^-1\)_jj <= 1: k = 3 N m s/rad, dt = 0\.001 s") as caught:
+            make(kind, robot, dt=1e-3, **params)
+        assert len(caught) == 1  # only the light wrist
+        ctrl = make(kind, robot, **params)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", GainWarning)
+            with pytest.raises(GainWarning, match="wrist_roll"):  # raised before the first sample
+                pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=1.0, dt=1e-3)
+
+
+def test_designed_gains_on_the_stress_arm_do_not_warn():
+    robot = pinsmc.load_robot("stress_arm")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GainWarning)
+        for name in ("smc", "asmc", "ntsmc", "antsmc"):
+            make(name, robot, dt=1e-3)
+
+
+@pytest.mark.parametrize("mode", ["sampled", "continuous"])
+def test_adaptive_estimates_are_projected_in_both_modes(mode):
+    """The projection lives in project_state, which both loops call: eta_hat never passes eta_max."""
+    robot = load("three_link")
+    ceiling = 2.0
+    ctrl = make("asmc", robot, dt=1e-3, eta_hat0=1.0, eta_max=ceiling, adaptation=500.0, leakage=0.0,
+                boundary_layer=1e-4)
+    plant = pinsmc.Plant(robot, [pinsmc.plant.BiasFault(bias=[20.0, 10.0, 5.0])])
+    result = pinsmc.simulate(plant, ctrl, reference_for(robot), duration=0.3, dt=1e-3, mode=mode)
+    eta_hat = result.signals["eta_hat"]
+    assert eta_hat.max() == pytest.approx(ceiling) and np.all(eta_hat <= ceiling)
+
+
+def test_findings_name_saturation_wind_up_and_chattering():
+    t = np.arange(200) * 1e-3
+    limit = np.array([10.0, 10.0, np.inf])
+    tau = np.zeros((200, 3))
+    tau[:50, 0] = 10.0  # 25 % of the run at the limit
+    tau[:, 1] = np.where(np.arange(200) % 2, 3.0, -3.0)  # reverses every sample
+    estimates = {"eta_hat": np.linspace(1.0, 50.0, 200)[:, None] * np.ones((1, 3))}
+    found = findings(t, tau, limit, estimates, ["eta_hat"], ["a", "b", "c"])
+    assert any(f.startswith("saturated: joint 'a'") for f in found)
+    assert any(f.startswith("chattering: joint 'b'") for f in found)
+    assert sum(f.startswith("wind-up: adaptive estimate eta_hat") for f in found) == 0  # grew 2x in the 2nd half
+    estimates["eta_hat"][-1] = 1e4
+    assert sum(f.startswith("wind-up: adaptive estimate eta_hat") for f in findings(
+        t, tau, limit, estimates, ["eta_hat"], ["a", "b", "c"])) == 3
+    assert findings(t, np.zeros((200, 3)), limit, {}, [], ["a", "b", "c"]) == []
+
+
+def test_tune_writes_a_scenario_that_pinsmc_runs(tmp_path, monkeypatch, capsys):
+    from pinsmc.cli import main
+
+    monkeypatch.chdir(tmp_path)
+    assert main(["tune", "ur5", "--controller", "antsmc", "--dt", "1e-3", "--out", "f.toml"]) == 0
+    (tmp_path / "g.toml").write_text('extends = "f.toml"\nname = "heavier"\n\n[robot]\ntrue = { mass_scale = 1.2 }\n'
+                                     '\n[simulation]\nduration = 2.0\n')
+    assert main(["run", "g.toml", "--out", "out", "--no-figures"]) == 0
+    import json
+
+    metrics = json.loads((tmp_path / "out" / "heavier" / "antsmc" / "metrics.json").read_text())
+    assert metrics["status"] == "completed"
+    assert max(metrics["metrics"]["max_error"]) < 0.02
