@@ -110,7 +110,8 @@ def test_given_parameters_win_and_foreign_ones_are_named():
     ctrl = make("smc", robot, dt=1e-3, lam=3.0)
     k = design("smc", robot, 1e-3).params["k"]
     assert ctrl.parameters()["lam"] == [3.0, 3.0] and ctrl.parameters()["k"] == [k, k]
-    with pytest.raises(InvalidParameterError, match=r"asmc: parameter\(s\) \['eps1'\] do not belong to form='designed'"):
+    with pytest.raises(InvalidParameterError,
+                       match=r"asmc: parameter\(s\) \['eps1'\] do not belong to form='designed'"):
         make("asmc", robot, eps1=1e-3)
     with pytest.raises(InvalidParameterError, match=r"ntsmc: parameter\(s\) \['eta'\] do not belong to form='paper'"):
         make("ntsmc", robot, form="paper", eta=1.0)
