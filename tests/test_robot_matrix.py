@@ -51,3 +51,29 @@ def test_designed_gains_at_1_khz(robot_name: str, controller: str) -> None:
 @pytest.mark.parametrize("robot_name", ["ur5", "panda"])
 def test_the_design_follows_the_period(robot_name: str, dt: float, controller: str) -> None:
     check(robot_name, controller, dt)
+
+
+@pytest.mark.slow
+def test_adaptation_recovers_an_understated_uncertainty() -> None:
+    """Designed for u = 0.02 (25 times too little): asmc's gains grow and beat smc's error by half; antsmc's
+    estimates grow, stay within b_max, and it tracks."""
+    import pinsmc
+    from pinsmc import metrics
+    from pinsmc.tuning import design
+    from robot_matrix import plant, reference
+
+    arm = robot("ur5")
+    ref = reference(arm)
+    errors, estimates = {}, {}
+    for name in ("smc", "asmc", "antsmc"):
+        params = design(name, arm, 1e-3, uncertainty=0.02).params
+        result = pinsmc.simulate(plant(arm, ref), pinsmc.controllers.make(name, arm, **params), ref,
+                                 duration=10.0, dt=1e-3)
+        assert result.status == "completed"
+        errors[name] = metrics.max_error(result, 6.0, 10.0).max()
+        estimates[name] = (result.signals.get("eta_hat", result.signals.get("b_hat")), params)
+    assert errors["asmc"] < 0.5 * errors["smc"] and errors["antsmc"] < TOLERANCE
+    eta_hat, params = estimates["asmc"]
+    assert np.any(eta_hat[-1] > 2 * np.asarray(params["eta_hat0"])) and np.all(eta_hat <= params["eta_max"])
+    b_hat, params = estimates["antsmc"]
+    assert b_hat[-1][0] > 2 * params["b_hat0"][0] and np.all(b_hat <= np.asarray(params["b_max"]))

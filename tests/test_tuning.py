@@ -49,7 +49,7 @@ def test_designed_gains_respect_the_sampled_data_bounds(controller, dt):
         np.testing.assert_allclose((params["k"] + eta / layer) * dt, LAYER_GAIN_PERIOD, rtol=1e-3)
         assert params["lam"] * dt < 0.1 and np.all(layer >= 5 * dt * eta)  # far below Nyquist; phi >= c dt eta
     else:
-        np.testing.assert_allclose(np.sqrt(eta / layer) * dt, TERMINAL_LAYER_PERIOD, rtol=1e-3)
+        np.testing.assert_allclose(np.sqrt(params["k"] + eta / layer) * dt, TERMINAL_LAYER_PERIOD, rtol=1e-3)
     space = workspace(robot)
     assert np.all(eta <= space.acceleration_authority * (1 + 1e-3))  # the effort limits bound the gains
     if controller == "asmc":

@@ -49,7 +49,7 @@ class ANTSMC(TerminalSlidingMode):
         b_hat' = gamma b_hat0 w sat(x)^+ - leakage (b_hat - b_hat0),   w_k = b_hat0_k phi_k / (b_hat0 . phi)
 
     with ``phi = (1, ||q'||, ||q'||^2)``, projected onto ``[0, b_max]``. Parameters: ``p_num``, ``q_den``,
-    ``beta``, ``eta``, ``boundary_layer``, ``integral_rate``, ``velocity_layer`` as for the designed NTSMC,
+    ``beta``, ``eta``, ``boundary_layer``, ``k``, ``integral_rate``, ``velocity_layer`` as for the designed NTSMC,
     ``b_hat0``, ``b_max``, ``gamma`` and
     ``leakage`` [1/s], ``rho_ceiling``.
 
@@ -62,7 +62,7 @@ class ANTSMC(TerminalSlidingMode):
     PAPER_DEFAULTS = {"p_num": 5, "q_den": 3, "beta": 1.0, "b_hat0": (0.1, 0.2, 0.3), "gamma": (50.0, 50.0, 50.0),
                       "delta": 1e-5, "chattering_form": "squared", "adapt_on": "s", "dead_zone": 0.0,
                       "sigma": 0.0, "b_max": None}
-    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "integral_rate", "velocity_layer", "b_hat0",
+    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "k", "integral_rate", "velocity_layer", "b_hat0",
                 "b_max", "gamma", "leakage", "rho_ceiling")
 
     def __init__(self, robot: RobotModel, *, form: str = "designed", p_num: object = None, q_den: object = None,
@@ -70,12 +70,12 @@ class ANTSMC(TerminalSlidingMode):
                  chattering_form: object = None, adapt_on: object = None, dead_zone: object = None,
                  sigma: object = None, b_max: object = None, eta: object = None, boundary_layer: object = None,
                  leakage: object = None, rho_ceiling: object = None, integral_rate: object = None,
-                 velocity_layer: object = None) -> None:
+                 velocity_layer: object = None, k: object = None) -> None:
         super().__init__(robot)
         given = {"p_num": p_num, "q_den": q_den, "beta": beta, "b_hat0": b_hat0, "gamma": gamma, "delta": delta,
                  "chattering_form": chattering_form, "adapt_on": adapt_on, "dead_zone": dead_zone, "sigma": sigma,
                  "b_max": b_max, "eta": eta, "boundary_layer": boundary_layer, "leakage": leakage,
-                 "rho_ceiling": rho_ceiling, "integral_rate": integral_rate, "velocity_layer": velocity_layer}
+                 "rho_ceiling": rho_ceiling, "integral_rate": integral_rate, "velocity_layer": velocity_layer, "k": k}
         self.setup_form(form, {key: value for key, value in given.items() if value is not None})
 
     def configure(self, params: dict[str, Any]) -> None:

@@ -39,8 +39,8 @@ class NTSMC(TerminalSlidingMode):
     (cos, sin) coordinates) [C]. ``bound`` in [N m], [N m/rad], [N m s^2/rad^2].
 
     ``form="designed"`` [C] (docs/design.md): the same manifold in acceleration space,
-    ``a = q_d'' - (1/r) beta sig^(2-r)(e') - eta sat(s / boundary_layer)``, ``tau = M0 a + h0``, with
-    ``eta`` [rad/s^2] and ``boundary_layer`` [rad] per joint and a conditional integrator of rate
+    ``a = q_d'' - (1/r) beta sig^(2-r)(e') - eta sat(s / boundary_layer) - k s``, ``tau = M0 a + h0``, with
+    ``eta`` [rad/s^2], ``boundary_layer`` [rad] and ``k`` [1/s^2] per joint and a conditional integrator of rate
     ``integral_rate`` [1/s] (state ``integral``, see ``TerminalSlidingMode._designed_torque``); the gains
     left out come from :func:`pinsmc.tuning.design`.
 
@@ -50,16 +50,16 @@ class NTSMC(TerminalSlidingMode):
     name = "ntsmc"
     PAPER_DEFAULTS = {"p_num": 5, "q_den": 3, "beta": 1.0, "bound": (1.0, 2.0, 3.0), "delta": 1e-5,
                       "chattering_form": "squared"}
-    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "integral_rate", "velocity_layer")
+    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "k", "integral_rate", "velocity_layer")
 
     def __init__(self, robot: RobotModel, *, form: str = "designed", p_num: object = None, q_den: object = None,
                  beta: object = None, bound: object = None, delta: object = None, chattering_form: object = None,
                  eta: object = None, boundary_layer: object = None, integral_rate: object = None,
-                 velocity_layer: object = None) -> None:
+                 velocity_layer: object = None, k: object = None) -> None:
         super().__init__(robot)
         given = {"p_num": p_num, "q_den": q_den, "beta": beta, "bound": bound, "delta": delta,
                  "chattering_form": chattering_form, "eta": eta, "boundary_layer": boundary_layer,
-                 "integral_rate": integral_rate, "velocity_layer": velocity_layer}
+                 "integral_rate": integral_rate, "velocity_layer": velocity_layer, "k": k}
         self.setup_form(form, {key: value for key, value in given.items() if value is not None})
 
     def configure(self, params: dict[str, Any]) -> None:

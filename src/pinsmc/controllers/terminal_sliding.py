@@ -16,10 +16,11 @@ into 0.
 
 The designed form [C] (docs/design.md) keeps the manifold and works in acceleration::
 
-    a = q_d'' - (1/r) beta sig^(2-r)(e') - rho sat(s / boundary_layer),   tau = M0(q) a + h0(q, q')
+    a = q_d'' - (1/r) beta sig^(2-r)(e') - rho sat(s / boundary_layer) - k s,   tau = M0(q) a + h0(q, q')
 
 so that ``s' = r beta^-1 diag(|e'|^(r-1)) (d - rho sat(s / boundary_layer))`` for a matched uncertainty d
-[rad/s^2]: ``rho`` [rad/s^2] and ``boundary_layer`` [rad] per joint, ``beta`` from the layer's damping.
+[rad/s^2]: ``rho`` [rad/s^2], ``boundary_layer`` [rad] and the linear stiffness ``k`` [1/s^2] per joint,
+``beta`` from the layer's damping.
 """
 
 from __future__ import annotations
@@ -102,6 +103,7 @@ class TerminalSlidingMode(TwoForms):
         else:
             self.boundary_layer = check_vector("boundary_layer", params["boundary_layer"], self.nv, positive=True)
             self.integral_rate = check_number("integral_rate", params["integral_rate"])
+            self.k = check_vector("k", params["k"], self.nv, nonnegative=True)
             self.velocity_layer = check_vector("velocity_layer", params["velocity_layer"], self.nv, nonnegative=True)
             self._inv_layer = 1.0 / self.boundary_layer
             self._integral_size = self.nv if self.integral_rate > 0.0 else 0
@@ -155,16 +157,14 @@ class TerminalSlidingMode(TwoForms):
                          sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """The designed torque [N m] and the conditional integrator's derivative [rad/s].
 
-        ``tau = M0(q) (a - rho sat(S / boundary_layer)) + h0(q, q')`` with ``S = s + k0 sigma``, and
+        ``tau = M0(q) (a - rho sat(S / boundary_layer) - k S) + h0(q, q')`` with ``S = s + k0 sigma``, and
         ``sigma' = -k0 sigma + boundary_layer sat(S / boundary_layer)`` [rad/s].
 
         ``sigma`` stays within ``boundary_layer / k0`` by construction and moves only inside the layer
         (Seshagiri & Khalil 2005): on the layer's equilibrium ``s = 0`` however large the constant part of
         the uncertainty (below ``rho``). Without the integrator (``k0 = 0``) ``S = s``.
         """
-        if self._integral_size:
-            unit = sat((s + self.integral_rate * sigma) * self._inv_layer)
-            sigma_rate = self.boundary_layer * unit - self.integral_rate * sigma
-        else:
-            unit, sigma_rate = sat(s * self._inv_layer), self._empty
-        return pin.rnea(self._model, self._data, x.q, x.v, a - rho * unit), sigma_rate
+        big_s = s + self.integral_rate * sigma if self._integral_size else s
+        unit = sat(big_s * self._inv_layer)
+        sigma_rate = self.boundary_layer * unit - self.integral_rate * sigma if self._integral_size else self._empty
+        return pin.rnea(self._model, self._data, x.q, x.v, a - rho * unit - self.k * big_s), sigma_rate

@@ -22,7 +22,7 @@ def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: Ro
 
     Paper form of smc/asmc (torque-level gain ``k`` [N m s/rad]): ``k dt max_q (M^-1)_jj <= 1`` per joint j.
     Designed first-order forms: ``(k + eta / boundary_layer) dt <= 1``; designed terminal forms:
-    ``sqrt(eta / boundary_layer) dt <= 0.5``. One message per violating joint, naming it and the bound.
+    ``sqrt(k + eta / boundary_layer) dt <= 0.5``. One message per violating joint, naming it and the bound.
     """
     names = robot.joint_names
     n = robot.nv
@@ -40,12 +40,13 @@ def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: Ro
     elif form == "designed" and {"eta", "boundary_layer"} <= set(params):
         eta = np.broadcast_to(np.asarray(params["eta"], float), (n,))
         layer = np.broadcast_to(np.asarray(params["boundary_layer"], float), (n,))
-        if "k" in params:
-            value = (np.broadcast_to(np.asarray(params["k"], float), (n,)) + eta / layer) * dt
+        linear = np.broadcast_to(np.asarray(params.get("k", 0.0), float), (n,))
+        if "lam" in params:
+            value = (linear + eta / layer) * dt
             bound, text = LINEAR_BOUND, "(k + eta / boundary_layer) dt"
         else:
-            value = np.sqrt(eta / layer) * dt
-            bound, text = TERMINAL_BOUND, "sqrt(eta / boundary_layer) dt"
+            value = np.sqrt(linear + eta / layer) * dt
+            bound, text = TERMINAL_BOUND, "sqrt(k + eta / boundary_layer) dt"
         for j in np.flatnonzero(value > bound):
             messages.append(f"{controller}: joint {names[j]!r} (index {j}) violates the sampled-data bound "
                             f"{text} <= {bound:g}: {value[j]:.3g} at dt = {dt:g} s")

@@ -170,17 +170,20 @@ def _terminal(period: float, eta: np.ndarray) -> tuple[dict[str, Any], dict[str,
     p_num, q_den = TERMINAL_EXPONENTS
     r = p_num / q_den
     omega = TERMINAL_LAYER_PERIOD / period
-    layer = eta / omega ** 2
+    stiffness = omega ** 2 / 2.0  # half the layer's stiffness is linear: it keeps pulling outside the layer
+    layer = eta / (omega ** 2 - stiffness)
     beta = 2.0 * r * omega * (omega * layer) ** (r - 1.0)
     velocity_layer = (beta / r * period / DAMPING_PERIOD) ** (1.0 / (r - 1.0))  # (beta / r) v^(1-r) = K_v
     params = {"p_num": p_num, "q_den": q_den, "beta": _rounded(beta), "eta": _rounded(eta),
-              "boundary_layer": _rounded(layer), "integral_rate": float(f"{omega / INTEGRAL_RATIO:.4g}"),
+              "boundary_layer": _rounded(layer), "k": float(f"{stiffness:.4g}"),
+              "integral_rate": float(f"{omega / INTEGRAL_RATIO:.4g}"),
               "velocity_layer": _rounded(velocity_layer)}
     reasons = {"p_num": "terminal exponent numerator (r = p_num / q_den = 5/3)",
                "q_den": "terminal exponent denominator",
                "beta": "critical damping of the layer at its own scale: beta = 2 r omega (omega phi)^(r-1)",
-               "boundary_layer": f"[rad] = eta / omega^2, omega = {TERMINAL_LAYER_PERIOD:g} / dt: the layer's "
-                                 f"natural frequency times dt is {TERMINAL_LAYER_PERIOD:g}",
+               "boundary_layer": f"[rad] = 2 eta / omega^2, omega = {TERMINAL_LAYER_PERIOD:g} / dt: with k, the "
+                                 f"layer's natural frequency times dt is {TERMINAL_LAYER_PERIOD:g}",
+               "k": "[1/s^2] = omega^2 / 2: the linear half of the layer's stiffness, unbounded outside the layer",
                "integral_rate": f"[1/s] = omega / {INTEGRAL_RATIO:g}: conditional integrator, no steady error "
                                 "under constant matched uncertainty",
                "velocity_layer": f"[rad/s]: below it the velocity term is linear with slope {DAMPING_PERIOD:g} / dt "
