@@ -98,7 +98,7 @@ class ANTSMC(TerminalSlidingMode):
         self.dead_zone = check_number("dead_zone", params["dead_zone"])
         self.sigma = check_number("sigma", params["sigma"])
         self._upper = np.full(3, np.inf) if self.b_max is None else self.b_max
-        self._lower = 0.0 if self.sigma > 0 else -np.inf
+        self._lower = np.zeros(3) if self.sigma > 0 else np.full(3, -np.inf)
         self._project = self.b_max is not None or self.sigma > 0
 
     def _check_b_max(self, b_max: object) -> np.ndarray:

@@ -161,7 +161,6 @@ class SlidingModeControl(SlidingModeBase, DesignedSlidingMode):
         if self.form == "paper":
             SlidingModeBase.__init__(self, self.robot, lam=params["lam"], k=params["k"],
                                      smoothing=check_number("boundary_layer", params["boundary_layer"]))
-            self.boundary_layer = self.smoothing
             self.known_direction = check_direction("known_direction", params["known_direction"], self.nv)
             self._inverse_b = 1.0 / self.known_direction
             self._integral_size = 0
@@ -169,7 +168,8 @@ class SlidingModeControl(SlidingModeBase, DesignedSlidingMode):
             self.configure_surface(params)
         self.eta = check_vector("eta", params["eta"], self.nv, positive=True)
         self._empty = np.zeros(0)
-        self._integral_bound = self.integral_limit(CEILING_OF_FIXED * self.eta) if self.form == "designed" else None
+        self._integral_bound = (self.integral_limit(CEILING_OF_FIXED * self.eta) if self.form == "designed"
+                                else np.zeros(0))
 
     def state_layout(self) -> dict[str, int]:
         self.require_configured()
@@ -326,7 +326,6 @@ class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase, DesignedSlidingMode):
                 kappa2=params["kappa2"], eta_hat0=params["eta_hat0"], band_rule=params["band_rule"],
                 mu=params["mu"], band_period=params["band_period"], band_factor=params["band_factor"],
                 smoothing=check_number("boundary_layer", params["boundary_layer"]))
-            self.boundary_layer = self.smoothing
             self._inverse_b = 1.0 / self.known_direction
             self._integral_size = 0
             return

@@ -19,12 +19,12 @@ CHATTER_STEP = 0.01
 def findings(t: np.ndarray, tau_cmd: np.ndarray, limit: np.ndarray, signals: dict[str, np.ndarray],
              adaptive: Sequence[str], joint_names: Sequence[str]) -> list[str]:
     """Messages about the run logged at times ``t`` [s] (commands ``tau_cmd`` [N m], ``limit`` [N m])."""
-    messages = []
+    messages: list[str] = []
     if t.size < 4:
         return messages
     share = (np.abs(tau_cmd) >= limit).mean(axis=0)
     for j in np.flatnonzero(share > SATURATED_SHARE):
-        messages.append(f"saturated: joint {joint_names[j]!r} at its torque limit {limit[j]:g} N m for "
+        messages.append(f"saturated: joint {joint_names[int(j)]!r} at its torque limit {limit[j]:g} N m for "
                         f"{100 * share[j]:.1f} % of the run (more than {100 * SATURATED_SHARE:g} %)")
     half = int(np.searchsorted(t, 0.5 * t[-1]))
     for name in adaptive:
@@ -42,6 +42,6 @@ def findings(t: np.ndarray, tau_cmd: np.ndarray, limit: np.ndarray, signals: dic
     reversal = (np.sign(step[1:]) * np.sign(step[:-1]) < 0) & big[1:] & big[:-1]
     chatter = reversal.mean(axis=0)
     for j in np.flatnonzero(chatter > CHATTER_SHARE):
-        messages.append(f"chattering: joint {joint_names[j]!r} torque reverses by more than "
+        messages.append(f"chattering: joint {joint_names[int(j)]!r} torque reverses by more than "
                         f"{100 * CHATTER_STEP:g} % of {scale[j]:.3g} N m on {100 * chatter[j]:.0f} % of the samples")
     return messages
