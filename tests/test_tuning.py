@@ -190,3 +190,32 @@ def test_tune_writes_a_scenario_that_pinsmc_runs(tmp_path, monkeypatch, capsys):
     metrics = json.loads((tmp_path / "out" / "heavier" / "antsmc" / "metrics.json").read_text())
     assert metrics["status"] == "completed"
     assert max(metrics["metrics"]["max_error"]) < 0.02
+
+
+def test_the_cli_prints_gain_warnings_and_findings(tmp_path, capsys):
+    from pinsmc.cli import main
+
+    scenario = tmp_path / "light_wrist.toml"
+    scenario.write_text('''name = "light_wrist"
+[robot]
+source = "stress_arm"
+[reference]
+type = "sinusoid"
+amplitude = 0.1
+frequency = 1.0
+size = 4
+[[controllers]]
+type = "smc"
+form = "paper"
+lam = 10.0
+k = 3.0
+eta = 15.0
+[simulation]
+duration = 0.2
+dt = 1e-3
+''')
+    main(["run", str(scenario), "--out", str(tmp_path / "out"), "--no-figures"])
+    err = capsys.readouterr().err
+    assert "pinsmc run: warning: smc: joint 'wrist_roll' (index 3) violates the sampled-data bound" in err
+    assert "Traceback" not in err and "GainWarning" not in err  # one line, not Python's warning format
+    assert "pinsmc: smc: chattering: joint 'elbow'" in err  # a finding of the run, printed after it
