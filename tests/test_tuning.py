@@ -105,6 +105,15 @@ def test_make_without_gains_designs_for_the_simulators_period_and_records_them()
     assert other.metadata["controller_parameters"]["lam"] == pytest.approx(2 * np.array(used["lam"]))  # designed again
 
 
+def test_a_period_given_to_make_is_kept_and_another_run_period_warns():
+    robot = load("two_link")
+    ctrl = make("smc", robot, dt=1e-3)
+    designed = ctrl.parameters()
+    with pytest.warns(GainWarning, match=r"smc: gains designed for dt=0\.001 s, run at dt=0\.002 s"):
+        result = pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=0.02, dt=2e-3)
+    assert result.metadata["controller_parameters"] == designed
+
+
 def test_given_parameters_win_and_foreign_ones_are_named():
     robot = load("two_link")
     ctrl = make("smc", robot, dt=1e-3, lam=3.0)

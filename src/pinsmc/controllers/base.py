@@ -205,6 +205,7 @@ class TwoForms(Controller):
         self._given = dict(given)
         self._params: dict[str, Any] | None = None
         self.designed_for: float | None = None
+        self._period_fixed = False
         if form == "paper":
             self._apply({**self.PAPER_DEFAULTS, **given})
         elif accepted <= set(given):
@@ -223,18 +224,27 @@ class TwoForms(Controller):
         """True once every parameter is known (the designed form may wait for the control period)."""
         return self._params is not None
 
+    def fix_period(self, dt: float) -> None:
+        """Design the missing gains for period ``dt`` [s] now and keep them (``make(..., dt=...)``)."""
+        self._period_fixed = False
+        self.prepare(dt)
+        self._period_fixed = True
+
     def prepare(self, dt: float) -> None:
-        """Complete the design for period ``dt`` [s] if gains are missing; warn if the gains break a bound."""
+        """Complete the design for period ``dt`` [s] if gains are missing; warn if the gains break a bound.
+
+        After :meth:`fix_period` the design is kept, and a run at another period warns instead.
+        """
         missing = self.form == "designed" and not set(self.DESIGNED) <= set(self._given)
-        if missing and self.designed_for != dt:
+        if missing and self.designed_for != dt and not self._period_fixed:
             from pinsmc.tuning import design
 
             self._apply({**design(self.name, self.robot, dt).params, **self._given})
             self.designed_for = dt
             self._state = None
         elif self.designed_for is not None and self.designed_for != dt:
-            warnings.warn(f"{self.name}: gains designed for dt={self.designed_for} s, run at dt={dt} s",
-                          GainWarning, stacklevel=3)
+            warnings.warn(f"{self.name}: gains designed for dt={self.designed_for} s, run at dt={dt} s "
+                          "(give no dt to make() to design for the run's period)", GainWarning, stacklevel=3)
         from pinsmc.tuning import check_gains
 
         for message in check_gains(self.name, self.form, self.parameters(), self.robot, dt):

@@ -51,7 +51,9 @@ def make(name: str | type[Controller], robot: RobotModel, dt: float | None = Non
                                     f"accepted: {accepted}")
     controller = cls(robot, **params)
     if dt is not None:
-        controller.prepare(dt)
+        from pinsmc.controllers.base import TwoForms
+
+        (controller.fix_period if isinstance(controller, TwoForms) else controller.prepare)(dt)
     return controller
 
 
