@@ -30,8 +30,8 @@ A table with only the keys ``offset``, ``amplitude``, ``frequency``, ``phase`` i
 from __future__ import annotations
 
 import inspect
+import math
 import os
-import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from functools import partial
@@ -50,7 +50,8 @@ from pinsmc.references.base import Reference
 from pinsmc.scenarios import schema
 from pinsmc.scenarios.schema import Locator, ScenarioError, check_table
 from pinsmc.signals import Sine
-from pinsmc.simulation import SimulationResult, simulate
+from pinsmc.simulation import INTEGRATORS, SimulationResult, simulate
+from pinsmc.simulation.budget import check_run_size
 
 _SINE_KEYS = {"offset", "amplitude", "frequency", "phase"}
 SHIPPED = "pinsmc.scenarios.data"
@@ -130,14 +131,26 @@ class Scenario:
         """
         kwargs: dict[str, Any] = dict(self.data["simulation"])
         initial = self.data.get("initial", {})
+        robot = robot or self.robot()
+        for key, size, what in (("q0", robot.nq, "nq"), ("offset", robot.nv, "nv"), ("v0", robot.nv, "nv")):
+            if key in initial and len(initial[key]) != size:
+                raise self._error(f"initial.{key}", f"key 'initial.{key}' must hold {size} numbers (the robot's "
+                                  f"{what}), received {len(initial[key])}: {initial[key]}", ("initial", key))
         if "q0" in initial:
             kwargs["q0"] = np.asarray(initial["q0"], dtype=float)
         elif "offset" in initial:
             start = (reference or self.reference()).sample(0.0).position
-            kwargs["q0"] = (robot or self.robot()).configuration_from_coordinates(
-                start + np.asarray(initial["offset"], float))
+            kwargs["q0"] = robot.configuration_from_coordinates(start + np.asarray(initial["offset"], float))
         if "v0" in initial:
             kwargs["v0"] = np.asarray(initial["v0"], dtype=float)
+        dt = float(kwargs.get("dt", 1e-3))
+        mode = kwargs.get("mode", "sampled")
+        try:
+            check_run_size(float(kwargs["duration"]), dt, float(kwargs.get("dt_control", dt)), mode,
+                           int(kwargs.get("log_every", 1)), robot.nq, robot.nv)
+        except PinsmcError as exc:
+            raise self._error("simulation.duration", f"key 'simulation.duration': {exc}",
+                              ("simulation", "duration")) from exc
         return kwargs
 
     def run(self, labels: list[str] | None = None,
@@ -206,6 +219,12 @@ class Scenario:
             spec["payload"] = Payload(**spec["payload"])
         return self._wrap(f"robot.{which}", lambda: robot.perturbed(**spec), ("robot." + which, 0))
 
+    def _error(self, key: str, message: str, where: tuple[str, str]) -> ScenarioError:
+        line = None
+        if self.path is not None and self.path.is_file():
+            line = Locator(schema.read_text(self.path)).line(*where)
+        return ScenarioError(message, file=self.path, key=key, line=line)
+
     def _wrap(self, key: str, build: Callable[[], Any], where: tuple[str, int] | None = None) -> Any:
         try:
             return build()
@@ -214,7 +233,7 @@ class Scenario:
         except (PinsmcError, TypeError, ValueError, KeyError) as exc:
             line = None
             if self.path is not None and where is not None and self.path.is_file():
-                line = Locator(self.path.read_text()).line(where[0], None, where[1])
+                line = Locator(schema.read_text(self.path)).line(where[0], None, where[1])
             message = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
             raise ScenarioError(f"[{key}]: {message}", file=self.path, key=key, line=line) from exc
 
@@ -245,9 +264,16 @@ def shipped_scenarios() -> list[str]:
 
 def load_scenario(source: str | os.PathLike[str]) -> Scenario:
     """Load and validate a scenario: a file path, or the name of a shipped one (see :func:`shipped_scenarios`)."""
+    return _load(source, ())
+
+
+MAX_EXTENDS = 8
+"""Longest chain of ``extends`` (a file extending a file extending ...)."""
+
+
+def _load(source: str | os.PathLike[str], chain: tuple[Path, ...]) -> Scenario:
     path = schema.find_file(source, SHIPPED, "scenario")
-    text = path.read_text(encoding="utf-8")
-    return parse_scenario(text, path)
+    return _parse(schema.read_text(path), path, chain)
 
 
 def validate_scenario_data(data: Mapping[str, Any], name: str, path: Path | None = None) -> Scenario:
@@ -267,13 +293,14 @@ def parse_scenario(text: str, path: Path | None = None) -> Scenario:
     ``simulation`` and ``metrics`` tables update the base's key by key; any other table or array it gives
     (``reference``, ``initial``, ``effects``, ``controllers``) replaces the base's whole.
     """
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise ScenarioError(f"invalid TOML: {exc}", file=path) from exc
+    return _parse(text, path, ())
+
+
+def _parse(text: str, path: Path | None, chain: tuple[Path, ...]) -> Scenario:
+    data = schema.parse_toml(text, path)
     locator = Locator(text)
     if "extends" in data:
-        data = _extend(data, path, locator)
+        data = _extend(data, path, locator, chain)
     _validate(data, path, locator)
     name = data.get("name") or (path.stem if path else "scenario")
     return Scenario(name, data, path.resolve() if path else None)
@@ -282,13 +309,32 @@ def parse_scenario(text: str, path: Path | None = None) -> Scenario:
 _MERGED_TABLES = ("robot", "simulation", "metrics")
 
 
-def _extend(data: dict[str, Any], path: Path | None, locator: Locator) -> dict[str, Any]:
+def _extend(data: dict[str, Any], path: Path | None, locator: Locator, chain: tuple[Path, ...]) -> dict[str, Any]:
     base_name = data["extends"]
+    line = locator.line("", "extends")
     if not isinstance(base_name, str):
         raise ScenarioError(f"key 'extends' must be a string, received {base_name!r}", file=path, key="extends",
-                            line=locator.line("", "extends"))
+                            line=line)
+    here = path.resolve() if path is not None else None
+    chain = (*chain, here) if here is not None else chain
     relative = path is not None and (path.parent / base_name).is_file()
-    base = load_scenario(path.parent / base_name if relative and path is not None else base_name)
+    source: str | Path = path.parent / base_name if relative and path is not None else base_name
+    try:
+        base_path = schema.find_file(source, SHIPPED, "scenario").resolve()
+    except PinsmcError as exc:
+        raise ScenarioError(f"key 'extends': {exc}", file=path, key="extends", line=line) from exc
+    if base_path in chain:
+        cycle = " -> ".join(str(p) for p in (*chain[chain.index(base_path):], base_path))
+        what = "extends itself" if base_path == here else f"closes a cycle of extends: {cycle}"
+        raise ScenarioError(f"key 'extends' = {base_name!r} {what}", file=path, key="extends", line=line)
+    if len(chain) >= MAX_EXTENDS:
+        raise ScenarioError(f"key 'extends': more than {MAX_EXTENDS} files extend one another", file=path,
+                            key="extends", line=line)
+    try:
+        base = _load(base_path, chain)
+    except PinsmcError as exc:
+        raise ScenarioError(f"key 'extends' = {base_name!r}: the base scenario is invalid: {exc}", file=path,
+                            key="extends", line=line) from exc
     merged = {k: v for k, v in base.data.items() if k not in ("name", "description")}
     for key, value in data.items():
         if key in _MERGED_TABLES and isinstance(value, Mapping) and isinstance(merged.get(key), Mapping):
@@ -326,13 +372,77 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
     if duplicates:
         raise ScenarioError(f"controller labels must be unique; repeated: {duplicates} (give each a 'label')",
                             file=file, key="controllers.label")
-    duration = data["simulation"]["duration"]
+    duration = _check_timing(data["simulation"], file, locator)
+    if "metrics" in data:
+        _check_metrics(data["metrics"], duration, file, locator)
+    for key in ("q0", "offset", "v0"):
+        values = data.get("initial", {}).get(key, [])
+        if not all(math.isfinite(v) for v in values):
+            raise ScenarioError(f"key 'initial.{key}' must hold finite numbers, received {values}", file=file,
+                                key=f"initial.{key}", line=locator.line("initial", key))
     for index, effect in enumerate(data.get("effects", [])):
         start = effect.get("start", 0.0)
         if isinstance(start, int | float) and not 0.0 <= start < duration:
             raise ScenarioError(f"key 'effects[{index}].start' ({effect['type']} onset) must be a time in "
                                 f"[0, duration={duration}) s, received {start}", file=file,
                                 key=f"effects[{index}].start", line=locator.line("effects", "start", index))
+
+
+def _check_timing(simulation: Mapping[str, Any], file: Path | None, locator: Locator) -> float:
+    """Positive finite times, ``dt_control`` a whole multiple of ``dt``, ``duration`` of whole periods."""
+    def fail(key: str, message: str) -> ScenarioError:
+        return ScenarioError(f"key 'simulation.{key}' {message}", file=file, key=f"simulation.{key}",
+                             line=locator.line("simulation", key))
+
+    times = {}
+    for key, default in (("duration", None), ("dt", 1e-3), ("dt_control", None)):
+        value = simulation.get(key, default)
+        if value is None:
+            continue
+        if not (math.isfinite(value) and value > 0):
+            raise fail(key, f"must be a positive finite time [s], received {value}")
+        times[key] = float(value)
+    log_every = simulation.get("log_every", 1)
+    if log_every < 1:
+        raise fail("log_every", f"must be a whole number >= 1, received {log_every}")
+    mode = simulation.get("mode", "sampled")
+    if mode not in ("sampled", "continuous"):
+        raise fail("mode", f"must be 'sampled' or 'continuous', received {mode!r}")
+    integrator = simulation.get("integrator", "rk4")
+    if integrator not in INTEGRATORS:
+        raise fail("integrator", f"must be one of {', '.join(sorted(INTEGRATORS))}, received {integrator!r}")
+    duration, dt = times["duration"], times["dt"]
+    continuous = simulation.get("mode") == "continuous"
+    period = dt if continuous else times.get("dt_control", dt)
+    substeps = period / dt
+    if not math.isfinite(duration / dt):
+        raise fail("dt", f"= {dt:g} s makes duration / dt overflow; choose a step of a reasonable size")
+    if round(substeps) < 1 or abs(substeps - round(substeps)) > 1e-9 * substeps:
+        raise fail("dt_control", f"must be a whole multiple of dt = {dt:g} s, received {period:g} s "
+                   f"({substeps:.6g} steps)")
+    periods = duration / period
+    if round(periods) < 1 or abs(periods - round(periods)) > 1e-6:
+        name = "dt" if continuous or "dt_control" not in times else "dt_control"
+        raise fail("duration", f"= {duration:g} s is not a whole number of {name} = {period:g} s periods "
+                   f"({periods:.6g}): the run would end at {round(periods) * period:g} s. Choose a duration that "
+                   f"is a multiple of {name}, or a {name} that divides it")
+    return duration
+
+
+def _check_metrics(metrics: Mapping[str, Any], duration: float, file: Path | None, locator: Locator) -> None:
+    """The metrics window must be two times with ``0 <= start < end <= duration``."""
+    if "window" in metrics:
+        window = metrics["window"]
+        if len(window) != 2 or not all(math.isfinite(v) for v in window) or \
+                not 0 <= window[0] < window[1] <= duration * (1 + 1e-9):
+            raise ScenarioError(f"key 'metrics.window' must be [start, end] [s] with 0 <= start < end <= "
+                                f"duration = {duration:g} s, received {window}", file=file, key="metrics.window",
+                                line=locator.line("metrics", "window"))
+    tolerance = metrics.get("settling_tolerance", 1.0)
+    if not (math.isfinite(tolerance) and tolerance > 0):
+        raise ScenarioError(f"key 'metrics.settling_tolerance' must be a positive error [rad], received "
+                            f"{tolerance}", file=file, key="metrics.settling_tolerance",
+                            line=locator.line("metrics", "settling_tolerance"))
 
 
 def _checker(file: Path | None, locator: Locator) -> Callable[..., None]:

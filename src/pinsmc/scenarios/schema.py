@@ -109,10 +109,14 @@ def accepts(field: Field, value: Any) -> bool:
 
 
 class Locator:
-    """Finds the line of a key in the scenario text (tables, arrays of tables, simple ``key = value``)."""
+    """Finds the line of a key in the scenario text.
+
+    Tables, arrays of tables, ``key = value``, dotted keys (``simulation.dt = ...``) and inline tables
+    (``nominal = { mass_scale = 0.8 }``: the line of ``nominal``).
+    """
 
     _HEADER = re.compile(r"^\s*(\[\[?)\s*([^\]]+?)\s*\]\]?\s*(#.*)?$")
-    _KEY = re.compile(r"^\s*([A-Za-z0-9_\-]+|\"[^\"]+\")\s*=")
+    _KEY = re.compile(r"^\s*((?:[A-Za-z0-9_\-]+|\"[^\"]+\")(?:\s*\.\s*(?:[A-Za-z0-9_\-]+|\"[^\"]+\"))*)\s*=")
 
     def __init__(self, text: str) -> None:
         self.entries: dict[tuple[str, int, str], int] = {}
@@ -122,7 +126,7 @@ class Locator:
         for number, line in enumerate(text.splitlines(), 1):
             header = self._HEADER.match(line)
             if header:
-                table = header.group(2).replace(" ", "")
+                table = _dotted(header.group(2))
                 if header.group(1) == "[[":
                     counts[table] = counts.get(table, -1) + 1
                     index = counts[table]
@@ -132,17 +136,97 @@ class Locator:
                 continue
             key = self._KEY.match(line)
             if key:
-                self.entries.setdefault((table, index, key.group(1).strip('"')), number)
+                self.entries.setdefault((table, index, _dotted(key.group(1))), number)
 
     def line(self, table: str, key: str | None = None, index: int = 0) -> int | None:
-        """Line of ``key`` in ``table`` (the ``index``-th of an array of tables), or of the table header."""
-        if key is not None and (table, index, key) in self.entries:
-            return self.entries[(table, index, key)]
-        if key is not None and table == "" and (key, 0) in self.headers:
-            return self.headers[(key, 0)]
-        if key is not None and (f"{table}.{key}", index) in self.headers:
-            return self.headers[(f"{table}.{key}", index)]
+        """Line of ``key`` in ``table`` (the ``index``-th of an array of tables), or of the table header.
+
+        A key not written on a line of its own is found through the closest written prefix of its dotted
+        path (an inline table, a dotted key, a table header).
+        """
+        if key is not None:
+            parts = [p for p in f"{table}.{key}".split(".") if p]
+            for cut in range(len(parts), 0, -1):
+                found = self._find(".".join(parts[:cut]), index)
+                if found is not None:
+                    return found
         return self.headers.get((table, index))
+
+    def _find(self, path: str, index: int) -> int | None:
+        if (path, index) in self.headers:
+            return self.headers[(path, index)]
+        parts = path.split(".")
+        for split in range(len(parts) - 1, -1, -1):  # the longest table prefix holding the rest as a key
+            table, key = ".".join(parts[:split]), ".".join(parts[split:])
+            if (table, index, key) in self.entries:
+                return self.entries[(table, index, key)]
+        return None
+
+
+def _dotted(name: str) -> str:
+    """A TOML key path without spaces and quotes: ``a . "b"`` -> ``a.b``."""
+    return ".".join(part.strip().strip('"') for part in name.split("."))
+
+
+MAX_FILE_BYTES = 1 << 20
+"""Largest scenario or sweep file read [bytes] (they are a few KiB)."""
+MAX_DEPTH = 16
+"""Deepest nesting of tables and arrays accepted in a scenario or sweep file."""
+
+
+def read_text(path: Path, error: type[ScenarioError] = ScenarioError) -> str:
+    """The UTF-8 text of a scenario or sweep file; raise ``error`` on a huge, binary or undecodable file."""
+    try:
+        size = path.stat().st_size
+        if size > MAX_FILE_BYTES:
+            raise error(f"the file is {size} bytes; a scenario or sweep file is text of at most "
+                        f"{MAX_FILE_BYTES} bytes", file=path)
+        raw = path.read_bytes()
+    except OSError as exc:
+        raise error(f"cannot read the file ({exc.strerror or exc})", file=path) from exc
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        line = raw[:exc.start].count(b"\n") + 1
+        raise error(f"not UTF-8 text: byte {raw[exc.start]:#04x} at offset {exc.start} cannot be decoded "
+                    "(a binary file?)", file=path, line=line) from exc
+    if "\x00" in text:
+        line = text[:text.index("\x00")].count("\n") + 1
+        raise error("not a text file: it contains NUL bytes", file=path, line=line)
+    return text
+
+
+def parse_toml(text: str, path: Path | None, error: type[ScenarioError] = ScenarioError) -> dict[str, Any]:
+    """Parse TOML ``text``; raise ``error`` on invalid TOML or nesting deeper than :data:`MAX_DEPTH`."""
+    import tomllib
+
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise error(f"invalid TOML: {exc}", file=path) from exc
+    except RecursionError as exc:
+        raise error(f"invalid TOML: arrays or inline tables nested too deeply (at most {MAX_DEPTH} levels)",
+                    file=path) from exc
+    deepest = _deepest(data)
+    if deepest is not None:
+        key, depth = deepest
+        raise error(f"key '{key}': tables and arrays nested {depth} levels deep; at most {MAX_DEPTH} are accepted",
+                    file=path, key=key, line=Locator(text).line("", key.split(".")[0]))
+    return data
+
+
+def _deepest(data: Mapping[str, Any]) -> tuple[str, int] | None:
+    """The first key path nested deeper than MAX_DEPTH (iterative: no recursion limit), or None."""
+    stack: list[tuple[Any, str, int]] = [(data, "", 0)]
+    while stack:
+        value, path, depth = stack.pop()
+        if depth > MAX_DEPTH:
+            return path.split("[")[0] or "(top level)", depth
+        if isinstance(value, Mapping):
+            stack.extend((v, f"{path}.{k}" if path else str(k), depth + 1) for k, v in value.items())
+        elif isinstance(value, list):
+            stack.extend((v, f"{path}[{i}]", depth + 1) for i, v in enumerate(value))
+    return None
 
 
 def check_table(table: Mapping[str, Any], spec: Mapping[str, Field], *, path: str, file: Path | str | None,

@@ -23,6 +23,7 @@ from pinsmc.controllers.base import ControlInput, Controller
 from pinsmc.errors import InvalidParameterError, ShapeError, check_positive
 from pinsmc.plant import Plant
 from pinsmc.references.base import Reference, ReferenceSample
+from pinsmc.simulation.budget import check_run_size
 from pinsmc.simulation.integrators import get_integrator
 from pinsmc.simulation.log import Log
 from pinsmc.simulation.result import SimulationResult
@@ -108,6 +109,7 @@ class _Setup:
         if self.samples < 1:
             raise InvalidParameterError(f"duration: expected at least one period {self.dt_control} s, "
                                         f"received {duration}")
+        check_run_size(self.duration, self.dt, self.dt_control, mode, log_every, plant.nq, plant.nv)
         self.plant, self.controller, self.reference = plant, controller, reference
         self.mode, self.integrator_name, self.log_every = mode, integrator, log_every
         self.progress = progress

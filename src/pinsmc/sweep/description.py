@@ -30,9 +30,9 @@ import copy
 import dataclasses
 import hashlib
 import json
+import math
 import os
 import re
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
@@ -41,7 +41,7 @@ from typing import Any
 
 from pinsmc.errors import PinsmcError
 from pinsmc.scenarios import Scenario, ScenarioError, load_scenario, validate_scenario_data
-from pinsmc.scenarios.schema import Locator, find_file, shipped_names
+from pinsmc.scenarios.schema import Locator, find_file, parse_toml, read_text, shipped_names
 from pinsmc.sweep import schema
 from pinsmc.sweep.parameters import Parameter, draw_sample, grid_size
 from pinsmc.sweep.schema import SweepError
@@ -49,6 +49,8 @@ from pinsmc.sweep.targets import assign, flatten
 
 SHIPPED = "pinsmc.sweep.data"
 FORMAT = 1
+MAX_SAMPLES = 1_000_000
+"""Most samples a sweep may have (grid points included)."""
 """Version of the sweep identity (the hash of a sweep's description)."""
 
 
@@ -108,8 +110,9 @@ class Sweep:
 
     def with_samples(self, samples: int) -> Sweep:
         """The same sweep with another sample count (the same identity: its samples extend or truncate)."""
-        if not (isinstance(samples, int) and samples >= 1):
-            raise SweepError(f"samples: expected a whole number >= 1, received {samples!r}", file=self.path)
+        if not (isinstance(samples, int) and 1 <= samples * grid_size(self.parameters) <= MAX_SAMPLES):
+            raise SweepError(f"samples: expected a whole number >= 1 (at most {MAX_SAMPLES} samples in all), "
+                             f"received {samples!r}", file=self.path)
         data = dict(self.data)
         data["samples"] = samples
         return dataclasses.replace(self, data=data, samples=samples)
@@ -124,28 +127,33 @@ def shipped_sweeps() -> list[str]:
 def load_sweep(source: str | os.PathLike[str]) -> Sweep:
     """Load and validate a sweep: a file path, or the name of a shipped one (see :func:`shipped_sweeps`)."""
     path = find_file(source, SHIPPED, "sweep")
-    return parse_sweep(path.read_text(encoding="utf-8"), path)
+    return parse_sweep(read_text(path, SweepError), path)
 
 
 def parse_sweep(text: str, path: Path | None = None) -> Sweep:
     """Validate sweep ``text``; ``path`` names the file in messages and anchors a relative scenario path."""
     path = path.resolve() if path is not None else None
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
-        raise SweepError(f"invalid TOML: {exc}", file=path) from exc
+    data = parse_toml(text, path, SweepError)
     locator = Locator(text)
     schema.check_table(data, schema.TOP, path="", file=path, locator=locator, table_name="")
     for key, minimum in (("samples", 1), ("seed", 0)):
         if data[key] < minimum:
             raise SweepError(f"key '{key}' must be >= {minimum}, received {data[key]}", file=path, key=key,
                              line=locator.line("", key))
-    if not data["tolerance"] > 0:
+    if data["samples"] > MAX_SAMPLES:
+        raise SweepError(f"key 'samples' must be at most {MAX_SAMPLES}, received {data['samples']}", file=path,
+                         key="samples", line=locator.line("", "samples"))
+    if not (math.isfinite(data["tolerance"]) and data["tolerance"] > 0):
         raise SweepError(f"key 'tolerance' must be a positive error [rad], received {data['tolerance']}",
                          file=path, key="tolerance", line=locator.line("", "tolerance"))
     base = _base_scenario(data["scenario"], path, locator)
     parameters = tuple(_parameter(item, index, path, locator) for index, item in enumerate(data.get("parameters", [])))
     _check_names(parameters, path, locator)
+    total = data["samples"] * grid_size(parameters)
+    if total > MAX_SAMPLES:
+        raise SweepError(f"key 'samples': {data['samples']} samples at each of {grid_size(parameters)} grid points "
+                         f"are {total} samples; at most {MAX_SAMPLES} are accepted (fewer samples or grid points)",
+                         file=path, key="samples", line=locator.line("", "samples"))
     controllers = _controllers(data, base, path, locator)
     fixed = flatten(data.get("fixed", {}))
     scenario_data = copy.deepcopy(dict(base.data))

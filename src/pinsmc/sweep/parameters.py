@@ -23,6 +23,9 @@ import numpy as np
 
 from pinsmc.errors import InvalidParameterError
 
+MAX_GRID_POINTS = 1_000_000
+"""Most points of one grid parameter."""
+
 
 @dataclass(frozen=True)
 class Parameter:
@@ -138,8 +141,12 @@ class Parameter:
         elif not {"low", "high", "num"} <= set(o) or not all(isinstance(o[k], int | float) for k in ("low", "high")):
             raise InvalidParameterError(f"parameter {self.name!r}: a grid needs 'values', or numbers 'low', "
                                         "'high' and a count 'num'")
-        elif o["num"] < 1:
-            raise InvalidParameterError(f"parameter {self.name!r}: num must be >= 1, received {o['num']}")
+        elif not all(math.isfinite(o[k]) for k in ("low", "high")):
+            raise InvalidParameterError(f"parameter {self.name!r}: low and high must be finite, received "
+                                        f"{o['low']}, {o['high']}")
+        elif not 1 <= o["num"] <= MAX_GRID_POINTS:
+            raise InvalidParameterError(f"parameter {self.name!r}: num must be in [1, {MAX_GRID_POINTS}], "
+                                        f"received {o['num']}")
 
     def _numbers(self, key: str) -> np.ndarray:
         value = np.asarray(self.options[key], dtype=float)
