@@ -132,6 +132,10 @@ class Scenario:
         kwargs: dict[str, Any] = dict(self.data["simulation"])
         initial = self.data.get("initial", {})
         robot = robot or self.robot()
+        reference = reference or self.reference()
+        if reference.size != robot.nv:
+            raise self._error("reference", f"[reference]: the reference has {reference.size} joints, the robot "
+                              f"{robot.nv} (nv); give its arrays {robot.nv} values", ("reference", None))
         for key, size, what in (("q0", robot.nq, "nq"), ("offset", robot.nv, "nv"), ("v0", robot.nv, "nv")):
             if key in initial and len(initial[key]) != size:
                 raise self._error(f"initial.{key}", f"key 'initial.{key}' must hold {size} numbers (the robot's "
@@ -139,7 +143,7 @@ class Scenario:
         if "q0" in initial:
             kwargs["q0"] = np.asarray(initial["q0"], dtype=float)
         elif "offset" in initial:
-            start = (reference or self.reference()).sample(0.0).position
+            start = reference.sample(0.0).position
             kwargs["q0"] = robot.configuration_from_coordinates(start + np.asarray(initial["offset"], float))
         if "v0" in initial:
             kwargs["v0"] = np.asarray(initial["v0"], dtype=float)
@@ -149,7 +153,7 @@ class Scenario:
             check_run_size(float(kwargs["duration"]), dt, float(kwargs.get("dt_control", dt)), mode,
                            int(kwargs.get("log_every", 1)), robot.nq, robot.nv)
         except PinsmcError as exc:
-            raise self._error("simulation.duration", f"key 'simulation.duration': {exc}",
+            raise self._error("simulation.duration", f"key 'simulation.{exc}",
                               ("simulation", "duration")) from exc
         return kwargs
 
@@ -219,7 +223,7 @@ class Scenario:
             spec["payload"] = Payload(**spec["payload"])
         return self._wrap(f"robot.{which}", lambda: robot.perturbed(**spec), ("robot." + which, 0))
 
-    def _error(self, key: str, message: str, where: tuple[str, str]) -> ScenarioError:
+    def _error(self, key: str, message: str, where: tuple[str, str | None]) -> ScenarioError:
         line = None
         if self.path is not None and self.path.is_file():
             line = Locator(schema.read_text(self.path)).line(*where)

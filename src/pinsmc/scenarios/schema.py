@@ -144,13 +144,16 @@ class Locator:
         A key not written on a line of its own is found through the closest written prefix of its dotted
         path (an inline table, a dotted key, a table header).
         """
-        if key is not None:
-            parts = [p for p in f"{table}.{key}".split(".") if p]
-            for cut in range(len(parts), 0, -1):
-                found = self._find(".".join(parts[:cut]), index)
-                if found is not None:
-                    return found
-        return self.headers.get((table, index))
+        if (table, index) in self.headers and key is None:
+            return self.headers[(table, index)]
+        parts = [p for p in f"{table}.{key or ''}".split(".") if p]
+        for cut in range(len(parts), 0, -1):
+            found = self._find(".".join(parts[:cut]), index)
+            if found is not None:
+                return found
+        prefix = ".".join(parts) + "."  # a key written as part of a longer dotted key
+        below = [n for (t, i, k), n in self.entries.items() if i == index and f"{t}.{k}".lstrip(".").startswith(prefix)]
+        return min(below, default=None)
 
     def _find(self, path: str, index: int) -> int | None:
         if (path, index) in self.headers:
@@ -211,7 +214,7 @@ def parse_toml(text: str, path: Path | None, error: type[ScenarioError] = Scenar
     if deepest is not None:
         key, depth = deepest
         raise error(f"key '{key}': tables and arrays nested {depth} levels deep; at most {MAX_DEPTH} are accepted",
-                    file=path, key=key, line=Locator(text).line("", key.split(".")[0]))
+                    file=path, key=key, line=Locator(text).line("", key))
     return data
 
 

@@ -269,15 +269,27 @@ def _check_probe(sweep: Sweep, path: Path | None, locator: Locator) -> None:
         raise
     except (PinsmcError, TypeError, ValueError, KeyError) as exc:
         key = getattr(exc, "key", None) or ""
-        table, index, line_key = "", 0, None
+        table, index, line_key, best = "", 0, None, 0
+        for target in flatten(sweep.data.get("fixed", {})):  # the entry of [fixed] or [[parameters]] closest to key
+            if _shared(target, key) > best:
+                table, index, line_key, best = "fixed", 0, target, _shared(target, key)
         for i, parameter in enumerate(sweep.parameters):
-            if any(key.startswith(_schema_key(t)) or _schema_key(t).startswith(key) for t in parameter.targets):
-                table, index, line_key = "parameters", i, "target"
-        if not table and key and any(_schema_key(t).startswith(key) for t in flatten(sweep.data.get("fixed", {}))):
-            table = "fixed"
+            score = max(_shared(t, key) for t in parameter.targets)
+            if score >= best and score:
+                table, index, line_key, best = "parameters", i, "target", score
         raise _sweep_error(exc, key or "parameters", path, locator.line(table, line_key, index),
                            "the base scenario with [fixed] and every parameter at its probe value (midpoint, mean, "
                            "first value) is invalid: ") from exc
+
+
+def _shared(target: str, key: str) -> int:
+    """How many leading components a target and a scenario key share (list indices ignored)."""
+    count = 0
+    for a, b in zip(_schema_key(target).split("."), _schema_key(key).split("."), strict=False):
+        if a != b:
+            break
+        count += 1
+    return count
 
 
 def _schema_key(target: str) -> str:
