@@ -118,5 +118,9 @@ def check_positive(name: str, value: object) -> float:
     return check_number(name, value, positive=True)
 
 
+class ResultFileError(PinsmcError, ValueError):
+    """A result file is damaged (truncated, empty, not an archive), foreign or inconsistent (path and reason)."""
+
+
 class SimulationDivergedError(PinsmcError, ArithmeticError):
     """A simulation left the finite range (raised on request, e.g. ``result.raise_if_diverged()``)."""

@@ -22,15 +22,12 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 def plot_command(args: argparse.Namespace) -> int:
     """Write tracking.png next to (or under --out for) each result."""
     from pinsmc.artifacts import write_comparison_figures
-    from pinsmc.errors import RobotFileNotFoundError
     from pinsmc.plotting import plot_tracking, save_figure
     from pinsmc.simulation import SimulationResult
 
+    loaded = [(path, SimulationResult.load(path)) for path in args.results]  # every file is checked first
     results = {}
-    for path in args.results:
-        if not path.is_file():
-            raise RobotFileNotFoundError(f"RESULT: {str(path)!r} does not exist")
-        result = SimulationResult.load(path)
+    for path, result in loaded:
         label = result.metadata.get("controller_label") or path.parent.name
         folder = args.out or path.parent
         save_figure(plot_tracking(result), folder / f"tracking_{label}.png" if args.out else folder / "tracking.png")

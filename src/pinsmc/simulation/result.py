@@ -13,6 +13,8 @@ import numpy as np
 
 from pinsmc.errors import InvalidParameterError
 from pinsmc.io import atomic_write
+from pinsmc.simulation.result_file import ARRAYS as _ARRAYS
+from pinsmc.simulation.result_file import read_result_file
 
 Status = Literal["completed", "diverged"]
 
@@ -35,8 +37,6 @@ UNITS = {
     "a_ref": "rad/s^2", "error": "rad", "error_dot": "rad/s", "tau_cmd": "N m", "tau_applied": "N m",
     "tau_joint": "N m",
 }
-_ARRAYS = ("t", "q", "v", "q_ref", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied",
-           "tau_joint")
 
 
 @dataclass
@@ -140,17 +140,16 @@ class SimulationResult:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> SimulationResult:
-        """Read a result written by :meth:`save`."""
-        with np.load(path, allow_pickle=False) as archive:
-            if "header" not in archive:
-                raise InvalidParameterError(f"path: {path} is not a pinsmc result (no header)")
-            header = json.loads(str(archive["header"]))
-            arrays = {name: archive[name] for name in _ARRAYS}
-            signals = {k.split("/", 1)[1]: archive[k] for k in archive.files if k.startswith("signal/")}
-            last = (archive["last_finite_q"], archive["last_finite_v"]) if "last_finite_q" in archive else None
-        return cls(status=header["status"], message=header["message"], signals=signals,
-                   metadata=header["metadata"], diverged_at=header["diverged_at"], last_finite_state=last,
-                   **arrays)
+        """Read a result written by :meth:`save`.
+
+        Raises :class:`pinsmc.errors.ResultFileError` (naming the path and what is wrong) for a missing,
+        empty, truncated, foreign or inconsistent file; sizes are checked before any array is loaded.
+        """
+        content = read_result_file(path)
+        header = content["header"]
+        return cls(status=header["status"], message=header["message"], signals=content["signals"],
+                   metadata=header["metadata"], diverged_at=header["diverged_at"], last_finite_state=content["last"],
+                   **content["arrays"])
 
 
 def _jsonable(value: Any) -> Any:
