@@ -1,8 +1,16 @@
-"""Atomic file writes: a reader never sees a half-written result."""
+"""Atomic file writes: a reader never sees a half-written result.
+
+A write goes to ``.<name>.<pid>.<random>.tmp`` next to the target, then replaces the target in one rename.
+A write killed midway (SIGKILL, power loss) leaves its temporary file behind; the next write of the same
+target removes those whose writing process no longer exists. The process umask is read once, at import
+(from ``/proc/self/status`` on Linux, without changing it), never set around a write: changing it is
+process-wide and would race with other threads creating files.
+"""
 
 from __future__ import annotations
 
 import contextlib
+import glob
 import os
 import tempfile
 from collections.abc import Callable, Iterator
@@ -10,16 +18,29 @@ from pathlib import Path
 from typing import IO
 
 
+def _read_umask() -> int:
+    with contextlib.suppress(OSError, ValueError):
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("Umask:"):
+                return int(line.split()[1], 8)
+    umask = os.umask(0o022)  # no /proc: read it the only portable way, once, at import
+    os.umask(umask)
+    return umask
+
+
+UMASK = _read_umask()
+"""The process umask when pinsmc was imported; new files get mode ``0o666 & ~UMASK``."""
+
+
 @contextlib.contextmanager
 def atomic_open(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[IO]:
     """Open a temporary file next to ``path``; on success it replaces ``path`` in one rename."""
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.", suffix=".tmp", dir=target.parent)
-    umask = os.umask(0)
-    os.umask(umask)
-    os.chmod(tmp, 0o666 & ~umask)  # a normal file's permissions, not mkstemp's 0600
+    remove_stale_temporaries(target)
+    fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=target.parent)
     try:
+        os.fchmod(fd, 0o666 & ~UMASK)  # a normal file's permissions, not mkstemp's 0600
         with os.fdopen(fd, mode) as stream:
             yield stream
             stream.flush()
@@ -36,3 +57,26 @@ def atomic_write(path: str | os.PathLike[str], writer: Callable[[IO], object], b
     with atomic_open(path, "wb" if binary else "w") as stream:
         writer(stream)
     return Path(path)
+
+
+def remove_stale_temporaries(target: str | os.PathLike[str]) -> list[Path]:
+    """Remove the temporary files of interrupted writes of ``target`` whose writer process is gone."""
+    target = Path(target)
+    removed = []
+    for leftover in target.parent.glob(f".{glob.escape(target.name)}.*.tmp"):
+        pid = leftover.name[len(target.name) + 2:].split(".", 1)[0]
+        if pid.isdigit() and not _alive(int(pid)):
+            with contextlib.suppress(FileNotFoundError):
+                leftover.unlink()
+                removed.append(leftover)
+    return removed
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True

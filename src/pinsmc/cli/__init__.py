@@ -1,18 +1,22 @@
 """The ``pinsmc`` command line: thin functions over the library (``main(argv) -> exit code``).
 
-Exit codes: 0 success, 1 a diverged or failed simulation, 2 bad input (the message, no traceback).
+Exit codes: 0 success, 1 a diverged or failed simulation, 2 bad input (a one-line message, no traceback),
+130 interrupted (Ctrl-C, anywhere). An ``--out`` that cannot be a folder (it or a parent is a file) is
+refused before anything runs or is written.
 """
 
 from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 from pinsmc.errors import PinsmcError
 
-EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
+EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -31,22 +35,56 @@ def build_parser() -> argparse.ArgumentParser:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the command line; return the exit code."""
-    parser = build_parser()
     try:
-        args = parser.parse_args(argv)
+        args = build_parser().parse_args(argv)
     except SystemExit as exc:  # argparse exits 2 on bad usage, 0 on --help
         return int(exc.code or 0)
+    except KeyboardInterrupt:
+        print("pinsmc: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, format="%(message)s")
     try:
+        if getattr(args, "out", None) is not None:
+            check_output_folder(args.out)
         return int(args.handler(args))
-    except PinsmcError as exc:
-        print(f"pinsmc {args.command}: error: {exc}", file=sys.stderr)
+    except KeyboardInterrupt:
+        _close_progress_bars()
+        print(f"pinsmc {args.command}: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except (PinsmcError, OSError) as exc:  # bad input, or a file the user named that cannot be read or written
+        print(f"pinsmc {args.command}: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
-    except FileNotFoundError as exc:
-        print(f"pinsmc {args.command}: error: {exc}", file=sys.stderr)
-        return EXIT_BAD_INPUT
+
+
+def _close_progress_bars() -> None:
+    """On a terminal, erase the progress bar an interruption left on the line, so that the message starts it."""
+    if sys.stderr.isatty():
+        sys.stderr.write("\r\x1b[K")
+
+
+def one_line(exc: BaseException) -> str:
+    """The exception's message on one line (line breaks and runs of blanks become one space)."""
+    text = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
+    return " ".join(text.split()) or type(exc).__name__
+
+
+def check_output_folder(out: Path) -> None:
+    """Refuse an output folder that is, or lies under, an existing file, or whose existing parent is read-only."""
+    from pinsmc.errors import InvalidParameterError
+
+    for folder in (out, *out.parents):
+        if folder.exists():
+            if not folder.is_dir():
+                where = "is a file" if folder == out else f"lies under the file {str(folder)!r}"
+                raise InvalidParameterError(f"--out: {str(out)!r} {where}, not a folder; choose another --out")
+            if not os.access(folder, os.W_OK | os.X_OK):
+                raise InvalidParameterError(f"--out: cannot write in {str(folder)!r} (permission denied)")
+            return
 
 
 def run() -> None:
     """Console-script entry point."""
-    sys.exit(main())
+    try:
+        sys.exit(main())
+    except KeyboardInterrupt:  # between main's handlers (e.g. while importing): still no traceback
+        sys.exit(EXIT_INTERRUPTED)

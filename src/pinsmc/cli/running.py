@@ -45,7 +45,10 @@ def simulate_scenario(source: str, labels: list[str] | None, show_progress: bool
 def run_command(args: argparse.Namespace) -> int:
     """Simulate, write, print; 1 if any run diverged."""
     from pinsmc.artifacts import write_scenario_results
+    from pinsmc.errors import check_positive
 
+    if args.html:
+        check_positive("--fps", args.fps)  # before the runs, not after them
     scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet)
     table = write_scenario_results(scenario, results, args.out, figures=not args.no_figures,
                                    html_fps=args.fps if args.html else None)
@@ -59,7 +62,10 @@ def compare_command(args: argparse.Namespace) -> int:
     """Run several scenarios and print one table."""
     from pinsmc.artifacts import write_scenario_results
     from pinsmc.plotting import plot_comparison, save_figure
+    from pinsmc.scenarios import load_scenario
 
+    for source in args.scenarios:  # every file is checked before the first run
+        load_scenario(source)
     rows, everything = {}, {}
     for source in args.scenarios:
         scenario, results = simulate_scenario(source, args.controllers, not args.quiet)

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from pinsmc.cli.output import say
 
-EXIT_INTERRUPTED = 130
+EXIT_INTERRUPTED = 130  # = pinsmc.cli.EXIT_INTERRUPTED
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:

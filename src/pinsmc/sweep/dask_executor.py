@@ -11,11 +11,14 @@ error (e.g. a worker that cannot import pinsmc) stops the sweep at once, also wi
 
 from __future__ import annotations
 
+import asyncio
 import logging
+import socket
+import threading
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
-from pinsmc.errors import require
+from pinsmc.errors import InvalidParameterError, require
 from pinsmc.sweep.executors import OnDone, cpu_count
 from pinsmc.sweep.sample import run_sample
 from pinsmc.sweep.schema import SweepError
@@ -25,6 +28,79 @@ if TYPE_CHECKING:
 
 log = logging.getLogger("pinsmc.sweep")
 _QUIET = logging.getLogger("distributed")
+
+
+CONNECT_TIMEOUT = 10.0
+"""Seconds to reach a Dask scheduler given by address, then to connect the client to it [s]."""
+SCHEMES = ("tcp", "tls", "ws", "wss")
+
+
+def check_address(address: object) -> tuple[str, str, int]:
+    """``(scheme, host, port)`` of a scheduler address ``[scheme://]HOST:PORT``; InvalidParameterError otherwise."""
+    def fail(why: str) -> InvalidParameterError:
+        return InvalidParameterError(f"--scheduler: {address!r} {why}; expected an address like tcp://HOST:PORT "
+                                     f"(schemes: {', '.join(SCHEMES)})")
+
+    if not isinstance(address, str) or not address.strip():
+        raise fail("is not an address")
+    scheme, _, rest = address.rpartition("://") if "://" in address else ("tcp", "", address)
+    if scheme not in SCHEMES:
+        raise fail(f"has the unknown scheme {scheme!r}")
+    host, colon, port = rest.rpartition(":")
+    host = host.strip("[]")
+    if not colon or not host or "/" in rest or any(c.isspace() for c in rest):
+        raise fail("has no HOST:PORT")
+    if not port.isdigit() or not 1 <= int(port) <= 65535:
+        raise fail(f"has the port {port!r}, expected a number in 1..65535")
+    return scheme, host, int(port)
+
+
+def check_reachable(address: str, timeout: float = CONNECT_TIMEOUT) -> None:
+    """Open (and close) a TCP connection to the scheduler; SweepError within ``timeout`` [s] when it fails."""
+    _, host, port = check_address(address)
+    try:
+        with socket.create_connection((host, port), timeout=timeout):
+            pass
+    except TimeoutError as exc:
+        raise SweepError(f"--scheduler: no answer from {address} within {timeout:g} s (connect timeout); is the "
+                         "scheduler running and reachable from here?") from exc
+    except OSError as exc:
+        raise SweepError(f"--scheduler: cannot reach {address} ({exc.strerror or exc}); is the scheduler "
+                         "running?") from exc
+
+
+def _handshake(address: str, timeout: float) -> None:
+    """Open a Dask comm to ``address`` and close it; TimeoutError after ``timeout`` [s].
+
+    ``distributed.Client`` waits without bound for a peer that accepts TCP but never answers the Dask
+    handshake; this probe runs on its own event loop in a thread (so it also works under a running loop,
+    e.g. in a notebook) and is cancelled at the timeout.
+    """
+    from distributed.comm import connect
+
+    outcome: list[BaseException | None] = []
+
+    async def probe() -> None:
+        comm = await asyncio.wait_for(connect(address, timeout=timeout), timeout)
+        await comm.close()
+
+    def run() -> None:
+        try:
+            asyncio.run(probe())
+            outcome.append(None)
+        except BaseException as exc:  # handed to the calling thread
+            outcome.append(exc)
+
+    thread = threading.Thread(target=run, name="pinsmc-dask-handshake", daemon=True)
+    thread.start()
+    thread.join(timeout + 5.0)
+    if not outcome:
+        raise TimeoutError(f"no Dask handshake from {address} within {timeout:g} s")
+    error = outcome[0]
+    if isinstance(error, asyncio.TimeoutError | TimeoutError):
+        raise TimeoutError(f"no Dask handshake from {address} within {timeout:g} s") from error
+    if error is not None:
+        raise OSError(f"{type(error).__name__}: {error}") from error
 
 
 def _worker_check() -> str:
@@ -37,13 +113,17 @@ class DaskExecutor:
     """Run samples on a Dask cluster.
 
     Args:
-        address: scheduler address of an existing cluster; ``None`` starts a ``distributed.LocalCluster``
+        address: scheduler address of an existing cluster (``tcp://HOST:PORT``; reached within
+            :data:`CONNECT_TIMEOUT` seconds or an error says so); ``None`` starts a ``distributed.LocalCluster``
             of ``workers`` single-threaded worker processes on the loopback interface (127.0.0.1).
         workers: local cluster size (default: every core); ignored with ``address``.
+        connect_timeout: seconds the client waits for the scheduler at ``address`` [s].
     """
 
-    def __init__(self, address: str | None = None, workers: int | None = None) -> None:
+    def __init__(self, address: str | None = None, workers: int | None = None,
+                 connect_timeout: float = CONNECT_TIMEOUT) -> None:
         self.address = address
+        self.connect_timeout = connect_timeout
         self.workers = workers or cpu_count()
         self.name = f"dask {address}" if address else f"dask-local ({self.workers} workers)"
         self.cluster: Any = None
@@ -60,7 +140,12 @@ class DaskExecutor:
                                         host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
         else:
-            self.client = Client(self.address, timeout=30)
+            try:
+                _handshake(self.address, self.connect_timeout)
+                self.client = Client(self.address, timeout=self.connect_timeout)
+            except (OSError, TimeoutError) as exc:
+                raise SweepError(f"--scheduler: could not connect to the Dask scheduler at {self.address} within "
+                                 f"{self.connect_timeout:g} s (connect timeout): {exc}") from exc
         try:
             versions = self.client.run(_worker_check)
         except Exception as exc:

@@ -62,8 +62,9 @@ def make_executor(name: str | None = None, workers: int | None = None, scheduler
         if name not in (None, "dask"):
             raise InvalidParameterError(f"executor: a scheduler address runs on that Dask cluster; "
                                         f"executor {name!r} cannot be combined with it")
-        from pinsmc.sweep.dask_executor import DaskExecutor
+        from pinsmc.sweep.dask_executor import DaskExecutor, check_reachable
 
+        check_reachable(scheduler)  # a malformed or unreachable address fails here, before anything is written
         return DaskExecutor(address=scheduler)
     name = name or "local"
     if name == "serial":

@@ -1,0 +1,66 @@
+"""Atomic writes: no process-wide umask change, normal permissions, stale temporaries of killed writers removed."""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from pinsmc import io
+
+SRC = Path(__file__).resolve().parents[1] / "src"
+
+
+def test_a_write_never_touches_the_process_umask(tmp_path, monkeypatch):
+    def forbidden(mask):
+        raise AssertionError("os.umask called during a write")
+
+    monkeypatch.setattr(os, "umask", forbidden)
+    path = io.atomic_write(tmp_path / "a.bin", lambda stream: stream.write(b"data"))
+    assert path.read_bytes() == b"data"
+    assert path.stat().st_mode & 0o777 == 0o666 & ~io.UMASK
+
+
+def test_the_umask_read_at_import_is_the_process_one():
+    code = "import os; os.umask(0o027); import pinsmc.io as io; print(oct(io.UMASK), oct(os.umask(0)))"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                         env={**os.environ, "PYTHONPATH": str(SRC)}).stdout.split()
+    assert out == ["0o27", "0o27"]
+
+
+def test_a_failed_write_leaves_neither_target_nor_temporary(tmp_path):
+    def broken(stream):
+        stream.write(b"half")
+        raise RuntimeError("disk on fire")
+
+    with pytest.raises(RuntimeError):
+        io.atomic_write(tmp_path / "r.npz", broken)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_write_killed_midway_leaves_a_temporary_that_the_next_write_removes(tmp_path):
+    target = tmp_path / "result.npz"
+    code = ("import sys, time; from pinsmc.io import atomic_open\n"
+            f"with atomic_open({str(target)!r}) as f:\n"
+            "    f.write(b'partial'); f.flush(); print('writing', flush=True); time.sleep(120)\n")
+    child = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True,
+                             env={**os.environ, "PYTHONPATH": str(SRC)})
+    try:
+        assert child.stdout.readline().strip() == "writing"
+        child.send_signal(signal.SIGKILL)
+        child.wait(timeout=30)
+    finally:
+        if child.poll() is None:
+            child.kill()
+            child.wait()
+    leftovers = list(tmp_path.glob(".result.npz.*.tmp"))
+    assert len(leftovers) == 1 and not target.exists()
+    mine = tmp_path / f".result.npz.{os.getpid()}.inflight.tmp"  # a live writer's temporary is kept
+    mine.write_bytes(b"in progress")
+    io.atomic_write(target, lambda stream: stream.write(b"whole"))
+    assert target.read_bytes() == b"whole"
+    assert sorted(tmp_path.iterdir()) == [mine, target]
