@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import asyncio
 import logging
+import os
 import socket
 import threading
 from collections.abc import Sequence
@@ -139,6 +140,9 @@ class DaskExecutor:
             self.cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
                                         host="127.0.0.1", dashboard_address=None, silence_logs=logging.ERROR)
             self.client = Client(self.cluster)
+            from pinsmc.sweep.dask_plugin import ExitWithClient
+
+            self.client.register_plugin(ExitWithClient(os.getpid()), name="pinsmc-exit-with-client")
         else:
             try:
                 _handshake(self.address, self.connect_timeout)

@@ -23,6 +23,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any, Protocol
 
 from pinsmc.errors import InvalidParameterError
+from pinsmc.lifeline import exit_when_parent_dies
 from pinsmc.sweep.sample import run_sample
 from pinsmc.sweep.schema import SweepError
 
@@ -94,9 +95,13 @@ class SerialExecutor:
             on_done(index, run_sample(sweep, index))
 
 
-def _ignore_interrupts() -> None:
-    """Worker initializer: Ctrl-C is the client's to handle (it stops the pool; finished samples are kept)."""
+def _init_worker(parent_pid: int) -> None:
+    """Worker initializer: ignore Ctrl-C, and end when the client dies (even by SIGKILL).
+
+    Ctrl-C is the client's to handle (it stops the pool; finished samples are kept); see :mod:`pinsmc.lifeline`.
+    """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    exit_when_parent_dies(parent_pid)
 
 
 def _warm(seconds: float) -> int:
@@ -110,7 +115,9 @@ class LocalExecutor:
     A pool broken by a dying worker is restarted for the samples not finished yet, up to ``restarts``
     times; then the sweep stops with an error (the finished samples are on disk: rerun to resume).
     Workers are spawned (not forked: the client may run threads), so a script using this executor must
-    call it under ``if __name__ == "__main__":``.
+    call it under ``if __name__ == "__main__":``. They end themselves when this process dies, however it
+    dies (:func:`pinsmc.lifeline.exit_when_parent_dies`); multiprocessing's resource tracker then ends too
+    (it stops when the last process holding its pipe is gone).
     """
 
     name = "local"
@@ -131,7 +138,8 @@ class LocalExecutor:
     def _start(self) -> ProcessPoolExecutor:
         if self._pool is None:
             context = multiprocessing.get_context("spawn")  # no fork of a threaded client (tqdm, Dask)
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_ignore_interrupts)
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_init_worker,
+                                             initargs=(os.getpid(),))
         return self._pool
 
     def warm_up(self) -> list[int]:

@@ -36,7 +36,10 @@ class LiveServerError(PinsmcError, RuntimeError):
 
 
 class LiveServer:
-    """A loopback-only meshcat server in a child process (ended by :meth:`close`, or at exit).
+    """A loopback-only meshcat server in a child process.
+
+    It ends with :meth:`close`, at exit, or when this process dies however it dies (the server watches a
+    pipe only this process holds).
 
     Attributes:
         zmq_url: ``tcp://127.0.0.1:<port>`` for ``meshcat.Visualizer(zmq_url=...)``.
@@ -46,7 +49,7 @@ class LiveServer:
     def __init__(self, *, zmq_port: int | None = None, web_port: int | None = None,
                  timeout: float = 30.0) -> None:
         meshcat()
-        command = [sys.executable, "-u", "-m", "pinsmc.viz.server"]
+        command = [sys.executable, "-u", "-m", "pinsmc.viz.server", "--exit-with-stdin"]
         if zmq_port:
             command += ["--zmq-port", str(int(zmq_port))]
         if web_port:
@@ -56,7 +59,8 @@ class LiveServer:
         env["PYTHONPATH"] = os.pathsep.join(p for p in (package_root, env.get("PYTHONPATH", "")) if p)
         self._stderr = tempfile.TemporaryFile()
         self.process = subprocess.Popen(command, stdout=subprocess.PIPE, stderr=self._stderr,
-                                        stdin=subprocess.DEVNULL, env=env, text=True, start_new_session=True)
+                                        stdin=subprocess.PIPE, env=env, text=True, start_new_session=True)
+        # the pipe's write end, held only here: the server exits at its end of file, when we die
         self._visualizer: Any = None
         lines: queue.Queue[str | None] = queue.Queue()
         self._reader = threading.Thread(target=_drain, args=(self.process.stdout, lines), daemon=True)
@@ -100,6 +104,8 @@ class LiveServer:
 
     def close(self) -> None:
         """Stop the server process."""
+        if self.process.stdin is not None:
+            self.process.stdin.close()
         if self.process.poll() is None:
             self.process.terminate()
             try:

@@ -5,7 +5,9 @@ meshcat 0.3.2's server (``meshcat.servers.zmqserver.ZMQWebSocketBridge``, starte
 server with tornado's ``Application.listen(port)``, whose default address binds every interface
 (``0.0.0.0`` and ``::``): the viewer would be reachable from the network. This bridge is meshcat's own with
 that one call given ``address="127.0.0.1"``. Like meshcat's server it prints ``zmq_url=...`` and
-``web_url=...`` on its first two lines, then serves until terminated.
+``web_url=...`` on its first two lines, then serves until terminated (or, with ``--exit-with-stdin``, until
+its standard input closes: :class:`pinsmc.viz.live.LiveServer` gives it a pipe only it holds, so the
+server dies with the process that started it, SIGKILL included).
 """
 
 from __future__ import annotations
@@ -15,6 +17,7 @@ import sys
 from collections.abc import Sequence
 from typing import Any
 
+from pinsmc.lifeline import exit_at_end_of_file
 from pinsmc.viz._deps import meshcat
 
 LOOPBACK = "127.0.0.1"
@@ -45,7 +48,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m pinsmc.viz.server", description=__doc__.splitlines()[0])
     parser.add_argument("--zmq-port", type=int, default=None, help="ZMQ port (default: first free from 6000)")
     parser.add_argument("--web-port", type=int, default=None, help="web port (default: first free from 7000)")
+    parser.add_argument("--exit-with-stdin", action="store_true",
+                        help="stop when standard input reaches end of file (the parent's pipe: the server then "
+                        "dies with the process that started it, however that process dies)")
     args = parser.parse_args(argv)
+    if args.exit_with_stdin:
+        exit_at_end_of_file(sys.stdin.buffer)
     bridge = make_bridge(args.zmq_port, args.web_port)
     print(f"zmq_url={bridge.zmq_url}", flush=True)
     print(f"web_url={bridge.web_url}", flush=True)

@@ -1,0 +1,50 @@
+"""Child processes that stop when the process that started them dies, however it dies (SIGKILL included).
+
+Two mechanisms, each a daemon thread in the child that ends the child with ``os._exit``:
+
+* :func:`exit_when_parent_dies`: polls ``os.getppid()`` (every ``interval`` seconds); when the parent is
+  gone the kernel has re-parented the child, so the pid differs. Used by sweep worker processes (a
+  ``ProcessPoolExecutor``'s, a Dask ``LocalCluster``'s), which cannot be handed a pipe of our own.
+* :func:`exit_at_end_of_file`: blocks reading a pipe whose write end only the parent holds; the kernel
+  closes it when the parent dies, the read returns end-of-file. Used by the meshcat server
+  (``python -m pinsmc.viz.server --exit-with-stdin``): no polling, no pid reuse.
+
+Linux's ``prctl(PR_SET_PDEATHSIG)`` is not used: it fires when the *thread* that forked the child exits
+(a pool may start workers from a helper thread), which would kill healthy workers.
+"""
+
+from __future__ import annotations
+
+import os
+import threading
+import time
+from typing import BinaryIO
+
+EXIT_ORPHANED = 3
+"""Exit status of a child whose parent died."""
+
+
+def exit_when_parent_dies(parent_pid: int, interval: float = 0.5) -> threading.Thread:
+    """Start a daemon thread that ends this process once ``parent_pid`` is no longer its parent."""
+    def watch() -> None:
+        while os.getppid() == parent_pid:
+            time.sleep(interval)
+        os._exit(EXIT_ORPHANED)
+
+    if os.getppid() != parent_pid:  # the parent died before we got here
+        os._exit(EXIT_ORPHANED)
+    thread = threading.Thread(target=watch, name="pinsmc-parent-watch", daemon=True)
+    thread.start()
+    return thread
+
+
+def exit_at_end_of_file(stream: BinaryIO) -> threading.Thread:
+    """Start a daemon thread that ends this process when ``stream`` (a pipe from the parent) reaches EOF."""
+    def watch() -> None:
+        while stream.read(4096):
+            pass
+        os._exit(EXIT_ORPHANED)
+
+    thread = threading.Thread(target=watch, name="pinsmc-pipe-watch", daemon=True)
+    thread.start()
+    return thread
