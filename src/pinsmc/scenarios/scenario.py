@@ -465,12 +465,15 @@ def _check_typed(table: str, items: list[Mapping[str, Any]], registry: Mapping[s
             raise ScenarioError(f"missing required key '{where}.type'; known types: {', '.join(sorted(registry))}",
                                 file=file, key=f"{where}.type", line=line)
         kind = item["type"]
-        if kind not in registry:
+        if not isinstance(kind, str) or kind not in registry:
             raise ScenarioError(f"key '{where}.type': unknown {table.rstrip('s')} type {kind!r}; known types: "
                                 f"{', '.join(sorted(registry))}", file=file, key=f"{where}.type",
                                 line=locator.line(table, "type", index))
         accepted = _parameters(registry[kind])
         extra = {"label"} if table == "controllers" else set()
+        if "label" in extra and not isinstance(item.get("label", ""), str):
+            raise ScenarioError(f"key '{where}.label' must be a string, received {item['label']!r}", file=file,
+                                key=f"{where}.label", line=locator.line(table, "label", index))
         for key in item:
             if key != "type" and key not in accepted and key not in extra:
                 raise ScenarioError(f"unknown key '{where}.{key}' for {table.rstrip('s')} type {kind!r}; allowed "

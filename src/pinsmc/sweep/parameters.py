@@ -127,8 +127,9 @@ class Parameter:
             raise InvalidParameterError(f"parameter {self.name!r}: values must be a non-empty list, "
                                         f"received {values!r}")
         weights = self.options.get("weights")
-        if weights is not None and (len(weights) != len(values) or min(weights) < 0 or math.fsum(weights) <= 0):
-            raise InvalidParameterError(f"parameter {self.name!r}: weights must be {len(values)} non-negative "
+        if weights is not None and (len(weights) != len(values) or not all(math.isfinite(w) for w in weights)
+                                    or min(weights) < 0 or math.fsum(weights) <= 0):
+            raise InvalidParameterError(f"parameter {self.name!r}: weights must be {len(values)} finite non-negative "
                                         f"numbers with a positive sum, received {weights!r}")
 
     def _check_grid(self) -> None:
