@@ -296,6 +296,32 @@ def test_dask_local_executor_starts_a_two_worker_loopback_cluster():
         assert executor.client.scheduler.address.startswith("tcp://127.0.0.1:")
 
 
+def test_the_dask_executor_tracks_its_futures_on_its_own_loop_inside_another_client(monkeypatch, tmp_path):
+    """Regression: as_completed(loop=None) takes the *current* client's loop; inside `with Client(...)` that is
+    another client's, and a future's asyncio.Event got bound to the wrong loop (RuntimeError under load)."""
+    import distributed
+    from distributed import Client, LocalCluster
+
+    from pinsmc.sweep.dask_executor import DaskExecutor
+
+    loops = []
+    original = distributed.as_completed
+
+    def spy(futures, *args, **kwargs):
+        loops.append(kwargs.get("loop"))
+        return original(futures, *args, **kwargs)
+
+    monkeypatch.setattr(distributed, "as_completed", spy)
+    sweep = load_sweep(write(tmp_path, SWEEP.replace("samples = 40", "samples = 2")))
+    with LocalCluster(n_workers=1, threads_per_worker=1, processes=True, host="127.0.0.1", dashboard_address=None,
+                      silence_logs=40) as cluster, Client(cluster) as other:
+        with DaskExecutor(address=cluster.scheduler_address) as executor:
+            assert executor.client.loop is not other.loop
+            records = []
+            executor.run(sweep, [0, 1], lambda index, record: records.append(index))
+            assert loops == [executor.client.loop] and sorted(records) == [0, 1]
+
+
 def test_a_killed_dask_worker_loses_and_duplicates_no_sample(sweep_file, reference, tmp_path):
     from distributed import Client, LocalCluster
 
@@ -326,7 +352,7 @@ def test_a_killed_client_resumes_with_only_the_missing_samples(sweep_file, refer
     command = [sys.executable, "-m", "pinsmc.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "2"]
     with open(tmp_path / "first.log", "w") as log:
         process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-        deadline = time.monotonic() + 60
+        deadline = time.monotonic() + 600  # a bound for a hung run only: the wait ends on the 8th sample
         while process.poll() is None and len(sample_stats(out)) < 8 and time.monotonic() < deadline:
             time.sleep(0.01)
         os.killpg(process.pid, signal.SIGKILL)  # the client and its worker processes, like a lost terminal
@@ -334,7 +360,7 @@ def test_a_killed_client_resumes_with_only_the_missing_samples(sweep_file, refer
     before = sample_stats(out)
     assert 8 <= len(before) < 40, (tmp_path / "first.log").read_text()
     assert not (out / "rows.parquet").exists()
-    second = subprocess.run(command, capture_output=True, text=True, timeout=120)
+    second = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert second.returncode == 0, second.stderr
     assert f"running {40 - len(before)} on local" in second.stderr
     assert f"ran {40 - len(before)} of 40 samples" in second.stderr

@@ -178,7 +178,10 @@ class DaskExecutor:
         index_of = {f.key: i for f, i in zip(futures, indices, strict=True)}
         lost: list[int] = []  # samples whose workers kept dying: not results, so not recorded (a rerun retries)
         try:
-            for future in as_completed(futures):
+            # the futures are tracked on their own client's event loop: as_completed defaults to the *current*
+            # client's loop, which is another client's when the caller works inside `with Client(...)`, and an
+            # asyncio.Event of a future then gets bound to the wrong loop (RuntimeError, depending on timing)
+            for future in as_completed(futures, loop=self.client.loop):
                 index = index_of[future.key]
                 if future.status != "finished":
                     error = future.exception() if future.status == "error" else None
