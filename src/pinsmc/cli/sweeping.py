@@ -30,7 +30,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
                        help="local: worker processes (default); dask-local: a Dask LocalCluster on 127.0.0.1; "
                        "serial: this process")
     sweep.add_argument("--scheduler", metavar="tcp://HOST:PORT", default=None,
-                       help="run on an existing Dask distributed cluster (its workers need pinsmc installed)")
+                       help="run on an existing Dask distributed cluster (its workers need pinsmc installed); the "
+                       "address is checked and reached before anything is written, within a 10 s connect timeout")
     sweep.add_argument("--workers", type=int, default=None, metavar="N",
                        help="worker processes for local / dask-local (default: every core)")
     sweep.add_argument("--samples", type=int, default=None, metavar="N",
