@@ -33,11 +33,16 @@ UMASK = _read_umask()
 
 
 @contextlib.contextmanager
-def atomic_open(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[IO]:
-    """Open a temporary file next to ``path``; on success it replaces ``path`` in one rename."""
+def atomic_open(path: str | os.PathLike[str], mode: str = "wb", clean: bool = True) -> Iterator[IO]:
+    """Open a temporary file next to ``path``; on success it replaces ``path`` in one rename.
+
+    ``clean``: first remove the stale temporaries of ``path`` (a scan of its folder; a caller writing many
+    files into one folder, like a sweep's samples, clears that folder once instead).
+    """
     target = Path(path)
     target.parent.mkdir(parents=True, exist_ok=True)
-    remove_stale_temporaries(target)
+    if clean:
+        remove_stale_temporaries(target)
     fd, tmp = tempfile.mkstemp(prefix=f".{target.name}.{os.getpid()}.", suffix=".tmp", dir=target.parent)
     try:
         os.fchmod(fd, 0o666 & ~UMASK)  # a normal file's permissions, not mkstemp's 0600
@@ -52,9 +57,13 @@ def atomic_open(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[IO]:
         raise
 
 
-def atomic_write(path: str | os.PathLike[str], writer: Callable[[IO], object], binary: bool = True) -> Path:
-    """Call ``writer(stream)`` on a temporary file and move it onto ``path`` atomically."""
-    with atomic_open(path, "wb" if binary else "w") as stream:
+def atomic_write(path: str | os.PathLike[str], writer: Callable[[IO], object], binary: bool = True,
+                 clean: bool = True) -> Path:
+    """Call ``writer(stream)`` on a temporary file and move it onto ``path`` atomically.
+
+    ``clean``: as for :func:`atomic_open`.
+    """
+    with atomic_open(path, "wb" if binary else "w", clean) as stream:
         writer(stream)
     return Path(path)
 

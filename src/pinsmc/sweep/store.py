@@ -68,7 +68,8 @@ class SweepStore:
     def write_sample(self, record: Mapping[str, Any]) -> Path:
         """Write one sample's record atomically (a reader sees the whole file or none)."""
         text = json.dumps(record, separators=(",", ":"), default=str).encode()
-        return atomic_write(self.sample_path(int(record["sample"])), lambda stream: stream.write(text))
+        return atomic_write(self.sample_path(int(record["sample"])), lambda stream: stream.write(text),
+                            clean=False)  # the folder's leftovers were removed by open()
 
     def read_sample(self, index: int) -> dict[str, Any]:
         return json.loads(self.sample_path(index).read_text())
