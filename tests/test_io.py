@@ -64,3 +64,19 @@ def test_a_write_killed_midway_leaves_a_temporary_that_the_next_write_removes(tm
     io.atomic_write(target, lambda stream: stream.write(b"whole"))
     assert target.read_bytes() == b"whole"
     assert sorted(tmp_path.iterdir()) == [mine, target]
+
+
+def test_a_resumed_sweep_removes_the_temporaries_of_a_killed_run(tmp_path):
+    from pinsmc.sweep import SweepStore, load_sweep
+
+    base = Path(__file__).parent / "hostile" / "scenarios" / "base.toml"
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text(f'scenario = "{base}"\nsamples = 2\nseed = 1\ntolerance = 0.5\n')
+    sweep = load_sweep(sweep_file)
+    samples = tmp_path / "out" / "samples"
+    samples.mkdir(parents=True)
+    leftover = samples / ".000001.json.4194305.k2j1.tmp"
+    leftover.write_text('{"sample": 1, "ha')
+    store = SweepStore(tmp_path / "out")
+    assert store.open(sweep, sweep.base.robot().joint_names) == set()
+    assert not leftover.exists() and (tmp_path / "out" / "sweep.json").is_file()
