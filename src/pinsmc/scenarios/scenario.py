@@ -153,7 +153,8 @@ class Scenario:
             check_run_size(float(kwargs["duration"]), dt, float(kwargs.get("dt_control", dt)), mode,
                            int(kwargs.get("log_every", 1)), robot.nq, robot.nv)
         except PinsmcError as exc:
-            raise self._error("simulation.duration", f"key 'simulation.{exc}",
+            reason = str(exc).removeprefix("duration: ")
+            raise self._error("simulation.duration", f"key 'simulation.duration': {reason}",
                               ("simulation", "duration")) from exc
         return kwargs
 
