@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 
 SRC = Path(__file__).resolve().parent.parent / "src" / "pinsmc"
-LAYER = {"errors": 0, "io": 0, "signals": 0, "model": 1, "references": 1, "plant": 2, "controllers": 2,
+LAYER = {"errors": 0, "io": 0, "lifeline": 0, "signals": 0, "model": 1, "references": 1, "plant": 2, "controllers": 2,
          "simulation": 3, "metrics": 4, "papers": 5, "scenarios": 5, "plotting": 6, "viz": 6, "artifacts": 7,
          "cli": 8,
          "sweep": 8, "report": 8}
