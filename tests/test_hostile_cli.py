@@ -54,6 +54,23 @@ def test_keyboard_interrupt_anywhere_exits_130_without_traceback(monkeypatch, ca
     assert capsys.readouterr().err.strip() == "pinsmc list: interrupted"
 
 
+def test_a_swallowed_ctrl_c_is_raised_again_at_the_next_safe_point(monkeypatch, capsys):
+    """Library code that clears errors can eat a KeyboardInterrupt; the recorded SIGINT still ends with 130."""
+    from pinsmc.cli import inspecting
+
+    def swallowing(args):
+        try:
+            signal.raise_signal(signal.SIGINT)
+        except KeyboardInterrupt:
+            pass  # what a careless library does
+        return 0
+
+    monkeypatch.setattr(inspecting, "list_command", swallowing)
+    assert main(["list"]) == 130
+    assert capsys.readouterr().err.strip() == "pinsmc list: interrupted"
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored after the command
+
+
 def _read_until(fd: int, marker: bytes, timeout: float) -> bytes:
     """Read a pseudo-terminal until ``marker`` appears, it closes, or ``timeout`` [s] passes."""
     seen = b""

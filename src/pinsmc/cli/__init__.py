@@ -14,6 +14,7 @@ import sys
 from collections.abc import Sequence
 from pathlib import Path
 
+from pinsmc.cli import interrupts
 from pinsmc.errors import PinsmcError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
@@ -44,9 +45,12 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERRUPTED
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, format="%(message)s")
     try:
-        if getattr(args, "out", None) is not None:
-            check_output_folder(args.out)
-        return int(args.handler(args))
+        with interrupts.recorded():
+            if getattr(args, "out", None) is not None:
+                check_output_folder(args.out)
+            code = int(args.handler(args))
+            interrupts.raise_if_interrupted()  # a Ctrl-C some library swallowed still ends with 130
+            return code
     except KeyboardInterrupt:
         _close_progress_bars()
         print(f"pinsmc {args.command}: interrupted", file=sys.stderr)

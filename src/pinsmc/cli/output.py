@@ -6,6 +6,8 @@ import logging
 from collections.abc import Callable, Mapping
 from typing import Any
 
+from pinsmc.cli import interrupts
+
 log = logging.getLogger("pinsmc.cli")
 
 
@@ -39,6 +41,7 @@ def progress_bar(description: str) -> Callable[[float], None]:
                bar_format=layout)
 
     def update(fraction: float) -> None:
+        interrupts.raise_if_interrupted()  # a safe point: a Ctrl-C swallowed by a library is raised again here
         bar.n = round(100 * fraction)
         bar.refresh()
         if fraction >= 1.0:
