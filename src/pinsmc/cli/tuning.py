@@ -28,7 +28,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
                       help="matched uncertainty as a fraction of the model torque (default: 0.5)")
     tune.add_argument("--lock", nargs="*", default=[], metavar="JOINT",
                       help="joints to lock at the reference posture (e.g. the Panda's fingers)")
-    tune.add_argument("--out", type=Path, default=None, metavar="FILE.toml", help="write a runnable scenario")
+    tune.add_argument("--out", dest="out_file", type=Path, default=None, metavar="FILE.toml", help="write a runnable scenario")
     tune.set_defaults(handler=tune_command)
 
 
@@ -44,7 +44,7 @@ def tune_command(args: argparse.Namespace) -> int:
     for key, value in result.params.items():
         say(f"  {key:<{width}} = {value}")
         say(f"  {'':<{width}}   {result.reasons.get(key, '')}")
-    if args.out is not None:
+    if args.out_file is not None:
         path = write_scenario(args, robot, result)
         say(f"wrote {path}")
     return 0
@@ -77,8 +77,8 @@ def scenario_text(source: str, lock: list[str], robot, result) -> str:
 
 
 def write_scenario(args: argparse.Namespace, robot, result) -> Path:
-    """Write :func:`scenario_text` to ``args.out`` atomically."""
+    """Write :func:`scenario_text` to ``args.out_file`` atomically."""
     from pinsmc.io import atomic_write
 
     data = scenario_text(args.robot, args.lock, robot, result).encode()
-    return atomic_write(args.out, lambda stream: stream.write(data))
+    return atomic_write(args.out_file, lambda stream: stream.write(data))
