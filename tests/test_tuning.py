@@ -192,7 +192,7 @@ def test_tune_writes_a_scenario_that_pinsmc_runs(tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     assert main(["tune", "ur5", "--controller", "antsmc", "--dt", "1e-3", "--out", "f.toml"]) == 0
     (tmp_path / "g.toml").write_text('extends = "f.toml"\nname = "heavier"\n\n[robot]\ntrue = { mass_scale = 1.2 }\n'
-                                     '\n[simulation]\nduration = 2.0\n')
+                                     '\n[simulation]\nduration = 2.0\n\n[metrics]\nwindow = [1.0, 2.0]\n')
     assert main(["run", "g.toml", "--out", "out", "--no-figures"]) == 0
     import json
 
