@@ -115,6 +115,32 @@ class SimulationResult:
                     onsets.append(FaultOnset(str(effect["type"]), onset, stop))
         return tuple(sorted(onsets, key=lambda f: (f.start, f.kind)))
 
+    def joint_angles(self, which: Literal["q", "q_ref"] = "q") -> np.ndarray:
+        """Joint coordinates per velocity coordinate, shape ``(N, nv)`` [rad] (prismatic joints [m]).
+
+        A continuous joint is logged as ``(cos, sin)`` in the nq-sized configuration; here it is one angle,
+        unwrapped along time (it may leave (-pi, pi]). Other joints give their configuration coordinate.
+        ``which`` picks the plant's configuration ``q`` or the reference ``q_ref``.
+        """
+        if which not in ("q", "q_ref"):
+            raise InvalidParameterError(f"which: expected 'q' or 'q_ref', received {which!r}")
+        q = getattr(self, which)
+        nv = self.v.shape[1]
+        if q.shape[1] == nv:
+            return np.array(q, dtype=float)
+        layout = self.metadata.get("joint_layout")
+        if layout and all(j["nq"] == j["nv"] or (j["nq"], j["nv"]) == (2, 1) for j in layout):
+            angles = np.empty((q.shape[0], nv))
+            for j in layout:
+                iq, iv = j["idx_q"], j["idx_v"]
+                if j["nq"] == j["nv"]:
+                    angles[:, iv:iv + j["nv"]] = q[:, iq:iq + j["nq"]]
+                else:  # continuous joint: (cos, sin) -> angle
+                    angles[:, iv] = np.unwrap(np.arctan2(q[:, iq + 1], q[:, iq]))
+            return angles
+        robot = self.load_robot()
+        return np.unwrap(np.array([robot.coordinates_from_configuration(row) for row in q]).reshape(-1, nv), axis=0)
+
     def window(self, start: float = -np.inf, end: float = np.inf) -> np.ndarray:
         """Boolean mask of the samples with ``start <= t <= end`` [s]."""
         return (self.t >= start) & (self.t <= end)

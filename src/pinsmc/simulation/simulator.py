@@ -21,6 +21,7 @@ import pinocchio as pin
 
 from pinsmc.controllers.base import ControlInput, Controller
 from pinsmc.errors import InvalidParameterError, ShapeError, check_positive
+from pinsmc.model import RobotModel
 from pinsmc.plant import Plant
 from pinsmc.references.base import Reference, ReferenceSample
 from pinsmc.simulation.integrators import get_integrator
@@ -138,6 +139,7 @@ class _Setup:
         robot = self.plant.robot
         return {
             "robot": robot.name, "joint_names": robot.joint_names, "nq": robot.nq, "nv": robot.nv,
+            "joint_layout": joint_layout(robot),
             "robot_source": {"name": robot.source.registry_name, "urdf_path": robot.source.urdf_path,
                              "package_dirs": list(robot.source.package_dirs),
                              "locked_joints": dict(robot.source.locked_joints)},
@@ -150,6 +152,14 @@ class _Setup:
             "dt": self.dt, "dt_control": self.dt_control, "duration": self.duration,
             "saturation_limit": self.plant.saturation_limit.tolist(),
         }
+
+
+def joint_layout(robot: RobotModel) -> list[dict[str, object]]:
+    """Where each joint sits in the configuration (``idx_q``, ``nq``) and velocity (``idx_v``, ``nv``)."""
+    model = robot.pin_model
+    return [{"name": name, "idx_q": int(model.joints[i].idx_q), "nq": int(model.joints[i].nq),
+             "idx_v": int(model.joints[i].idx_v), "nv": int(model.joints[i].nv)}
+            for i, name in enumerate(robot.joint_names, 1)]
 
 
 def _initial_state(plant: Plant, reference: Reference, q0: np.ndarray | None,
