@@ -3,6 +3,11 @@
 from __future__ import annotations
 
 import json
+import os
+import shlex
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -12,14 +17,16 @@ from pinsmc.cli import build_parser, main
 from pinsmc.scenarios import shipped_scenarios
 from pinsmc.simulation import SimulationResult
 
+SRC = Path(__file__).resolve().parent.parent / "src"
+WRIST = Path(__file__).resolve().parent / "data" / "continuous_wrist.urdf"
 SUBCOMMANDS = {
     "list": ["what"],
     "inspect": ["robot", "--lock", "--package-dir"],
-    "run": ["scenario", "--out", "--controllers", "--no-figures", "--html", "--fps"],
+    "run": ["scenario", "--out", "--controllers", "--no-figures", "--html", "--fps", "--set"],
     "compare": ["--controllers", "--out"],
     "plot": ["--out"],
     "report": ["--out", "--html"],
-    "sweep": ["sweep", "--out", "--executor", "--scheduler", "--workers", "--samples", "--no-figures"],
+    "sweep": ["sweep", "--out", "--executor", "--scheduler", "--workers", "--samples", "--no-figures", "--set"],
 }
 
 
@@ -86,9 +93,7 @@ def test_unknown_scenario_and_robot_exit_2(capsys):
     assert "unknown robot 'nope'" in capsys.readouterr().err
 
 
-def test_diverged_run_exits_1(tmp_path):
-    scenario = tmp_path / "unstable.toml"
-    scenario.write_text("""
+UNSTABLE = """
 [robot]
 source = "two_link"
 [reference]
@@ -104,24 +109,111 @@ dt = 1e-3
 dt_control = 2e-2
 [initial]
 offset = [0.1, 0.0]
-""")
+"""
+
+
+def test_diverged_run_exits_1(tmp_path):
+    scenario = tmp_path / "unstable.toml"
+    scenario.write_text(UNSTABLE)
     assert main(["-q", "run", str(scenario), "--out", str(tmp_path), "--no-figures"]) == 1
     summary = json.loads((tmp_path / "unstable" / "computed_torque" / "metrics.json").read_text())
     assert summary["status"] == "diverged" and summary["diverged_at"] > 0
 
 
-def test_list_and_inspect(caplog):
-    caplog.set_level("INFO")
+def test_list_and_inspect_print_on_stdout(capsys):
     assert main(["list"]) == 0
-    text = caplog.text
-    assert "paper000_faults" in text and "antsmc" in text and "ur5" in text and "loss_of_effectiveness" in text
-    caplog.clear()
+    out, err = capsys.readouterr()
+    assert "paper000_faults" in out and "antsmc" in out and "ur5" in out and "loss_of_effectiveness" in out
+    assert err == ""
     assert main(["inspect", "panda", "--lock", "panda_finger_joint1", "panda_finger_joint2"]) == 0
-    assert "robot panda: 7 DOF" in caplog.text and "total mass" in caplog.text
+    out = capsys.readouterr().out
+    assert "robot panda: 7 DOF" in out and "total mass" in out
 
 
-def test_inspect_warns_about_implausible_inertia(tmp_path, caplog):
-    caplog.set_level("INFO")
+def test_list_robots_groups_the_arms_usable_as_they_are(capsys):
+    assert main(["list", "robots"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    heading = {line.strip().rstrip(":"): i for i, line in enumerate(lines) if line.startswith("  ") and
+               not line.startswith("    ")}
+    def group(title):
+        start = heading[title]
+        end = min([i for i in heading.values() if i > start], default=len(lines))
+        return [line.split()[0] for line in lines[start + 1:end]]
+
+    arms = group("fixed-base arms, usable as they are")
+    assert {"two_link", "three_link", "ur5", "double_pendulum_continuous"} <= set(arms)
+    gripper = next(t for t in heading if t.startswith("fixed-base arms ending in a gripper"))
+    panda = next(line for line in lines if line.strip().startswith("panda ("))
+    assert "panda" in group(gripper) and "lock: panda_finger_joint1 panda_finger_joint2" in panda
+    assert "go1" in group(next(t for t in heading if t.startswith("quadrupeds")))
+    assert "talos" in group(next(t for t in heading if t.startswith("humanoids")))
+    assert "baxter" in group(next(t for t in heading if t.startswith("fixed base, branched")))
+    assert not {"go1", "talos", "baxter", "panda"} & set(arms)
+
+
+def test_list_controllers_shows_defaults_and_units(capsys):
+    assert main(["list", "controllers"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    start = lines.index("  computed_torque")
+    kp = next(line.split() for line in lines[start:] if line.split()[:1] == ["kp"])
+    assert kp == ["kp", "100.0", "[1/s^2]"]  # the signature's default and the docstring's unit
+
+
+def test_inspect_says_continuous_for_a_continuous_joint(capsys):
+    assert main(["inspect", str(WRIST)]) == 0
+    rows = {line.split()[0]: line.split() for line in capsys.readouterr().out.splitlines()[2:]}
+    assert rows["wrist"][1:4] == ["continuous", "continuous", "continuous"]
+    assert rows["shoulder"][1:4] == ["revolute", "-3.142", "3.142"]
+
+
+def test_list_and_inspect_through_a_shell_pipe(tmp_path):
+    """Results are on stdout: grep in a real pipe finds them (issue 14, done means 1)."""
+    env = {**os.environ, "PYTHONPATH": str(SRC) + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    pinsmc = f"{shlex.quote(sys.executable)} -m pinsmc.cli"
+    listed = subprocess.run(f"{pinsmc} list | grep paper000", shell=True, capture_output=True, text=True,
+                            env=env, timeout=300)
+    assert listed.returncode == 0 and "  paper000_faults" in listed.stdout.splitlines()
+    inspected = subprocess.run(f"{pinsmc} inspect {shlex.quote(str(WRIST))} | grep continuous", shell=True,
+                               capture_output=True, text=True, env=env, timeout=300)
+    assert inspected.returncode == 0 and inspected.stdout.splitlines()[-1].split()[:2] == ["wrist", "continuous"]
+    silent = subprocess.run(f"{pinsmc} list robots 2>/dev/null | grep -c DOF", shell=True, capture_output=True,
+                            text=True, env=env, timeout=300)
+    assert int(silent.stdout) > 20
+
+
+def test_run_table_has_a_row_per_joint_and_the_divergence_time(tmp_path, capsys):
+    scenario = tmp_path / "unstable.toml"
+    scenario.write_text(UNSTABLE)
+    assert main(["-q", "run", str(scenario), "--out", str(tmp_path), "--no-figures",
+                 "--set", "simulation.duration=1.0"]) == 1
+    out, err = capsys.readouterr()
+    summary = json.loads((tmp_path / "unstable" / "computed_torque" / "metrics.json").read_text())
+    row = next(line for line in out.splitlines() if line.startswith("computed_torque"))
+    assert row.endswith(f"diverged at {summary['diverged_at']:.4g} s") and err == ""
+    assert summary["window_s"] == [0.0, 1.0]  # --set changed the duration
+    assert main(["-q", "run", "paper001", "--out", str(tmp_path), "--no-figures", "--controllers", "smc",
+                 "--set", "simulation.duration=0.2", "--set", "metrics.window=[0.0, 0.2]"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    header, rows = lines[0], [line for line in lines if line.startswith("smc ")]
+    assert [r.split()[1] for r in rows] == ["joint1", "joint2", "joint3"]
+    columns = [header.index(title) + len(title) for title in ("RMS e [rad]", "max |e| [rad]")]
+    for r in rows:  # right-aligned numbers end under their heading, whatever the joint count
+        assert all(r[c - 1] != " " and (c == len(r) or r[c] == " ") for c in columns)
+
+
+def test_set_errors_name_the_key(tmp_path, capsys):
+    out = ["--out", str(tmp_path), "--no-figures"]
+    assert main(["run", "quickstart", *out, "--set", "simulation.durationx=1"]) == 2
+    assert "unknown key 'simulation.durationx'" in capsys.readouterr().err
+    assert main(["run", "quickstart", *out, "--set", "simulation.duration=[1"]) == 2
+    assert "--set simulation.duration: value '[1' is not a TOML value" in capsys.readouterr().err
+    assert main(["run", "quickstart", *out, "--set", "simulation.duration"]) == 2
+    assert "--set: expected KEY=VALUE" in capsys.readouterr().err
+    assert main(["run", "quickstart", *out, "--set", "controllers.nope.kp=1"]) == 2
+    assert "--set controllers.nope.kp: " in capsys.readouterr().err
+
+
+def test_inspect_warns_about_implausible_inertia(tmp_path, capsys):
     urdf = tmp_path / "bad.urdf"
     urdf.write_text("""<robot name="bad"><link name="base"/>
 <joint name="j" type="revolute"><parent link="base"/><child link="l"/><axis xyz="0 0 1"/>
@@ -129,7 +221,7 @@ def test_inspect_warns_about_implausible_inertia(tmp_path, caplog):
 <link name="l"><inertial><mass value="1"/><inertia ixx="0.01" iyy="0.01" izz="0.5" ixy="0" ixz="0" iyz="0"/>
 </inertial></link></robot>""")
     assert main(["inspect", str(urdf)]) == 0
-    assert "violate the triangle inequality" in caplog.text
+    assert "violate the triangle inequality" in capsys.readouterr().out
 
 
 def test_plot_saved_results(tmp_path):

@@ -1,5 +1,6 @@
 """The ``pinsmc`` command line: thin functions over the library (``main(argv) -> exit code``).
 
+Results (tables, lists, the paths written) go to stdout; progress bars, notes and errors to stderr.
 Exit codes: 0 success, 1 a diverged or failed simulation, 2 bad input (the message, no traceback).
 """
 
@@ -7,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import logging
+import os
 import sys
 from collections.abc import Sequence
 
@@ -22,7 +24,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="pinsmc", description="Robust control of URDF robot arms: controllers on a nominal model against "
         "a perturbed, faulty plant (friction, actuator faults, miswired actuators, saturation).")
-    parser.add_argument("-q", "--quiet", action="store_true", help="print only errors (no progress, no tables)")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="no progress bars or notes on stderr (results still print on stdout)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in (inspecting, running, plotting, reporting, sweeping):
         module.add_commands(sub)
@@ -37,6 +40,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except SystemExit as exc:  # argparse exits 2 on bad usage, 0 on --help
         return int(exc.code or 0)
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, format="%(message)s")
+    from pinsmc.cli.output import set_quiet
+
+    set_quiet(args.quiet)
     try:
         return int(args.handler(args))
     except PinsmcError as exc:
@@ -49,4 +55,10 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def run() -> None:
     """Console-script entry point."""
-    sys.exit(main())
+    try:
+        code = main()
+        sys.stdout.flush()
+    except BrokenPipeError:  # the reader left (``pinsmc list | head``): stop quietly, as cat does
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        code = EXIT_FAILED
+    sys.exit(code)

@@ -4,24 +4,26 @@ from __future__ import annotations
 
 import argparse
 
-from pinsmc.cli.output import say
+from pinsmc.cli.output import say, table
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Register ``list`` and ``inspect``."""
     listing = sub.add_parser("list", help="list shipped scenarios, controllers, robots, effects and references",
                              description="List what pinsmc knows by name: the scenarios shipped in the package, "
-                             "the registered controllers with their parameters, the robots (shipped arms and "
-                             "example-robot-data), the plant effects and the reference trajectories.")
+                             "the registered controllers with their parameters (default, unit), the robots "
+                             "(shipped arms and example-robot-data, grouped: fixed-base arms usable as they are, "
+                             "arms with a gripper, branched robots, quadrupeds, humanoids, other floating bases), "
+                             "the plant effects and the reference trajectories. Printed on stdout (pipe it to grep).")
     listing.add_argument("what", nargs="?", default="all",
                          choices=["all", "scenarios", "controllers", "robots", "effects", "references"],
                          help="which list (default: all)")
     listing.set_defaults(handler=list_command)
     inspect = sub.add_parser("inspect", help="DOF, joints, limits, masses and sanity warnings of a robot",
                              description="Load ROBOT (a URDF path or a robot name) and print its degrees of "
-                             "freedom, joint limits [rad, rad/s, N m], the mass each joint carries [kg], rotor "
-                             "inertia [kg m^2], total mass, gravity, and warnings such as zero or implausible "
-                             "inertia.")
+                             "freedom, each joint's type (revolute, prismatic, continuous: an unbounded angle) and "
+                             "limits [rad or m, rad/s, N m], the mass each joint carries [kg], rotor inertia "
+                             "[kg m^2], total mass, gravity, and warnings such as zero or implausible inertia.")
     inspect.add_argument("robot", help="URDF path, shipped arm (two_link, three_link) or example-robot-data name")
     inspect.add_argument("--lock", nargs="*", default=[], metavar="JOINT",
                          help="joints to lock at the reference posture (e.g. the Panda's fingers)")
@@ -31,33 +33,81 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 
 
 def list_command(args: argparse.Namespace) -> int:
-    """Print the requested lists."""
-    from pinsmc.controllers import available, parameter_names
-    from pinsmc.model import example_robot_data_names, shipped_robot_names
+    """Print the requested lists on stdout, one item a line under a ``name:`` heading."""
     from pinsmc.plant import EFFECTS
     from pinsmc.references import REFERENCES
     from pinsmc.scenarios import shipped_scenarios
 
     sections = {
-        "scenarios": shipped_scenarios,
-        "controllers": lambda: [f"{n}: {', '.join(parameter_names(n))}" for n in available()],
-        "robots": lambda: [f"{n} (shipped)" for n in shipped_robot_names()] + example_robot_data_names(),
-        "effects": lambda: sorted(EFFECTS),
-        "references": lambda: sorted(REFERENCES),
+        "scenarios": lambda: _items(shipped_scenarios()),
+        "controllers": _controllers,
+        "robots": _robots,
+        "effects": lambda: _items(sorted(EFFECTS)),
+        "references": lambda: _items(sorted(REFERENCES)),
     }
-    for name, items in sections.items():
+    first = True
+    for name, show in sections.items():
         if args.what in ("all", name):
+            if not first:
+                say()
             say(f"{name}:")
-            for item in items():
-                say(f"  {item}")
+            show()
+            first = False
     return 0
 
 
+def _items(names: list[str]) -> None:
+    for name in names:
+        say(f"  {name}")
+
+
+def _controllers() -> None:
+    """Each controller with its parameters: default and unit (from its signature and docstring)."""
+    from pinsmc.controllers import available
+    from pinsmc.controllers.documentation import parameter_docs
+
+    for name in available():
+        say(f"  {name}")
+        rows = [[f"    {d.name}", d.default, f"[{d.unit}]" if d.unit else ""] for d in parameter_docs(name)]
+        if rows:
+            table(["    parameter", "default", "unit"], rows)
+
+
+def _robots() -> None:
+    """The robots by group: which fixed-base arms run as they are, which need joints locked or a welded base."""
+    from pinsmc.model.catalog import GROUPS, robot_catalog
+
+    entries = robot_catalog()
+    for group, title in GROUPS.items():
+        members = [e for e in entries if e.group == group]
+        if not members:
+            continue
+        say(f"  {title}:")
+        for e in members:
+            details = [e.origin] + ([f"{e.dof} DOF"] if e.dof is not None else [])
+            if e.side_joints and group == "arm_with_gripper":
+                details.append("lock: " + " ".join(e.side_joints))
+            say(f"    {e.name} ({', '.join(details)})")
+
+
 def inspect_command(args: argparse.Namespace) -> int:
-    """Print the summary of one robot."""
+    """Print the summary of one robot: a line on the whole, a table of joints, the warnings."""
     from pinsmc.model import load_robot
-    from pinsmc.model.inspection import format_summary, summarize
+    from pinsmc.model.inspection import summarize
 
     robot = load_robot(args.robot, lock_joints=args.lock, package_dirs=args.package_dir)
-    say(format_summary(summarize(robot)))
+    summary = summarize(robot)
+    say(f"robot {summary.name}: {summary.nv} DOF (nq = {summary.nq}), total mass {summary.total_mass:.4g} kg, "
+        f"gravity {list(summary.gravity)} m/s^2")
+    rows = []
+    for j in summary.joints:
+        limits = ["continuous", "continuous"] if j.kind == "continuous" else [f"{j.lower:.4g}", f"{j.upper:.4g}"]
+        rows.append([j.name, j.kind, *limits, f"{j.velocity_limit:.4g}", f"{j.effort_limit:.4g}",
+                     f"{j.body_mass:.4g}", f"{j.armature:.3g}", f"{max(j.principal_inertia):.4g}"])
+    table(["joint", "type", "lower [rad|m]", "upper [rad|m]", "velocity [rad/s]", "effort [N m]", "mass [kg]",
+           "rotor [kg m^2]", "max inertia [kg m^2]"], rows, right=[False, False, *([True] * 7)])
+    for warning in summary.warnings:
+        say(f"warning: {warning}")
+    if not summary.warnings:
+        say("no warnings")
     return 0

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
 from pathlib import Path
 
 from pinsmc.cli.output import metrics_table, progress_bars, say
@@ -22,6 +23,9 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     run.add_argument("--html", action="store_true", help="also write a self-contained meshcat playback "
                      "(playback.html) per controller")
+    run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="assignments",
+                     help="change a key of the scenario, as a dotted path and a TOML value (repeatable), e.g. "
+                     "--set simulation.duration=2 --set controllers.antsmc.gamma=[10,10,10]")
     run.add_argument("--fps", type=float, default=30.0, help="frame rate of the HTML playback [1/s] (default: 30)")
     run.set_defaults(handler=run_command)
     compare = sub.add_parser("compare", help="several scenarios (or controllers) side by side",
@@ -34,11 +38,16 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     compare.set_defaults(handler=compare_command)
 
 
-def simulate_scenario(source: str, labels: list[str] | None, show_progress: bool):
-    """Load a scenario and simulate its controllers with a progress bar each; return (scenario, results)."""
+def simulate_scenario(source: str, labels: list[str] | None, show_progress: bool,
+                      assignments: Sequence[str] = ()):
+    """Load a scenario (with ``--set`` changes) and simulate its controllers with a progress bar each.
+
+    Returns (scenario, results).
+    """
+    from pinsmc.cli.overrides import scenario_with
     from pinsmc.scenarios import load_scenario
 
-    scenario = load_scenario(source)
+    scenario = scenario_with(load_scenario(source), assignments)
     return scenario, scenario.run(labels, progress=progress_bars(scenario.name) if show_progress else None)
 
 
@@ -46,11 +55,10 @@ def run_command(args: argparse.Namespace) -> int:
     """Simulate, write, print; 1 if any run diverged."""
     from pinsmc.artifacts import write_scenario_results
 
-    scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet)
+    scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet, args.assignments)
     table = write_scenario_results(scenario, results, args.out, figures=not args.no_figures,
                                    html_fps=args.fps if args.html else None)
-    rows = {label: {"status": m["status"], **m["metrics"]} for label, m in table.items()}
-    say(metrics_table(rows))
+    metrics_table(table, {label: m["joint_names"] for label, m in table.items()})
     say(f"wrote {args.out / scenario.name}")
     return 0 if all(r.success for r in results.values()) else 1
 
@@ -65,10 +73,11 @@ def compare_command(args: argparse.Namespace) -> int:
         scenario, results = simulate_scenario(source, args.controllers, not args.quiet)
         table = write_scenario_results(scenario, results, args.out, figures=False)
         for label, m in table.items():
-            rows[f"{scenario.name}/{label}"] = {"status": m["status"], **m["metrics"]}
+            rows[f"{scenario.name}/{label}"] = m
             everything[f"{scenario.name}/{label}"] = results[label]
     same_size = len({r.v.shape[1] for r in everything.values()}) == 1
     if same_size:
         save_figure(plot_comparison(everything, "error", title="tracking error"), args.out / "comparison_error.png")
-    say(metrics_table(rows))
+    metrics_table(rows, {label: m["joint_names"] for label, m in rows.items()})
+    say(f"wrote {args.out}")
     return 0 if all(r.success for r in everything.values()) else 1

@@ -35,15 +35,20 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
                        help="worker processes for local / dask-local (default: every core)")
     sweep.add_argument("--samples", type=int, default=None, metavar="N",
                        help="override the file's sample count (more samples extend a finished sweep)")
+    sweep.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="assignments",
+                       help="change a key (dotted path, TOML value; repeatable): a sweep key (samples=16, "
+                       "seed=3) changes the sweep, any other (simulation.duration=4) the base scenario of every "
+                       "sample, as the sweep's [fixed] table does")
     sweep.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     sweep.set_defaults(handler=sweep_command)
 
 
 def sweep_command(args: argparse.Namespace) -> int:
     """Run (or resume) the sweep, print the success rates; 130 when interrupted (the samples done are kept)."""
-    from pinsmc.sweep import load_sweep, rates_table, run_sweep
+    from pinsmc.cli.overrides import sweep_with
+    from pinsmc.sweep import rates_table, run_sweep
 
-    sweep = load_sweep(args.sweep)
+    sweep = sweep_with(args.sweep, args.assignments)
     if args.samples is not None:
         sweep = sweep.with_samples(args.samples)
     out = args.out or Path("out") / "sweeps" / sweep.name

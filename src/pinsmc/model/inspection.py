@@ -11,9 +11,14 @@ from pinsmc.model.robot_model import RobotModel
 
 @dataclass(frozen=True)
 class JointSummary:
-    """One joint: limits [rad, rad/s, N m], the mass its body carries [kg] and its rotor inertia [kg m^2]."""
+    """One joint: its kind, limits [rad or m, rad/s, N m], the mass its body carries [kg], rotor inertia [kg m^2].
+
+    ``kind`` is ``"revolute"``, ``"prismatic"``, ``"continuous"`` (an unbounded angle: Pinocchio stores it as
+    ``(cos, sin)``; ``lower``/``upper`` are then ``-inf``/``inf``) or Pinocchio's joint name for others.
+    """
 
     name: str
+    kind: str
     lower: float
     upper: float
     velocity_limit: float
@@ -46,7 +51,9 @@ def summarize(robot: RobotModel) -> RobotSummary:
         inertia = model.inertias[i]
         principal = np.linalg.eigvalsh(inertia.inertia)
         index_q, index_v = joint.idx_q, joint.idx_v
-        joints.append(JointSummary(name, float(lower[index_q]), float(upper[index_q]),
+        kind = joint_kind(joint.shortname())
+        low, high = (-np.inf, np.inf) if kind == "continuous" else (float(lower[index_q]), float(upper[index_q]))
+        joints.append(JointSummary(name, kind, low, high,
                                    float(robot.velocity_limit[index_v]), float(robot.effort_limit[index_v]),
                                    float(inertia.mass), float(robot.armature[index_v]),
                                    (float(principal[0]), float(principal[1]), float(principal[2]))))
@@ -56,6 +63,22 @@ def summarize(robot: RobotModel) -> RobotSummary:
     g = robot.gravity_vector
     return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass, (float(g[0]), float(g[1]), float(g[2])),
                         joints, warnings)
+
+
+def joint_kind(shortname: str) -> str:
+    """``"revolute"``, ``"prismatic"`` or ``"continuous"`` from Pinocchio's joint model name, else that name.
+
+    Pinocchio spells them ``JointModelRX`` / ``JointModelRevoluteUnaligned``, ``JointModelPY`` /
+    ``JointModelPrismaticUnaligned`` and ``JointModelRUBZ`` / ``JointModelRevoluteUnboundedUnaligned``.
+    """
+    name = shortname.removeprefix("JointModel")
+    if name.startswith(("RUB", "RevoluteUnbounded")):
+        return "continuous"
+    if name in ("RX", "RY", "RZ") or name.startswith("RevoluteUnaligned"):
+        return "revolute"
+    if name in ("PX", "PY", "PZ") or name.startswith("PrismaticUnaligned"):
+        return "prismatic"
+    return name
 
 
 def _inertia_warnings(name: str, mass: float, principal: np.ndarray, armature: float) -> list[str]:
@@ -74,17 +97,3 @@ def _inertia_warnings(name: str, mass: float, principal: np.ndarray, armature: f
     if mass > 0.0 and c > 0.0 and c / mass > 10.0:
         warnings.append(f"{name}: inertia/mass ratio {c / mass:.3g} m^2 (a body over 3 m in size?)")
     return warnings
-
-
-def format_summary(summary: RobotSummary) -> str:
-    """A plain-text table of the summary."""
-    lines = [f"robot {summary.name}: {summary.nv} DOF (nq = {summary.nq}), total mass {summary.total_mass:.4g} kg, "
-             f"gravity {list(summary.gravity)} m/s^2",
-             f"{'joint':<22}{'lower':>9}{'upper':>9}{'vel.':>8}{'effort':>9}{'mass':>9}{'rotor':>8}"
-             f"{'max inertia':>13}",
-             f"{'':<22}{'[rad]':>9}{'[rad]':>9}{'[rad/s]':>8}{'[N m]':>9}{'[kg]':>9}{'[kg m2]':>8}{'[kg m2]':>13}"]
-    for j in summary.joints:
-        lines.append(f"{j.name:<22}{j.lower:>9.3g}{j.upper:>9.3g}{j.velocity_limit:>8.3g}{j.effort_limit:>9.4g}"
-                     f"{j.body_mass:>9.4g}{j.armature:>8.3g}{max(j.principal_inertia):>13.4g}")
-    lines += [f"warning: {w}" for w in summary.warnings] or ["no warnings"]
-    return "\n".join(lines)

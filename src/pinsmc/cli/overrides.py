@@ -1,0 +1,86 @@
+"""``--set key.path=value``: change a key of a scenario (``run``) or a sweep (``sweep``) from the command line.
+
+The key is a dotted path as in a sweep's targets (:mod:`pinsmc.sweep.targets`): ``simulation.duration``,
+``initial.offset[1]``, ``controllers.antsmc.gamma``, ``effects.friction.viscous``. The value is read as a TOML
+value (``2.5``, ``[1, 2]``, ``true``, ``"text"``, ``{ mass = 0.1, frame = "tool" }``); a bare word that is
+not TOML (``boundary_layer``) is taken as a string. The changed scenario is validated as a file is: an
+error names the key.
+"""
+
+from __future__ import annotations
+
+import copy
+import tomllib
+from collections.abc import Sequence
+from typing import Any
+
+from pinsmc.errors import InvalidParameterError, PinsmcError
+
+SWEEP_KEYS = ("name", "description", "scenario", "samples", "seed", "controllers", "tolerance", "fixed",
+              "parameters")
+"""Top-level keys of a sweep file; any other ``--set`` key of ``pinsmc sweep`` goes to its ``[fixed]`` table."""
+
+
+def parse_assignment(text: str) -> tuple[str, Any]:
+    """``"simulation.duration=2"`` -> ``("simulation.duration", 2)``; raise naming the key on a bad value."""
+    key, equals, raw = text.partition("=")
+    key = key.strip()
+    if not equals or not key:
+        raise InvalidParameterError(f"--set: expected KEY=VALUE (e.g. simulation.duration=2.0), received {text!r}")
+    raw = raw.strip()
+    try:
+        return key, tomllib.loads(f"value = {raw}")["value"]
+    except tomllib.TOMLDecodeError as exc:
+        if raw and raw.replace("_", "").replace("-", "").isalnum():
+            return key, raw  # a bare word: a string
+        raise InvalidParameterError(f"--set {key}: value {raw!r} is not a TOML value (a number, true/false, "
+                                    f"\"text\", [list] or {{table}}): {exc}") from exc
+
+
+def apply(data: dict[str, Any], assignments: Sequence[str], prefix: str = "") -> dict[str, Any]:
+    """A deep copy of ``data`` with every ``KEY=VALUE`` written at its dotted path."""
+    from pinsmc.sweep.targets import assign
+
+    changed = copy.deepcopy(data)
+    for text in assignments:
+        key, value = parse_assignment(text)
+        try:
+            assign(changed, prefix + key, value)
+        except PinsmcError as exc:
+            raise InvalidParameterError(f"--set {key}: {exc}") from exc
+    return changed
+
+
+def scenario_with(scenario: Any, assignments: Sequence[str]) -> Any:
+    """The :class:`~pinsmc.scenarios.Scenario` with the assignments applied, validated again."""
+    if not assignments:
+        return scenario
+    from pinsmc.scenarios import validate_scenario_data
+
+    return validate_scenario_data(apply(dict(scenario.data), assignments), scenario.name, scenario.path)
+
+
+def sweep_with(source: str, assignments: Sequence[str]) -> Any:
+    """Load sweep ``source`` with the assignments.
+
+    A sweep key (``samples=16``) changes the sweep file; any other key (``simulation.duration=4``) the base
+    scenario of every sample (the sweep's ``[fixed]`` table).
+    """
+    from pinsmc.sweep import load_sweep
+
+    if not assignments:
+        return load_sweep(source)
+    import tomli_w
+
+    from pinsmc.scenarios.schema import find_file
+    from pinsmc.sweep.description import SHIPPED, parse_sweep
+
+    path = find_file(source, SHIPPED, "sweep")
+    data = tomllib.loads(path.read_text(encoding="utf-8"))
+    for text in assignments:
+        key, value = parse_assignment(text)
+        if key.split(".")[0].split("[")[0] in SWEEP_KEYS:
+            data = apply(data, [text])
+        else:
+            data.setdefault("fixed", {})[key] = value
+    return parse_sweep(tomli_w.dumps(data), path)
