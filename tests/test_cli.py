@@ -45,7 +45,7 @@ def check_run_folder(folder, label):
     else:
         recomputed = metrics.summary(result, start, end, allow_diverged=True)
         for key, values in recomputed.items():
-            np.testing.assert_allclose(summary["metrics"][key], values, rtol=1e-12)
+            np.testing.assert_allclose(summary["metrics"][key], values, rtol=1e-4, atol=1e-9)  # float32 on disk
     assert summary["status"] == result.status
     assert (folder / label / "tracking.png").stat().st_size > 10_000
     return result

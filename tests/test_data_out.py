@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import dataclasses
+import json
 from pathlib import Path
 
 import numpy as np
@@ -32,9 +34,56 @@ def test_joint_angles_unwrap_a_continuous_joint_that_is_not_last(spinning_wrist)
     np.testing.assert_allclose(result.joint_angles() - result.joint_angles("q_ref"), result.error, atol=1e-9)
 
 
-def test_joint_angles_without_the_layout_rebuild_the_robot(spinning_wrist, tmp_path):
-    loaded = pinsmc.SimulationResult.load(spinning_wrist.save(tmp_path / "result.npz"))
-    del loaded.metadata["joint_layout"]
-    np.testing.assert_allclose(loaded.joint_angles("q_ref"), spinning_wrist.joint_angles("q_ref"), atol=1e-6)
+def test_joint_angles_without_the_layout_use_the_robot(spinning_wrist):
+    bare = dataclasses.replace(spinning_wrist, metadata={k: v for k, v in spinning_wrist.metadata.items()
+                                                         if k != "joint_layout"})
+    np.testing.assert_allclose(bare.joint_angles("q_ref"), spinning_wrist.joint_angles("q_ref"), atol=1e-9)
     with pytest.raises(pinsmc.errors.InvalidParameterError, match="which: expected 'q' or 'q_ref'"):
-        loaded.joint_angles("v")
+        bare.joint_angles("v")
+
+
+def _close(a, b):
+    """Equal within float32 rounding of the larger magnitude (the storage precision)."""
+    scale = max(float(np.abs(a).max()), 1e-30)
+    np.testing.assert_allclose(a, b, rtol=0, atol=2e-7 * scale)
+
+
+def test_file_round_trip_within_float32_and_on_the_manifold(spinning_wrist, tmp_path):
+    result = spinning_wrist
+    path = result.save(tmp_path / "result.npz")
+    loaded = pinsmc.SimulationResult.load(path)
+    for name in ("q", "v", "q_ref", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied", "tau_joint"):
+        assert getattr(loaded, name).dtype == np.float64 and getattr(loaded, name).shape == getattr(result, name).shape
+        _close(getattr(loaded, name), getattr(result, name))
+    np.testing.assert_array_equal(loaded.t, result.t)  # times stay float64
+    c, s = loaded.q[:, 1], loaded.q[:, 2]  # the wrist's (cos, sin), rebuilt as q_ref (+) error
+    np.testing.assert_allclose(c * c + s * s, 1.0, atol=1e-12)
+    np.testing.assert_allclose(loaded.joint_angles(), result.joint_angles(), atol=1e-6)
+    with np.load(path) as archive:
+        header = json.loads(str(archive["header"]))
+        stored = set(archive.files)
+    table = header["arrays"]
+    assert table["tau_joint"] == {"same_as": "tau_cmd"} and table["tau_applied"] == {"same_as": "tau_cmd"}
+    assert table["q"] == {"rebuilt": "q_ref (+) error"} and table["v"] == {"rebuilt": "v_ref + error_dot"}
+    assert {"q", "v", "tau_applied", "tau_joint"}.isdisjoint(stored)
+    assert table["t"]["dtype"] == "float64" and table["error"]["dtype"] == "float32"
+
+
+def test_float32_storage_is_a_fraction_of_plain_float64(spinning_wrist, tmp_path):
+    compact = spinning_wrist.save(tmp_path / "result.npz").stat().st_size
+    plain = tmp_path / "plain.npz"
+    np.savez_compressed(plain, **{name: getattr(spinning_wrist, name) for name in
+                                  ("t", "q", "v", "q_ref", "v_ref", "a_ref", "error", "error_dot", "tau_cmd",
+                                   "tau_applied", "tau_joint")})
+    assert compact < 0.4 * plain.stat().st_size
+
+
+def test_format_1_files_still_load(spinning_wrist, tmp_path):
+    result = spinning_wrist
+    arrays = {name: getattr(result, name) for name in ("t", "q", "v", "q_ref", "v_ref", "a_ref", "error",
+                                                       "error_dot", "tau_cmd", "tau_applied", "tau_joint")}
+    header = {"status": result.status, "message": result.message, "diverged_at": None, "units": {},
+              "metadata": {"joint_names": result.metadata["joint_names"]}}
+    np.savez_compressed(tmp_path / "old.npz", header=np.array(json.dumps(header)), **arrays)
+    loaded = pinsmc.SimulationResult.load(tmp_path / "old.npz")
+    np.testing.assert_array_equal(loaded.q, result.q)

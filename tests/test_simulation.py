@@ -97,14 +97,16 @@ def test_result_round_trips_through_npz_with_units(tmp_path):
     result = pinsmc.simulate(plant, IntegralAction(robot), ref, duration=0.3, q0=[0.2, 0.0])
     path = result.save(tmp_path / "run" / "result.npz")
     loaded = pinsmc.SimulationResult.load(path)
-    for name in ("t", "q", "v", "q_ref", "error", "tau_cmd", "tau_applied", "tau_joint"):
-        np.testing.assert_array_equal(getattr(loaded, name), getattr(result, name))
-    np.testing.assert_array_equal(loaded.signals["integral"], result.signals["integral"])
+    np.testing.assert_array_equal(loaded.t, result.t)  # float64 on disk
+    for name in ("q", "v", "q_ref", "error", "tau_cmd", "tau_applied", "tau_joint"):  # float32 on disk
+        np.testing.assert_allclose(getattr(loaded, name), getattr(result, name), rtol=1.2e-7,
+                                   atol=1.2e-7 * np.abs(getattr(result, name)).max())
+    np.testing.assert_allclose(loaded.signals["integral"], result.signals["integral"], rtol=1.2e-7)
     assert loaded.metadata["joint_names"] == ["shoulder", "elbow"]
     assert loaded.metadata["perturbation"]["bodies"][0]["mass"] == pytest.approx([0.5, 0.65])
     with np.load(path) as archive:
         assert '"tau_cmd": "N m"' in str(archive["header"])
-    assert metrics.rms_error(loaded).tolist() == metrics.rms_error(result).tolist()
+    np.testing.assert_allclose(metrics.rms_error(loaded), metrics.rms_error(result), rtol=1e-6)
     assert loaded.load_robot().name == "two_link"
 
 

@@ -152,7 +152,11 @@ def test_export_of_a_loaded_result_matches_the_in_memory_one(two_link_result, tm
     assert loaded.robot is None
     a = viz.export_html(two_link_result, tmp_path / "a.html", fps=20)
     b = viz.export_html(loaded, tmp_path / "b.html", fps=20)
-    assert a.read_bytes() == b.read_bytes()
+    assert len(a.read_bytes()) == len(b.read_bytes())  # the same page, up to the float32 rounding of the file
+    shown, replayed = viz.compute_playback(two_link_result, fps=20), viz.compute_playback(loaded, fps=20)
+    np.testing.assert_array_equal(shown.sample_index, replayed.sample_index)
+    for name in ("robot", "ghost", "trace", "trace_reference"):
+        np.testing.assert_allclose(getattr(replayed, name), getattr(shown, name), atol=1e-6)
 
 
 def test_show_inline_returns_an_iframe_display_object(two_link_result):

@@ -3,7 +3,10 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Callable
 from pathlib import Path
+
+from pinsmc.cli.output import note, progress_bars, say, table
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
@@ -12,16 +15,33 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
                             description="Run paper 000's comparison (NTSMC1, NTSMC2, ANTSMC; fault-free and with "
                             "actuator faults from 10 s) and paper 001's (SMC, ASMC, Nussbaum-ASMC with friction; "
                             "the three miswired cases), write their results and figures, and a report.md with "
-                            "the metrics tables and each paper's claims next to what this run measured.")
+                            "the metrics tables and each paper's claims next to what this run measured. Prints "
+                            "the claims summary and the report's path on stdout; progress on stderr.")
     report.add_argument("--out", type=Path, default=Path("out"), help="output folder (default: out)")
     report.add_argument("--html", action="store_true", help="also write meshcat playbacks and link them")
     report.set_defaults(handler=report_command)
 
 
 def report_command(args: argparse.Namespace) -> int:
-    """Write the report; 1 if a claim that the tests hold failed."""
-    from pinsmc.cli.output import progress_bars
+    """Write the report, print the claims summary and where it is; 1 if a claim that the tests hold failed."""
     from pinsmc.report import write_report
 
-    outcome = write_report(args.out, html=args.html, progress=None if args.quiet else progress_bars)
+    outcome = write_report(args.out, html=args.html, progress=None if args.quiet else _announced(progress_bars))
+    rows = [[v.claim.paper, "reproduced" if v.held else "not reproduced", "yes" if v.as_tested else "NO",
+             v.claim.statement] for v in outcome.verdicts]
+    table(["paper", "verdict", "as tested", "claim"], rows)
+    agree = sum(v.as_tested for v in outcome.verdicts)
+    say(f"{agree} of {len(outcome.verdicts)} claim checks agree with the tests "
+        f"({sum(v.held for v in outcome.verdicts)} reproduced)")
+    say(f"wrote {outcome.path}")
     return 0 if outcome.all_claims_hold else 1
+
+
+def _announced(bars: Callable[[str], Callable[[str], Callable[[float], None]]]
+               ) -> Callable[[str], Callable[[str], Callable[[float], None]]]:
+    """Progress that also notes each scenario on stderr (the bars are hidden when stderr is not a terminal)."""
+    def start(scenario: str) -> Callable[[str], Callable[[float], None]]:
+        note(f"running scenario {scenario}")
+        return bars(scenario)
+
+    return start

@@ -154,26 +154,39 @@ class SimulationResult:
 
     # ------------------------------------------------------------------------------------- files
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Write every array, signal and the metadata (with units) to one ``.npz``, atomically."""
-        arrays = {name: getattr(self, name) for name in _ARRAYS}
-        arrays.update({f"signal/{name}": value for name, value in self.signals.items()})
+        """Write every array, signal and the metadata (with units) to one compact ``.npz``, atomically.
+
+        float32 except the times (see :mod:`pinsmc.simulation.storage` for the format and what stays
+        float64); an array equal to another is stored once; :meth:`load` rebuilds them all.
+        """
+        from pinsmc.simulation import storage
+
+        logged = {name: getattr(self, name) for name in _ARRAYS}
+        logged.update({f"signal/{name}": value for name, value in self.signals.items()})
+        entries, table = storage.encode(logged, self.metadata.get("joint_layout"))
         if self.last_finite_state is not None:
-            arrays["last_finite_q"], arrays["last_finite_v"] = self.last_finite_state
+            entries["last_finite_q"], entries["last_finite_v"] = self.last_finite_state
         header = {"status": self.status, "message": self.message, "diverged_at": self.diverged_at,
-                  "units": UNITS, "metadata": _jsonable(self.metadata)}
-        arrays["header"] = np.array(json.dumps(header))
-        return atomic_write(path, lambda stream: np.savez_compressed(stream, **arrays))
+                  "units": UNITS, "arrays": table, "metadata": _jsonable(self.metadata)}
+        entries["header"] = storage.header_text(header)
+        return atomic_write(path, lambda stream: np.savez_compressed(stream, **entries))
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> SimulationResult:
-        """Read a result written by :meth:`save`."""
+        """Read a result written by :meth:`save` (arrays in float64)."""
+        from pinsmc.simulation import storage
+
         with np.load(path, allow_pickle=False) as archive:
             if "header" not in archive:
                 raise InvalidParameterError(f"path: {path} is not a pinsmc result (no header)")
             header = json.loads(str(archive["header"]))
-            arrays = {name: archive[name] for name in _ARRAYS}
-            signals = {k.split("/", 1)[1]: archive[k] for k in archive.files if k.startswith("signal/")}
+            if "arrays" in header:
+                logged = storage.decode(archive, header["arrays"], header["metadata"].get("joint_layout"))
+            else:  # format 1: plain arrays
+                logged = {k: archive[k] for k in archive.files if k in _ARRAYS or k.startswith("signal/")}
             last = (archive["last_finite_q"], archive["last_finite_v"]) if "last_finite_q" in archive else None
+        arrays = {name: logged[name] for name in _ARRAYS}
+        signals = {k.split("/", 1)[1]: v for k, v in logged.items() if k.startswith("signal/")}
         return cls(status=header["status"], message=header["message"], signals=signals,
                    metadata=header["metadata"], diverged_at=header["diverged_at"], last_finite_state=last,
                    **arrays)
