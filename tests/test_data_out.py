@@ -87,3 +87,59 @@ def test_format_1_files_still_load(spinning_wrist, tmp_path):
     np.savez_compressed(tmp_path / "old.npz", header=np.array(json.dumps(header)), **arrays)
     loaded = pinsmc.SimulationResult.load(tmp_path / "old.npz")
     np.testing.assert_array_equal(loaded.q, result.q)
+
+
+def test_to_pandas_round_trips_every_logged_array_with_its_unit(spinning_wrist):
+    result = spinning_wrist
+    frame = result.to_pandas()
+    joints = ["shoulder", "wrist", "elbow"]
+    np.testing.assert_array_equal(frame.index.to_numpy(), result.t)
+    assert frame.index.name == "t" and frame.attrs["units"]["t"] == "s"
+    assert frame.columns.names == ["quantity", "joint"]
+    for name in ("v", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied", "tau_joint"):
+        assert list(frame[name].columns) == joints
+        np.testing.assert_array_equal(frame[name].to_numpy(), getattr(result, name))
+    np.testing.assert_array_equal(frame["q"].to_numpy(), result.joint_angles())  # angles, not (cos, sin)
+    np.testing.assert_array_equal(frame[("q_ref", "wrist")].to_numpy(), result.joint_angles("q_ref")[:, 1])
+    assert frame.attrs["units"]["tau_cmd"] == "N m" and frame.attrs["units"]["error"] == "rad"
+    assert frame.attrs["units"]["v"] == "rad/s" and frame.attrs["status"] == "completed"
+    from pinsmc.simulation.result import UNITS
+
+    assert all(frame.attrs["units"][k] == UNITS[k] for k in ("v", "a_ref", "error", "error_dot", "tau_joint"))
+
+
+def test_to_pandas_keeps_the_controller_signals(tmp_path):
+    robot = pinsmc.load_robot("two_link")
+    result = pinsmc.simulate(pinsmc.Plant(robot), pinsmc.controllers.make("antsmc", robot),
+                             Sinusoid(amplitude=0.3, frequency=1.0, size=2), duration=0.2, dt=1e-3)
+    frame = result.to_pandas()
+    np.testing.assert_array_equal(frame["b_hat"].to_numpy(), result.signals["b_hat"])
+    assert list(frame["b_hat"].columns) == ["0", "1", "2"] and list(frame["s"].columns) == ["shoulder", "elbow"]
+    path = tmp_path / "run.parquet"
+    frame.to_parquet(path)
+    import pandas as pd
+
+    back = pd.read_parquet(path)
+    np.testing.assert_array_equal(back[("error", "elbow")].to_numpy(), result.error[:, 1])
+
+
+def test_to_xarray_has_time_and_joint_dims_with_units(spinning_wrist):
+    result = spinning_wrist
+    data = result.to_xarray()
+    assert data["time"].attrs["units"] == "s" and list(data["joint"].values) == ["shoulder", "wrist", "elbow"]
+    for name in ("v", "error", "tau_cmd", "tau_applied", "tau_joint", "a_ref"):
+        assert data[name].dims == ("time", "joint")
+        np.testing.assert_array_equal(data[name].values, getattr(result, name))
+        assert data[name].attrs["units"] == result.to_pandas().attrs["units"][name]
+    np.testing.assert_array_equal(data["q"].sel(joint="wrist").values, result.joint_angles()[:, 1])
+    assert data["tau_cmd"].attrs["units"] == "N m" and data.attrs["status"] == "completed"
+
+
+def test_import_pinsmc_does_not_import_pandas_or_xarray():
+    code = ("import sys, pinsmc; r = pinsmc.SimulationResult; "
+            "print(any(m in sys.modules for m in ('pandas', 'xarray')))")
+    import subprocess
+    import sys
+
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=300)
+    assert out.stdout.strip() == "False"

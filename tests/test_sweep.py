@@ -83,6 +83,30 @@ def check_complete(rows, total: int, controllers: list[str]) -> None:
     assert pairs == [(i, c) for i in range(total) for c in controllers]  # sorted, none missing or duplicated
 
 
+def test_rows_read_with_pandas(reference, tmp_path):
+    import pandas as pd
+
+    rows, parquet = reference
+    (tmp_path / "rows.parquet").write_bytes(parquet)
+    frame = pd.read_parquet(tmp_path / "rows.parquet")
+    assert len(frame) == rows.num_rows and list(frame.columns) == rows.column_names
+    assert frame["controller"].tolist() == rows.column("controller").to_pylist()
+
+
+def test_cli_set_changes_the_sweep_and_its_samples(sweep_file, tmp_path, capsys):
+    from pinsmc.cli.overrides import sweep_with
+
+    changed = sweep_with(str(sweep_file), ["simulation.duration=0.8", "seed=8"])
+    assert changed.scenario_data["simulation"]["duration"] == 0.8 and changed.seed == 8  # [fixed] and the sweep
+    assert changed.scenario_data["simulation"]["dt"] == 1e-3 and changed.hash != load_sweep(sweep_file).hash
+    out = tmp_path / "set"
+    code = cli_main(["-q", "sweep", str(sweep_file), "--executor", "serial", "--out", str(out), "--no-figures",
+                     "--set", "samples=2", "--set", "simulation.duration=0.8"])
+    assert code == 0 and "ran 2 of 2 samples" in capsys.readouterr().out
+    assert cli_main(["sweep", str(sweep_file), "--out", str(out), "--set", "samples=[1"]) == 2
+    assert "--set samples: value '[1' is not a TOML value" in capsys.readouterr().err
+
+
 # ------------------------------------------------------------------------------------------ imports
 def test_importing_pinsmc_and_the_sweep_package_loads_no_dask():
     code = ("import sys, pinsmc, pinsmc.sweep, pinsmc.cli.sweeping; print(sorted({m.split('.')[0] for m in sys.modules"
@@ -361,12 +385,13 @@ def test_ctrl_c_keeps_the_finished_samples_and_a_rerun_completes(sweep_file, ref
     assert outcome.rows.equals(reference[0].slice(0, 24))
 
 
-def test_cli_exit_codes_and_table(sweep_file, tmp_path, caplog):
+def test_cli_exit_codes_and_table(sweep_file, tmp_path, capsys):
     bad = write(tmp_path, SWEEP.replace("seed = 7", "seed = 7\nworkers = 2"), "bad.toml")
     assert cli_main(["sweep", str(bad), "--out", str(tmp_path / "bad")]) == 2
     assert cli_main(["sweep", "nope"]) == 2
-    caplog.set_level("INFO")
+    capsys.readouterr()
     code = cli_main(["sweep", str(sweep_file), "--samples", "4", "--executor", "serial", "--out", str(tmp_path / "o"),
                      "--no-figures"])
-    assert code == 0 and "failure rate" in caplog.text and "ran 4 of 4 samples" in caplog.text
+    out = capsys.readouterr().out
+    assert code == 0 and "failure rate" in out and "ran 4 of 4 samples" in out  # results on stdout
     assert cli_main(["sweep", str(sweep_file), "--executor", "serial", "--scheduler", "tcp://127.0.0.1:1"]) == 2

@@ -77,10 +77,12 @@ def sweep_with(source: str, assignments: Sequence[str]) -> Any:
 
     path = find_file(source, SHIPPED, "sweep")
     data = tomllib.loads(path.read_text(encoding="utf-8"))
+    from pinsmc.sweep.targets import flatten
+
     for text in assignments:
         key, value = parse_assignment(text)
         if key.split(".")[0].split("[")[0] in SWEEP_KEYS:
             data = apply(data, [text])
-        else:
-            data.setdefault("fixed", {})[key] = value
+        else:  # one flat table of target paths, so that this value is the one [fixed] ends with
+            data["fixed"] = {**flatten(data.get("fixed", {})), key: value}
     return parse_sweep(tomli_w.dumps(data), path)

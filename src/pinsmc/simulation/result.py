@@ -141,6 +141,22 @@ class SimulationResult:
         robot = self.load_robot()
         return np.unwrap(np.array([robot.coordinates_from_configuration(row) for row in q]).reshape(-1, nv), axis=0)
 
+    def to_pandas(self) -> Any:
+        """A ``pandas.DataFrame``: index ``t`` [s], columns ``(quantity, joint)``, units in ``attrs["units"]``.
+
+        Positions are joint angles per velocity coordinate (:meth:`joint_angles`). Layout:
+        :mod:`pinsmc.simulation.frames`. Needs ``pip install pinsmc[data]``.
+        """
+        from pinsmc.simulation.frames import to_pandas
+
+        return to_pandas(self)
+
+    def to_xarray(self) -> Any:
+        """An ``xarray.Dataset``: one DataArray per quantity, dims ``(time, joint)``, ``attrs["units"]``."""
+        from pinsmc.simulation.frames import to_xarray
+
+        return to_xarray(self)
+
     def window(self, start: float = -np.inf, end: float = np.inf) -> np.ndarray:
         """Boolean mask of the samples with ``start <= t <= end`` [s]."""
         return (self.t >= start) & (self.t <= end)
