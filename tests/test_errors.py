@@ -17,6 +17,7 @@ from pinsmc.errors import (
     UnknownNameError,
     URDFParseError,
 )
+from pinsmc.scenarios import ScenarioError, load_scenario
 
 ONE_JOINT = """<robot name="r"><link name="base"/>
 <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 0 1"/>
@@ -101,12 +102,51 @@ def test_unknown_controller_and_parameter():
 def test_side_file_unknown_key(tmp_path):
     urdf = tmp_path / "arm.urdf"
     urdf.write_text(ONE_JOINT.format(mass=1, izz=0.1))
-    (tmp_path / "arm.toml").write_text("[armature]\nj1 = 0.1\n[rotor]\nj1 = 1\n")
-    with pytest.raises(URDFParseError, match=r"side file .*arm.toml: unknown key 'rotor'; allowed keys: armature"):
+    (tmp_path / "arm.side.toml").write_text("[armature]\nj1 = 0.1\n[rotor]\nj1 = 1\n")
+    with pytest.raises(URDFParseError, match=r"side file .*arm.side.toml: unknown key 'rotor'; allowed keys: armature"):
         pinsmc.load_robot(urdf)
-    (tmp_path / "arm.toml").write_text("[armature]\nj9 = 0.1\n")
+    (tmp_path / "arm.side.toml").write_text("[armature]\nj9 = 0.1\n")
     with pytest.raises(UnknownNameError, match=r"unknown joint 'j9'; known joints: j1. Check the side file table"):
         pinsmc.load_robot(urdf)
+
+
+SCENARIO_BESIDE = """
+[robot]
+source = "myarm.urdf"
+[reference]
+type = "sinusoid"
+amplitude = [0.1]
+[[controllers]]
+type = "computed_torque"
+[simulation]
+duration = 0.05
+"""
+
+
+def test_a_scenario_beside_its_urdf_is_not_a_side_file(tmp_path):
+    urdf = tmp_path / "myarm.urdf"
+    urdf.write_text(ONE_JOINT.format(mass=1, izz=0.1))
+    (tmp_path / "myarm.toml").write_text(SCENARIO_BESIDE)  # the issue's case: once read as the side file
+    assert pinsmc.load_robot(urdf).armature.tolist() == [0.0]
+    assert load_scenario(tmp_path / "myarm.toml").run()["computed_torque"].success
+    (tmp_path / "myarm.side.toml").write_text("[armature]\nj1 = 0.25\n")
+    assert pinsmc.load_robot(urdf).armature.tolist() == [0.25]
+
+
+def test_side_file_and_scenario_refuse_each_other(tmp_path):
+    urdf = tmp_path / "arm.urdf"
+    urdf.write_text(ONE_JOINT.format(mass=1, izz=0.1))
+    (tmp_path / "arm.side.toml").write_text(SCENARIO_BESIDE)
+    with pytest.raises(URDFParseError, match=r"arm.side.toml: this looks like a scenario \(it has robot, "
+                       r"simulation, reference, controllers\)"):
+        pinsmc.load_robot(urdf)
+    (tmp_path / "arm.side.toml").unlink()
+    (tmp_path / "arm.toml").write_text("[armature]\nj1 = 0.1\n")  # a side file under the old name
+    with pytest.raises(URDFParseError, match=r"arm.toml: side files are named <urdf stem>.side.toml .* rename it "
+                       r"to arm.side.toml"):
+        pinsmc.load_robot(urdf)
+    with pytest.raises(ScenarioError, match=r"arm.toml: this looks like a URDF's side file"):
+        load_scenario(tmp_path / "arm.toml")
 
 
 def test_simulation_settings_are_checked():

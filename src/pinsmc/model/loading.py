@@ -18,7 +18,7 @@ from pinsmc.errors import (
     URDFParseError,
 )
 from pinsmc.model.robot_model import FrictionDefaults, ModelSource, RobotModel
-from pinsmc.model.side_file import SideFile, read_side_file
+from pinsmc.model.side_file import SideFile, legacy_side_file, read_side_file, side_file_path
 
 ROBOTS_DIR = Path(__file__).resolve().parent.parent / "robots"
 """The arms shipped with pinsmc (``two_link``, ``three_link``): the repository's ``robots/`` folder."""
@@ -50,8 +50,8 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
         lock_joints: joints to weld, as ``{name: position [rad or m]}``, or a list of names locked at the
             robot's reference posture (its SRDF default, else zero). The result is a reduced model.
         package_dirs: extra folders searched for ``package://`` meshes (used by the viewers).
-        side_file: the TOML side file: ``True`` looks for ``<stem>.toml`` next to the URDF, a path
-            names one, ``False`` ignores it.
+        side_file: the TOML side file: ``True`` looks for ``<stem>.side.toml`` next to the URDF, a
+            path names one, ``False`` ignores it (see :mod:`pinsmc.model.side_file`).
         fix_base: weld a floating base (URDF ``floating``/``planar`` root joint, or a floating-base
             example-robot-data robot) to the world at the origin instead of rejecting the model.
         name: the model's name (default: the URDF's robot name, or the name given as ``source``).
@@ -175,8 +175,17 @@ def _side_file(side_file: str | os.PathLike[str] | bool, urdf_path: Path | None)
     if side_file is False:
         return SideFile()
     if side_file is True:
-        candidate = urdf_path.with_suffix(".toml") if urdf_path else None
-        return read_side_file(candidate) if candidate and candidate.is_file() else SideFile()
+        if urdf_path is None:
+            return SideFile()
+        candidate = side_file_path(urdf_path)
+        if candidate.is_file():
+            return read_side_file(candidate)
+        old = legacy_side_file(urdf_path)
+        if old is not None:
+            raise URDFParseError(f"side file {old}: side files are named <urdf stem>.side.toml (so that a scenario "
+                                 f"{old.name} beside {urdf_path.name} is never read as one); rename it to "
+                                 f"{candidate.name}")
+        return SideFile()
     path = Path(side_file).expanduser()
     if not path.is_file():
         raise RobotFileNotFoundError(f"side_file: {str(path)!r} does not exist")

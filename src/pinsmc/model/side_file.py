@@ -1,6 +1,11 @@
 """The TOML side file: what a URDF cannot carry (rotor inertia, friction defaults, gravity).
 
-A side file sits next to its URDF with the same stem (``two_link.urdf`` -> ``two_link.toml``)::
+A side file sits next to its URDF, named ``<stem>.side.toml`` (``two_link.urdf`` -> ``two_link.side.toml``),
+so that a scenario ``myarm.toml`` beside ``myarm.urdf`` is never taken for one. Its keys are only those
+below; a file with a scenario's tables (``[robot]``, ``[simulation]``, ``[reference]``, ``[[controllers]]``)
+is refused as a side file, and a scenario loader refuses a side file (see
+:func:`looks_like_side_file`). A ``<stem>.toml`` beside the URDF holding only side-file keys (the old
+name) is an error asking for the rename, never silently ignored::
 
     description = "Feng, Yu & Man (2002) two-link arm"
     gravity = [0.0, 0.0, -9.8]          # [m/s^2], world frame
@@ -27,6 +32,31 @@ from pinsmc.errors import InvalidParameterError, URDFParseError
 
 _TOP_KEYS = {"description", "gravity", "armature", "friction"}
 _FRICTION_KEYS = {"viscous", "coulomb"}
+SUFFIX = ".side.toml"
+SCENARIO_TABLES = ("robot", "simulation", "reference", "controllers")
+"""Tables that make a TOML file a scenario."""
+
+
+def side_file_path(urdf: Path) -> Path:
+    """Where the side file of ``urdf`` is looked for: ``<stem>.side.toml`` beside it."""
+    return urdf.with_name(urdf.stem + SUFFIX)
+
+
+def looks_like_side_file(content: dict) -> bool:
+    """True for parsed TOML with side-file keys only (and at least one of armature, friction, gravity)."""
+    return bool(content) and set(content) <= _TOP_KEYS and bool(set(content) & {"armature", "friction", "gravity"})
+
+
+def legacy_side_file(urdf: Path) -> Path | None:
+    """``<stem>.toml`` beside ``urdf`` when it holds a side file under the old name (else None)."""
+    old = urdf.with_suffix(".toml")
+    if not old.is_file():
+        return None
+    try:
+        content = tomllib.loads(old.read_text(encoding="utf-8"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError):
+        return None
+    return old if looks_like_side_file(content) else None
 
 
 @dataclass(frozen=True)
@@ -48,6 +78,11 @@ def read_side_file(path: Path) -> SideFile:
             content = tomllib.load(stream)
     except tomllib.TOMLDecodeError as exc:
         raise URDFParseError(f"side file {path}: invalid TOML: {exc}") from exc
+    tables = [key for key in SCENARIO_TABLES if key in content]
+    if tables:
+        raise URDFParseError(f"side file {path}: this looks like a scenario (it has {', '.join(tables)}), not a "
+                             f"URDF's side file; run it with 'pinsmc run {path}'. A side file is named "
+                             f"<urdf stem>{SUFFIX} and holds only {', '.join(sorted(_TOP_KEYS))}")
     _reject_unknown(content, _TOP_KEYS, path, "")
     friction = content.get("friction", {})
     if not isinstance(friction, dict):

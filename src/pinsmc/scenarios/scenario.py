@@ -44,6 +44,7 @@ from pinsmc import controllers as controller_registry
 from pinsmc.controllers.base import Controller
 from pinsmc.errors import PinsmcError, UnknownNameError
 from pinsmc.model import Payload, RobotModel, load_robot
+from pinsmc.model.side_file import looks_like_side_file
 from pinsmc.plant import EFFECTS, Effect, Plant
 from pinsmc.references import REFERENCES
 from pinsmc.references.base import Reference
@@ -271,6 +272,10 @@ def parse_scenario(text: str, path: Path | None = None) -> Scenario:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ScenarioError(f"invalid TOML: {exc}", file=path) from exc
+    if looks_like_side_file(data):
+        raise ScenarioError("this looks like a URDF's side file (only description, gravity, armature, friction), "
+                            "not a scenario; a side file is named <urdf stem>.side.toml and is read with its URDF. "
+                            "A scenario has [robot], [reference], [[controllers]] and [simulation]", file=path)
     locator = Locator(text)
     if "extends" in data:
         data = _extend(data, path, locator)
