@@ -59,7 +59,7 @@ def test_stuck_actuator_holds_its_value_whatever_the_command():
 
 
 def test_friction_viscous_coulomb_and_smooth():
-    plant = Plant(load("three_link"), [Friction()])  # defaults from three_link.toml
+    plant = Plant(load("three_link"), [Friction()])  # defaults from three_link.side.toml
     v = np.array([0.5, -0.2, 0.0])
     expected = -(np.array([1.0, 0.5, 0.5]) * v + np.array([2.0, 1.0, 1.0]) * np.sign(v))
     np.testing.assert_allclose(plant.joint_torque(0.0, np.zeros(3), v, np.zeros(3)), expected)

@@ -5,7 +5,7 @@ They are built from the shipped scenarios ``paper001`` (B = I), ``paper001_joint
 (``src/pinsmc/scenarios/data``), which hold every number with its tag from ``../shared/seeds/EQUATIONS.md``.
 
 The controllers know M, C, G exactly (their nominal model is the same URDF, loaded separately); the plant
-adds the friction of ``three_link.toml`` and the wiring ``B``. Use::
+adds the friction of ``three_link.side.toml`` and the wiring ``B``. Use::
 
     result = paper001_case("direction_asmc", wiring="all").run()
 """
