@@ -7,6 +7,7 @@ import os
 import shlex
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import numpy as np
@@ -19,6 +20,8 @@ from pinsmc.simulation import SimulationResult
 
 SRC = Path(__file__).resolve().parent.parent / "src"
 WRIST = Path(__file__).resolve().parent / "data" / "continuous_wrist.urdf"
+STRESS_ARM = SRC.parent / "robots" / "stress_arm.urdf"
+CONTINUOUS_ARMS = [WRIST, *([STRESS_ARM] if STRESS_ARM.is_file() else [])]  # the stress arm ships with the gain design
 SUBCOMMANDS = {
     "list": ["what"],
     "inspect": ["robot", "--lock", "--package-dir"],
@@ -166,19 +169,28 @@ def test_inspect_says_continuous_for_a_continuous_joint(capsys):
     assert rows["shoulder"][1:4] == ["revolute", "-3.142", "3.142"]
 
 
-def test_list_and_inspect_through_a_shell_pipe(tmp_path):
-    """Results are on stdout: grep in a real pipe finds them (issue 14, done means 1)."""
+def shell(command):
     env = {**os.environ, "PYTHONPATH": str(SRC) + os.pathsep + os.environ.get("PYTHONPATH", "")}
     pinsmc = f"{shlex.quote(sys.executable)} -m pinsmc.cli"
-    listed = subprocess.run(f"{pinsmc} list | grep paper000", shell=True, capture_output=True, text=True,
-                            env=env, timeout=300)
+    return subprocess.run(command.format(pinsmc=pinsmc), shell=True, capture_output=True, text=True, env=env,
+                          timeout=300)
+
+
+def test_list_through_a_shell_pipe():
+    """Results are on stdout: grep in a real pipe finds them (issue 14, done means 1)."""
+    listed = shell("{pinsmc} list | grep paper000")
     assert listed.returncode == 0 and "  paper000_faults" in listed.stdout.splitlines()
-    inspected = subprocess.run(f"{pinsmc} inspect {shlex.quote(str(WRIST))} | grep continuous", shell=True,
-                               capture_output=True, text=True, env=env, timeout=300)
-    assert inspected.returncode == 0 and inspected.stdout.splitlines()[-1].split()[:2] == ["wrist", "continuous"]
-    silent = subprocess.run(f"{pinsmc} list robots 2>/dev/null | grep -c DOF", shell=True, capture_output=True,
-                            text=True, env=env, timeout=300)
+    silent = shell("{pinsmc} list robots 2>/dev/null | grep -c DOF")
     assert int(silent.stdout) > 20
+
+
+@pytest.mark.parametrize("urdf", CONTINUOUS_ARMS, ids=lambda p: p.stem)
+def test_inspect_through_a_shell_pipe(urdf):
+    """``pinsmc inspect ARM | grep continuous`` prints the continuous joint's line (issue 14, done means 1)."""
+    inspected = shell(f"{{pinsmc}} inspect {shlex.quote(str(urdf))} | grep continuous")
+    assert inspected.returncode == 0
+    joint = next(j.get("name") for j in ET.parse(urdf).getroot().iter("joint") if j.get("type") == "continuous")
+    assert inspected.stdout.splitlines()[-1].split()[:4] == [joint, "continuous", "continuous", "continuous"]
 
 
 def test_run_table_has_a_row_per_joint_and_the_divergence_time(tmp_path, capsys):

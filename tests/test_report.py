@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import re
 import shlex
@@ -24,11 +26,20 @@ def make_run_arguments(out: Path) -> list[str]:
     return [str(out) if word == "$(OUT)" else word for word in shlex.split(line.split("/bin/pinsmc ", 1)[1])]
 
 
+PRINTED: dict[str, str] = {}
+"""What the job of ``make run`` printed on stdout (filled by the ``report`` fixture)."""
+MAKE_RUN_BUDGET = 40e6
+"""``make run`` writes at most 40 MB."""
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     """Run exactly the job of ``make run`` (into a temporary folder); its exit code and the claims."""
     out = tmp_path_factory.mktemp("report")
-    code = main(["-q", *make_run_arguments(out)])
+    stdout = io.StringIO()
+    with contextlib.redirect_stdout(stdout):
+        code = main(["-q", *make_run_arguments(out)])
+    PRINTED["stdout"] = stdout.getvalue()
     return out, code, json.loads((out / "claims.json").read_text())
 
 
@@ -65,6 +76,18 @@ def test_every_claim_verdict_is_what_the_controller_tests_assert(report):
     # the paper-mode Nussbaum-ASMC is recorded as not reproduced, with its time of divergence
     nussbaum = [r for r in rows if "paper mode" in r["claim"]]
     assert len(nussbaum) == 4 and all(not r["held"] and 0 < r["measured"] < 1.0 for r in nussbaum)
+
+
+@pytest.mark.slow
+def test_make_run_writes_at_most_40_mb_and_prints_the_report_path(report):
+    out = report[0]
+    files = [p for p in out.rglob("*") if p.is_file()]
+    sizes = {kind: sum(p.stat().st_size for p in files if p.suffix == kind) for kind in {p.suffix for p in files}}
+    assert sum(sizes.values()) <= MAKE_RUN_BUDGET, sizes
+    assert sizes[".npz"] <= 0.5 * MAKE_RUN_BUDGET, sizes  # the logs: float32, each array once
+    lines = PRINTED["stdout"].splitlines()
+    assert lines[-1] == f"wrote {out / 'report.md'}"
+    assert re.fullmatch(r"\d+ of \d+ claim .* agree with the tests.*", lines[-2])
 
 
 def test_claims_cover_both_papers_and_name_their_runs():
