@@ -37,9 +37,9 @@ _TORQUES = ("tau_cmd", "tau_applied", "tau_joint")
 
 
 def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]] | None
-           ) -> tuple[dict[str, np.ndarray], dict[str, Any]]:
+           ) -> tuple[dict[str, Any], dict[str, Any]]:
     """The ``.npz`` entries of ``arrays`` (logged name -> array) and the header's ``arrays`` table."""
-    entries: dict[str, np.ndarray] = {}
+    entries: dict[str, Any] = {}
     table: dict[str, Any] = {}
     stored: list[str] = []
     for name, array in arrays.items():
