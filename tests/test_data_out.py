@@ -143,3 +143,19 @@ def test_import_pinsmc_does_not_import_pandas_or_xarray():
 
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True, timeout=300)
     assert out.stdout.strip() == "False"
+
+
+def test_a_state_one_sample_behind_another_array_is_stored_once(tmp_path):
+    robot = pinsmc.load_robot("three_link")
+    controller = pinsmc.controllers.make("direction_asmc", robot)
+    result = pinsmc.simulate(pinsmc.Plant(robot), controller, Sinusoid(amplitude=0.2, frequency=1.0, size=3),
+                             duration=0.3, dt=1e-3)
+    np.testing.assert_array_equal(result.signals["v_prev"][1:], result.v[:-1])  # the previous velocity
+    path = result.save(tmp_path / "result.npz")
+    with np.load(path) as archive:
+        table = json.loads(str(archive["header"]))["arrays"]
+        assert "signal/v_prev" not in archive.files
+    assert table["signal/v_prev"] == {"same_as": "v", "shift": 1, "first": result.signals["v_prev"][0].tolist()}
+    loaded = pinsmc.SimulationResult.load(path)
+    for name, values in result.signals.items():
+        _close(loaded.signals[name], values)

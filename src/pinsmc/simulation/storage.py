@@ -10,13 +10,17 @@ An ``.npz`` (a zip of ``.npy`` files) with a JSON ``header`` (status, message, u
   two rounded configurations.
 * **float64** stays for the sample times ``t`` (window boundaries compare exactly) and the
   ``last_finite_q``/``last_finite_v`` of a diverged run (to restart from it).
-* **no duplicates**: an array equal to one stored before (``tau_applied`` when nothing acts between the
+* **no duplicates**: an array equal to one before it (``tau_applied`` when nothing acts between the
   controller and the joints, ``tau_joint`` without friction or disturbance) is stored as
-  ``{"same_as": name}``; ``q`` is rebuilt as ``q_ref (+) error`` (``pin.integrate`` on the manifold: a
-  continuous joint's angle advanced by its error) and ``v`` as ``v_ref + error_dot``.
-* each stored array is byte-shuffled (the k-th byte of every value together, column by column), which
-  lets zlib compress smooth float signals about a third better. Key ``name`` holds the ``uint8`` array of
-  shape ``(itemsize, size)``; the header gives its ``dtype`` and ``shape``.
+  ``{"same_as": name}``, one equal to another delayed by a sample (a controller state holding the previous
+  velocity or command) as ``{"same_as": name, "shift": 1, "first": row 0}``; ``q`` is rebuilt as
+  ``q_ref (+) error`` (``pin.integrate`` on the manifold: a continuous joint's angle advanced by its error)
+  and ``v`` as ``v_ref + error_dot``.
+* each stored array is delta-coded and byte-shuffled, column by column (one joint's series at a time): the
+  bit patterns of successive values (as int32 / int64) are differenced, wrapping, which is exact, and the
+  k-th byte of every difference is stored together. A smooth signal then has mostly zero high bytes, which
+  zlib compresses two to three times better than the plain floats. Key ``name`` holds the ``uint8`` array
+  of shape ``(itemsize, size)``; the header gives its ``dtype`` and ``shape``.
 
 Loading gives float64 arrays, of the shapes the simulator logged. Version 1 files (plain float64 arrays,
 no ``arrays`` table) are read as they are.
@@ -33,7 +37,6 @@ import numpy as np
 FORMAT = 2
 EXACT = ("t",)
 """Arrays kept in float64."""
-_TORQUES = ("tau_cmd", "tau_applied", "tau_joint")
 
 
 def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]] | None
@@ -41,24 +44,44 @@ def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]]
     """The ``.npz`` entries of ``arrays`` (logged name -> array) and the header's ``arrays`` table."""
     entries: dict[str, Any] = {}
     table: dict[str, Any] = {}
-    stored: list[str] = []
+    seen: list[str] = []  # the arrays before this one, whatever their storage
     for name, array in arrays.items():
         if name == "q" and _rebuildable(arrays, layout):
             table[name] = {"rebuilt": "q_ref (+) error"}
+            seen.append(name)
             continue
         if name == "v" and arrays["v"].shape == arrays["v_ref"].shape:
             table[name] = {"rebuilt": "v_ref + error_dot"}
+            seen.append(name)
             continue
-        same = next((other for other in stored if other in _TORQUES and name in _TORQUES
-                     and np.array_equal(arrays[other], array)), None)
-        if same is not None:
-            table[name] = {"same_as": same}
-            continue
+        if name not in EXACT:
+            duplicate = _duplicate(name, arrays, seen)
+            seen.append(name)
+            if duplicate is not None:
+                table[name] = duplicate
+                continue
         dtype = np.float64 if name in EXACT else np.float32
         entries[name] = _shuffle(np.asarray(array, dtype=dtype))
         table[name] = {"dtype": np.dtype(dtype).name, "shape": list(np.shape(array))}
-        stored.append(name)
     return entries, table
+
+
+def _duplicate(name: str, arrays: Mapping[str, np.ndarray], seen: Sequence[str]) -> dict[str, Any] | None:
+    """How ``arrays[name]`` repeats an array before it, or None.
+
+    ``{"same_as": other}`` for an equal array; ``{"same_as": other, "shift": 1, "first": row 0}`` for one a
+    sample behind (a controller state holding the previous velocity or command).
+    """
+    array = arrays[name]
+    for other in seen:
+        candidate = arrays[other]
+        if candidate.shape != array.shape:
+            continue
+        if np.array_equal(candidate, array, equal_nan=True):
+            return {"same_as": other}
+        if array.ndim == 2 and len(array) > 1 and np.array_equal(candidate[:-1], array[1:], equal_nan=True):
+            return {"same_as": other, "shift": 1, "first": array[0].tolist()}
+    return None
 
 
 def decode(archive: Any, table: Mapping[str, Any], layout: Sequence[Mapping[str, int]] | None
@@ -68,13 +91,17 @@ def decode(archive: Any, table: Mapping[str, Any], layout: Sequence[Mapping[str,
     for name, entry in table.items():
         if "dtype" in entry:
             arrays[name] = _unshuffle(archive[name], np.dtype(entry["dtype"]), tuple(entry["shape"]))
-    for name, entry in table.items():
-        if "same_as" in entry:
-            arrays[name] = arrays[entry["same_as"]].copy()
     if "v" in table and "rebuilt" in table["v"]:
         arrays["v"] = arrays["v_ref"] + arrays["error_dot"]
     if "q" in table and "rebuilt" in table["q"]:
         arrays["q"] = _integrate(arrays["q_ref"], arrays["error"], layout or ())
+    for name, entry in table.items():  # in order: a duplicate refers to an array before it
+        if "same_as" in entry:
+            source = arrays[entry["same_as"]]
+            if entry.get("shift"):
+                arrays[name] = np.vstack([np.asarray(entry["first"], dtype=float)[None, :], source[:-1]])
+            else:
+                arrays[name] = source.copy()
     return arrays
 
 
@@ -84,16 +111,22 @@ def header_text(header: Mapping[str, Any]) -> np.ndarray:
 
 
 # -------------------------------------------------------------------------------------------- helpers
+_BITS = {4: np.int32, 8: np.int64}
+
+
 def _shuffle(array: np.ndarray) -> np.ndarray:
-    columns = np.ascontiguousarray(array.T if array.ndim == 2 else array)  # one joint's series together
-    return columns.view(np.uint8).reshape(-1, array.dtype.itemsize).T.copy()
+    columns = np.ascontiguousarray(array.T if array.ndim == 2 else array[None, :])  # one joint's series a row
+    bits = columns.view(_BITS[array.dtype.itemsize])
+    delta = np.diff(bits, axis=1, prepend=np.zeros((bits.shape[0], 1), bits.dtype))  # wraps: exact modulo 2^k
+    return np.ascontiguousarray(delta).view(np.uint8).reshape(-1, array.dtype.itemsize).T.copy()
 
 
 def _unshuffle(packed: np.ndarray, dtype: np.dtype, shape: tuple[int, ...]) -> np.ndarray:
-    values = np.ascontiguousarray(packed.T).view(dtype).reshape(-1)
-    if len(shape) == 2:
-        return values.reshape(shape[1], shape[0]).T.astype(np.float64)
-    return values.reshape(shape).astype(np.float64)
+    integer = _BITS[dtype.itemsize]
+    series = (shape[1], shape[0]) if len(shape) == 2 else (1, shape[0])
+    delta = np.ascontiguousarray(packed.T).view(integer).reshape(series)
+    values = np.cumsum(delta, axis=1, dtype=integer).view(dtype)
+    return (values.T if len(shape) == 2 else values[0]).astype(np.float64)
 
 
 def _rebuildable(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]] | None) -> bool:
