@@ -159,3 +159,21 @@ def test_a_state_one_sample_behind_another_array_is_stored_once(tmp_path):
     loaded = pinsmc.SimulationResult.load(path)
     for name, values in result.signals.items():
         _close(loaded.signals[name], values)
+
+
+def test_torques_are_stored_relative_to_the_torque_before_them(tmp_path):
+    """All three actuators miswired (applied = -command: only the sign bit differs) and joint friction."""
+    from pinsmc.cli.overrides import scenario_with
+    from pinsmc.scenarios import load_scenario
+
+    scenario = scenario_with(load_scenario("paper001_all"), ["simulation.duration=0.3", "metrics.window=[0.0, 0.3]"])
+    result = scenario.run(["direction_asmc"])["direction_asmc"]
+    np.testing.assert_array_equal(result.tau_applied, -result.tau_cmd)
+    path = result.save(tmp_path / "result.npz")
+    with np.load(path) as archive:
+        table = json.loads(str(archive["header"]))["arrays"]
+    assert table["tau_applied"]["xor"] == "tau_cmd" and "minus" in table["tau_joint"]  # friction: a residual
+    loaded = pinsmc.SimulationResult.load(path)
+    np.testing.assert_array_equal(loaded.tau_applied, -loaded.tau_cmd)  # XOR is exact on the float32 values
+    for name in ("tau_cmd", "tau_applied", "tau_joint"):
+        _close(getattr(loaded, name), getattr(result, name))

@@ -15,7 +15,10 @@ An ``.npz`` (a zip of ``.npy`` files) with a JSON ``header`` (status, message, u
   ``{"same_as": name}``, one equal to another delayed by a sample (a controller state holding the previous
   velocity or command) as ``{"same_as": name, "shift": 1, "first": row 0}``; ``q`` is rebuilt as
   ``q_ref (+) error`` (``pin.integrate`` on the manifold: a continuous joint's angle advanced by its error)
-  and ``v`` as ``v_ref + error_dot``.
+  and ``v`` as ``v_ref + error_dot``. ``tau_applied`` and ``tau_joint`` may be stored relative to a torque
+  before them in the chain controller -> actuators -> joints, whichever compresses best: ``{"xor": ref}``
+  (the XOR of the float32 bit patterns: exact; a miswired joint differs in the sign bit only) or
+  ``{"minus": ref}`` (the float32 residual ``tau - ref``: saturation clips, friction).
 * each stored array is delta-coded and byte-shuffled, column by column (one joint's series at a time): the
   bit patterns of successive values (as int32 / int64) are differenced, wrapping, which is exact, and the
   k-th byte of every difference is stored together. A smooth signal then has mostly zero high bytes, which
@@ -29,6 +32,7 @@ no ``arrays`` table) are read as they are.
 from __future__ import annotations
 
 import json
+import zlib
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -37,6 +41,8 @@ import numpy as np
 FORMAT = 2
 EXACT = ("t",)
 """Arrays kept in float64."""
+_CHAIN = ("tau_cmd", "tau_applied", "tau_joint")
+"""The torques from the controller to the joints: each may be stored relative to one before it."""
 
 
 def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]] | None
@@ -45,6 +51,7 @@ def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]]
     entries: dict[str, Any] = {}
     table: dict[str, Any] = {}
     seen: list[str] = []  # the arrays before this one, whatever their storage
+    decoded: dict[str, np.ndarray] = {}  # torques as decode() will give them back
     for name, array in arrays.items():
         if name == "q" and _rebuildable(arrays, layout):
             table[name] = {"rebuilt": "q_ref (+) error"}
@@ -59,11 +66,37 @@ def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]]
             seen.append(name)
             if duplicate is not None:
                 table[name] = duplicate
+                if duplicate["same_as"] in decoded and not duplicate.get("shift"):
+                    decoded[name] = decoded[duplicate["same_as"]]
                 continue
         dtype = np.float64 if name in EXACT else np.float32
-        entries[name] = _shuffle(np.asarray(array, dtype=dtype))
-        table[name] = {"dtype": np.dtype(dtype).name, "shape": list(np.shape(array))}
+        coding, payload = {}, np.asarray(array, dtype=dtype)
+        if name in _CHAIN:
+            coding, payload, decoded[name] = _smallest_coding(name, np.asarray(array, dtype=float), decoded)
+        entries[name] = _shuffle(payload)
+        table[name] = {"dtype": np.dtype(dtype).name, "shape": list(np.shape(array)), **coding}
     return entries, table
+
+
+def _smallest_coding(name: str, array: np.ndarray, decoded: Mapping[str, np.ndarray]
+                     ) -> tuple[dict[str, str], np.ndarray, np.ndarray]:
+    """The float32 coding of a torque that compresses best: plain, or relative to a torque before it.
+
+    ``{"xor": ref}`` stores the XOR of the bit patterns with ``ref``'s (exact; a flipped wiring sign or an
+    untouched joint leaves almost nothing), ``{"minus": ref}`` the difference ``array - ref`` (a saturated or
+    friction-shifted torque: a small, smooth residual). Returns (header keys, payload, values as decoded).
+    """
+    plain = array.astype(np.float32)
+    options = [({}, plain, plain.astype(np.float64))]
+    for ref in _CHAIN[:_CHAIN.index(name)]:
+        if ref in decoded:
+            base = decoded[ref].astype(np.float32)
+            options.append(({"xor": ref}, (plain.view(np.int32) ^ base.view(np.int32)).view(np.float32),
+                            plain.astype(np.float64)))
+            residual = (array - decoded[ref]).astype(np.float32)
+            options.append(({"minus": ref}, residual, decoded[ref] + residual.astype(np.float64)))
+    sizes = [len(zlib.compress(_shuffle(payload).tobytes(), 1)) for _, payload, _ in options]
+    return options[int(np.argmin(sizes))]
 
 
 def _duplicate(name: str, arrays: Mapping[str, np.ndarray], seen: Sequence[str]) -> dict[str, Any] | None:
@@ -95,8 +128,13 @@ def decode(archive: Any, table: Mapping[str, Any], layout: Sequence[Mapping[str,
         arrays["v"] = arrays["v_ref"] + arrays["error_dot"]
     if "q" in table and "rebuilt" in table["q"]:
         arrays["q"] = _integrate(arrays["q_ref"], arrays["error"], layout or ())
-    for name, entry in table.items():  # in order: a duplicate refers to an array before it
-        if "same_as" in entry:
+    for name, entry in table.items():  # in order: a coding refers to an array before it
+        if "xor" in entry:
+            base = arrays[entry["xor"]].astype(np.float32).view(np.int32)
+            arrays[name] = (arrays[name].astype(np.float32).view(np.int32) ^ base).view(np.float32).astype(float)
+        elif "minus" in entry:
+            arrays[name] = arrays[entry["minus"]] + arrays[name]
+        elif "same_as" in entry:
             source = arrays[entry["same_as"]]
             if entry.get("shift"):
                 arrays[name] = np.vstack([np.asarray(entry["first"], dtype=float)[None, :], source[:-1]])
