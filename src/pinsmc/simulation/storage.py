@@ -70,7 +70,8 @@ def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]]
                     decoded[name] = decoded[duplicate["same_as"]]
                 continue
         dtype = np.float64 if name in EXACT else np.float32
-        coding, payload = {}, np.asarray(array, dtype=dtype)
+        coding: dict[str, str] = {}
+        payload = np.asarray(array, dtype=dtype)
         if name in _CHAIN:
             coding, payload, decoded[name] = _smallest_coding(name, np.asarray(array, dtype=float), decoded)
         entries[name] = _shuffle(payload)
@@ -87,7 +88,7 @@ def _smallest_coding(name: str, array: np.ndarray, decoded: Mapping[str, np.ndar
     friction-shifted torque: a small, smooth residual). Returns (header keys, payload, values as decoded).
     """
     plain = array.astype(np.float32)
-    options = [({}, plain, plain.astype(np.float64))]
+    options: list[tuple[dict[str, str], np.ndarray, np.ndarray]] = [({}, plain, plain.astype(np.float64))]
     for ref in _CHAIN[:_CHAIN.index(name)]:
         if ref in decoded:
             base = decoded[ref].astype(np.float32)
