@@ -177,3 +177,24 @@ def test_torques_are_stored_relative_to_the_torque_before_them(tmp_path):
     np.testing.assert_array_equal(loaded.tau_applied, -loaded.tau_cmd)  # XOR is exact on the float32 values
     for name in ("tau_cmd", "tau_applied", "tau_joint"):
         _close(getattr(loaded, name), getattr(result, name))
+
+
+def test_xor_coding_is_bit_exact_when_the_payload_looks_like_nans():
+    """An XOR payload is a bit pattern, not a float: some patterns are signalling NaNs (a diverged run)."""
+    from pinsmc.simulation import storage
+
+    rng = np.random.default_rng(3)
+    n = 2000
+    tau_cmd = (rng.normal(size=(n, 2)) * 1e6).astype(np.float32).astype(float)
+    flipped = tau_cmd.astype(np.float32)
+    flipped[::97, 0] = (flipped[::97, 0].view(np.int32) ^ np.int32(0x7F800001)).view(np.float32)  # sNaN payloads
+    tau_applied = flipped.astype(float)
+    zeros = np.zeros((n, 2))
+    logged = {"t": np.arange(n) * 1e-3, "q": zeros, "v": zeros, "q_ref": zeros, "v_ref": zeros, "a_ref": zeros,
+              "error": zeros, "error_dot": zeros, "tau_cmd": tau_cmd, "tau_applied": tau_applied,
+              "tau_joint": tau_applied + 1.0}
+    entries, table = storage.encode(logged, None)
+    assert table["tau_applied"].get("xor") == "tau_cmd"
+    decoded = storage.decode(entries, table, None)
+    np.testing.assert_array_equal(decoded["tau_applied"], tau_applied)
+    np.testing.assert_array_equal(decoded["tau_cmd"], tau_cmd)

@@ -38,9 +38,13 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc.errors import InvalidParameterError
+
 FORMAT = 2
 EXACT = ("t",)
 """Arrays kept in float64."""
+_BASES = ("q_ref", "v_ref", "a_ref", "error", "error_dot")
+"""What ``q`` and ``v`` are rebuilt from: never stored as a copy of them."""
 _CHAIN = ("tau_cmd", "tau_applied", "tau_joint")
 """The torques from the controller to the joints: each may be stored relative to one before it."""
 
@@ -62,7 +66,8 @@ def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]]
             seen.append(name)
             continue
         if name not in EXACT:
-            duplicate = _duplicate(name, arrays, seen)
+            rebuilt = [n for n in seen if "rebuilt" in table[n]]
+            duplicate = _duplicate(name, arrays, [n for n in seen if name not in _BASES or n not in rebuilt])
             seen.append(name)
             if duplicate is not None:
                 table[name] = duplicate
@@ -122,31 +127,54 @@ def decode(archive: Any, table: Mapping[str, Any], layout: Sequence[Mapping[str,
            ) -> dict[str, np.ndarray]:
     """The float64 arrays of a version-2 archive."""
     arrays: dict[str, np.ndarray] = {}
+    payloads: dict[str, np.ndarray] = {}  # of arrays stored relative to another
     for name, entry in table.items():
         if "dtype" in entry:
-            arrays[name] = _unshuffle(archive[name], np.dtype(entry["dtype"]), tuple(entry["shape"]))
-    if "v" in table and "rebuilt" in table["v"]:
-        arrays["v"] = arrays["v_ref"] + arrays["error_dot"]
-    if "q" in table and "rebuilt" in table["q"]:
-        arrays["q"] = _integrate(arrays["q_ref"], arrays["error"], layout or ())
-    for name, entry in table.items():  # in order: a coding refers to an array before it
-        if "xor" in entry:
-            base = arrays[entry["xor"]].astype(np.float32).view(np.int32)
-            arrays[name] = (arrays[name].astype(np.float32).view(np.int32) ^ base).view(np.float32).astype(float)
-        elif "minus" in entry:
-            arrays[name] = arrays[entry["minus"]] + arrays[name]
-        elif "same_as" in entry:
-            source = arrays[entry["same_as"]]
-            if entry.get("shift"):
-                arrays[name] = np.vstack([np.asarray(entry["first"], dtype=float)[None, :], source[:-1]])
+            raw = _unshuffle(archive[name], np.dtype(entry["dtype"]), tuple(entry["shape"]))
+            if "xor" in entry:
+                payloads[name] = raw.view(np.int32)  # a bit pattern: as a float some would be NaNs
+            elif "minus" in entry:
+                payloads[name] = raw.astype(np.float64)
             else:
-                arrays[name] = source.copy()
+                arrays[name] = raw.astype(np.float64)
+    pending = [name for name in table if name not in arrays]
+    while pending:  # each entry once the arrays it is built from are there
+        ready = [name for name in pending if all(d in arrays for d in _sources(name, table[name]))]
+        if not ready:
+            raise InvalidParameterError(f"result file: arrays {pending} refer to arrays it does not hold")
+        for name in ready:
+            arrays[name] = _rebuild(name, table[name], arrays, payloads, layout or ())
+            pending.remove(name)
     return arrays
 
 
 def header_text(header: Mapping[str, Any]) -> np.ndarray:
     """The header as the 0-d string array stored under ``"header"``."""
     return np.array(json.dumps({"format": FORMAT, **header}))
+
+
+def _sources(name: str, entry: Mapping[str, Any]) -> list[str]:
+    """The arrays an entry is rebuilt from."""
+    if "rebuilt" in entry:
+        return ["q_ref", "error"] if name == "q" else ["v_ref", "error_dot"]
+    return [entry[key] for key in ("same_as", "xor", "minus") if key in entry]
+
+
+def _rebuild(name: str, entry: Mapping[str, Any], arrays: Mapping[str, np.ndarray],
+             payloads: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]]) -> np.ndarray:
+    if "rebuilt" in entry:
+        if name == "q":
+            return _integrate(arrays["q_ref"], arrays["error"], layout)
+        return arrays["v_ref"] + arrays["error_dot"]
+    if "xor" in entry:
+        base = arrays[entry["xor"]].astype(np.float32).view(np.int32)
+        return (payloads[name] ^ base).view(np.float32).astype(np.float64)
+    if "minus" in entry:
+        return arrays[entry["minus"]] + payloads[name]
+    source = arrays[entry["same_as"]]
+    if entry.get("shift"):
+        return np.vstack([np.asarray(entry["first"], dtype=float)[None, :], source[:-1]])
+    return source.copy()
 
 
 # -------------------------------------------------------------------------------------------- helpers
@@ -161,11 +189,12 @@ def _shuffle(array: np.ndarray) -> np.ndarray:
 
 
 def _unshuffle(packed: np.ndarray, dtype: np.dtype, shape: tuple[int, ...]) -> np.ndarray:
+    """The stored values of ``dtype`` (bit-exact: no conversion), shape ``shape``."""
     integer = _BITS[dtype.itemsize]
     series = (shape[1], shape[0]) if len(shape) == 2 else (1, shape[0])
     delta = np.ascontiguousarray(packed.T).view(integer).reshape(series)
     values = np.cumsum(delta, axis=1, dtype=integer).view(dtype)
-    return (values.T if len(shape) == 2 else values[0]).astype(np.float64)
+    return np.ascontiguousarray(values.T if len(shape) == 2 else values[0])
 
 
 def _rebuildable(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]] | None) -> bool:
