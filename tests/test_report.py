@@ -83,11 +83,11 @@ def test_make_run_writes_at_most_40_mb_and_prints_the_report_path(report):
     out = report[0]
     files = [p for p in out.rglob("*") if p.is_file()]
     sizes = {kind: sum(p.stat().st_size for p in files if p.suffix == kind) for kind in {p.suffix for p in files}}
-    assert sum(sizes.values()) <= MAKE_RUN_BUDGET, sizes
-    assert sizes[".npz"] <= 0.5 * MAKE_RUN_BUDGET, sizes  # the logs: float32, each array once
     lines = PRINTED["stdout"].splitlines()
     assert lines[-1] == f"wrote {out / 'report.md'}"
     assert re.fullmatch(r"\d+ of \d+ claim .* agree with the tests.*", lines[-2])
+    assert sizes[".npz"] <= 0.5 * MAKE_RUN_BUDGET, sizes  # the logs: float32, each array once
+    assert sum(sizes.values()) <= MAKE_RUN_BUDGET, sizes
 
 
 def test_claims_cover_both_papers_and_name_their_runs():
