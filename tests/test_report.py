@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import contextlib
+import io
 import json
 import re
 import shlex
@@ -24,11 +26,20 @@ def make_run_arguments(out: Path) -> list[str]:
     return [str(out) if word == "$(OUT)" else word for word in shlex.split(line.split("/bin/pinsmc ", 1)[1])]
 
 
+PRINTED: dict[str, str] = {}
+"""What the job of ``make run`` printed on stdout (filled by the ``report`` fixture)."""
+MAKE_RUN_BUDGET = 40e6
+"""``make run`` writes at most 40 MB."""
+
+
 @pytest.fixture(scope="module")
 def report(tmp_path_factory):
     """Run exactly the job of ``make run`` (into a temporary folder); its exit code and the claims."""
     out = tmp_path_factory.mktemp("report")
-    code = main(["-q", *make_run_arguments(out)])
+    stdout = io.StringIO()
+    with contextlib.redirect_stdout(stdout):
+        code = main(["-q", *make_run_arguments(out)])
+    PRINTED["stdout"] = stdout.getvalue()
     return out, code, json.loads((out / "claims.json").read_text())
 
 
@@ -83,6 +94,18 @@ def test_every_claim_outcome_is_what_the_tests_pin(report):
     # the chattering claims carry the continuous-mode number next to the sampled one
     for key in ("000.ntsmc2_chatters", "001.asmc_chatters_less"):
         assert all(isinstance(c["other_mode"], float) for c in by_key[key]["checks"])
+
+
+@pytest.mark.slow
+def test_make_run_writes_at_most_40_mb_and_prints_the_report_path(report):
+    out = report[0]
+    files = [p for p in out.rglob("*") if p.is_file()]
+    sizes = {kind: sum(p.stat().st_size for p in files if p.suffix == kind) for kind in {p.suffix for p in files}}
+    lines = PRINTED["stdout"].splitlines()
+    assert lines[-1] == f"wrote {out / 'report.md'}"
+    assert re.fullmatch(r"\d+ of \d+ claim .* agree with the tests.*", lines[-2])
+    assert sizes[".npz"] <= 0.5 * MAKE_RUN_BUDGET, sizes  # the logs: float32, each array once
+    assert sum(sizes.values()) <= MAKE_RUN_BUDGET, sizes
 
 
 def test_claims_cover_both_papers_and_name_their_runs():

@@ -1,5 +1,6 @@
 """The ``pinsmc`` command line: thin functions over the library (``main(argv) -> exit code``).
 
+Results (tables, lists, the paths written) go to stdout; progress bars, notes, warnings and errors to stderr.
 Exit codes: 0 success, 1 a diverged or failed simulation, 2 bad input (a one-line message, no traceback),
 130 interrupted (Ctrl-C, anywhere). An ``--out`` that cannot be a folder (it or a parent is a file) is
 refused before anything runs or is written.
@@ -28,7 +29,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="pinsmc", description="Robust control of URDF robot arms: controllers on a nominal model against "
         "a perturbed, faulty plant (friction, actuator faults, miswired actuators, saturation).")
-    parser.add_argument("-q", "--quiet", action="store_true", help="print only errors (no progress, no tables)")
+    parser.add_argument("-q", "--quiet", action="store_true",
+                        help="no progress bars or notes on stderr (results still print on stdout)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
     for module in (inspecting, running, plotting, reporting, sweeping, tuning):
         module.add_commands(sub)
@@ -45,6 +47,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         print("pinsmc: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
     logging.basicConfig(level=logging.WARNING if args.quiet else logging.INFO, format="%(message)s")
+    from pinsmc.cli.output import set_quiet
+
+    set_quiet(args.quiet)
     try:
         with interrupts.recorded(), warnings.catch_warnings():
             warnings.simplefilter("always", GainWarning)
@@ -103,6 +108,11 @@ def _print_warning(command: str, default):  # type: ignore[no-untyped-def]
 def run() -> None:
     """Console-script entry point."""
     try:
-        sys.exit(main())
+        code = main()
+        sys.stdout.flush()
     except KeyboardInterrupt:  # between main's handlers (e.g. while importing): still no traceback
-        sys.exit(EXIT_INTERRUPTED)
+        code = EXIT_INTERRUPTED
+    except BrokenPipeError:  # the reader left (``pinsmc list | head``): stop quietly, as cat does
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        code = EXIT_FAILED
+    sys.exit(code)

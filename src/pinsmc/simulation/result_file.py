@@ -3,8 +3,9 @@
 Before any array is loaded, the archive's table of contents and each member's NumPy header are read and
 checked: the members a result needs are present, their declared dtype is numeric (no pickles), and the
 declared size matches the member's size in the archive (so a forged header cannot make us allocate what
-the file does not hold). Then the JSON header is parsed and the arrays' shapes are checked against each
-other (one length N, one nq, one nv).
+the file does not hold). Then the JSON header is parsed, a format-2 file's arrays are rebuilt from its
+``arrays`` table (:mod:`pinsmc.simulation.storage`), and the arrays' shapes are checked against each other
+(one length N, one nq, one nv).
 """
 
 from __future__ import annotations
@@ -47,6 +48,11 @@ def read_result_file(path: str | os.PathLike[str]) -> dict[str, Any]:
     except (OSError, EOFError, zlib.error) as exc:
         raise fail(f"is damaged or truncated ({type(exc).__name__}: {exc})") from exc
     header = _header(loaded.pop("header"), fail)
+    if "arrays" in header:
+        loaded = _decoded(loaded, header, fail)
+    missing = [name for name in ARRAYS if name not in loaded]
+    if missing:
+        raise fail(f"arrays missing: {', '.join(missing)}")
     _check_shapes(loaded, fail)
     return {"header": header,
             "arrays": {name: loaded[name] for name in ARRAYS},
@@ -62,9 +68,6 @@ def _members(archive: zipfile.ZipFile, fail: Any) -> dict[str, zipfile.ZipInfo]:
         members[info.filename[:-4]] = info
     if "header" not in members:
         raise fail("has no 'header' member: not a pinsmc result")
-    missing = [name for name in ARRAYS if name not in members]
-    if missing:
-        raise fail(f"arrays missing: {', '.join(missing)}")
     if ("last_finite_q" in members) != ("last_finite_v" in members):
         raise fail("holds only one of last_finite_q and last_finite_v")
     total = sum(info.file_size for info in members.values())
@@ -86,9 +89,9 @@ def _load_member(archive: zipfile.ZipFile, info: zipfile.ZipInfo, fail: Any) -> 
                 raise ValueError(f"unsupported .npy version {version}")
         except ValueError as exc:
             raise fail(f"array {name!r} has a damaged NumPy header ({exc})") from exc
-        expected = "U" if name == "header" else "f"
-        if dtype.kind != expected or dtype.hasobject:
-            what = "a text" if name == "header" else "a float array"
+        expected = "U" if name == "header" else "fu"  # floats (format 1) or packed bytes (format 2)
+        if dtype.kind not in expected or dtype.hasobject:
+            what = "a text" if name == "header" else "a numeric array"
             raise fail(f"array {name!r} is {dtype} of shape {shape}, expected {what}")
         declared = math.prod(shape) * dtype.itemsize
         if declared != info.file_size - stream.tell():
@@ -99,6 +102,23 @@ def _load_member(archive: zipfile.ZipFile, info: zipfile.ZipInfo, fail: Any) -> 
         raise fail(f"array {name!r} is truncated")
     array = np.frombuffer(data, dtype=dtype).reshape(shape, order="F" if fortran else "C")
     return array.astype(dtype.newbyteorder("="), copy=True)
+
+
+def _decoded(loaded: dict[str, np.ndarray], header: dict[str, Any], fail: Any) -> dict[str, np.ndarray]:
+    """The logged arrays of a format-2 file, rebuilt from its members as its ``arrays`` table says."""
+    from pinsmc.simulation import storage
+
+    table, metadata = header["arrays"], header["metadata"]
+    if not isinstance(table, dict) or not all(isinstance(entry, dict) for entry in table.values()):
+        raise fail("the header's 'arrays' table is not a table of entries")
+    try:
+        arrays = storage.decode(loaded, table, metadata.get("joint_layout"))
+    except (KeyError, IndexError, TypeError, ValueError) as exc:  # InvalidParameterError is a ValueError
+        raise fail(f"its arrays do not match the header's 'arrays' table ({type(exc).__name__}: {exc})") from exc
+    for name in ("last_finite_q", "last_finite_v"):
+        if name in loaded:
+            arrays[name] = loaded[name]
+    return arrays
 
 
 def _header(value: np.ndarray, fail: Any) -> dict[str, Any]:
