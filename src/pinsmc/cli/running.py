@@ -56,21 +56,13 @@ def run_command(args: argparse.Namespace) -> int:
     from pinsmc.artifacts import write_scenario_results
     from pinsmc.errors import check_positive
 
-<<<<<<< HEAD
     if args.html:
         check_positive("--fps", args.fps)  # before the runs, not after them
-    scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet)
-    table = write_scenario_results(scenario, results, args.out, figures=not args.no_figures,
-                                   html_fps=args.fps if args.html else None)
-    rows = {label: {"status": m["status"], **m["metrics"]} for label, m in table.items()}
-    say(metrics_table(rows))
-    report_findings(results)
-=======
     scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet, args.assignments)
     table = write_scenario_results(scenario, results, args.out, figures=not args.no_figures,
                                    html_fps=args.fps if args.html else None)
     metrics_table(table, {label: m["joint_names"] for label, m in table.items()})
->>>>>>> i14a
+    report_findings(results)
     say(f"wrote {args.out / scenario.name}")
     return 0 if all(r.success for r in results.values()) else 1
 

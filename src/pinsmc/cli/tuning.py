@@ -28,7 +28,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
                       help="matched uncertainty as a fraction of the model torque (default: 0.5)")
     tune.add_argument("--lock", nargs="*", default=[], metavar="JOINT",
                       help="joints to lock at the reference posture (e.g. the Panda's fingers)")
-    tune.add_argument("--out", dest="out_file", type=Path, default=None, metavar="FILE.toml", help="write a runnable scenario")
+    tune.add_argument("--out", dest="out_file", type=Path, default=None, metavar="FILE.toml",
+                      help="write a runnable scenario")
     tune.set_defaults(handler=tune_command)
 
 
