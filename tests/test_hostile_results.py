@@ -52,12 +52,14 @@ def test_pinsmc_plot_of_a_damaged_file_exits_2_with_one_line(case, tmp_path, cap
     assert not (tmp_path / "figures").exists()
 
 
-def test_a_saved_result_loads_back_identical_and_a_missing_file_is_named(tmp_path):
+def test_a_saved_result_loads_back_and_a_missing_file_is_named(tmp_path):
     result = parse_scenario(SMALL).run()["computed_torque"]
     path = result.save(tmp_path / "result.npz")
     back = SimulationResult.load(path)
-    for name in ("t", "q", "v", "tau_cmd", "tau_joint", "error"):
-        np.testing.assert_array_equal(getattr(back, name), getattr(result, name))
+    np.testing.assert_array_equal(back.t, result.t)  # float64 on disk
+    for name in ("q", "v", "tau_cmd", "tau_joint", "error"):  # float32 on disk (docs/data.md)
+        np.testing.assert_allclose(getattr(back, name), getattr(result, name), rtol=2e-7,
+                                   atol=2e-7 * np.abs(getattr(result, name)).max())
     assert back.status == result.status and back.signals.keys() == result.signals.keys()
     with pytest.raises(ResultFileError, match=r"result file '.*nowhere\.npz': does not exist"):
         SimulationResult.load(tmp_path / "nowhere.npz")

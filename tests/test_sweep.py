@@ -96,12 +96,13 @@ def test_rows_read_with_pandas(reference, tmp_path):
 def test_cli_set_changes_the_sweep_and_its_samples(sweep_file, tmp_path, capsys):
     from pinsmc.cli.overrides import sweep_with
 
-    changed = sweep_with(str(sweep_file), ["simulation.duration=0.8", "seed=8"])
+    changed = sweep_with(str(sweep_file), ["simulation.duration=0.8", "metrics.window=[0.4, 0.8]", "seed=8"])
     assert changed.scenario_data["simulation"]["duration"] == 0.8 and changed.seed == 8  # [fixed] and the sweep
     assert changed.scenario_data["simulation"]["dt"] == 1e-3 and changed.hash != load_sweep(sweep_file).hash
     out = tmp_path / "set"
     code = cli_main(["-q", "sweep", str(sweep_file), "--executor", "serial", "--out", str(out), "--no-figures",
-                     "--set", "samples=2", "--set", "simulation.duration=0.8"])
+                     "--set", "samples=2", "--set", "simulation.duration=0.8",
+                     "--set", "metrics.window=[0.4, 0.8]"])
     assert code == 0 and "ran 2 of 2 samples" in capsys.readouterr().out
     assert cli_main(["sweep", str(sweep_file), "--out", str(out), "--set", "samples=[1"]) == 2
     assert "--set samples: value '[1' is not a TOML value" in capsys.readouterr().err
@@ -387,7 +388,7 @@ def test_a_killed_client_resumes_with_only_the_missing_samples(sweep_file, refer
     second = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert second.returncode == 0, second.stderr
     assert f"running {40 - len(before)} on local" in second.stderr
-    assert f"ran {40 - len(before)} of 40 samples" in second.stderr
+    assert f"ran {40 - len(before)} of 40 samples" in second.stdout  # a result: stdout
     after = sample_stats(out)
     assert len(after) == 40 and {k: after[k] for k in before} == before  # the saved samples were not run again
     assert read_rows(out).equals(reference[0])

@@ -89,9 +89,10 @@ def _load_member(archive: zipfile.ZipFile, info: zipfile.ZipInfo, fail: Any) -> 
                 raise ValueError(f"unsupported .npy version {version}")
         except ValueError as exc:
             raise fail(f"array {name!r} has a damaged NumPy header ({exc})") from exc
-        expected = "U" if name == "header" else "fu"  # floats (format 1) or packed bytes (format 2)
-        if dtype.kind not in expected or dtype.hasobject:
-            what = "a text" if name == "header" else "a numeric array"
+        packed = dtype == np.uint8  # a format-2 array's delta-coded bytes (pinsmc.simulation.storage)
+        expected = "U" if name == "header" else "f"
+        if (dtype.kind != expected and not (packed and name != "header")) or dtype.hasobject:
+            what = "a text" if name == "header" else "a float array (or a format-2 file's uint8 bytes)"
             raise fail(f"array {name!r} is {dtype} of shape {shape}, expected {what}")
         declared = math.prod(shape) * dtype.itemsize
         if declared != info.file_size - stream.tell():
