@@ -9,6 +9,7 @@ from pinsmc.controllers.antsmc import ANTSMC
 from pinsmc.controllers.base import ControlInput, Controller, ControlOutput
 from pinsmc.controllers.computed_torque import ComputedTorque
 from pinsmc.controllers.direction_estimating import DirectionEstimatingASMC
+from pinsmc.controllers.monitoring import MonitoringSMC
 from pinsmc.controllers.ntsmc import NTSMC
 from pinsmc.controllers.nussbaum import NussbaumASMC
 from pinsmc.controllers.open_loop import OpenLoop
@@ -20,6 +21,7 @@ __all__ = [
     "NTSMC",
     "AdaptiveSlidingModeControl",
     "DirectionEstimatingASMC",
+    "MonitoringSMC",
     "NussbaumASMC",
     "SlidingModeControl",
     "ComputedTorque",
