@@ -40,9 +40,13 @@ def monitoring_threshold(decaying: np.ndarray, switches: np.ndarray, offset: np.
 
 def monitor(abs_s: np.ndarray, decaying: np.ndarray, switches: np.ndarray, offset: np.ndarray,
             growth: float) -> MonitorStep:
-    """Whether each joint switches at this sample: ``|s_i| >= phi_k``."""
+    """Which joint switches at this sample: of those with ``|s_i| >= phi_k``, the one furthest past it [C]."""
     threshold = monitoring_threshold(decaying, switches, offset, growth)
-    return MonitorStep(abs_s >= threshold, threshold)
+    ratio = abs_s / threshold
+    switched = np.zeros(abs_s.shape, dtype=bool)
+    worst = int(np.argmax(ratio))
+    switched[worst] = ratio[worst] >= 1.0
+    return MonitorStep(switched, threshold)
 
 
 def advance_monitor(step: MonitorStep, abs_s: np.ndarray, decaying: np.ndarray, switches: np.ndarray,
@@ -52,7 +56,7 @@ def advance_monitor(step: MonitorStep, abs_s: np.ndarray, decaying: np.ndarray, 
     On a switch at ``t_k`` the decaying term restarts from ``|s(t_k)|``; it then decays as
     ``exp(-decay (t - t_k))``.
     """
-    restarted = np.where(step.switched, abs_s, decaying)
+    restarted = np.where(step.switched, abs_s, np.maximum(decaying, abs_s) if step.switched.any() else decaying)
     return restarted * np.exp(-decay * dt), switches + step.switched
 
 

@@ -103,15 +103,18 @@ def design(robot: RobotModel, dt: float, tolerance: float = 0.01) -> dict[str, A
     ``(s, xi)`` loop at ``-omega``), ``lam = omega / 2``; ``switching_gain = omega / 5`` [rad/s^2] with a
     boundary layer ``4 switching_gain dt`` (at least 0.02 rad/s) so the switching term cannot limit-cycle at the
     sample rate; ``integral_limit`` = the largest acceleration the effort limits can give each joint over the
-    workspace, ``max_q (|M0^-1(q)| tau_max)_i``. ``tolerance`` [rad] is the tracking error the
-    unknown-direction logic may treat as normal (the monitoring offset is ``lam tolerance``).
+    workspace, ``max_q (|M0^-1(q)| tau_max)_i``.
+
+    ``offset`` (the monitoring function's ``c_0``) is ``lam tolerance`` [rad/s]: ``tolerance`` [rad] is the
+    tracking error treated as normal.
     """
     dt = check_number("dt", dt, positive=True)
     omega = min(BANDWIDTH_PER_RATE / dt, MAX_BANDWIDTH)
     switching = omega / 5.0
+    reachable = _reachable_acceleration(robot)
     return {"lam": omega / 2.0, "k_s": 2.0 * omega, "k_i": omega * omega, "switching_gain": switching,
-            "boundary_layer": max(4.0 * switching * dt, 0.02), "integral_limit": _reachable_acceleration(robot),
-            "rate": omega, "offset": 0.5 * omega * tolerance}
+            "boundary_layer": max(4.0 * switching * dt, 0.02), "integral_limit": reachable,
+            "rate": omega, "offset": np.full(robot.nv, 0.5 * omega * tolerance)}
 
 
 def _reachable_acceleration(robot: RobotModel) -> np.ndarray:
@@ -119,9 +122,9 @@ def _reachable_acceleration(robot: RobotModel) -> np.ndarray:
     rng = np.random.default_rng(0)
     effort = np.where(np.isfinite(robot.effort_limit), robot.effort_limit, 0.0)
     model, data = robot.pin_model, robot.pin_model.createData()
-    worst = np.zeros(robot.nv)
+    reachable = np.zeros(robot.nv)
     for _ in range(WORKSPACE_SAMPLES):
-        inverse = pin.computeMinverse(model, data, robot.random_configuration(rng))
+        inverse = np.abs(pin.computeMinverse(model, data, robot.random_configuration(rng)))
         inverse = np.triu(inverse) + np.triu(inverse, 1).T
-        worst = np.maximum(worst, np.abs(inverse) @ effort)
-    return np.where(worst > 0.0, worst, 1.0)
+        reachable = np.maximum(reachable, inverse @ effort)
+    return np.where(reachable > 0.0, reachable, 1.0)

@@ -31,6 +31,7 @@ TORQUE_SHARE = 0.4
 VISCOUS_SHARE, COULOMB_SHARE = 0.05, 0.10
 """Friction at the reference's peak velocity, as shares of each joint's largest nominal torque."""
 MASS_SCALE = 1.2
+POSTURE_ATTEMPTS = 50
 FAULT_TIME, FAULT_JOINT, FAULT_EFFECTIVENESS = 5.0, 1, 0.7
 """A 30 % loss of effectiveness on joint 2 (index 1) from 5 s."""
 ROBOTS: dict[str, dict[str, Any]] = {
@@ -66,15 +67,23 @@ class MatrixArm:
         robot = load_robot(name, **ROBOTS[name])
         lower, upper = robot.position_limits
         finite = np.isfinite(lower) & np.isfinite(upper) & (upper - lower < 2.0 * math.pi)
-        posture = np.where(finite, 0.5 * (lower + upper), 0.0)
+        middle = np.where(finite, 0.5 * (lower + upper), 0.0)
         span = np.where(np.isfinite(upper - lower), upper - lower, np.inf)
         amplitude = np.minimum(AMPLITUDE, span / 6.0)
         omega = 2.0 * math.pi * FREQUENCY
-        reference = Sinusoid(amplitude, omega, offset=posture)
-        peak = _peak_torque(robot, reference)
-        share = peak / robot.effort_limit
-        if np.any(share > TORQUE_SHARE):
-            raise ValueError(f"{name}: the posture's nominal torques reach {share.max():.2f} of the effort limits")
+        rng = np.random.default_rng(0)
+        share = np.inf
+        for attempt in range(POSTURE_ATTEMPTS):  # the middle of the ranges, then seeded postures near it
+            spread = np.where(finite, 0.25 * (upper - lower), 1.0) * (attempt > 0)
+            posture = middle + spread * rng.uniform(-1.0, 1.0, robot.nv)
+            reference = Sinusoid(amplitude, omega, offset=posture)
+            peak = _peak_torque(robot, reference)
+            share = float((peak / robot.effort_limit).max())
+            if share <= TORQUE_SHARE:
+                break
+        else:
+            raise ValueError(f"{name}: no posture keeps the nominal torques within {TORQUE_SHARE} of the effort "
+                             f"limits (best {share:.2f})")
         return cls(robot, reference, VISCOUS_SHARE * peak / (amplitude * omega), COULOMB_SHARE * peak)
 
     def plant(self, signs: Sequence[float], friction_scale: float = 1.0) -> Plant:
