@@ -9,13 +9,13 @@ argument and our choices [C]: docs/unknown_direction.md.
 from __future__ import annotations
 
 import math
-from typing import NamedTuple
+from typing import Any, NamedTuple
 
 import numpy as np
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
 from pinsmc.controllers.registry import register
-from pinsmc.controllers.unknown_direction import DesignedDirectionLaw, check_signs
+from pinsmc.controllers.unknown_direction import LAW_PARAMETERS, DesignedDirectionLaw, check_signs
 from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model import RobotModel
 
@@ -53,8 +53,8 @@ def advance_monitor(step: MonitorStep, abs_s: np.ndarray, decaying: np.ndarray, 
                     decay: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
     """The decaying term and the switch count one sample of ``dt`` [s] later.
 
-    On a switch at ``t_k`` the decaying term restarts from ``|s(t_k)|``; it then decays as
-    ``exp(-decay (t - t_k))``.
+    On a switch at ``t_k`` the switching joint's decaying term restarts from ``|s(t_k)|``, and every other
+    joint's from ``max(its value, |s_j(t_k)|)`` [C]; each then decays as ``exp(-decay (t - t_k))``.
     """
     restarted = np.where(step.switched, abs_s, np.maximum(decaying, abs_s) if step.switched.any() else decaying)
     return restarted * np.exp(-decay * dt), switches + step.switched
@@ -70,55 +70,71 @@ class MonitoringSMC(DesignedDirectionLaw):
         phi_k(t) = |s_i(t_k)| exp(-decay (t - t_k)) + c_k,   c_k = offset growth^k        on [t_k, t_k+1)
         t_k+1 = the first sample with |s_i| >= phi_k(t):  d_i -> -d_i, k -> k + 1, xi_i -> 0
 
-    The switch is decided at the sample where ``|s_i|`` reaches the function and acts at that sample
-    (no extra delay). With a right ``d_i`` and ``decay`` below the closed loop's rate, ``|s_i|`` stays
-    below ``phi_k``; with a wrong one the loop is unstable on that joint and ``|s_i|`` meets the function
-    in finite time; since ``c_k`` grows without bound the number of switches is finite
-    (docs/unknown_direction.md). A discrete-time law (``continuous = False``).
+    At most one joint switches per sample (the one furthest past its function), and a switch restarts the
+    other joints' decaying terms at ``max(value, |s_j|)``: the kick a switch gives the coupled joints is not
+    taken for evidence [C]. The switch acts at the sample that decides it. With a right
+    ``d_i`` and ``decay`` below the closed loop's rate, ``|s_i|`` stays below ``phi_k``; with a wrong one
+    that joint's loop is unstable and ``|s_i|`` meets the function in finite time; since ``c_k`` grows
+    without bound the number of switches is finite (docs/unknown_direction.md). Only a designed form (the
+    papers have no such law); a discrete-time law (``continuous = False``).
+
+    Measured (tests/test_unknown_direction.py, the robot matrix of docs/design.md plus a wiring, 1 kHz, 10 s):
+    the 3-link arm's 8 wirings at friction x1, x1.5, x2 and 12 seeded random wirings each of the UR5 and the
+    Panda: every case completes, max |e| over 6-10 s <= 0.02 rad, ``direction`` = B from 0.1 s on.
 
     Logged: ``s`` [rad/s], ``direction`` (+1/-1), ``threshold`` (the monitoring function) [rad/s] and
     ``switches`` (the count ``k``).
 
     Args:
         robot: the nominal model.
-        dt: the control period [s] the default gains are designed for.
-        lam, k_s, k_i, switching_gain, boundary_layer, integral_limit: the designed law
+        form: ``"designed"`` (the only form).
+        lam, k, integral_gain, eta, boundary_layer, integral_limit: the designed law
             (:class:`~pinsmc.controllers.unknown_direction.DesignedDirectionLaw`).
-        decay: ``a`` of the monitoring function [1/s], positive, below the closed loop's rate (default: a
-            quarter of the designed rate ``omega``) [C].
-        offset: ``c_0`` [rad/s], positive (default: ``omega / 2`` times a 0.01 rad tolerance) [C].
+        decay: ``a`` of the monitoring function [1/s], positive, below the closed loop's rate.
+        offset: ``c_0`` [rad/s], positive.
         growth: ``c_k+1 / c_k``, greater than 1.
-        direction0: the initial estimate of ``sign(B_ii)``, +1 or -1 per joint.
+        direction0: the initial estimate of ``sign(B_ii)``, +1 or -1 per joint (default +1).
+
+    Gains left out come from :func:`pinsmc.tuning.design` for the control period.
     """
 
     name = "monitoring_smc"
     continuous = False
+    DESIGNED = (*LAW_PARAMETERS, "decay", "offset", "growth", "direction0")
 
-    def __init__(self, robot: RobotModel, *, dt: float = 1e-3, lam: object = None, k_s: object = None,
-                 k_i: object = None, switching_gain: object = None, boundary_layer: object = None,
-                 integral_limit: object = None, decay: object = None, offset: object = None, growth: float = 2.0,
-                 direction0: object = 1.0) -> None:
-        super().__init__(robot, dt=dt, lam=lam, k_s=k_s, k_i=k_i, switching_gain=switching_gain,
-                         boundary_layer=boundary_layer, integral_limit=integral_limit)
+    def __init__(self, robot: RobotModel, *, form: str = "designed", lam: object = None, k: object = None,
+                 integral_gain: object = None, eta: object = None, boundary_layer: object = None,
+                 integral_limit: object = None, decay: object = None, offset: object = None, growth: object = None,
+                 direction0: object = None) -> None:
+        Controller.__init__(self, robot)
+        if form != "designed":
+            raise InvalidParameterError(f"form: monitoring_smc has only form='designed', received {form!r}")
+        given = {"lam": lam, "k": k, "integral_gain": integral_gain, "eta": eta, "boundary_layer": boundary_layer,
+                 "integral_limit": integral_limit, "decay": decay, "offset": offset, "growth": growth,
+                 "direction0": direction0}
+        self.setup_form(form, {key: value for key, value in given.items() if value is not None})
+
+    def configure(self, params: dict[str, Any]) -> None:
+        self.configure_law(params)
         n = self.nv
-        rate = self._designed["rate"]
-        self.decay = check_vector("decay", rate / 4.0 if decay is None else decay, n, positive=True)
-        self.offset = check_vector("offset", self._designed["offset"] if offset is None else offset, n,
-                                   positive=True)
-        self.growth = check_number("growth", growth)
+        self.decay = check_vector("decay", params["decay"], n, positive=True)
+        self.offset = check_vector("offset", params["offset"], n, positive=True)
+        self.growth = check_number("growth", params["growth"])
         if not (self.growth > 1.0 and math.isfinite(self.growth)):
-            raise InvalidParameterError(f"growth: expected a factor greater than 1, received {growth!r}")
-        self.direction0 = check_signs("direction0", direction0, n)
+            raise InvalidParameterError(f"growth: expected a factor greater than 1, received {params['growth']!r}")
+        self.direction0 = check_signs("direction0", params.get("direction0", 1.0), n)
         self._parts = [slice(i * n, (i + 1) * n) for i in range(4)]
 
     def state_layout(self) -> dict[str, int]:
+        self.require_configured()
         n = self.nv
         return {"xi": n, "held_direction": n, "monitor": n, "switch_count": n}
 
     def initial_state(self) -> np.ndarray:
+        self.require_configured()
         z = np.zeros(4 * self.nv)
         z[self._parts[1]] = self.direction0
-        return z  # the decaying term starts at |s(0)| = 0 in effect: phi_0 = c_0
+        return z  # the decaying term starts at 0: phi_0 = c_0
 
     def _decide(self, x: ControlInput, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, MonitorStep, np.ndarray]:
         xi, direction, decaying, switches = (z[part] for part in self._parts)
@@ -129,11 +145,13 @@ class MonitoringSMC(DesignedDirectionLaw):
         return s, de, step, np.concatenate([xi, direction])
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        self.require_configured()
         s, de, step, now = self._decide(x, z)
         n = self.nv
         xi, direction = now[:n], now[n:]
         tau = direction * self.command(x, de, s, xi)
-        derivative = np.concatenate([self.integral_rate(s, xi), np.zeros(3 * n)])
+        rate = np.where((np.abs(xi) >= self._xi_max) & (s * xi > 0.0), 0.0, s)
+        derivative = np.concatenate([rate, np.zeros(3 * n)])
         signals = NO_SIGNALS
         if log:
             signals = {"s": s, "direction": direction, "threshold": step.threshold,

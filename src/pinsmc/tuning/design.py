@@ -13,6 +13,7 @@ import numpy as np
 
 from pinsmc.errors import InvalidParameterError, UnknownNameError, check_number, check_positive
 from pinsmc.model import RobotModel
+from pinsmc.tuning.unknown_direction import design_direction, design_monitoring
 from pinsmc.tuning.workspace import Workspace, workspace
 
 DEFAULT_UNCERTAINTY = 0.5
@@ -38,7 +39,7 @@ INTEGRAL_RATIO = 10.0
 TERMINAL_EXPONENTS = (5, 3)
 """``(p_num, q_den)`` of the terminal manifold (every public reproduction uses 5/3)."""
 
-DESIGNABLE = ("smc", "asmc", "ntsmc", "antsmc")
+DESIGNABLE = ("smc", "asmc", "ntsmc", "antsmc", "monitoring_smc", "direction_asmc")
 OPTIONS = ("samples", "seed")
 
 
@@ -195,7 +196,8 @@ def _antsmc(space: Workspace, period: float, eta: np.ndarray) -> tuple[dict[str,
     return params, reasons
 
 
-_LAWS = {"smc": _smc, "asmc": _asmc, "ntsmc": _ntsmc, "antsmc": _antsmc}
+_LAWS = {"smc": _smc, "asmc": _asmc, "ntsmc": _ntsmc, "antsmc": _antsmc,
+         "monitoring_smc": design_monitoring, "direction_asmc": design_direction}
 
 
 def layer_frequency(eta: float, boundary_layer: float) -> float:

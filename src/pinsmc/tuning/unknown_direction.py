@@ -1,0 +1,68 @@
+"""Gains of the unknown-direction laws (monitoring_smc, direction_asmc's designed form) [C].
+
+The mathematics: docs/unknown_direction.md ("Gains"). Every constant is one of our choices.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+
+from pinsmc.tuning.workspace import Workspace
+
+RATE_PERIOD = 0.05
+"""``omega dt``: the closed loop's rate ``omega`` [1/s] is 0.05 / dt (20 samples per time constant) [C]."""
+MAX_RATE = 50.0
+"""[1/s]: ``omega`` never exceeds this, whatever the period [C]."""
+TOLERANCE = 0.01
+"""[rad]: the tracking error the direction logic treats as normal (monitoring offset ``lam TOLERANCE``) [C]."""
+GROWTH = 2.0
+"""``c_k+1 / c_k`` of the monitoring function [C]."""
+FORGETTING_TIME = 0.5
+"""[s]: memory of direction_asmc's least-squares sums [C]."""
+HOLD_TIME = 0.05
+"""[s]: how long the evidence against a direction must hold before direction_asmc flips it [C]."""
+
+
+def _rounded(values: Any) -> list[float]:
+    return [float(f"{v:.4g}") for v in np.asarray(values, float)]
+
+
+def designed_law(space: Workspace, period: float) -> tuple[dict[str, Any], dict[str, str]]:
+    """The shared acceleration-space law's gains and their reasons."""
+    omega = min(RATE_PERIOD / period, MAX_RATE)
+    eta = omega / 5.0
+    reachable = space.inverse_abs_max @ np.where(np.isfinite(space.effort_limit), space.effort_limit, 0.0)
+    params = {"lam": float(f"{omega / 2:.4g}"), "k": float(f"{2 * omega:.4g}"),
+              "integral_gain": float(f"{omega * omega:.4g}"), "eta": float(f"{eta:.4g}"),
+              "boundary_layer": float(f"{max(4.0 * eta * period, 0.02):.4g}"),
+              "integral_limit": _rounded(np.where(reachable > 0.0, reachable, 1.0))}
+    reasons = {"lam": f"[1/s] = omega / 2, omega = min({RATE_PERIOD:g} / dt, {MAX_RATE:g}) the loop's rate",
+               "k": "[1/s] = 2 omega: with integral_gain, a double pole of the (s, xi) loop at -omega",
+               "integral_gain": "[1/s^2] = omega^2",
+               "eta": "[rad/s^2] = omega / 5: a small switching term; the integral takes the slow uncertainty",
+               "boundary_layer": "[rad/s] = max(4 eta dt, 0.02): the switching term cannot limit-cycle at the "
+                                 "sample rate",
+               "integral_limit": "[rad/s^2] = (max |M^-1| . effort)_i: never ask more than the actuators give"}
+    return params, reasons
+
+
+def design_monitoring(space: Workspace, period: float, eta: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
+    """monitoring_smc: the shared law plus ``decay``, ``offset`` and ``growth`` (``eta`` of the caller unused)."""
+    params, reasons = designed_law(space, period)
+    omega = min(RATE_PERIOD / period, MAX_RATE)
+    params.update(decay=float(f"{omega / 4:.4g}"), offset=float(f"{0.5 * omega * TOLERANCE:.4g}"), growth=GROWTH)
+    reasons.update(decay="[1/s] = omega / 4: below the loop's rate, so a right direction stays under phi_k",
+                   offset=f"[rad/s] = lam x {TOLERANCE:g} rad: |s| a tracking error of {TOLERANCE:g} rad gives",
+                   growth=f"c_k+1 = {GROWTH:g} c_k: the offsets grow without bound, so switches are finite")
+    return params, reasons
+
+
+def design_direction(space: Workspace, period: float, eta: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
+    """direction_asmc (designed form): the shared law plus the estimator's ``forgetting`` and ``hold``."""
+    params, reasons = designed_law(space, period)
+    params.update(forgetting=float(f"{float(np.exp(-period / FORGETTING_TIME)):.6g}"), hold=HOLD_TIME)
+    reasons.update(forgetting=f"per sample: exp(-dt / {FORGETTING_TIME:g} s), a {FORGETTING_TIME:g} s memory",
+                   hold=f"[s]: evidence against a direction must hold {HOLD_TIME:g} s before a flip")
+    return params, reasons
