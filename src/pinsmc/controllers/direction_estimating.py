@@ -1,107 +1,201 @@
-"""ASMC with an online estimate of each actuator's direction: our robust variant of paper 001's controller."""
+"""A sliding law applied through an online, model-based estimate of each actuator's direction (ours)."""
 
 from __future__ import annotations
+
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
 from pinsmc.controllers.registry import register
 from pinsmc.controllers.sliding_mode import AdaptiveSlidingModeBase
-from pinsmc.errors import InvalidParameterError, check_number, check_vector
+from pinsmc.controllers.unknown_direction import LAW_PARAMETERS, DesignedDirectionLaw, check_signs
+from pinsmc.errors import InvalidParameterError, check_number
 from pinsmc.model import RobotModel
+
+REGRESSORS = 3
+"""Per joint, in increments from one sample to the next: the command, the velocity and its sign
+(``dy = gain du + f_v dv + f_c d sign(v)``)."""
+RIDGE = 1e-9
+"""Regularisation of the normal equations (relative to their trace) [C]."""
+INFLATION = 10.0
+"""Evidence counts only while the estimate of ``gain`` is well determined: its variance inflation
+``R_uu (R^-1)_uu`` (1 when the command is uncorrelated with the friction regressors) is below this [C]."""
+ESTIMATOR = ("forgetting", "threshold", "hold", "direction0")
+
+
+def least_squares(normal: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per joint, the ``gain`` entry of the solution of ``normal theta = moment`` (ridge-regularised) and its
+    variance inflation ``R_uu (R^-1)_uu`` (``inf`` without data), shape ``(nv,)`` each."""
+    scale = np.trace(normal, axis1=1, axis2=2)[:, None, None] * RIDGE + 1e-12
+    inverse = np.linalg.inv(normal + scale * np.eye(REGRESSORS))
+    theta = (inverse @ moment[..., None])[..., 0]
+    inflation = np.where(normal[:, 0, 0] > 0.0, normal[:, 0, 0] * inverse[:, 0, 0], np.inf)
+    return theta[:, 0], inflation
+
+
+def flip_evidence(gain_hat: np.ndarray, direction: np.ndarray, held: np.ndarray, threshold: float,
+                  hold: float, dt: float, determined: np.ndarray | bool = True) -> tuple[np.ndarray, np.ndarray]:
+    """The direction and the evidence time [s] one sample of ``dt`` later (windowed, with hysteresis) [C].
+
+    The evidence against ``direction_i`` accumulates while ``gain_hat_i direction_i < -threshold``, is kept
+    while ``-threshold <= gain_hat_i direction_i <= threshold`` and is cleared once the estimate agrees by
+    more than ``threshold``; ``direction_i`` flips when the evidence has held ``hold`` seconds. Samples where
+    the estimate is not ``determined`` neither add nor clear evidence.
+    """
+    agreement = gain_hat * direction
+    grown = np.where(agreement < -threshold, held + dt, np.where(agreement > threshold, 0.0, held))
+    held = np.where(determined, grown, held)
+    flip = held >= hold - 0.5 * dt
+    return np.where(flip, -direction, direction), np.where(flip, 0.0, held)
 
 
 @register
-class DirectionEstimatingASMC(AdaptiveSlidingModeBase):
-    """Paper 001's ASMC with the Nussbaum gain replaced by an estimated direction (a discrete-time law).
+class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
+    """A sliding law times an estimated direction per joint; the estimate is model-based (a discrete-time law).
 
-    A deviation from the paper (EQUATIONS.md, "Numerical findings": the variant recorded as working),
-    not a Nussbaum design. It solves the paper's problem, an unknown sign of ``b_i`` in
-    ``M q'' + C q' + G + F(q') + d = B u``, from the model identity ``M q'' + C q' + G ~ B u`` (friction
-    and ``d`` act as noise). At each sample ``k`` (period ``T``), with the command ``u_{k-1}`` held over
-    the previous period::
+    Not a Nussbaum design and not the paper's: it solves paper 001's problem (an unknown sign of ``b_i`` in
+    ``M q'' + C q' + G + F(q') + d = B u``) from the model identity. At each sample ``k`` (period ``T``),
+    with the command ``u_{k-1}`` held over the previous period::
 
-        a_k = (q'_k - q'_{k-1}) / T                                  (finite-difference acceleration)
-        y_k = M(q_k) a_k + C(q_k, q'_k) q'_k + G(q_k)                (one RNEA on the nominal model)
-        S_yu,i <- rho S_yu,i + y_i u_{k-1,i},   S_uu,i <- rho S_uu,i + u_{k-1,i}^2
-        b_hat_i <- sign(S_yu,i)   once |S_yu,i| > threshold S_uu,i   (else unchanged; b_hat(0) = b_hat0)
-        u_k = diag(b_hat) u0_k
+        y_k = rnea(q_k, q'_k, (q'_k - q'_{k-1}) / T)        (M a + C q' + G on the nominal model)
+        v_k = (q'_k + q'_{k-1}) / 2,   d(.)_k = (.)_k - (.)_{k-1}      (increments: a constant part cancels)
+        phi_k,i = (du_{k-1,i}, dv_k,i, d sign(v_k,i))
+        R_i <- forgetting R_i + phi phi^T,   r_i <- forgetting r_i + phi dy_k,i   (least squares, per joint)
+        gain_hat_i = first entry of R_i^-1 r_i              (the estimate of b_i: friction and bias regressed out)
+        direction_i flips once gain_hat_i direction_i < -threshold has held for ``hold`` seconds (the
+        evidence is kept in the dead zone |gain_hat_i| <= threshold and cleared beyond it: hysteresis; it
+        is counted only while gain_hat_i is well determined, variance inflation below INFLATION)
+        u_k = diag(direction) u0_k
 
-    ``S_yu / S_uu`` is the forgetting-factor least-squares estimate of ``b_i`` (it does not depend on
-    ``b_hat``: the sums see the command actually sent). ``u0`` and the gain ``eta_hat`` are the ASMC's
-    (eqs. 6, 10, 12, 13 with ``B = I``; Table 2 gains), so once ``b_hat = sign(b)`` the closed loop is the
-    ASMC and the Lyapunov argument of eqs. 14-21 applies as it stands. The sums, ``b_hat``, the previous
-    velocity and the previous command live in the state vector; the law is discrete only
-    (``continuous = False``: use ``mode="sampled"``).
+    The regression sees the command actually sent, so it does not depend on ``direction``. In increments
+    the gravity mismatch and any slowly varying disturbance cancel, and friction (viscous and Coulomb, which
+    jumps at a velocity reversal) are regressors, so none of them biases ``gain_hat``; a loss of
+    effectiveness or saturation lowers ``|gain_hat|`` but not its sign; a uniform mass error scales it. The
+    sliding law's own switching excites the estimate.
 
-    The paper's parameters: ``lam``, ``k``, ``eps1``, ``kappa1``, ``kappa2``. Ours: ``forgetting`` (rho, per
-    sample: 0.99 is a 0.1 s memory at 1 kHz), ``threshold`` (0.1), ``b_hat0`` (+1, like ``N(0) = 1``), and the
-    ASMC options ``eta_hat0``, ``band_rule``, ``mu``, ``band_period``, ``band_factor``, ``smoothing`` (see
-    :class:`~pinsmc.controllers.sliding_mode.AdaptiveSlidingModeBase`). Give ``band_period = T`` for runs
-    beyond about 10 s: with the paper's fixed band the ASMC gain inherited here runs away at 1 kHz (on the
-    3-link arm, all actuators reversed, the run diverges at 34.5 s; with the band it tracks for 40 s).
+    ``u0``: ``form="paper"`` uses paper 001's ASMC with ``B = I`` (eqs. 6, 10, 12, 13; Table 2's gains; the
+    parameters of :class:`~pinsmc.controllers.sliding_mode.AdaptiveSlidingModeBase`), so once the direction
+    is right the closed loop is the ASMC and the Lyapunov argument of eqs. 14-21 applies; ``form="designed"``
+    (default) uses the designed acceleration-space law of :mod:`pinsmc.controllers.unknown_direction`, gains
+    from :func:`pinsmc.tuning.design`.
 
-    Measured (tests/test_paper001.py, 1 kHz, 10 s, ``band_period = T``): on the 3-link arm every wiring
-    case is identified at the second sample (2 ms) and never changes after, no healthy joint ever flips,
-    second-half RMS error <= 2.2e-3 rad, also with the disturbance; on the UR5 with joints 1 and 3 reversed,
-    RMS <= 0.6e-3 rad, the weakly excited pan joint hesitating (17 flips) until 0.92 s.
+    Logged: ``s`` [rad/s], ``direction`` (+1/-1) and ``gain_hat``.
 
     Args:
-        forgetting: rho, in (0, 1).
-        threshold: positive; the dead zone of the sign decision on ``|S_yu / S_uu|``.
-        b_hat0: the initial direction guess per joint, +1 or -1.
+        form: ``"designed"`` or ``"paper"``.
+        forgetting: per sample, in (0, 1) (paper form default 0.998: a 0.5 s memory at 1 kHz) [C].
+        threshold: positive, the dead zone on ``gain_hat`` (default 0.1) [C].
+        hold: [s], positive, how long the evidence must hold (default 0.02 s) [C].
+        direction0: the initial guess per joint, +1 or -1 (default +1, like ``N(0) = 1``).
+        the rest: the law of the chosen form.
     """
 
     name = "direction_asmc"
     continuous = False
+    PAPER_DEFAULTS = {"lam": 10.0, "k": 3.0, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4, "eta_hat0": 0.0,
+                      "band_rule": "decrease", "mu": 0.0, "band_period": 0.0, "band_factor": 1.0,
+                      "boundary_layer": 0.0, "forgetting": 0.998, "threshold": 0.1, "hold": 0.02,
+                      "direction0": 1.0}
+    DESIGNED = (*LAW_PARAMETERS, *ESTIMATOR)
 
-    def __init__(self, robot: RobotModel, *, lam: object = 10.0, k: object = 3.0, eps1: float = 1e-3,
-                 kappa1: object = 1e-2, kappa2: object = 5e-4, eta_hat0: object = 0.0,
-                 band_rule: str = "decrease", mu: float = 0.0, band_period: float = 0.0,
-                 band_factor: float = 1.0, smoothing: float = 0.0, forgetting: float = 0.99, threshold: float = 0.1,
-                 b_hat0: object = 1.0) -> None:
-        super().__init__(robot, lam=lam, k=k, eps1=eps1, kappa1=kappa1, kappa2=kappa2, eta_hat0=eta_hat0,
-                         band_rule=band_rule, mu=mu, band_period=band_period, band_factor=band_factor,
-                         smoothing=smoothing)
-        self.forgetting = check_number("forgetting", forgetting)
+    def __init__(self, robot: RobotModel, *, form: str = "designed", lam: object = None, k: object = None,
+                 eps1: object = None, kappa1: object = None, kappa2: object = None, eta_hat0: object = None,
+                 band_rule: object = None, mu: object = None, band_period: object = None,
+                 band_factor: object = None, boundary_layer: object = None, integral_gain: object = None,
+                 eta: object = None, integral_limit: object = None, forgetting: object = None,
+                 threshold: object = None, hold: object = None, direction0: object = None) -> None:
+        Controller.__init__(self, robot)
+        given = {"lam": lam, "k": k, "eps1": eps1, "kappa1": kappa1, "kappa2": kappa2, "eta_hat0": eta_hat0,
+                 "band_rule": band_rule, "mu": mu, "band_period": band_period, "band_factor": band_factor,
+                 "boundary_layer": boundary_layer, "integral_gain": integral_gain, "eta": eta,
+                 "integral_limit": integral_limit, "forgetting": forgetting, "threshold": threshold,
+                 "hold": hold, "direction0": direction0}
+        self.setup_form(form, {key: value for key, value in given.items() if value is not None})
+
+    def configure(self, params: dict[str, Any]) -> None:
+        if self.form == "paper":
+            AdaptiveSlidingModeBase.__init__(
+                self, self.robot, lam=params["lam"], k=params["k"], eps1=params["eps1"], kappa1=params["kappa1"],
+                kappa2=params["kappa2"], eta_hat0=params["eta_hat0"], band_rule=params["band_rule"],
+                mu=params["mu"], band_period=params["band_period"], band_factor=params["band_factor"],
+                smoothing=params["boundary_layer"])
+        else:
+            self.configure_law(params)
+        self.forgetting = check_number("forgetting", params["forgetting"])
         if not 0.0 < self.forgetting < 1.0:
-            raise InvalidParameterError(f"forgetting: expected a factor in (0, 1), received {forgetting!r}")
-        self.threshold = check_number("threshold", threshold, positive=True)
-        self.b_hat0 = check_vector("b_hat0", b_hat0, self.nv)
-        if not np.all(np.abs(self.b_hat0) == 1.0):
-            raise InvalidParameterError(f"b_hat0: expected +1 or -1 per joint, received {self.b_hat0.tolist()}")
+            raise InvalidParameterError(f"forgetting: expected a factor in (0, 1), received {params['forgetting']!r}")
+        self.threshold = check_number("threshold", params.get("threshold", 0.1), positive=True)
+        self.hold = check_number("hold", params["hold"], positive=True)
+        self.direction0 = check_signs("direction0", params.get("direction0", 1.0), self.nv)
         n = self.nv
-        self._slices = [slice(i * n, (i + 1) * n) for i in range(6)]
+        sizes = [n, n, n, n * REGRESSORS * REGRESSORS, n * REGRESSORS, n, n, n, n, n]
+        bounds = np.cumsum([0, *sizes])
+        self._parts = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
 
     def state_layout(self) -> dict[str, int]:
+        self.require_configured()
         n = self.nv
-        return {"eta_hat": n, "b_hat": n, "s_yu": n, "s_uu": n, "v_prev": n, "u_prev": n}
+        first = "eta_hat" if self.form == "paper" else "xi"
+        return {first: n, "held_direction": n, "evidence": n, "normal": n * REGRESSORS * REGRESSORS,
+                "moment": n * REGRESSORS, "v_prev": n, "u_prev": n, "u_prev2": n, "y_prev": n, "mean_v_prev": n}
 
     def initial_state(self) -> np.ndarray:
-        z = np.zeros(6 * self.nv)
-        z[self._slices[0]] = self.eta_hat0
-        z[self._slices[1]] = self.b_hat0
-        return z  # u_prev = 0: the first sample, with no previous velocity, adds nothing to the sums
+        self.require_configured()
+        z = np.zeros(self._parts[-1].stop)
+        if self.form == "paper":
+            z[self._parts[0]] = self.eta_hat0
+        z[self._parts[1]] = self.direction0
+        return z  # the first two samples, without previous values, add nothing to the sums
+
+    def gain_estimate(self, z: np.ndarray) -> np.ndarray:
+        """``gain_hat``: the least-squares estimate of each ``b_i`` from the state."""
+        n = self.nv
+        return least_squares(z[self._parts[3]].reshape(n, REGRESSORS, REGRESSORS),
+                             z[self._parts[4]].reshape(n, REGRESSORS))[0]
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        eta_hat, b_hat = z[self._slices[0]], z[self._slices[1]]
+        self.require_configured()
+        first, direction = z[self._parts[0]], z[self._parts[1]]
         _, de, s = self.surface(x)
-        u0 = self.model_torque(x, de, s) - eta_hat * self.switch(s)
+        if self.form == "paper":
+            u0 = self.model_torque(x, de, s) - first * self.switch(s)
+            rate = self.gain_rate(x.q, s, first)
+        else:
+            u0 = self.command(x, de, s, first)
+            rate = np.where((np.abs(first) >= self._xi_max) & (s * first > 0.0), 0.0, s)
         signals = NO_SIGNALS
         if log:
-            s_yu, s_uu = z[self._slices[2]], z[self._slices[3]]
-            with np.errstate(divide="ignore", invalid="ignore"):
-                ratio = np.where(s_uu > 0.0, s_yu / s_uu, 0.0)
-            signals = {"s": s, "N": b_hat, "b_ratio": ratio}
-        return ControlOutput(b_hat * u0, self.gain_rate(x.q, s, eta_hat), signals)
+            signals = {"s": s, "direction": direction, "gain_hat": self.gain_estimate(z)}
+        return ControlOutput(direction * u0, rate, signals)
 
     def update(self, x: ControlInput, z: np.ndarray, output: ControlOutput, dt: float) -> np.ndarray:
-        eta, b, syu, suu, v_prev, u_prev = (z[part] for part in self._slices)
+        n = self.nv
+        first, direction, held, normal, moment, v_prev, u_prev, u_prev2, y_prev, mean_v_prev = (
+            z[part] for part in self._parts)
+        normal, moment = normal.reshape(n, REGRESSORS, REGRESSORS), moment.reshape(n, REGRESSORS)
         y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
-        rho = self.forgetting
-        syu = rho * syu + y * u_prev
-        suu = rho * suu + u_prev * u_prev
-        b = np.where(np.abs(syu) > self.threshold * suu, np.sign(syu), b)
-        eta_new = self.floor_gain(eta, eta + dt * output.state_derivative)
-        return np.concatenate([eta_new, b, syu, suu, x.v, output.tau])
+        mean_v = 0.5 * (x.v + v_prev)
+        first = first + dt * output.state_derivative
+        if np.any(u_prev2 != 0.0):  # two previous commands: the increments exist
+            phi = np.stack([u_prev - u_prev2, mean_v - mean_v_prev, np.sign(mean_v) - np.sign(mean_v_prev)], axis=1)
+            rho = self.forgetting
+            normal = rho * normal + phi[:, :, None] * phi[:, None, :]
+            moment = rho * moment + phi * (y - y_prev)[:, None]
+            gain_hat, inflation = least_squares(normal, moment)
+            flipped, held = flip_evidence(gain_hat, direction, held, self.threshold, self.hold, dt,
+                                          inflation < INFLATION)
+            if self.form == "designed":
+                first = np.where(flipped != direction, 0.0, first)  # the integral restarts with the direction
+            direction = flipped
+        return np.concatenate([first, direction, held, normal.ravel(), moment.ravel(), x.v, output.tau, u_prev, y,
+                               mean_v])
+
+    def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
+        part = self._parts[0]
+        if self.form == "paper":
+            z_next[part] = self.floor_gain(z[part], z_next[part])
+        else:
+            z_next[part] = self.clamp_integral(z_next[part])
+        return z_next

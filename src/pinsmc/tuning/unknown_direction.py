@@ -21,7 +21,7 @@ GROWTH = 2.0
 """``c_k+1 / c_k`` of the monitoring function [C]."""
 FORGETTING_TIME = 0.5
 """[s]: memory of direction_asmc's least-squares sums [C]."""
-HOLD_TIME = 0.05
+HOLD_TIME = 0.02
 """[s]: how long the evidence against a direction must hold before direction_asmc flips it [C]."""
 
 
