@@ -19,7 +19,7 @@ REGRESSORS = 3
 (``dy = gain du + f_v dv + f_c d sign(v)``)."""
 RIDGE = 1e-9
 """Regularisation of the normal equations (relative to their trace) [C]."""
-INFLATION = 10.0
+INFLATION = 100.0
 """Evidence counts only while the estimate of ``gain`` is well determined: its variance inflation
 ``R_uu (R^-1)_uu`` (1 when the command is uncorrelated with the friction regressors) is below this [C]."""
 ESTIMATOR = ("forgetting", "threshold", "hold", "direction0")
@@ -61,7 +61,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
 
         y_k = rnea(q_k, q'_k, (q'_k - q'_{k-1}) / T)        (M a + C q' + G on the nominal model)
         v_k = (q'_k + q'_{k-1}) / 2,   d(.)_k = (.)_k - (.)_{k-1}      (increments: a constant part cancels)
-        phi_k,i = (du_{k-1,i}, dv_k,i, d sign(v_k,i))
+        phi_k,i = (du_{k-1,i}, dv_k,i, d sign(v_k,i))     (u clipped to the URDF effort limits)
         R_i <- forgetting R_i + phi phi^T,   r_i <- forgetting r_i + phi dy_k,i   (least squares, per joint)
         gain_hat_i = first entry of R_i^-1 r_i              (the estimate of b_i: friction and bias regressed out)
         direction_i flips once gain_hat_i direction_i < -threshold has held for ``hold`` seconds (the
@@ -130,6 +130,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         self.hold = check_number("hold", params["hold"], positive=True)
         self.direction0 = check_signs("direction0", params.get("direction0", 1.0), self.nv)
         n = self.nv
+        self._effort = np.where(np.isfinite(self.robot.effort_limit), self.robot.effort_limit, np.inf)
         sizes = [n, n, n, n * REGRESSORS * REGRESSORS, n * REGRESSORS, n, n, n, n, n]
         bounds = np.cumsum([0, *sizes])
         self._parts = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
@@ -176,6 +177,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
             z[part] for part in self._parts)
         normal, moment = normal.reshape(n, REGRESSORS, REGRESSORS), moment.reshape(n, REGRESSORS)
         y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
+        u_prev, u_prev2 = np.clip(u_prev, -self._effort, self._effort), np.clip(u_prev2, -self._effort, self._effort)
         mean_v = 0.5 * (x.v + v_prev)
         first = first + dt * output.state_derivative
         if np.any(u_prev2 != 0.0):  # two previous commands: the increments exist

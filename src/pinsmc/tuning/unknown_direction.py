@@ -21,8 +21,9 @@ GROWTH = 2.0
 """``c_k+1 / c_k`` of the monitoring function [C]."""
 FORGETTING_TIME = 0.5
 """[s]: memory of direction_asmc's least-squares sums [C]."""
-HOLD_TIME = 0.02
-"""[s]: how long the evidence against a direction must hold before direction_asmc flips it [C]."""
+HOLD_RATE = 0.5
+"""direction_asmc's ``hold`` is ``0.5 / omega`` [s]: half the loop's time constant, so that a wrong
+direction, unstable at about ``omega``, cannot grow much before the flip [C]."""
 
 
 def _rounded(values: Any) -> list[float]:
@@ -62,7 +63,9 @@ def design_monitoring(space: Workspace, period: float, eta: np.ndarray) -> tuple
 def design_direction(space: Workspace, period: float, eta: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
     """direction_asmc (designed form): the shared law plus the estimator's ``forgetting`` and ``hold``."""
     params, reasons = designed_law(space, period)
-    params.update(forgetting=float(f"{float(np.exp(-period / FORGETTING_TIME)):.6g}"), hold=HOLD_TIME)
+    omega = min(RATE_PERIOD / period, MAX_RATE)
+    params.update(forgetting=float(f"{float(np.exp(-period / FORGETTING_TIME)):.6g}"),
+                  hold=float(f"{HOLD_RATE / omega:.4g}"))
     reasons.update(forgetting=f"per sample: exp(-dt / {FORGETTING_TIME:g} s), a {FORGETTING_TIME:g} s memory",
-                   hold=f"[s]: evidence against a direction must hold {HOLD_TIME:g} s before a flip")
+                   hold=f"[s] = {HOLD_RATE:g} / omega: evidence against a direction must hold this long")
     return params, reasons
