@@ -21,6 +21,9 @@ GROWTH = 2.0
 """``c_k+1 / c_k`` of the monitoring function [C]."""
 FORGETTING_TIME = 0.5
 """[s]: memory of direction_asmc's least-squares sums [C]."""
+THRESHOLD = 0.3
+"""direction_asmc's dead zone on ``gain_hat`` (the estimate of ``b_i``, about 1 when right): a flip needs it
+past -0.3, far from the wobble of a healthy estimate at a fault (measured down to -0.11) [C]."""
 HOLD_RATE = 0.5
 """direction_asmc's ``hold`` is ``0.5 / omega`` [s]: half the loop's time constant, so that a wrong
 direction, unstable at about ``omega``, cannot grow much before the flip [C]."""
@@ -65,7 +68,8 @@ def design_direction(space: Workspace, period: float, eta: np.ndarray) -> tuple[
     params, reasons = designed_law(space, period)
     omega = min(RATE_PERIOD / period, MAX_RATE)
     params.update(forgetting=float(f"{float(np.exp(-period / FORGETTING_TIME)):.6g}"),
-                  hold=float(f"{HOLD_RATE / omega:.4g}"))
+                  hold=float(f"{HOLD_RATE / omega:.4g}"), threshold=THRESHOLD)
     reasons.update(forgetting=f"per sample: exp(-dt / {FORGETTING_TIME:g} s), a {FORGETTING_TIME:g} s memory",
-                   hold=f"[s] = {HOLD_RATE:g} / omega: evidence against a direction must hold this long")
+                   hold=f"[s] = {HOLD_RATE:g} / omega: evidence against a direction must hold this long",
+                   threshold=f"dead zone on gain_hat: a flip needs gain_hat past -{THRESHOLD:g} (about +1 when right)")
     return params, reasons

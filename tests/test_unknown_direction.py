@@ -1,0 +1,157 @@
+"""Unknown control direction: the monitoring-function switching, the windowed direction estimate, their gains,
+and the wiring matrix (the robot matrix of docs/design.md plus a wiring B = diag(+-1))."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from robot_matrix import load_matrix_robot, plant, reference
+
+import pinsmc
+from pinsmc.controllers import make
+from pinsmc.controllers.direction_estimating import flip_evidence, least_squares
+from pinsmc.controllers.monitoring import advance_monitor, monitor, monitoring_threshold
+from pinsmc.errors import InvalidParameterError
+from pinsmc.papers.wiring_matrix import all_wirings, outcome, random_wirings
+from pinsmc.plant import Friction, Plant, Wiring
+from pinsmc.tuning import design
+
+UNKNOWN_DIRECTION = ("monitoring_smc", "direction_asmc")
+
+
+# ------------------------------------------------------------------------------ the monitoring function
+def test_monitoring_threshold_is_the_decaying_term_plus_a_growing_offset() -> None:
+    offset = np.array([0.1, 0.2])
+    np.testing.assert_allclose(monitoring_threshold(np.array([0.5, 0.0]), np.array([0.0, 3.0]), offset, 2.0),
+                               [0.6, 1.6])  # c_0 = 0.1; c_3 = 0.2 * 2^3
+
+
+def test_one_joint_switches_per_sample_the_one_furthest_past_its_function() -> None:
+    step = monitor(np.array([0.3, 0.5, 0.05]), np.zeros(3), np.zeros(3), np.full(3, 0.1), 2.0)
+    np.testing.assert_array_equal(step.switched, [False, True, False])  # ratios 3, 5, 0.5
+    assert not monitor(np.array([0.09, 0.0, 0.0]), np.zeros(3), np.zeros(3), np.full(3, 0.1), 2.0).switched.any()
+
+
+def test_a_switch_restarts_the_functions_and_counts() -> None:
+    abs_s, decaying, count = np.array([0.3, 0.5, 0.05]), np.array([0.0, 0.0, 0.2]), np.zeros(3)
+    step = monitor(abs_s, decaying, count, np.full(3, 0.1), 2.0)
+    new, new_count = advance_monitor(step, abs_s, decaying, count, np.full(3, 10.0), 0.01)
+    decay = math.exp(-0.1)
+    # the switching joint restarts at |s|; the others at max(value, |s_j|); all decay by exp(-a dt)
+    np.testing.assert_allclose(new, np.array([0.3, 0.5, 0.2]) * decay)
+    np.testing.assert_array_equal(new_count, [0, 1, 0])
+    quiet = monitor(np.full(3, 0.01), decaying, count, np.full(3, 0.1), 2.0)
+    np.testing.assert_allclose(advance_monitor(quiet, np.full(3, 0.01), decaying, count, np.full(3, 10.0),
+                                               0.01)[0], decaying * decay)  # no switch: only the decay
+
+
+def test_switches_are_finite_on_a_scalar_loop_with_unknown_sign() -> None:
+    """s' = b (-d k s) + delta, b = +-1: the monitoring rule finds sign(b) and stops switching; |s| <= phi."""
+    dt, k, decay, offset = 1e-3, 20.0, 5.0, 0.05
+    for b in (1.0, -1.0):
+        s, d, m, count = 0.01, 1.0, 0.0, 0.0
+        last_switch, bounded = -1.0, True
+        for i in range(5000):
+            t = i * dt
+            step = monitor(np.array([abs(s)]), np.array([m]), np.array([count]), np.array([offset]), 2.0)
+            if step.switched[0]:
+                d, last_switch = -d, t
+            elif t > last_switch + 0.5:
+                bounded &= abs(s) <= step.threshold[0]
+            mm, cc = advance_monitor(step, np.array([abs(s)]), np.array([m]), np.array([count]),
+                                     np.array([decay]), dt)
+            m, count = float(mm[0]), float(cc[0])
+            s += dt * (b * (-d * k * s) + 0.2 * math.sin(3.0 * t))
+        assert d == b and count <= 3 and last_switch < 0.5 and bounded
+
+
+# ------------------------------------------------------------------------------ the windowed estimate
+def test_least_squares_recovers_gain_and_friction_from_increments() -> None:
+    rng = np.random.default_rng(3)
+    phi = rng.normal(size=(500, 2, 3))  # two joints
+    theta = np.array([[-0.8, 0.5, 2.0], [1.2, 0.0, -0.3]])
+    y = np.einsum("kij,ij->ki", phi, theta)
+    normal = np.einsum("kij,kil->ijl", phi, phi)
+    moment = np.einsum("kij,ki->ij", phi, y)
+    gain, inflation = least_squares(normal, moment)
+    np.testing.assert_allclose(gain, [-0.8, 1.2], rtol=1e-6)
+    assert np.all(inflation < 1.2)  # independent regressors: inflation about 1
+    assert np.all(least_squares(np.zeros((2, 3, 3)), np.zeros((2, 3)))[1] == np.inf)  # no data: undetermined
+
+
+def test_a_flip_needs_the_evidence_to_hold_with_hysteresis() -> None:
+    direction, held, dt = np.array([1.0]), np.zeros(1), 1e-3
+    for _ in range(9):  # 9 ms against (hold 10 ms): no flip yet
+        direction, held = flip_evidence(np.array([-0.5]), direction, held, 0.3, 0.01, dt)
+    assert direction[0] == 1.0 and held[0] == pytest.approx(0.009)
+    direction, held = flip_evidence(np.array([-0.1]), direction, held, 0.3, 0.01, dt)  # dead zone: kept
+    assert held[0] == pytest.approx(0.009)
+    direction, held = flip_evidence(np.array([-0.5]), direction, held, 0.3, 0.01, dt, determined=np.array([False]))
+    assert held[0] == pytest.approx(0.009)  # an undetermined estimate neither adds nor clears
+    direction, held = flip_evidence(np.array([-0.5]), direction, held, 0.3, 0.01, dt)
+    assert direction[0] == -1.0 and held[0] == 0.0  # the 10th millisecond: flipped
+    _, held = flip_evidence(np.array([0.5]), np.array([1.0]), np.array([0.005]), 0.3, 0.01, dt)
+    assert held[0] == 0.0  # agreement beyond the threshold clears the evidence
+
+
+# ------------------------------------------------------------------------------ gains and contract
+@pytest.mark.parametrize("name", UNKNOWN_DIRECTION)
+def test_gains_are_designed_from_the_period(name: str) -> None:
+    arm = load_matrix_robot("ur5")
+    fast, slow = design(name, arm, 1e-3), design(name, arm, 4e-3)
+    assert fast.params["k"] == pytest.approx(100.0) and slow.params["k"] == pytest.approx(25.0)  # 2 omega
+    assert set(fast.params) == set(fast.reasons)
+    controller = make(name, arm, dt=1e-3)
+    assert controller.parameters()["lam"] == pytest.approx(25.0)
+
+
+def test_monitoring_smc_has_only_the_designed_form() -> None:
+    with pytest.raises(InvalidParameterError, match="monitoring_smc has only form='designed'"):
+        make("monitoring_smc", load_matrix_robot("three_link"), form="paper")
+    with pytest.raises(InvalidParameterError, match="growth: expected a factor greater than 1"):
+        make("monitoring_smc", load_matrix_robot("three_link"), dt=1e-3, growth=1.0)
+
+
+# ------------------------------------------------------------------------------ the wiring matrix
+SEEDS = {"ur5": 5, "panda": 7}
+
+
+def _cases() -> list[tuple[str, tuple[float, ...], float]]:
+    cases = [("three_link", w, f) for f in (1.0, 1.5, 2.0) for w in all_wirings(3)]
+    for name, seed in SEEDS.items():
+        nv = load_matrix_robot(name).nv
+        cases += [(name, w, 1.0) for w in random_wirings(nv, 12, seed)]
+    return cases
+
+
+@pytest.fixture(scope="module")
+def arms() -> dict[str, tuple[pinsmc.RobotModel, object, Plant]]:
+    table = {}
+    for name in ("three_link", *SEEDS):
+        robot = load_matrix_robot(name)
+        ref = reference(robot)
+        table[name] = (robot, ref, plant(robot, ref))
+    return table
+
+
+def _wired(base: Plant, signs: tuple[float, ...], friction_scale: float) -> Plant:
+    effects = [Friction(viscous=friction_scale * e.viscous, coulomb=friction_scale * e.coulomb)
+               if isinstance(e, Friction) else e for e in base.effects]
+    return Plant(base.robot, [*effects, Wiring(list(signs))])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", UNKNOWN_DIRECTION)
+@pytest.mark.parametrize(("robot_name", "signs", "friction_scale"), _cases())
+def test_wiring_matrix(arms, controller: str, robot_name: str, signs: tuple[float, ...],
+                       friction_scale: float) -> None:
+    """Measured, 1 kHz: max |e| over 6-10 s <= 0.0052 rad; direction = B from <= 0.1 s on (both laws)."""
+    robot, ref, base = arms[robot_name]
+    result = pinsmc.simulate(_wired(base, signs, friction_scale), make(controller, robot), ref, duration=10.0,
+                             dt=1e-3)
+    case = outcome(result, signs)
+    assert case.completed
+    assert case.max_error <= 0.02
+    assert case.direction_right_after is not None and case.direction_right_after <= 1.0
