@@ -7,7 +7,6 @@ import math
 
 import numpy as np
 import pytest
-from robot_matrix import load_matrix_robot, plant, reference
 
 import pinsmc
 from pinsmc.controllers import make
@@ -17,6 +16,7 @@ from pinsmc.errors import InvalidParameterError
 from pinsmc.papers.wiring_matrix import all_wirings, outcome, random_wirings
 from pinsmc.plant import Friction, Plant, Wiring
 from pinsmc.tuning import design
+from robot_matrix import load_matrix_robot, plant, reference
 
 UNKNOWN_DIRECTION = ("monitoring_smc", "direction_asmc")
 

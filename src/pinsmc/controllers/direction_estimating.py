@@ -26,8 +26,10 @@ ESTIMATOR = ("forgetting", "threshold", "hold", "direction0")
 
 
 def least_squares(normal: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per joint, the ``gain`` entry of the solution of ``normal theta = moment`` (ridge-regularised) and its
-    variance inflation ``R_uu (R^-1)_uu`` (``inf`` without data), shape ``(nv,)`` each."""
+    """Per joint, ``gain`` of ``normal theta = moment`` (ridge-regularised) and its variance inflation.
+
+    The inflation is ``R_uu (R^-1)_uu`` (``inf`` without data); both have shape ``(nv,)``.
+    """
     scale = np.trace(normal, axis1=1, axis2=2)[:, None, None] * RIDGE + 1e-12
     inverse = np.linalg.inv(normal + scale * np.eye(REGRESSORS))
     theta = (inverse @ moment[..., None])[..., 0]
