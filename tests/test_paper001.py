@@ -1,4 +1,4 @@
-"""Paper 001 (Han, Tran & Tran 2021): SMC, ASMC, the Nussbaum-ASMC and our robust variants, in numbers.
+"""Paper 001 (Han, Tran & Tran 2021): SMC, ASMC, the Nussbaum-ASMC and our unknown-direction laws, in numbers.
 
 Every run is simulated at most once per module (the ``run`` fixture). The measured values (pinocchio 4.1,
 numpy 2.4, RK4 plant, zero-order hold at 1 kHz unless said otherwise) are recorded next to each assertion;
@@ -107,15 +107,18 @@ def test_direction_estimator_is_discrete_only() -> None:
     ("asmc", {"band_rule": "leak"}, InvalidParameterError, r"band_rule: expected one of \['decrease', 'freeze'\]"),
     ("asmc", {"mu": -1.0}, InvalidParameterError, r"mu: expected a finite non-negative"),
     ("asmc", {"band_factor": 0.0}, InvalidParameterError, r"band_factor: expected a finite positive"),
-    ("nussbaum_asmc", {"mode": "fast"}, InvalidParameterError, r"mode: expected one of \['paper', 'robust'\]"),
-    ("nussbaum_asmc", {"zeta_gain": 0.1}, InvalidParameterError, r"zeta_gain: only for mode='robust'"),
-    ("nussbaum_asmc", {"mode": "robust", "zeta_gain": 0.0}, InvalidParameterError,
-     r"zeta_gain: expected positive values"),
-    ("nussbaum_asmc", {"mode": "robust", "zeta_band": -1.0}, InvalidParameterError, r"zeta_band: expected"),
-    ("direction_asmc", {"forgetting": 1.0}, InvalidParameterError, r"forgetting: expected a factor in \(0, 1\)"),
-    ("direction_asmc", {"threshold": 0.0}, InvalidParameterError, r"threshold: expected a finite positive"),
-    ("direction_asmc", {"b_hat0": [1.0, 0.5, 1.0]}, InvalidParameterError, r"b_hat0: expected \+1 or -1"),
-    ("direction_asmc", {"b_hat0": [1.0, 1.0]}, ShapeError, r"b_hat0: expected shape \(3,\)"),
+    ("nussbaum_asmc", {"mode": "robust"}, InvalidParameterError, r"unknown parameter\(s\) \['mode'\]"),
+    ("nussbaum_asmc", {"zeta_gain": 0.0}, InvalidParameterError, r"zeta_gain: expected positive values"),
+    ("nussbaum_asmc", {"zeta0": [0.0, 0.0]}, ShapeError, r"zeta0: expected shape \(3,\)"),
+    ("direction_asmc", {"form": "paper", "forgetting": 1.0}, InvalidParameterError,
+     r"forgetting: expected a factor in \(0, 1\)"),
+    ("direction_asmc", {"form": "paper", "threshold": 0.0}, InvalidParameterError,
+     r"threshold: expected a finite positive"),
+    ("direction_asmc", {"form": "paper", "direction0": [1.0, 0.5, 1.0]}, InvalidParameterError,
+     r"direction0: expected \+1 or -1"),
+    ("direction_asmc", {"form": "paper", "direction0": [1.0, 1.0]}, ShapeError, r"direction0: expected shape \(3,\)"),
+    ("direction_asmc", {"form": "paper", "integral_gain": 1.0}, InvalidParameterError,
+     r"do not belong to form='paper'"),
 ])
 def test_parameter_validation(name: str, params: dict, error: type, match: str) -> None:
     with pytest.raises(error, match=match):
@@ -205,15 +208,42 @@ def test_nussbaum_paper_mode_diverges_at_1khz_with_correct_wiring(run) -> None:
     assert np.abs(result.error[early]).max() <= 0.03
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("dt", [2e-5, 1e-5])
+@pytest.mark.parametrize("dt", [1e-4, 5e-5])
 def test_nussbaum_paper_mode_diverges_in_continuous_mode_too(run, dt: float) -> None:
-    """Evaluated inside every RK4 stage (a Simulink-like continuous model): the same blow-up."""
+    """Evaluated inside every RK4 stage (a Simulink-like continuous model): the same blow-up, whatever the step."""
     result = run("nussbaum_asmc", mode="continuous", dt=dt, duration=0.5)
     assert not result.success
-    assert 0.41 <= result.diverged_at <= 0.44  # 0.42346 s at 2e-5, 0.42345 s at 1e-5
+    assert result.diverged_at == pytest.approx(0.4221, abs=1e-3)  # 0.42210 s at 1e-4, 0.42205 s at 5e-5
     # the cause: eta_hat(0) = 0 leaves the Coulomb friction of joint 3 uncompensated, s_3 ~ -0.15 rad/s,
     # zeta_3' = s_3 u0_3 < 0 lowers N_3 below 1, which lowers the torque: a positive feedback.
+
+
+@pytest.mark.parametrize("dt", [1e-4, 5e-5])
+def test_nussbaum_paper_mode_continuous_diverges_with_actuator_1_reversed(run, dt: float) -> None:
+    result = run("nussbaum_asmc", "joint1", mode="continuous", dt=dt, duration=0.5)
+    assert not result.success and result.diverged_at == pytest.approx(0.0899, abs=1e-3)  # 0.0899 s at both
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("wiring", ["healthy", "joint1"])
+def test_nussbaum_with_a_small_zeta_gain_tracks_with_none_or_one_reversed(run, wiring: str) -> None:
+    """zeta_gain = 0.01 [C], continuous at 1e-4 s, Table 2's gains: tracks; N < 0 on exactly the reversed joint."""
+    result = run("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)
+    assert result.success
+    # RMS over 5-10 s: healthy (0.01, 0.02, 0.13)e-3 rad, joint1 (0.92, 0.34, 0.46)e-3 rad
+    assert np.all(second_half_rms(result) <= 0.01)
+    # final N: healthy (0.999, 1.0, 1.0); joint1 (-3.67, 0.90, 1.00)
+    np.testing.assert_array_equal(np.sign(result.signals["N"][-1]), P.WIRING_CASES[wiring])
+    np.testing.assert_array_equal(result.signals["direction"][-1], P.WIRING_CASES[wiring])
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("wiring", "diverged_at"), [("joints12", 0.2867), ("all", 2.0357)])
+def test_nussbaum_with_a_small_zeta_gain_diverges_with_two_or_three_reversed(run, wiring: str,
+                                                                               diverged_at: float) -> None:
+    """The measured outcome with zeta_gain = 0.01, continuous at 1e-4 s: it diverges (reported as is)."""
+    result = run("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)
+    assert not result.success and result.diverged_at == pytest.approx(diverged_at, abs=0.01)
 
 
 @pytest.mark.slow
@@ -234,17 +264,17 @@ def test_direction_estimator_tracks_miswired_three_link(run, wiring: str) -> Non
     result = run("direction_asmc", wiring)
     direction = np.array(P.WIRING_CASES[wiring])
     assert result.success
-    # second-half RMS: joint1 (0.2, 0.4, 2.1)e-3, joints12 (0.2, 0.4, 2.2)e-3, all (0.2, 0.5, 2.2)e-3 rad
+    # second-half RMS: joint1 (0.6, 1.6, 3.3)e-3, joints12 (0.3, 0.6, 1.9)e-3, all (0.5, 1.2, 3.1)e-3 rad
     assert np.all(second_half_rms(result) <= 0.01)
-    b_hat = result.signals["b_hat"]
-    np.testing.assert_array_equal(b_hat[-1], direction)  # -1 on exactly the miswired joints
-    assert np.all(b_hat[2:] == direction)  # found at the second update (t = 2 ms), never changed after
-    assert np.all(b_hat[:, direction > 0] == 1.0)  # a healthy joint never flipped
+    estimate = result.signals["direction"]
+    np.testing.assert_array_equal(estimate[-1], direction)  # -1 on exactly the miswired joints
+    assert np.all(estimate[result.t >= 0.04] == direction)  # found by 31 ms (hold 10 ms), never changed after
+    assert np.all(estimate[:, direction > 0] == 1.0)  # a healthy joint never flipped
 
 
 def test_direction_estimator_keeps_the_healthy_direction(run) -> None:
     result = run("direction_asmc")
-    assert np.all(result.signals["b_hat"] == 1.0)
+    assert np.all(result.signals["direction"] == 1.0)
     assert np.all(second_half_rms(result) <= 0.01)  # (0.2, 0.4, 2.1)e-3 rad
 
 
@@ -253,7 +283,7 @@ def test_direction_estimator_tracks_miswired_with_disturbance(run, wiring: str) 
     """The stress case d = [1.0, 0.5, 0.5] sin 2t N m [C] on top of the friction."""
     result = run("direction_asmc", wiring, disturbance=True)
     assert np.all(second_half_rms(result) <= 0.01)
-    np.testing.assert_array_equal(result.signals["b_hat"][-1], P.WIRING_CASES[wiring])
+    np.testing.assert_array_equal(result.signals["direction"][-1], P.WIRING_CASES[wiring])
 
 
 def test_direction_estimator_tracks_miswired_ur5(run) -> None:
@@ -261,24 +291,41 @@ def test_direction_estimator_tracks_miswired_ur5(run) -> None:
     result = run("direction_asmc", P.UR5_MISWIRED, ur5=True)
     assert result.success
     assert np.all(second_half_rms(result) <= 0.01)  # (0.1, 0.1, 0.4, 0.2, 0.1, 0.6)e-3 rad
-    b_hat = result.signals["b_hat"]
-    np.testing.assert_array_equal(b_hat[-1], P.UR5_MISWIRED)
-    # the weakly excited joints hesitate at first (the pan joint 17 flips until 0.924 s, wrist 2 eight
-    # flips until 41 ms: their torque is mostly friction), then the estimate holds:
-    assert np.all(b_hat[result.t >= 1.0] == P.UR5_MISWIRED)
+    estimate = result.signals["direction"]
+    np.testing.assert_array_equal(estimate[-1], P.UR5_MISWIRED)
+    # the shoulder lift (healthy) flips and back within 41 ms while the elbow's reversal shakes the arm;
+    # from then on the estimate holds (flips per joint: 1, 2, 1, 0, 0, 0):
+    assert np.all(estimate[result.t >= 1.0] == P.UR5_MISWIRED)
 
 
 def test_direction_estimator_keeps_the_healthy_ur5_direction(run) -> None:
     result = run("direction_asmc", UR5_HEALTHY, ur5=True)
     assert np.all(second_half_rms(result) <= 0.01)
-    assert np.all(result.signals["b_hat"][result.t >= 1.0] == 1.0)  # last wrong sample at 0.925 s
+    assert np.all(result.signals["direction"] == 1.0)  # never a flip
 
 
-def test_direction_estimator_without_the_band_diverges_after_35_s(run) -> None:
+def test_direction_estimator_without_the_band_diverges_after_15_s(run) -> None:
     """Table 2's gains with the paper's fixed band: fine over the paper's 10 s, then the ASMC gain runaway."""
     result = run("direction_asmc", "all", duration=40.0, band_period=0.0)
-    assert np.all(second_half_rms(result) <= 0.01)  # (0.7, 1.0, 1.2)e-3 rad
-    assert not result.success and 30.0 <= result.diverged_at <= 38.0  # diverged at 34.46 s
+    assert np.all(second_half_rms(result) <= 0.011)  # (3.5, 5.2, 10.3)e-3 rad
+    assert not result.success and result.diverged_at == pytest.approx(16.64, abs=1.0)  # diverged at 16.64 s
+
+
+@pytest.mark.parametrize("friction_scale", [1.5, 2.0])
+def test_direction_estimator_never_flips_a_healthy_joint_with_more_friction(friction_scale: float) -> None:
+    """The former estimator flipped joint 3 of the healthy arm 18 times at friction x1.5; this one never."""
+    from pinsmc.plant import Friction, Plant
+
+    for wiring in ("healthy", "joint1"):
+        case = P.paper001_case("direction_asmc", wiring)
+        effects = [Friction(viscous=friction_scale * e.viscous, coulomb=friction_scale * e.coulomb)
+                   if isinstance(e, Friction) else e for e in case.plant.effects]
+        result = pinsmc.simulate(Plant(case.plant.robot, effects), case.controller, case.reference, **case.settings)
+        truth = np.array(P.WIRING_CASES[wiring])
+        estimate = result.signals["direction"]
+        assert np.all(estimate[:, truth > 0] == 1.0)  # no healthy joint ever flips
+        assert np.all(estimate[result.t >= 0.04] == truth)  # the reversed joint is found by 29 ms
+        assert np.all(second_half_rms(result) <= 0.01)  # x1.5: healthy (0.3, 0.6, 3.2)e-3, joint1 (., ., 4.2)e-3
 
 
 @pytest.mark.parametrize(("wiring", "diverged_at"), [("joint1", 0.646), ("joints12", 0.543), ("all", 0.606)])
@@ -308,14 +355,6 @@ def test_nussbaum_paper_mode_diverges_on_the_ur5(run, wiring: tuple, diverged_at
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(("wiring", "diverged_at"), [("joint1", 0.0899), ("joints12", 0.0689)])
-def test_nussbaum_paper_mode_continuous_fails_with_one_or_two_miswired(run, wiring: str,
-                                                                       diverged_at: float) -> None:
-    result = run("nussbaum_asmc", wiring, mode="continuous", dt=2e-5, duration=1.0)
-    assert not result.success and result.diverged_at == pytest.approx(diverged_at, abs=0.02)
-
-
-@pytest.mark.slow
 def test_nussbaum_paper_mode_continuous_survives_all_three_miswired(run) -> None:
     """The one case the literal law handles (dt = 2e-5 s): N turns negative on every joint."""
     result = run("nussbaum_asmc", "all", mode="continuous", dt=2e-5, duration=1.0)
@@ -326,25 +365,6 @@ def test_nussbaum_paper_mode_continuous_survives_all_three_miswired(run) -> None
     # (a 10 s run, 52 s of wall time, kept tracking: max |e| <= 0.0114 rad per second from 1 s on)
 
 
-@pytest.mark.parametrize(("wiring", "diverged_at"), [("healthy", None), ("joint1", None),
-                                                     ("joints12", 2.154), ("all", 1.303)])
-def test_robust_nussbaum_mode_outcome_on_the_three_link(run, wiring: str, diverged_at: float | None) -> None:
-    """Our robust Nussbaum mode (gain 1e-2, dead zone 0.05, plateau attractor, sign N, band T): partial."""
-    result = run("nussbaum_robust", wiring)
-    if diverged_at is None:
-        assert result.success
-        assert np.all(second_half_rms(result) <= 0.01)  # healthy (0.2, 0.4, 2.1)e-3, joint1 (., ., 8.5)e-3
-        np.testing.assert_array_equal(result.signals["N"][-1], P.WIRING_CASES[wiring])
-    else:  # the flips overshoot the next plateau while the arm is still moving away: N ends wrong
-        assert not result.success and result.diverged_at == pytest.approx(diverged_at, abs=0.1)
-
-
-def test_robust_nussbaum_mode_handles_the_miswired_ur5(run) -> None:
-    result = run("nussbaum_robust", P.UR5_MISWIRED, ur5=True)
-    assert np.all(second_half_rms(result) <= 0.01)  # max 3.8e-3 rad (elbow)
-    np.testing.assert_array_equal(result.signals["N"][-1], P.UR5_MISWIRED)
-
-
 # ------------------------------------------------------- 7. the torque a miswired actuator receives
 @pytest.mark.parametrize("wiring", P.MISWIRED_CASES)
 def test_miswired_actuator_receives_the_opposite_torque(run, wiring: str) -> None:
@@ -353,9 +373,10 @@ def test_miswired_actuator_receives_the_opposite_torque(run, wiring: str) -> Non
     for j, b in enumerate(P.WIRING_CASES[wiring]):
         cmd = correlation(healthy.tau_cmd[window, j], miswired.tau_cmd[window, j])
         applied = correlation(healthy.tau_applied[window, j], miswired.tau_applied[window, j])
-        # miswired joints: cmd -0.964 .. -0.999; healthy joints: cmd 0.992 .. 0.9995; applied = |cmd|
-        assert (cmd < -0.95) if b < 0 else (cmd > 0.95)
-        assert applied > 0.95
+        # miswired joints: cmd -0.79 .. -0.98; healthy joints: cmd 0.82 .. 0.96; applied = |cmd| (the sliding
+        # terms chatter differently after the ~30 ms in which the direction is found)
+        assert (cmd < -0.75) if b < 0 else (cmd > 0.8)
+        assert applied > 0.75
         mean_healthy, mean_miswired = healthy.tau_cmd[window, j].mean(), miswired.tau_cmd[window, j].mean()
         assert mean_miswired == pytest.approx(b * mean_healthy, rel=0.01)  # (72.80, 27.65, 5.38) N m
 
@@ -365,8 +386,8 @@ def test_miswired_ur5_actuators_receive_the_opposite_torque(run) -> None:
                                                                           ur5=True)
     window = healthy.window(*SECOND_HALF)
     for j in (0, 2):  # joints 1 and 3
-        cmd = correlation(healthy.tau_cmd[window, j], miswired.tau_cmd[window, j])  # -0.437, -0.980
+        cmd = correlation(healthy.tau_cmd[window, j], miswired.tau_cmd[window, j])  # -0.346 on joint 1
         applied = correlation(healthy.tau_applied[window, j], miswired.tau_applied[window, j])
-        assert cmd < -0.4 and applied > 0.4
+        assert cmd < -0.3 and applied > 0.3
         mean_healthy, mean_miswired = healthy.tau_cmd[window, j].mean(), miswired.tau_cmd[window, j].mean()
         assert np.sign(mean_miswired) == -np.sign(mean_healthy)  # 0.259 vs -0.261, -13.82 vs 13.82 N m

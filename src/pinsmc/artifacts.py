@@ -26,7 +26,7 @@ from pinsmc.io import atomic_write
 from pinsmc.scenarios import Scenario
 from pinsmc.simulation.result import SimulationResult
 
-SIGNALS_TO_PLOT = ("b_hat", "eta_hat", "N", "zeta", "b_est", "s")
+SIGNALS_TO_PLOT = ("direction", "b_hat", "eta_hat", "N", "zeta", "b_est", "s")
 
 
 def run_metrics(result: SimulationResult, window: tuple[float, float] | None = None,

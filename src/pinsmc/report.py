@@ -68,9 +68,18 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     write_json(out / "claims.json", [{"paper": v.claim.paper, "claim": v.claim.statement, "check": v.claim.check,
                                       "measured": _json_number(v.value), "unit": v.claim.unit, "held": v.held,
                                       "as_tested": v.as_tested} for v in verdicts])
-    text = _markdown(tables, verdicts, html, out)
+    text = _markdown(tables, verdicts, html, out, {"001": _wiring_matrix()})
     path = atomic_write(out / "report.md", lambda stream: stream.write(text.encode()))
     return ReportOutcome(path, verdicts, runs)
+
+
+def _wiring_matrix() -> list[str]:
+    from pinsmc.papers.wiring_matrix import markdown_table, paper001_outcomes
+
+    return ["### Wiring matrix: every B = diag(+-1) on the paper's arm", "",
+            "The paper's 3-link arm and friction, 1 kHz, 10 s; worst-joint RMS |e| over 5-10 s; whether the "
+            "logged `direction` ends equal to B (and from when). docs/unknown_direction.md explains the laws.", "",
+            *markdown_table(paper001_outcomes()), ""]
 
 
 def _escape(text: str) -> str:
@@ -92,7 +101,7 @@ def _cell(values: Any, fmt: str) -> str:
 
 
 def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, ...], html: bool,
-              out: Path) -> str:
+              out: Path, extra: Mapping[str, list[str]] | None = None) -> str:
     lines = ["# pinsmc: the two papers reproduced", "",
              f"Written by `pinsmc report` (`make run`) on {datetime.date.today().isoformat()}. Every number below "
              "was measured by this run; the thresholds are those the test suite asserts "
@@ -111,13 +120,15 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
         lines.append("")
         for name in scenarios:
             lines += _scenario_section(name, tables[name], html, out)
+        lines += (extra or {}).get(paper, [])
     lines += ["## Notes", "",
               "- Torque total variation is summed sample to sample over the log (0.5 ms or 1 ms); a sampled "
               "sliding-mode law alternates at the sampling rate, so these totals are larger than those of a "
               "decimated log (EQUATIONS.md's ~1966 and ~261 for NTSMC2 and ANTSMC match every 10th and 2nd "
               "sample); the ratios, which the claims use, are robust to that.",
-              "- `nussbaum_robust` and `direction_asmc` are our designs, deviations from paper 001 documented "
-              "in their docstrings; `nussbaum_asmc` is the paper's law literally.", ""]
+              "- `monitoring_smc` and `direction_asmc` are our designs, deviations from paper 001 documented "
+              "in docs/unknown_direction.md; `nussbaum_asmc` is the paper's law literally; `asmc_banded` is the "
+              "ASMC with our sampling-aware band, which `direction_asmc` (paper form) reduces to with B = I.", ""]
     return "\n".join(lines)
 
 
@@ -138,7 +149,7 @@ def _scenario_section(name: str, table: Mapping[str, Any], html: bool, out: Path
                      f"{_cell(m.get('time_in_saturation', ''), '.3g')} |")
     lines += ["", f"![tracking error](./{name}/comparison_error.png)", "",
               f"![torque](./{name}/comparison_torque.png)", ""]
-    for signal in ("b_hat", "eta_hat", "N"):
+    for signal in ("direction", "b_hat", "eta_hat", "N"):
         if (out / name / f"signal_{signal}.png").is_file():
             lines.append(f"![{signal}](./{name}/signal_{signal}.png)")
     return [*lines, ""]

@@ -88,8 +88,8 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
     Args:
         form: ``"designed"`` or ``"paper"``.
         forgetting: per sample, in (0, 1) (paper form default 0.998: a 0.5 s memory at 1 kHz) [C].
-        threshold: positive, the dead zone on ``gain_hat`` (default 0.1) [C].
-        hold: [s], positive, how long the evidence must hold (default 0.02 s) [C].
+        threshold: positive, the dead zone on ``gain_hat`` (paper form default 0.1; designed 0.3) [C].
+        hold: [s], positive, how long the evidence must hold (paper form default 0.01 s) [C].
         direction0: the initial guess per joint, +1 or -1 (default +1, like ``N(0) = 1``).
         the rest: the law of the chosen form.
     """
@@ -98,7 +98,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
     continuous = False
     PAPER_DEFAULTS = {"lam": 10.0, "k": 3.0, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4, "eta_hat0": 0.0,
                       "band_rule": "decrease", "mu": 0.0, "band_period": 0.0, "band_factor": 1.0,
-                      "boundary_layer": 0.0, "forgetting": 0.998, "threshold": 0.1, "hold": 0.02,
+                      "boundary_layer": 0.0, "forgetting": 0.998, "threshold": 0.1, "hold": 0.01,
                       "direction0": 1.0}
     DESIGNED = (*LAW_PARAMETERS, *ESTIMATOR)
 

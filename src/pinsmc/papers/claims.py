@@ -119,7 +119,7 @@ def _direction_mismatch(scenario: str) -> Callable[[Runs], float]:
     def measure(runs: Runs) -> float:
         result = runs[scenario, "direction_asmc"]
         truth = next(e["direction"] for e in result.metadata["plant_effects"] if e["type"] == "Wiring")
-        return float(np.sum(result.signals["b_hat"][-1] != np.asarray(truth)))
+        return float(np.sum(result.signals["direction"][-1] != np.asarray(truth)))
 
     return measure
 

@@ -61,3 +61,42 @@ def outcome(result: SimulationResult, signs: Sequence[float], window: tuple[floa
             settled = float(result.t[last[-1] + 1]) if last.size else float(result.t[0])
     return CaseOutcome(tuple(float(b) for b in truth), not diverged,
                        result.diverged_at if diverged else None, max_e, rms_e, settled)
+
+
+TABLE_CONTROLLERS = ("nussbaum_asmc", "monitoring_smc", "direction_asmc")
+"""The unknown-direction laws of the paper-001 scenario, as labelled there."""
+
+
+Outcomes = dict[tuple[str, tuple[float, ...]], CaseOutcome]
+"""(controller label, wiring) -> what the case measured."""
+
+
+def paper001_outcomes(controllers: Sequence[str] = TABLE_CONTROLLERS) -> Outcomes:
+    """Each controller of the paper-001 scenario on the paper's 3-link arm, its friction, every wiring (1 kHz, 10 s)."""
+    from pinsmc.papers.paper001 import paper001_case
+
+    outcomes = {}
+    for label in controllers:
+        for signs in all_wirings(3):
+            outcomes[label, signs] = outcome(paper001_case(label, signs).run(), signs, window=(5.0, 10.0))
+    return outcomes
+
+
+def markdown_table(outcomes: Outcomes) -> list[str]:
+    """Controllers x wirings: status, worst-joint RMS |e| over 5-10 s [rad], and whether ``direction`` ends right."""
+    wirings = sorted({signs for _, signs in outcomes}, key=lambda w: [-b for b in w])
+    labels = list(dict.fromkeys(label for label, _ in outcomes))
+    header = ["controller", *("B = diag(" + ", ".join(f"{b:+.0f}" for b in w) + ")" for w in wirings)]
+    lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
+    for label in labels:
+        cells = [f"`{label}`"]
+        for signs in wirings:
+            case = outcomes[label, signs]
+            if not case.completed:
+                cells.append(f"diverged at {case.diverged_at:.3g} s")
+                continue
+            verdict = "right" if case.direction_right else "**wrong**"
+            settled = f" from {case.direction_right_after:.3g} s" if case.direction_right else ""
+            cells.append(f"completed, RMS {case.rms_error:.2e} rad, direction {verdict}{settled}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return lines

@@ -18,9 +18,9 @@ QUANTITIES = {
 }
 SIGNAL_LABELS = {"s": "s (sliding variable)", "eta_hat": "eta_hat: adaptive gain [N m]",
                  "zeta": "zeta: Nussbaum argument", "N": "N: applied Nussbaum gain",
-                 "rho_hat": "rho_hat: bound estimate [N m]"}
-CONTROLLER_SIGNAL_LABELS = {("antsmc", "b_hat"): "b_hat: bound coefficients",
-                            ("direction_asmc", "b_hat"): "b_hat: actuator direction estimate"}
+                 "rho_hat": "rho_hat: bound estimate [N m]",
+                 "direction": "direction: estimate of sign(B_jj)", "gain_hat": "gain_hat: estimate of B_jj"}
+CONTROLLER_SIGNAL_LABELS = {("antsmc", "b_hat"): "b_hat: bound coefficients"}
 """Axis labels; a signal whose meaning depends on the controller is looked up with its type first."""
 
 
