@@ -391,3 +391,10 @@ def test_miswired_ur5_actuators_receive_the_opposite_torque(run) -> None:
         assert cmd < -0.3 and applied > 0.3
         mean_healthy, mean_miswired = healthy.tau_cmd[window, j].mean(), miswired.tau_cmd[window, j].mean()
         assert np.sign(mean_miswired) == -np.sign(mean_healthy)  # 0.259 vs -0.261, -13.82 vs 13.82 N m
+
+
+def test_direction_estimator_with_correct_wiring_is_the_banded_asmc(run) -> None:
+    """B = I: the paper-form direction_asmc never flips, so it applies exactly the banded ASMC's torque."""
+    estimator, banded = run("direction_asmc"), run("asmc_banded")
+    np.testing.assert_array_equal(estimator.tau_cmd, banded.tau_cmd)
+    np.testing.assert_array_equal(estimator.signals["eta_hat"], banded.signals["eta_hat"])

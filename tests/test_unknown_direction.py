@@ -155,3 +155,29 @@ def test_wiring_matrix(arms, controller: str, robot_name: str, signs: tuple[floa
     assert case.completed
     assert case.max_error <= 0.02
     assert case.direction_right_after is not None and case.direction_right_after <= 1.0
+
+
+def test_the_wiring_table_lists_status_rms_and_direction() -> None:
+    from pinsmc.papers.wiring_matrix import CaseOutcome, markdown_table
+
+    outcomes = {("a", (1.0, -1.0)): CaseOutcome((1.0, -1.0), True, None, 1e-3, 5e-4, 0.02),
+                ("a", (1.0, 1.0)): CaseOutcome((1.0, 1.0), True, None, 1e-3, 4e-4, None),
+                ("b", (1.0, -1.0)): CaseOutcome((1.0, -1.0), False, 0.43, math.inf, math.inf, None),
+                ("b", (1.0, 1.0)): CaseOutcome((1.0, 1.0), True, None, 1e-3, 4e-4, 0.0)}
+    lines = markdown_table(outcomes)
+    assert lines[0] == "| controller | B = diag(+1, +1) | B = diag(+1, -1) |"
+    assert lines[2] == ("| `a` | completed, RMS 4.00e-04 rad, direction **wrong** | "
+                        "completed, RMS 5.00e-04 rad, direction right from 0.02 s |")
+    assert lines[3] == "| `b` | completed, RMS 4.00e-04 rad, direction right from 0 s | diverged at 0.43 s |"
+
+
+def test_outcome_reads_when_the_direction_settled() -> None:
+    from pinsmc.simulation import SimulationResult
+
+    t, zeros = np.arange(5) * 0.1, np.zeros((5, 2))
+    direction = np.array([[1, 1], [1, 1], [-1, 1], [-1, 1], [-1, 1]], dtype=float)
+    result = SimulationResult(status="completed", message="", t=t, q=zeros, v=zeros, q_ref=zeros, v_ref=zeros,
+                              a_ref=zeros, error=zeros, error_dot=zeros, tau_cmd=zeros, tau_applied=zeros,
+                              tau_joint=zeros, signals={"direction": direction})
+    assert outcome(result, (-1.0, 1.0), window=(0.0, 0.4)).direction_right_after == pytest.approx(0.2)
+    assert outcome(result, (1.0, 1.0), window=(0.0, 0.4)).direction_right_after is None
