@@ -181,3 +181,19 @@ def test_outcome_reads_when_the_direction_settled() -> None:
                               tau_joint=zeros, signals={"direction": direction})
     assert outcome(result, (-1.0, 1.0), window=(0.0, 0.4)).direction_right_after == pytest.approx(0.2)
     assert outcome(result, (1.0, 1.0), window=(0.0, 0.4)).direction_right_after is None
+
+
+@pytest.mark.slow
+def test_paper001_wiring_table_measures_every_wiring() -> None:
+    """The report's table: on the paper's arm the paper's law diverges in all 8 wirings (0.024-0.429 s); the
+    two unknown-direction laws complete all 8 with the right direction (RMS 1.5e-4 and 1.9-5.0e-3 rad)."""
+    from pinsmc.papers.wiring_matrix import paper001_outcomes
+
+    outcomes = paper001_outcomes()
+    assert len(outcomes) == 24
+    for (label, _), case in outcomes.items():
+        if label == "nussbaum_asmc":
+            assert not case.completed and case.diverged_at is not None and case.diverged_at < 0.5
+        else:
+            assert case.completed and case.rms_error <= 0.01 and case.direction_right
+            assert case.direction_right_after is not None and case.direction_right_after <= 0.06
