@@ -74,12 +74,17 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
 
 
 def _wiring_matrix() -> list[str]:
-    from pinsmc.papers.wiring_matrix import markdown_table, paper001_outcomes
+    from pinsmc.papers import wiring_matrix as matrix
 
     return ["### Wiring matrix: every B = diag(+-1) on the paper's arm", "",
             "The paper's 3-link arm and friction, 1 kHz, 10 s; worst-joint RMS |e| over 5-10 s; whether the "
             "logged `direction` ends equal to B (and from when). docs/unknown_direction.md explains the laws.", "",
-            *markdown_table(paper001_outcomes()), ""]
+            *matrix.markdown_table(matrix.paper001_outcomes()), "",
+            f"### The paper's Nussbaum-ASMC with its adaptation scaled (zeta_gain = {matrix.SMALL_ZETA_GAIN:g}) [C]",
+            "",
+            "Evaluated continuously (controller inside every RK4 stage) at 1e-4 s, Table 2's gains; the paper's "
+            "zeta_gain = 1 diverges in every case (claims above: not reproduced).", "",
+            *matrix.nussbaum_small_gain_lines(), ""]
 
 
 def _escape(text: str) -> str:

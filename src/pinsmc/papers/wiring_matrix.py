@@ -100,3 +100,26 @@ def markdown_table(outcomes: Outcomes) -> list[str]:
             cells.append(f"completed, RMS {case.rms_error:.2e} rad, direction {verdict}{settled}")
         lines.append("| " + " | ".join(cells) + " |")
     return lines
+
+
+SMALL_ZETA_GAIN = 0.01
+"""The scaled Nussbaum adaptation gain of the report's second table [C]."""
+
+
+def nussbaum_small_gain_lines(zeta_gain: float = SMALL_ZETA_GAIN, dt: float = 1e-4) -> list[str]:
+    """``nussbaum_asmc`` with ``zeta_gain`` on the paper's 4 wiring cases, evaluated continuously: a table."""
+    from pinsmc.papers.paper001 import MISWIRED_CASES, WIRING_CASES, paper001_case
+
+    lines = ["| wiring | outcome | RMS e over 5-10 s [rad] | final N | direction right |", "|---|---|---|---|---|"]
+    for wiring in ("healthy", *MISWIRED_CASES):
+        result = paper001_case("nussbaum_asmc", wiring, mode="continuous", dt=dt, zeta_gain=zeta_gain).run(
+            log_every=max(1, round(1e-3 / dt)))
+        signs = WIRING_CASES[wiring]
+        case = outcome(result, signs, window=(5.0, 10.0))
+        if not case.completed:
+            lines.append(f"| {wiring} | diverged at {case.diverged_at:.4g} s | | | |")
+            continue
+        rms = " / ".join(f"{x:.2e}" for x in metrics.rms_error(result, 5.0, 10.0))
+        final_n = " / ".join(f"{x:.3g}" for x in result.signals["N"][-1])
+        lines.append(f"| {wiring} | completed | {rms} | {final_n} | {'yes' if case.direction_right else 'no'} |")
+    return lines
