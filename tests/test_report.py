@@ -52,8 +52,13 @@ def test_report_has_both_papers_tables_figures_and_claims(report):
     assert f"**{len(CLAIMS)} of {len(CLAIMS)} claim checks agree with the tests.**" in text
     links = re.findall(r"\(\./([^)]+/playback\.html)\)", text)
     runs = sum(len(load_scenario(name).labels) for _, names in PAPERS.values() for name in names)
-    assert len(links) == len(list(out.glob("*/*/result.npz"))) == runs == 32  # every run links its playback ...
+    assert len(links) == len(list(out.glob("*/*/result.npz"))) == runs == 36  # every run links its playback ...
     assert all((out / link).stat().st_size > 100_000 for link in links)  # ... and the file is there
+    paper001 = text[text.index("## Paper 001"):]
+    assert "### Wiring matrix: every B = diag(+-1) on the paper's arm" in paper001  # controllers x 8 wirings
+    for label in ("nussbaum_asmc", "monitoring_smc", "direction_asmc"):
+        assert f"| `{label}` |" in paper001
+    assert "| asmc_banded" in paper001 and "zeta_gain = 0.01" in paper001  # B = I: the banded ASMC is listed
 
 
 @pytest.mark.slow
