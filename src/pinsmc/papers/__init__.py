@@ -3,7 +3,7 @@
 * :mod:`pinsmc.papers.paper000`: ANTSMC vs NTSMC (Feng, Yu & Man 2002) on the two-link arm, with actuator
   faults; also Feng's own benchmark.
 * :mod:`pinsmc.papers.paper001`: SMC, ASMC and the Nussbaum-ASMC on the 3-DOF arm with friction and wrong
-  wiring, plus our robust variants and a UR5 extension.
+  wiring, plus our unknown-direction laws and a UR5 extension; :mod:`pinsmc.papers.wiring_matrix`: every wiring.
 """
 
 from pinsmc.papers import paper000, paper001

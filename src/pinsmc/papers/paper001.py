@@ -48,7 +48,7 @@ def _controller_table(name: str) -> dict[str, tuple[str, dict[str, Any]]]:
 
 
 CONTROLLERS = _controller_table("paper001")
-"""Label -> (registry name, parameters): Table 2 [V] and our two robust variants [C] (see ``paper001.toml``)."""
+"""Label -> (registry name, parameters): Table 2 [V], the banded ASMC and our unknown-direction laws [C]."""
 UR5_CONTROLLERS = _controller_table(UR5_SCENARIO)
 """Our gains for the UR5 [C] (see ``paper001_ur5.toml``)."""
 
