@@ -104,7 +104,7 @@ def test_gains_are_designed_from_the_period(name: str) -> None:
     assert fast.params["k"] == pytest.approx(100.0) and slow.params["k"] == pytest.approx(25.0)  # 2 omega
     assert set(fast.params) == set(fast.reasons)
     controller = make(name, arm, dt=1e-3)
-    assert controller.parameters()["lam"] == pytest.approx(25.0)
+    np.testing.assert_allclose(controller.parameters()["lam"], 25.0)
 
 
 def test_monitoring_smc_has_only_the_designed_form() -> None:
