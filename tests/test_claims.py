@@ -67,8 +67,9 @@ MUTATIONS: dict[str, tuple[dict[Run, Run], tuple[bool, ...]]] = {
     "001.asmc_gain": ({C.P1["asmc"]: replace(C.P1["asmc"], overrides=NO_ADAPTATION_ASMC),
                        C.ASMC_30S: replace(C.ASMC_30S, overrides=NO_ADAPTATION_ASMC)}, (True, True)),
     "001.proposed": ({C.P1["nussbaum_asmc"]: C.P1["asmc"]}, (True, True)),  # N = 1: exactly the ASMC
-    "001.reduce_to_banded": ({C.P1[label]: Run("paper001_joint1", label, duration=C.P1[label].duration)
-                              for label in ("nussbaum_robust", "direction_asmc")}, (False, False)),  # B != I
+    "001.reduce_to_banded": ({C.P1["direction_asmc"]: Run("paper001_joint1", "direction_asmc",
+                                                          duration=C.P1["direction_asmc"].duration)},
+                             (False,)),  # B != I
     **_miswired_mutations(),
     "001.ur5": ({C.UR5: replace(C.UR5, duration=2.0, overrides=NO_DIRECTION_ESTIMATE)}, (False, False)),
 }

@@ -277,11 +277,8 @@ def wiring_signs(result: SimulationResult) -> np.ndarray:
 
 
 def direction_estimate(result: SimulationResult) -> np.ndarray:
-    """The controller's final estimate of sign(B_ii), from its logged ``direction`` or sign(N) (Nussbaum).
-
-    ``b_hat`` is the name ``direction_asmc`` logs its estimate under before the glossary's rename.
-    """
-    for name in ("direction", "b_hat", "N"):
+    """The controller's final estimate of sign(B_ii), from its logged ``direction`` or sign(N) (Nussbaum)."""
+    for name in ("direction", "N"):
         if name in result.signals:
             return np.sign(result.signals[name][-1])
     raise KeyError(f"{result.metadata.get('controller_label')}: no direction estimate logged")
@@ -444,10 +441,10 @@ PAPER000 = (
 )
 
 # ------------------------------------------------------------------------------------------ paper 001
-P1 = {label: Run("paper001", label) for label in ("smc", "asmc", "nussbaum_asmc", "nussbaum_robust",
+P1 = {label: Run("paper001", label) for label in ("smc", "asmc", "nussbaum_asmc", "monitoring_smc",
                                                   "direction_asmc")}
 BANDED_ASMC = Run("paper001", "asmc", overrides=(("band_period", 1e-3),))
-"""The ASMC with our sampling-aware band (docs/paper001.md), the law both robust variants reduce to with B = I."""
+"""The ASMC with our sampling-aware band (docs/paper001.md): direction_asmc (paper form) reduces to it with B = I."""
 ASMC_30S = Run("paper001", "asmc", duration=30.0)
 MISWIRED = (("paper001_joint1", "actuator 1"), ("paper001_joints12", "actuators 1, 2"),
             ("paper001_all", "all three actuators"))
@@ -506,11 +503,11 @@ PAPER001 = (
           note="the gain is still rising at 10 s; our sampling-aware band keeps it below 4 N m (docs/paper001.md)"),
     Claim("001.proposed", "001", "With B = I the proposed Nussbaum-ASMC tracks (paper mode, 1 kHz)",
           (_completes(P1["nussbaum_asmc"]), _tracks(P1["nussbaum_asmc"], "nussbaum_asmc")), NOT_REPRODUCED),
-    Claim("001.reduce_to_banded", "001", "With B = I, nussbaum_robust and direction_asmc are the ASMC with the "
-          "sampling-aware band: their edge over `asmc` comes from the band, not from their direction logic",
-          tuple(_check(f"{label}: max |tau_cmd - banded ASMC's tau_cmd|", (P1[label], BANDED_ASMC),
-                       torque_difference(P1[label], BANDED_ASMC), "<=", 1e-9, "N m")
-                for label in ("nussbaum_robust", "direction_asmc")), REPRODUCED, source="ours"),
+    Claim("001.reduce_to_banded", "001", "With B = I, direction_asmc (paper form) is the ASMC with the "
+          "sampling-aware band: its edge over `asmc` comes from the band, not from its direction logic",
+          (_check("direction_asmc: max |tau_cmd - banded ASMC's tau_cmd|", (P1["direction_asmc"], BANDED_ASMC),
+                  torque_difference(P1["direction_asmc"], BANDED_ASMC), "<=", 1e-9, "N m"),), REPRODUCED,
+          source="ours"),
     *(claim for scenario, text in MISWIRED for claim in _miswired_claims(scenario, text)),
     Claim("001.ur5", "001", "Our extension: UR5 with joints 1 and 3 miswired, the direction-estimating ASMC tracks "
           "and its estimates end at -1 on exactly joints 1 and 3",

@@ -54,7 +54,8 @@ _LAZY: dict[str, Callable[[], Any]] = {
 * ``WIRING_CASES``: wiring case -> ``B = diag(...)``: ``I`` (simulation 1), then one, two, three actuators reversed.
 * ``SAMPLING_PERIOD``: the controller's sampling time [s] (Section 4.1 [V]).
 * ``UR5_MISWIRED``: the UR5 extension's wiring, joints 1 and 3 (shoulder pan, elbow) reversed [C].
-* ``CONTROLLERS``: label -> (registry name, parameters): Table 2 [V] and our two robust variants [C].
+* ``CONTROLLERS``: label -> (registry name, parameters): Table 2 [V], the banded ASMC and our
+  unknown-direction laws [C].
 * ``UR5_CONTROLLERS``: our gains for the UR5 [C] (``paper001_ur5.toml``).
 """
 

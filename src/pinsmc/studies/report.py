@@ -25,7 +25,23 @@ PAPERS = {
             ("paper001", "paper001_joint1", "paper001_joints12", "paper001_all", "paper001_ur5")),
 }
 """Paper -> (title line, scenarios the report runs and tabulates)."""
-SECTIONS: dict[str, tuple[Callable[[Runs, Path], list[str]], ...]] = {"000": (), "001": ()}
+def _wiring_matrix(runs: Runs, out: Path) -> list[str]:
+    """Paper 001: every wiring B = diag(+-1) of the paper's arm, and the Nussbaum-ASMC with a scaled zeta update."""
+    from pinsmc.studies import wiring_matrix as matrix
+
+    return ["### Wiring matrix: every B = diag(+-1) on the paper's arm", "",
+            "The paper's 3-link arm and friction, 1 kHz, 10 s; worst-joint RMS |e| over 5-10 s; whether the "
+            "logged `direction` ends equal to B (and from when). "
+            "[docs/unknown_direction.md](../docs/unknown_direction.md) explains the laws.", "",
+            *matrix.markdown_table(matrix.paper001_outcomes()), "",
+            f"### The paper's Nussbaum-ASMC with its adaptation scaled (zeta_gain = {matrix.SMALL_ZETA_GAIN:g}) "
+            "[[C]](../docs/paper001.md#our-choices)", "",
+            "Evaluated continuously (controller inside every RK4 stage) at 1e-4 s, Table 2's gains; the paper's "
+            "zeta_gain = 1 diverges in every case (claims above: not reproduced).", "",
+            *matrix.nussbaum_small_gain_lines(), ""]
+
+
+SECTIONS: dict[str, tuple[Callable[[Runs, Path], list[str]], ...]] = {"000": (), "001": (_wiring_matrix,)}
 """Paper -> extra report sections, each ``section(runs, out)`` giving markdown lines (after the claims)."""
 
 
@@ -159,8 +175,10 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
               "- Torque total variation is summed sample to sample over the log (0.5 ms or 1 ms). A sampled "
               "sliding-mode law alternates at the sampling rate, so most of a sampled run's total is that "
               "alternation; the continuous-mode column shows how much (docs/simulation.md).",
-              "- `nussbaum_robust` and `direction_asmc` are our designs, deviations from paper 001 "
-              "([docs/paper001.md](../docs/paper001.md)); `nussbaum_asmc` is the paper's law literally.", ""]
+              "- `monitoring_smc` and `direction_asmc` are our designs, deviations from paper 001 "
+              "([docs/unknown_direction.md](../docs/unknown_direction.md)); `nussbaum_asmc` is the paper's law "
+              "literally; `asmc_banded` is the ASMC with our sampling-aware band, which `direction_asmc` (paper "
+              "form) reduces to with B = I.", ""]
     return "\n".join(lines)
 
 
@@ -181,7 +199,7 @@ def _scenario_section(name: str, table: Mapping[str, Any], html: bool, out: Path
                      f"{_cell(m.get('time_in_saturation', ''), '.3g')} |")
     lines += ["", f"![tracking error](./{name}/comparison_error.png)", "",
               f"![torque](./{name}/comparison_torque.png)", ""]
-    for signal in ("b_hat", "eta_hat", "N"):
+    for signal in ("direction", "b_hat", "eta_hat", "N"):
         if (out / name / f"signal_{signal}.png").is_file():
             lines.append(f"![{signal}](./{name}/signal_{signal}.png)")
     return [*lines, ""]
