@@ -1,5 +1,5 @@
 <?xml version="1.0"?>
-<!-- The 3-DOF arm of paper 001 (Nussbaum-ASMC) as ../shared/seeds/EQUATIONS.md specifies it (our choice,
+<!-- The 3-DOF arm of paper 001 (Nussbaum-ASMC) as docs/paper001.md specifies it (our choice,
      the paper's Table 1 is lost): a planar 3R arm in the vertical x-z plane, uniform rods of
      m = 2 kg, l = 1 m, centre of mass at l/2, inertia m l^2 / 12 about the centre of mass (iyy; ixx is a
      thin-rod placeholder that planar motion never excites). q1 from the horizontal, q2, q3 relative,

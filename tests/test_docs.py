@@ -13,19 +13,13 @@ DOCS = ROOT / "docs"
 OUTSIDE = ("../" + "shared", "/work/" + "shared", "EQUATIONS" + ".md")  # split so this file does not match itself
 CHOICE = "[" + "C]"
 SOURCES = sorted(p for folder in ("src", "notebooks", "tests", "benchmarks") for p in (ROOT / folder).rglob("*")
-                 if p.suffix in (".py", ".md", ".toml", ".ipynb") and p.name != Path(__file__).name)
+                 if p.suffix in (".py", ".md", ".toml", ".ipynb") and p.name != Path(__file__).name
+                 and "hostile" not in p.relative_to(ROOT).parts)  # the hostile corpus is damaged on purpose
 SOURCES += [ROOT / "README.md", *sorted(DOCS.glob("*.md"))]
-# docstrings rewritten by the controllers' owners; the marks are strict: fixing a file must drop it from here
-CITES_THE_SEEDS = {"src/pinsmc/controllers/sliding_mode.py", "src/pinsmc/controllers/terminal_sliding.py",
-                   "src/pinsmc/controllers/direction_estimating.py"}
-UNLINKED_CHOICES = {"src/pinsmc/controllers/antsmc.py", "src/pinsmc/controllers/ntsmc.py",
-                    "src/pinsmc/controllers/sliding_mode.py", "src/pinsmc/controllers/terminal_sliding.py"}
 
 
-def _param(path: Path, pending: set[str]):
-    name = str(path.relative_to(ROOT))
-    marks = [pytest.mark.xfail(strict=True, reason="owned by the controllers' helpers")] if name in pending else []
-    return pytest.param(path, id=name, marks=marks)
+def _param(path: Path):
+    return pytest.param(path, id=str(path.relative_to(ROOT)))
 
 
 def _text(path: Path) -> str:
@@ -43,13 +37,13 @@ def anchors(page: Path) -> set[str]:
     return {slug(line.lstrip("#")) for line in page.read_text().splitlines() if line.startswith("#")}
 
 
-@pytest.mark.parametrize("path", [_param(p, CITES_THE_SEEDS) for p in SOURCES])
+@pytest.mark.parametrize("path", [_param(p) for p in SOURCES])
 def test_cites_nothing_outside_the_repository(path):
     text = _text(path)
     assert not [o for o in OUTSIDE if o in text]
 
 
-@pytest.mark.parametrize("path", [_param(p, UNLINKED_CHOICES) for p in SOURCES if CHOICE in _text(p)])
+@pytest.mark.parametrize("path", [_param(p) for p in SOURCES if CHOICE in _text(p)])
 def test_every_choice_mark_points_into_docs(path):
     text = _text(path)
     if path.suffix == ".md":  # each mark is a link [[C]](page.md#section) to an existing page and section

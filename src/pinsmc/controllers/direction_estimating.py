@@ -1,4 +1,7 @@
-"""A sliding law applied through an online, model-based estimate of each actuator's direction (ours)."""
+"""A sliding law applied through an online, model-based estimate of each actuator's direction (ours).
+
+The estimator, its evidence window and hysteresis, and every choice marked [C] below: docs/unknown_direction.md.
+"""
 
 from __future__ import annotations
 

@@ -1,4 +1,7 @@
-"""Paper 001's proposed controller: the ASMC multiplied by a Nussbaum gain per joint (eqs. 22-28)."""
+"""Paper 001's proposed controller: the ASMC multiplied by a Nussbaum gain per joint (eqs. 22-28).
+
+The law and what was measured of it: docs/paper001.md and docs/unknown_direction.md.
+"""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Paper 001's sliding-mode controllers (Han, Tran & Tran, Appl. Sci. 2021, 11, 3919), for any n-DOF arm.
 
-Equation numbers are the paper's, as EQUATIONS.md ("Paper 001") reconstructs them. Shared by every
+Equation numbers are the paper's, as docs/paper001.md states them. Shared by every
 controller of the family (SMC, ASMC, and the Nussbaum and direction-estimating variants)::
 
     e = q (-) q_d,    s = e' + lambda e                                           (6)
@@ -212,7 +212,7 @@ class AdaptiveSlidingModeBase(SlidingModeBase):
     never lets the gain decrease, and the gain feeds its own chattering: measured on the 3-link arm at
     1 kHz with Table 2's gains, the literal ASMC's ``eta_hat`` is (6.4, 8.3, 4.6) N m at the paper's 10 s
     but (21, 52, 27) at 20 s and (115, 332, 176) at 30 s, and tracking is lost (RMS 0.8 rad over 50-60 s);
-    with ``band_period = 1e-3`` it stays below 4 N m for 60 s (EQUATIONS.md's light arms and the UR5 wrist
+    with ``band_period = 1e-3`` it stays below 4 N m for 60 s (the reconstruction's light arms and the UR5 wrist
     run away within seconds). The test then reads ``max_i |s_i| / eps_i >= 1``, which is the paper's
     ``||s||_inf >= eps1`` when every ``eps_i = eps1``.
 
