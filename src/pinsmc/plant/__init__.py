@@ -24,10 +24,22 @@ EFFECTS: dict[str, type[Effect]] = {
 }
 """Effects by name, for scenario files and the CLI (the same classes as the Python API)."""
 FAULT_TYPES = frozenset(cls.__name__ for cls in EFFECTS.values() if cls.is_fault)
-"""Class names of the fault effects, as they appear in a result's ``metadata["plant_effects"]``."""
+"""Class names of the kinds of fault effect, as they appear in a result's ``metadata["plant_effects"]``."""
+FAULT_NAMES = {cls.__name__: cls.fault_name for cls in EFFECTS.values() if cls.is_fault}
+"""Each fault class name -> the fault in words (``"LossOfEffectiveness"`` -> ``"loss of effectiveness"``)."""
+
+
+def is_fault_description(description: object) -> bool:
+    """Whether one entry of ``metadata["plant_effects"]`` describes a fault (a healthy wiring ``B = I`` does not)."""
+    if not isinstance(description, dict):
+        return False
+    kind = next((cls for cls in EFFECTS.values() if cls.__name__ == description.get("type")), None)
+    return kind is not None and kind.describes_fault(description)
+
 
 __all__ = [
     "EFFECTS",
+    "FAULT_NAMES",
     "FAULT_TYPES",
     "BiasFault",
     "Disturbance",
@@ -39,4 +51,5 @@ __all__ = [
     "Stage",
     "StuckActuator",
     "Wiring",
+    "is_fault_description",
 ]

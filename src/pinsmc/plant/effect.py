@@ -55,8 +55,10 @@ class Effect(ABC):
 
     stage: Stage
     is_fault: bool = False
-    """True for actuator faults (loss of effectiveness, bias, stuck actuator, wrong wiring): their onsets are
-    marked in figures and playbacks."""
+    """True for the kinds of effect that can be actuator faults (loss of effectiveness, bias, stuck actuator,
+    wrong wiring): their onsets are marked in figures and playbacks (see :meth:`describes_fault`)."""
+    fault_name: str = ""
+    """The fault in words, for figures and playbacks (e.g. ``"loss of effectiveness"``)."""
     constant_while_active: bool = False
     """True when ``apply`` depends on neither time nor state inside the window (only on ``tau``): the
     plant may then apply it once per held sample instead of at every integrator stage."""
@@ -87,6 +89,11 @@ class Effect(ABC):
     @abstractmethod
     def apply(self, t: float, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
         """Return the torque after this effect [N m]; must not modify ``tau`` in place."""
+
+    @classmethod
+    def describes_fault(cls, description: Mapping[str, object]) -> bool:
+        """Whether the effect described by ``description`` (:meth:`describe`) is a fault (default: ``is_fault``)."""
+        return cls.is_fault
 
     def describe(self) -> dict[str, object]:
         """A JSON-friendly description (type, window and parameters)."""

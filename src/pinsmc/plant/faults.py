@@ -22,6 +22,7 @@ class LossOfEffectiveness(Effect):
 
     stage = Stage.EFFECTIVENESS
     is_fault = True
+    fault_name = "loss of effectiveness"
     constant_while_active = True
 
     def __init__(self, effectiveness: object, start: float = 0.0, end: float = math.inf) -> None:
@@ -51,6 +52,7 @@ class BiasFault(Effect):
 
     stage = Stage.BIAS
     is_fault = True
+    fault_name = "bias fault"
 
     def __init__(self, bias: object, start: float = 0.0, end: float = math.inf) -> None:
         super().__init__(start, end)
@@ -74,6 +76,7 @@ class StuckActuator(Effect):
 
     stage = Stage.STUCK
     is_fault = True
+    fault_name = "stuck actuator"
     constant_while_active = True
 
     def __init__(self, joint: str | int, value: float = 0.0, start: float = 0.0,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 
 import numpy as np
 
@@ -20,6 +21,7 @@ class Wiring(Effect):
 
     stage = Stage.WIRING
     is_fault = True
+    fault_name = "reversed wiring"
     constant_while_active = True
 
     def __init__(self, direction: object, start: float = 0.0, end: float = math.inf) -> None:
@@ -33,5 +35,21 @@ class Wiring(Effect):
                                         f"received {direction.tolist()}")
         self.direction = direction
 
+    @property
+    def healthy(self) -> bool:
+        """True when every gain is +1 (``B = I``): the wiring is then no fault."""
+        return _all_plus_one(self.direction)
+
+    @classmethod
+    def describes_fault(cls, description: Mapping[str, object]) -> bool:
+        """A wiring is a fault unless every gain is +1 (``B = I`` is the healthy wiring)."""
+        gains = description.get("signs", description.get("direction"))
+        return gains is None or not _all_plus_one(gains)
+
     def apply(self, t, q, v, tau):
         return self.direction * tau
+
+
+def _all_plus_one(gains: object) -> bool:
+    values = list(gains.values()) if isinstance(gains, Mapping) else np.atleast_1d(np.asarray(gains, float)).tolist()
+    return all(float(g) == 1.0 for g in values)

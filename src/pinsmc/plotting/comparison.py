@@ -2,84 +2,159 @@
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import Any
 
 import numpy as np
 
-from pinsmc.plotting.style import joint_names, mark_faults, pyplot
+from pinsmc.plotting.style import (
+    diverged_handle,
+    joint_angles,
+    joint_names,
+    mark_faults,
+    mark_limits,
+    outside_legend,
+    plot_runs,
+    pyplot,
+    steady_window,
+)
 from pinsmc.simulation.result import SimulationResult
 
-QUANTITIES = {
-    "position": ("q", "q_{j} [rad]"),
-    "error": ("error", "e_{j} [rad]"),
-    "torque": ("tau_cmd", "tau_{j} [N m]"),
-    "applied": ("tau_applied", "applied tau_{j} [N m]"),
+Extractor = Callable[[SimulationResult], np.ndarray]
+QUANTITIES: dict[str, tuple[Extractor, str]] = {
+    "position": (joint_angles, r"$q_{{{j}}}$ [rad]"),
+    "error": (lambda r: r.error, r"$e_{{{j}}}$ [rad]"),
+    "torque": (lambda r: r.tau_applied, r"$\tau_{{{j}}}$ [N m]"),
+    "commanded": (lambda r: r.tau_cmd, r"commanded $\tau_{{{j}}}$ [N m]"),
+    "applied": (lambda r: r.tau_applied, r"applied $\tau_{{{j}}}$ [N m]"),
 }
-SIGNAL_LABELS = {"s": "s (sliding variable)", "eta_hat": "eta_hat: adaptive gain [N m]",
-                 "zeta": "zeta: Nussbaum argument", "N": "N: applied Nussbaum gain",
-                 "rho_hat": "rho_hat: bound estimate [N m]"}
-CONTROLLER_SIGNAL_LABELS = {("antsmc", "b_hat"): "b_hat: bound coefficients",
-                            ("direction_asmc", "b_hat"): "b_hat: actuator direction estimate"}
-"""Axis labels; a signal whose meaning depends on the controller is looked up with its type first."""
+"""Quantity -> (per-joint values ``(N, nv)`` of a result, y label of joint ``j``)."""
+SIGNAL_LABELS = {"s": r"sliding variable $s$ [rad/s]", "eta_hat": r"adaptive gain $\hat\eta$",
+                 "zeta": r"Nussbaum argument $\zeta$", "N": r"Nussbaum gain $N(\zeta)$",
+                 "rho_hat": r"bound estimate $\hat\rho$", "gain_hat": r"input gain estimate $\hat g$",
+                 "direction": r"direction estimate $\hat d_{{{j}}}$", "b_hat": r"bound coefficients $\hat b$"}
+"""Axis labels of the logged signals (``{j}``: the joint number of a per-joint panel)."""
+CONTROLLER_SIGNAL_LABELS = {("direction_asmc", "b_hat"): r"input gain estimate $\hat g$"}
+"""Labels whose meaning depends on the controller, looked up with its type first."""
+PER_JOINT_SIGNALS = ("direction",)
+"""Signals drawn one panel per joint (a +-1 estimate per joint would hide itself in one panel)."""
 
 
 def plot_comparison(results: Mapping[str, SimulationResult], quantity: str = "error", axes: Any = None,
-                    title: str | None = None) -> Any:
-    """One panel per joint with ``quantity`` ("position", "error", "torque", "applied") of every result.
+                    title: str | None = None, steady_state: tuple[float, float] | None = None) -> Any:
+    """One row per joint with ``quantity`` of every result; see docs/figures.md.
 
-    With ``"position"`` the reference is drawn dashed in black. Fault onsets are marked.
+    Args:
+        results: label -> result (the same robot).
+        quantity: ``"position"`` (unwrapped joint angles, reference dashed black), ``"error"`` (with a
+            zoomed panel of the steady state on the right), ``"torque"`` (applied solid, commanded dotted,
+            saturation limits dashed), ``"commanded"`` or ``"applied"``.
+        axes: axes to draw into, one per joint (the ``"error"`` zoom is then left out).
+        title: figure title.
+        steady_state: the ``[start, end]`` window [s] of the error zoom (default: the second half of the run).
     """
-    attribute, ylabel = QUANTITIES[quantity]
+    if quantity not in QUANTITIES:
+        raise KeyError(f"quantity: expected one of {sorted(QUANTITIES)}, received {quantity!r}")
+    extract, ylabel = QUANTITIES[quantity]
     first = next(iter(results.values()))
     names = joint_names(first)
+    zoom = quantity == "error" and axes is None
     if axes is None:
-        fig, axes = pyplot().subplots(len(names), 1, sharex=True, figsize=(8, 2.2 * len(names) + 0.8),
-                                      constrained_layout=True, squeeze=False)
-        axes = axes[:, 0]
+        fig, grid = pyplot().subplots(len(names), 2 if zoom else 1, figsize=(10 if zoom else 8, 1.9 * len(names) + 1),
+                                      layout="constrained", squeeze=False, sharex="col",
+                                      width_ratios=[2.2, 1] if zoom else None)
+        axes, zooms = grid[:, 0], (grid[:, 1] if zoom else None)
     else:
-        fig = axes[0].figure
+        fig, zooms = axes[0].figure, None
+    values = {label: extract(r) for label, r in results.items()}
+    commanded = {label: r.tau_cmd for label, r in results.items()} if quantity == "torque" else {}
+    reference = joint_angles(first, "q_ref") if quantity == "position" else None
+    limits = first.saturation_limit if quantity in ("torque", "commanded", "applied") else None
+    window = steady_window(first, steady_state)
     for j, (ax, name) in enumerate(zip(axes, names, strict=False)):
-        if quantity == "position":
-            ax.plot(first.t, first.q_ref[:, j], color="black", linestyle="--", linewidth=1, label="reference")
+        if reference is not None:
+            ax.plot(first.t, reference[:, j], color="black", linestyle="--", linewidth=1, label="reference")
+        if limits is not None:
+            mark_limits(ax, float(limits[j]))
+        curves = []
         for k, (label, result) in enumerate(results.items()):
-            ax.plot(result.t, getattr(result, attribute)[:, j], color=f"C{k}", linewidth=1.0,
-                    label=label + ("" if result.success else " (diverged)"))
+            tag = label + ("" if result.success else " (diverged)")
+            if label in commanded and not np.allclose(commanded[label][:, j], values[label][:, j]):
+                curves.append((result, commanded[label][:, j], {"color": f"C{k}", "linewidth": 0.8,
+                                                                "linestyle": ":", "label": f"{tag}: commanded"}))
+            curves.append((result, values[label][:, j], {"color": f"C{k}", "linewidth": 1.1,
+                                                         "label": f"{tag}: applied" if commanded else tag}))
+        plot_runs(ax, curves)
         mark_faults(ax, first)
         ax.set_ylabel(ylabel.format(j=j + 1))
         ax.set_title(name, fontsize="small", loc="left")
         ax.grid(True, alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize="small", ncol=min(len(results) + 1, 4))
-    axes[-1].set_xlabel("time t [s]")
+        if zooms is not None:
+            _zoom(zooms[j], results, j, window)
+    axes[-1].set_xlabel(r"time $t$ [s]")
+    if zooms is not None:
+        zooms[0].set_title(f"steady state, {window[0]:g}-{window[1]:g} s", fontsize="small", loc="left")
+        zooms[-1].set_xlabel(r"time $t$ [s]")
+    extra = [] if all(r.success for r in results.values()) else [diverged_handle(axes[0])]
+    outside_legend(fig, axes, extra)
     fig.suptitle(title or f"{first.metadata.get('scenario', first.metadata.get('robot', ''))}: {quantity}")
     return fig
 
 
+def _zoom(ax: Any, results: Mapping[str, SimulationResult], j: int, window: tuple[float, float]) -> None:
+    """Joint ``j``'s error of every result within ``window`` [s], scaled to the completed runs there."""
+    curves = [(r, r.error[:, j], {"color": f"C{k}", "linewidth": 1.0}) for k, r in enumerate(results.values())
+              if r.window(*window).any()]
+    plot_runs(ax, curves, window)
+    ax.set_xlim(*window)
+    ax.axhline(0.0, color="0.5", linewidth=0.6)
+    ax.grid(True, alpha=0.3)
+    ax.ticklabel_format(axis="y", style="sci", scilimits=(-2, 2))
+
+
 def plot_signal(results: Mapping[str, SimulationResult], name: str, axes: Any = None,
                 title: str | None = None) -> Any:
-    """A logged controller signal (``b_hat``, ``eta_hat``, ``s``, ``zeta``, ``N`` ...), one line per component.
+    """A logged controller signal (``b_hat``, ``eta_hat``, ``s``, ``zeta``, ``N``, ``direction`` ...).
 
-    Every result that logged the signal is drawn (line style by result, colour by component).
+    Every result that logged the signal is drawn (colour by result). A per-joint signal such as
+    ``direction`` gets one panel per joint; otherwise one panel, line style by component.
     """
     having = {label: r for label, r in results.items() if name in r.signals}
     if not having:
         raise KeyError(f"no result logged the signal {name!r}")
+    first = next(iter(having.values()))
+    width = np.atleast_2d(first.signals[name].T).T.shape[1]
+    panels = width if name in PER_JOINT_SIGNALS else 1
     if axes is None:
-        fig, ax = pyplot().subplots(1, 1, figsize=(8, 3.2), constrained_layout=True)
+        fig, grid = pyplot().subplots(panels, 1, figsize=(8, 3.0 if panels == 1 else 1.4 * panels + 1),
+                                      layout="constrained", squeeze=False, sharex=True)
+        axes = list(grid[:, 0])
     else:
-        ax, fig = axes, axes.figure
+        axes = list(np.atleast_1d(axes))
+        fig = axes[0].figure
     styles = ["-", "--", ":", "-."]
-    for k, (label, result) in enumerate(having.items()):
-        values = np.atleast_2d(result.signals[name].T).T
-        for c in range(values.shape[1]):
-            ax.plot(result.t, values[:, c], color=f"C{c}", linestyle=styles[k % 4], linewidth=1.0,
-                    label=f"{label} [{c + 1}]")
-        mark_faults(ax, result)
     kinds = {str(r.metadata.get("controller")) for r in having.values()}
     labels = {CONTROLLER_SIGNAL_LABELS.get((kind, name), SIGNAL_LABELS.get(name, name)) for kind in kinds}
-    ax.set_ylabel(labels.pop() if len(labels) == 1 else name)
-    ax.set_xlabel("time t [s]")
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize="x-small", ncol=3)
-    fig.suptitle(title or f"{name}")
+    ylabel = labels.pop() if len(labels) == 1 else name
+    for p, ax in enumerate(axes[:panels]):
+        curves = []
+        for k, (label, result) in enumerate(having.items()):
+            values = np.atleast_2d(result.signals[name].T).T
+            components = [p] if panels > 1 else range(values.shape[1])
+            for c in components:
+                suffix = "" if panels > 1 or values.shape[1] == 1 else f" [{c + 1}]"
+                curves.append((result, values[:, c], {"color": f"C{k}", "linewidth": 1.0,
+                                                      "linestyle": styles[0 if panels > 1 else c % 4],
+                                                      "label": label + suffix}))
+        plot_runs(ax, curves)
+        mark_faults(ax, first)
+        if name == "direction":
+            ax.set_yticks([-1, 1])
+            ax.set_ylim(-1.4, 1.4)
+            ax.set_title(joint_names(first)[p], fontsize="small", loc="left")
+        ax.set_ylabel(ylabel.format(j=p + 1))
+        ax.grid(True, alpha=0.3)
+    axes[panels - 1].set_xlabel(r"time $t$ [s]")
+    outside_legend(fig, axes[:panels])
+    fig.suptitle(title or ylabel.format(j="j").split(" $")[0])
     return fig

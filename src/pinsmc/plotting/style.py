@@ -1,12 +1,34 @@
-"""Shared figure plumbing: the lazily-imported pyplot, fault-onset markers, atomic PNG writes."""
+r"""Shared figure plumbing: pyplot, joint angles, fault onsets, saturation limits, diverged runs, atomic writes.
+
+Publication rules applied by every figure (see docs/figures.md):
+
+* symbols and units in the labels (mathtext: ``$e_{1}$ [rad]``, ``$\hat b$``);
+* continuous joints drawn as unwrapped angles, every panel indexed by velocity coordinate;
+* a diverged run is clipped to the axes of the others and ends in a cross at its divergence, so that its
+  blow-up does not flatten the completed runs;
+* fault onsets as dashed vertical lines named in words ("loss of effectiveness"), a healthy wiring
+  (``B = I``) is no fault;
+* legends outside the data (right of the panels).
+"""
 
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 from typing import Any
 
-from pinsmc.errors import require
+import numpy as np
+
+from pinsmc.errors import InvalidParameterError, require
 from pinsmc.simulation.result import SimulationResult
+
+FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg", ".eps": "eps"}
+"""File suffix -> matplotlib format written by :func:`save_figure`."""
+DEFAULT_DPI = 200
+"""Resolution of PNG figures [dots per inch] (vector formats ignore it)."""
+LIMIT_STYLE = {"color": "0.25", "linestyle": (0, (6, 3)), "linewidth": 0.9}
+DIVERGED_MARKER = {"marker": "X", "markersize": 8, "markeredgecolor": "black", "markeredgewidth": 0.6,
+                   "linestyle": "none", "zorder": 5}
 
 
 def pyplot() -> Any:
@@ -19,23 +41,129 @@ def pyplot() -> Any:
     return plt
 
 
-def mark_faults(ax: Any, result: SimulationResult) -> None:
-    """Draw a dashed vertical line at each fault onset, labelled with the faults starting then."""
-    by_time: dict[float, list[str]] = {}
-    for onset in result.fault_onsets(start=1e-12):  # a fault present from t = 0 needs no marker
-        by_time.setdefault(onset.start, []).append(onset.kind)
-    for start, kinds in by_time.items():
-        ax.axvline(start, color="0.35", linestyle="--", linewidth=1.0, label=f"onset: {', '.join(kinds)}")
+def save_figure(figure: Any, path: Any, dpi: int = DEFAULT_DPI) -> None:
+    """Write ``figure`` to ``path`` atomically, in the format of its suffix (.pdf, .svg, .eps or .png).
 
-
-def save_figure(figure: Any, path: Any, dpi: int = 110) -> None:
-    """Write ``figure`` as PNG to ``path`` atomically."""
+    PNG is written at ``dpi`` (default 200); PDF, SVG and EPS are vector files.
+    """
     from pinsmc.io import atomic_open
 
+    suffix = os.path.splitext(os.fspath(path))[1].lower()
+    if suffix not in FORMATS:
+        raise InvalidParameterError(f"path: expected a file ending in one of {sorted(FORMATS)}, received {path!s}")
     with atomic_open(path, "wb") as stream:
-        figure.savefig(stream, format="png", dpi=dpi)
+        figure.savefig(stream, format=FORMATS[suffix], dpi=dpi, bbox_inches="tight")
 
 
 def joint_names(result: SimulationResult) -> list[str]:
     """Joint names from the metadata (``joint i`` when absent)."""
     return list(result.metadata.get("joint_names", [f"joint {i + 1}" for i in range(result.v.shape[1])]))
+
+
+def joint_angles(result: SimulationResult, which: str = "q") -> np.ndarray:
+    """The joint coordinates of ``result.q`` (or ``result.q_ref``), shape ``(N, nv)`` [rad] (m if prismatic).
+
+    Column ``j`` is velocity coordinate ``j``: a continuous joint's ``(cos, sin)`` pair becomes its angle,
+    unwrapped along time so that it does not jump by 2 pi.
+    """
+    q = np.asarray(getattr(result, which), dtype=float)
+    nv = result.v.shape[1]
+    if q.shape[1] == nv:
+        return q
+    model = result.load_robot().pin_model
+    angles = np.empty((q.shape[0], nv))
+    for joint in list(model.joints)[1:]:
+        iq, iv = joint.idx_q, joint.idx_v
+        if joint.nq == 2 and joint.nv == 1:  # continuous: (cos, sin)
+            angles[:, iv] = np.unwrap(np.arctan2(q[:, iq + 1], q[:, iq]))
+        else:
+            angles[:, iv:iv + joint.nv] = q[:, iq:iq + joint.nq]
+    return angles
+
+
+def mark_faults(ax: Any, result: SimulationResult) -> list[Any]:
+    """Dashed vertical lines at the fault onsets after t = 0, labelled in words; returns the lines."""
+    by_time: dict[float, list[str]] = {}
+    for onset in result.fault_onsets(start=1e-12):  # a fault present from t = 0 needs no marker
+        names = by_time.setdefault(onset.start, [])
+        if onset.name not in names:
+            names.append(onset.name)
+    return [ax.axvline(start, color="0.35", linestyle="--", linewidth=1.0,
+                       label=f"{' + '.join(names)} from {start:g} s") for start, names in by_time.items()]
+
+
+def mark_limits(ax: Any, limit: float, label: str = "saturation limit") -> None:
+    """Dashed horizontal lines at ``+-limit`` (nothing for an infinite limit)."""
+    if np.isfinite(limit):
+        ax.axhline(limit, **LIMIT_STYLE, label=label)
+        ax.axhline(-limit, **LIMIT_STYLE)
+
+
+def plot_runs(ax: Any, curves: Sequence[tuple[SimulationResult, np.ndarray, dict[str, Any]]],
+              window: tuple[float, float] | None = None) -> None:
+    """Draw ``(result, values (N,), line options)`` curves; diverged runs are clipped to the others' axes.
+
+    The completed runs (and whatever the axes already hold, such as limits) set the y range; each diverged
+    run is drawn clipped to it, with a cross where it diverged. With ``window`` only the samples in it are
+    drawn.
+    """
+    def visible(result: SimulationResult, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        mask = np.ones(result.t.shape, bool) if window is None else result.window(*window)
+        return result.t[mask], values[mask]
+
+    diverged = []
+    for result, values, style in curves:
+        if result.success:
+            ax.plot(*visible(result, values), **style)
+        else:
+            diverged.append((result, values, style))
+    if not diverged:
+        return
+    if any(r.success for r, _, _ in curves):
+        low, high = ax.get_ylim()
+    else:  # only diverged runs: their range before the blow-up
+        finite = np.concatenate([v[: max(1, int(0.9 * v.size))] for _, v, _ in diverged])
+        low, high = (float(np.min(finite)), float(np.max(finite))) if finite.size else (-1.0, 1.0)
+        pad = 0.05 * (high - low) or 1.0
+        low, high = low - pad, high + pad
+    for result, values, style in diverged:
+        t, v = visible(result, values)
+        lines = ax.plot(t, np.clip(v, low, high), **style)
+        at = result.diverged_at if result.diverged_at is not None else (float(result.t[-1]) if t.size else None)
+        if at is not None and t.size and (window is None or window[0] <= at <= window[1]):
+            ax.plot([at], [float(np.clip(v[-1], low, high))], color=lines[0].get_color(), **DIVERGED_MARKER)
+    ax.set_ylim(low, high)
+
+
+def outside_legend(fig: Any, axes: Sequence[Any], extra: Sequence[Any] = ()) -> Any:
+    """One legend for the figure, right of the panels (labels deduplicated, in drawing order)."""
+    handles: dict[str, Any] = {}
+    for ax in axes:
+        for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
+            if not label.startswith("_"):
+                handles.setdefault(label, handle)
+    for handle in extra:
+        handles.setdefault(handle.get_label(), handle)
+    if not handles:
+        return None
+    engine = fig.get_layout_engine()
+    if engine is not None and type(engine).__name__ == "ConstrainedLayoutEngine":
+        return fig.legend(list(handles.values()), list(handles), loc="outside right upper", fontsize="small",
+                          frameon=False)
+    return axes[0].legend(list(handles.values()), list(handles), loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                          fontsize="small", frameon=False)
+
+
+def diverged_handle(ax: Any) -> Any:
+    """A legend entry explaining the divergence cross."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], color="0.4", label="diverged here (clipped to the axes)", **DIVERGED_MARKER)
+
+
+def steady_window(result: SimulationResult, window: tuple[float, float] | None) -> tuple[float, float]:
+    """``window``, else the second half of the run [s]."""
+    if window is not None:
+        return float(window[0]), float(window[1])
+    end = float(result.metadata.get("duration", result.t[-1] if result.t.size else 1.0))
+    return 0.5 * end, end

@@ -1,4 +1,4 @@
-"""One result: joint tracking with the reference, tracking error, commanded and applied torque."""
+"""One result: joint angles with the reference, tracking error, applied and commanded torque."""
 
 from __future__ import annotations
 
@@ -6,12 +6,25 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.plotting.style import joint_names, mark_faults, pyplot
+from pinsmc.plotting.style import (
+    diverged_handle,
+    joint_angles,
+    joint_names,
+    mark_faults,
+    mark_limits,
+    outside_legend,
+    plot_runs,
+    pyplot,
+)
 from pinsmc.simulation.result import SimulationResult
 
 
 def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None = None) -> Any:
-    """Three stacked panels: joint positions with the reference, tracking error, commanded torque.
+    """Three stacked panels: joint angles with the reference (dashed), tracking error, torque.
+
+    Continuous joints are drawn as unwrapped angles. The torque panel shows the applied torque (solid), the
+    commanded one (dotted) where it differs, and the saturation limits (dashed grey). A diverged run ends
+    in a cross at its divergence, clipped to the range it had before.
 
     Args:
         result: a simulation result.
@@ -22,32 +35,38 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
         The matplotlib figure.
     """
     if axes is None:
-        fig, axes = pyplot().subplots(3, 1, sharex=True, figsize=(8, 7), constrained_layout=True)
+        fig, axes = pyplot().subplots(3, 1, sharex=True, figsize=(8, 7), layout="constrained")
     else:
         fig = axes[0].figure
     names = joint_names(result)
-    angles = result.q if result.q.shape[1] == result.v.shape[1] else None  # continuous joints: no angle plot
+    angles, reference = joint_angles(result), joint_angles(result, "q_ref")
+    limits = result.saturation_limit
+    shared_limit = limits.size and np.all(limits == limits[0])
+    if shared_limit:
+        mark_limits(axes[2], float(limits[0]))
     for j, name in enumerate(names):
         color = f"C{j % 10}"
-        if angles is not None:
-            axes[0].plot(result.t, angles[:, j], color=color, label=name)
-            axes[0].plot(result.t, result.q_ref[:, j], color=color, linestyle="--", linewidth=1)
-        axes[1].plot(result.t, result.error[:, j], color=color, label=name)
-        axes[2].plot(result.t, result.tau_cmd[:, j], color=color, label=f"{name} (command)")
+        axes[0].plot(result.t, reference[:, j], color=color, linestyle="--", linewidth=0.9)
+        if not shared_limit:
+            mark_limits(axes[2], float(limits[j]), label=f"{name} saturation limit")
+    curves: list[list[Any]] = [[], [], []]
+    for j, name in enumerate(names):
+        style = {"color": f"C{j % 10}", "linewidth": 1.1}
+        curves[0].append((result, angles[:, j], {**style, "label": name}))
+        curves[1].append((result, result.error[:, j], {**style, "label": name}))
+        curves[2].append((result, result.tau_applied[:, j], {**style, "label": name}))
         if not np.allclose(result.tau_applied[:, j], result.tau_cmd[:, j]):
-            axes[2].plot(result.t, result.tau_applied[:, j], color=color, linestyle=":", linewidth=1,
-                         label=f"{name} (applied)")
-    axes[0].set_ylabel("q [rad]  (-- reference)")
-    axes[1].set_ylabel("error q - q_d [rad]")
-    axes[2].set_ylabel("torque [N m]")
-    axes[2].set_xlabel("time t [s]")
-    for ax in axes:
-        ax.grid(True, alpha=0.3)
+            curves[2].append((result, result.tau_cmd[:, j], {**style, "linewidth": 0.8, "linestyle": ":",
+                                                              "label": f"{name} (commanded)"}))
+    for ax, panel in zip(axes, curves, strict=True):
+        plot_runs(ax, panel)
         mark_faults(ax, result)
-        if not result.success and result.diverged_at is not None:
-            ax.axvline(result.diverged_at, color="red", linestyle=":", label="diverged")
-    axes[1].legend(loc="upper right", fontsize="small", ncol=min(len(names), 4))
-    axes[2].legend(loc="upper right", fontsize="x-small", ncol=min(len(names), 4))
+        ax.grid(True, alpha=0.3)
+    axes[0].set_ylabel("joint angle $q$ [rad]\n(-- reference)")
+    axes[1].set_ylabel(r"error $e = q \ominus q_d$ [rad]")
+    axes[2].set_ylabel(r"torque $\tau$ [N m]" + "\n(solid applied, dotted commanded)")
+    axes[2].set_xlabel(r"time $t$ [s]")
+    outside_legend(fig, axes, [] if result.success else [diverged_handle(axes[0])])
     meta = result.metadata
     label = meta.get("controller_label", meta.get("controller", "controller"))
     fig.suptitle(title or f"{meta.get('robot', 'robot')}: {label} ({result.status})")

@@ -30,6 +30,13 @@ class FaultOnset:
         """Short text for a scene or a legend, e.g. ``"FAULT @ 2.00 s"``."""
         return f"FAULT @ {self.start:.2f} s"
 
+    @property
+    def name(self) -> str:
+        """The fault in words (``"loss of effectiveness"``), for legends and banners."""
+        from pinsmc.plant import FAULT_NAMES
+
+        return FAULT_NAMES.get(self.kind) or self.kind
+
 UNITS = {
     "t": "s", "q": "rad (m for prismatic joints)", "v": "rad/s", "q_ref": "rad", "v_ref": "rad/s",
     "a_ref": "rad/s^2", "error": "rad", "error_dot": "rad/s", "tau_cmd": "N m", "tau_applied": "N m",
@@ -104,12 +111,12 @@ class SimulationResult:
         return np.asarray(self.metadata.get("saturation_limit", np.full(self.v.shape[1], np.inf)), float)
 
     def fault_onsets(self, start: float = -math.inf, end: float = math.inf) -> tuple[FaultOnset, ...]:
-        """The plant's faults whose onset lies in ``[start, end]`` [s], sorted by onset."""
-        from pinsmc.plant import FAULT_TYPES
+        """The plant's faults whose onset lies in ``[start, end]`` [s], sorted by onset (``B = I`` is no fault)."""
+        from pinsmc.plant import is_fault_description
 
         onsets = []
         for effect in self.metadata.get("plant_effects") or ():
-            if isinstance(effect, dict) and effect.get("type") in FAULT_TYPES:
+            if is_fault_description(effect):
                 onset, stop = float(effect.get("start", 0.0)), float(effect.get("end", math.inf))
                 if start - 1e-12 <= onset <= end + 1e-12:
                     onsets.append(FaultOnset(str(effect["type"]), onset, stop))

@@ -14,7 +14,7 @@ they were locked; a translucent green "ghost" at the reference ``q_ref`` (hidden
 with the robot, so it shows the tracking error); the end-effector trace (blue, red after the first
 fault onset) with the reference trace (green); and, facing the camera, the simulated time and, from each
 fault onset (``start`` of the fault effects in ``metadata["plant_effects"]``) on, a ``FAULT @ t s``
-banner with the fault type and a red lamp, plus a red dot on the trace where the fault began.
+banner with the fault in words and a red lamp, plus a red dot on the trace where the fault began.
 
 Frames: the log is decimated to ``fps``; frame ``k`` shows the logged sample nearest to
 ``t[0] + k / fps`` (:func:`compute_playback`, a pure function whose transforms are what every viewer

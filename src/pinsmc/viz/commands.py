@@ -7,7 +7,7 @@ Scene, under ``/meshcat/pinsmc`` (translated so that the scene's centre sits at 
 * ``trace``: the end-effector path at ``q`` (blue, turning red at the first fault onset and darker red at
   each later one), at ``q_ref`` (green) and a red dot where the end effector was at each fault onset;
 * ``hud``: text planes facing the initial camera: the simulated time (top left, ``t = 1.2 s``) and, from
-  each fault onset on, a banner ``FAULT @ 2.00 s`` with the fault's type under it and a red lamp (top
+  each fault onset on, a banner ``FAULT @ 2.00 s`` with the fault in words under it and a red lamp (top
   right); a diverged run ends with ``DIVERGED @ ... s``.
 
 Two layouts carry the same nodes and transforms. :func:`static_commands` (HTML export, notebooks) puts
@@ -159,7 +159,7 @@ def hud_labels(playback: Playback, framing: Framing) -> list[Label]:
         window = ((fault.start, fault.end),)
         y = 1.0 - 0.3 * i
         labels.append(Label(f"fault_{i}", framing.hud_transform(0.95, y), window, fault.label, width))
-        labels.append(Label(f"fault_{i}_kind", framing.hud_transform(0.95, y - 0.11), window, fault.kind,
+        labels.append(Label(f"fault_{i}_kind", framing.hud_transform(0.95, y - 0.11), window, fault.name,
                             0.8 * width, font_size=40))
         labels.append(Label(f"fault_{i}_lamp", framing.hud_transform(0.55, y), window,
                             lamp_radius=0.035 * framing.radius))
