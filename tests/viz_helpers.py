@@ -97,3 +97,21 @@ def urdf_visual_origins(urdf_xml: str) -> dict[str, list[np.ndarray]]:
             transform[:3, 3] = xyz
             origins.setdefault(link.get("name"), []).append(transform)
     return origins
+
+
+def project(points: np.ndarray, eye: np.ndarray, size: tuple[int, int], fov_deg: float = 75.0) -> np.ndarray:
+    """Pixel coordinates ``(n, 2)`` of viewer-frame ``points`` ``(n, 3)`` seen by meshcat's default camera.
+
+    The camera sits at ``eye`` (viewer frame, z up), looks at the origin (the orbit target) with a vertical
+    field of view of ``fov_deg`` on a ``size`` = (width, height) pixel canvas.
+    """
+    forward = -eye / np.linalg.norm(eye)
+    right = np.cross(forward, [0.0, 0.0, 1.0])
+    right /= np.linalg.norm(right)
+    up = np.cross(right, forward)
+    d = np.asarray(points, float) - eye
+    depth = d @ forward
+    half = np.tan(np.radians(fov_deg) / 2)
+    x = (d @ right) / (depth * half * size[0] / size[1])
+    y = (d @ up) / (depth * half)
+    return np.stack([(x + 1) / 2 * size[0], (1 - y) / 2 * size[1]], axis=1)

@@ -6,7 +6,9 @@ Layout written by :func:`write_scenario_results` under ``out``::
     <scenario>/<label>/metrics.json     status and the window metrics (units included)
     <scenario>/<label>/tracking.png     positions with the reference, error, torque
     <scenario>/<label>/playback.html    the meshcat playback (on request)
+    <scenario>/comparison.html          every controller's playback side by side, one timeline (on request)
     <scenario>/comparison_<q>.png       error, torque (and signals such as b_hat, eta_hat, N) of every controller
+    meshcat.js                          meshcat's viewer script, shared by every page under ``out``
     <scenario>/metrics.json             the per-controller metrics together
 
 Every file is written atomically.
@@ -26,7 +28,7 @@ from pinsmc.io import atomic_write
 from pinsmc.scenarios import Scenario
 from pinsmc.simulation.result import SimulationResult
 
-SIGNALS_TO_PLOT = ("b_hat", "eta_hat", "N", "zeta", "b_est", "s")
+SIGNALS_TO_PLOT = ("b_hat", "eta_hat", "N", "zeta", "gain_hat", "direction", "s")
 
 
 def run_metrics(result: SimulationResult, window: tuple[float, float] | None = None,
@@ -74,8 +76,9 @@ def write_scenario_results(scenario: Scenario, results: Mapping[str, SimulationR
                            figures: bool = True, html_fps: float | None = None) -> dict[str, Any]:
     """Write every controller's files (metrics over the scenario's window) and the comparison figures.
 
-    With ``html_fps`` each controller also gets a self-contained meshcat ``playback.html`` at that frame
-    rate [1/s]. Returns the metrics by label.
+    With ``html_fps`` each controller also gets a meshcat ``playback.html`` at that frame rate [1/s] and the
+    scenario a ``comparison.html`` of all of them; the pages share ``out/meshcat.js``. Returns the metrics
+    by label.
     """
     folder = out / scenario.name
     window = scenario.metrics_window
@@ -84,10 +87,11 @@ def write_scenario_results(scenario: Scenario, results: Mapping[str, SimulationR
     if figures:
         write_comparison_figures(results, folder)
     if html_fps is not None:
-        from pinsmc.viz import export_html
+        from pinsmc.viz import VIEWER_SCRIPT, export_comparison_html, export_html
 
         for label, result in results.items():
-            export_html(result, folder / label / "playback.html", fps=html_fps)
+            export_html(result, folder / label / "playback.html", fps=html_fps, viewer_script=out / VIEWER_SCRIPT)
+        export_comparison_html(results, folder / "comparison.html", fps=html_fps, viewer_script=out / VIEWER_SCRIPT)
     return table
 
 

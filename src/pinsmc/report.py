@@ -136,6 +136,8 @@ def _scenario_section(name: str, table: Mapping[str, Any], html: bool, out: Path
         lines.append(f"| {label}{playback} | {status} | {_cell(m.get('rms_error', ''), '.2e')} | "
                      f"{_cell(m.get('max_error', ''), '.2e')} | {_cell(m.get('torque_total_variation', ''), '.3g')} | "
                      f"{_cell(m.get('time_in_saturation', ''), '.3g')} |")
+    if html:
+        lines += ["", f"[All controllers side by side in 3-D](./{name}/comparison.html)"]
     lines += ["", f"![tracking error](./{name}/comparison_error.png)", "",
               f"![torque](./{name}/comparison_torque.png)", ""]
     for signal in ("b_hat", "eta_hat", "N"):

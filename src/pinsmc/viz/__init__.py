@@ -6,7 +6,10 @@ Three ways to watch a run, all drawing the same scene from the same per-frame tr
   real time by the viewer (never by the simulator);
 * :func:`show_inline` - in a Jupyter cell, an IPython display object (an iframe with the animation);
 * :func:`export_html` - a self-contained HTML file with meshcat's playback controls that opens with no
-  server (``file.html#t=1.5`` opens it paused at 1.5 s).
+  server (``file.html#t=1.5`` opens it paused at 1.5 s); with ``viewer_script="out/meshcat.js"`` the pages
+  of a folder share one copy of meshcat's viewer script instead of embedding it;
+* :func:`export_comparison_html` - one page playing several runs (the controllers of a scenario) side by
+  side, time-synced, on one timeline.
 
 The scene: the robot with its own URDF visuals (meshes through ``package://`` and
 ``robot.source.package_dirs``, or the URDF's boxes, cylinders and spheres), locked joints welded where
@@ -29,12 +32,22 @@ it, and without it the functions raise :class:`pinsmc.errors.MissingDependencyEr
 """
 
 from pinsmc.viz.commands import LiveScene, animation_transforms, static_commands
-from pinsmc.viz.export import export_html, result_html, scene_commands, show_inline, static_html
+from pinsmc.viz.comparison import comparison_commands, export_comparison_html
+from pinsmc.viz.export import (
+    VIEWER_SCRIPT,
+    export_html,
+    result_html,
+    scene_commands,
+    show_inline,
+    static_html,
+    write_viewer_script,
+)
 from pinsmc.viz.live import LiveServer, LiveServerError, PlaybackReport, default_server, play
 from pinsmc.viz.playback import Playback, compute_playback, default_ee_frame
 from pinsmc.viz.visuals import VisualItem, VisualModel, build_visual_model
 
 __all__ = [
+    "VIEWER_SCRIPT",
     "LiveScene",
     "LiveServer",
     "LiveServerError",
@@ -44,9 +57,11 @@ __all__ = [
     "VisualModel",
     "animation_transforms",
     "build_visual_model",
+    "comparison_commands",
     "compute_playback",
     "default_ee_frame",
     "default_server",
+    "export_comparison_html",
     "export_html",
     "play",
     "result_html",
@@ -54,4 +69,5 @@ __all__ = [
     "show_inline",
     "static_commands",
     "static_html",
+    "write_viewer_script",
 ]

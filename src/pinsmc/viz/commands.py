@@ -35,12 +35,14 @@ from pinsmc.viz.visuals import VisualModel
 ROOT = "/meshcat/pinsmc"
 ROBOT = f"{ROOT}/robot"
 TRACE = f"{ROOT}/trace"
+GROUND = f"{ROOT}/ground"
 HUD = f"{ROOT}/hud"
 CAMERA = "/Cameras/default/rotated/<object>"
 
 GHOST_RGBA = (0.15, 0.8, 0.35, 0.3)
 TRACE_RGB = (0.12, 0.47, 0.71)
 REFERENCE_RGB = (0.15, 0.65, 0.3)
+GROUND_RGB = (0.55, 0.57, 0.6)
 FAULT_RGB = ((0.84, 0.15, 0.16), (0.6, 0.05, 0.1), (0.4, 0.0, 0.05))
 VIEW_DIRECTION = np.array([0.55, -1.0, 0.45])
 """From the scene centre towards the initial camera (world frame)."""
@@ -87,12 +89,16 @@ class Framing:
         return transform
 
 
-def frame_scene(playback: Playback) -> Framing:
-    """A framing that keeps the robot, the ghost and the traces in view."""
+def scene_points(playback: Playback) -> np.ndarray:
+    """Every point the scene of ``playback`` draws (robot and ghost nodes, traces), ``(n, 3)`` [m]."""
     points = [playback.trace, playback.trace_reference, playback.robot[:, :, :3, 3].reshape(-1, 3)]
     if playback.ghost is not None:
         points.append(playback.ghost[:, :, :3, 3].reshape(-1, 3))
-    cloud = np.concatenate([p for p in points if p.size])
+    return np.concatenate([p for p in points if p.size])
+
+
+def frame_points(cloud: np.ndarray) -> Framing:
+    """A framing that keeps ``cloud`` ``(n, 3)`` [m] (and the ground under it) in view."""
     low, high = cloud.min(axis=0), cloud.max(axis=0)
     center = 0.5 * (low + high)
     radius = float(np.linalg.norm(cloud - center, axis=1).max())
@@ -104,6 +110,11 @@ def frame_scene(playback: Playback) -> Framing:
     right /= np.linalg.norm(right)
     up = np.cross(direction, right)
     return Framing(center, radius, eye, right, up)
+
+
+def frame_scene(playback: Playback) -> Framing:
+    """A framing that keeps the robot, the ghost and the traces in view."""
+    return frame_points(scene_points(playback))
 
 
 # ------------------------------------------------------------------------------------------ HUD
@@ -187,10 +198,34 @@ def _view_commands(framing: Framing) -> list[Command]:
     shift = np.eye(4)
     shift[:3, 3] = -framing.center
     ex, ey, ez = (float(x) for x in framing.eye)
-    # The camera node is rotated: world (x, y, z) is (x, z, -y) there. The scene root comes last so that a
-    # server, which replays its tree to a late browser in creation order, sends the view first.
-    return [_set_property(CAMERA, "position", [ex, ez, -ey]), _set_transform("/Grid", shift),
+    # The camera node is rotated: world (x, y, z) is (x, z, -y) there. meshcat's own grid is hidden (our
+    # ground grid lies at the robot's base, z = 0). The scene root comes last so that a server, which
+    # replays its tree to a late browser in creation order, sends the view first.
+    return [_set_property(CAMERA, "position", [ex, ez, -ey]), _set_property("/Grid", "visible", False),
             _set_transform("/Axes", shift), _set_transform(ROOT, shift)]
+
+
+def grid_step(extent: float) -> float:
+    """Spacing of the ground grid [m]: the finest of 0.05, 0.1, 0.25, 0.5, 1 ... m giving at most 24 cells."""
+    for step in (0.05, 0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0):
+        if extent / step <= 24:
+            return step
+    return extent / 24
+
+
+def ground_object(framing: Framing) -> dict[str, Any]:
+    """A square grid of lines in the plane z = 0 (the robot's base), under the framed scene."""
+    half = 1.4 * framing.radius
+    step = grid_step(2 * half)
+    cx, cy = (round(float(c) / step) * step for c in framing.center[:2])
+    n = int(math.ceil(half / step))
+    ticks = np.arange(-n, n + 1) * step
+    segments = []
+    for tick in ticks:
+        segments += [[cx + tick, cy - n * step, 0.0], [cx + tick, cy + n * step, 0.0],
+                     [cx - n * step, cy + tick, 0.0], [cx + n * step, cy + tick, 0.0]]
+    builder = ObjectJSON("ground")
+    return builder.to_json(builder.line(np.array(segments), GROUND_RGB, "ground", segments=True))
 
 
 def _item_material(color: Sequence[float]) -> dict[str, Any]:
@@ -256,48 +291,68 @@ def static_commands(playback: Playback, visuals: VisualModel, *, autoplay: bool 
     framing = frame_scene(playback)
     labels = hud_labels(playback, framing)
     builder = ObjectJSON("robot")
-    nodes = [builder.group(name, _node_transform(playback, name, k, 0),
-                           [builder.shape(key, shape, material)])
-             for name, key, shape, material, k in _item_nodes(visuals, playback)]
-    robot = builder.to_json(builder.group("robot", None, nodes))
-    hud_builder = ObjectJSON("hud")
-    t0 = playback.start_time
-    hud = hud_builder.to_json(hud_builder.group(
-        "hud", None, [hud_builder.group(label.name, None, [label.node(hud_builder)], label.visible(t0))
-                      for label in labels]))
+    robot = builder.to_json(builder.group("robot", None, robot_nodes(builder, playback, visuals)))
     commands = _view_commands(framing)
-    commands += [_set_object(ROBOT, robot), _set_object(TRACE, trace_object(playback)), _set_object(HUD, hud)]
+    commands += [_set_object(GROUND, ground_object(framing)), _set_object(ROBOT, robot),
+                 _set_object(TRACE, trace_object(playback)), _set_object(HUD, hud_object(labels, playback))]
     commands.append(animation_command(playback, visuals, labels, autoplay=autoplay, loop=loop))
     return commands
 
 
-def animation_command(playback: Playback, visuals: VisualModel, labels: Sequence[Label], *,
-                      autoplay: bool = True, loop: bool = False) -> Command:
-    """One ``set_animation``: node transforms per frame, HUD visibility switches (times in frames)."""
+def robot_nodes(builder: ObjectJSON, playback: Playback, visuals: VisualModel, prefix: str = "") -> list[Any]:
+    """One group per robot and ghost node (named ``prefix + node``), placed at frame 0, meshes shared."""
+    return [builder.group(prefix + name, _node_transform(playback, name, k, 0), [builder.shape(key, shape, material)])
+            for name, key, shape, material, k in _item_nodes(visuals, playback)]
+
+
+def hud_object(labels: Sequence[Label], playback: Playback) -> dict[str, Any]:
+    """The HUD: one group per label, visible as at the first frame."""
+    builder = ObjectJSON("hud")
+    t0 = playback.start_time
+    return builder.to_json(builder.group(
+        "hud", None, [builder.group(label.name, None, [label.node(builder)], label.visible(t0))
+                      for label in labels]))
+
+
+def robot_tracks(playback: Playback, visuals: VisualModel, prefix: str = "") -> list[dict[str, Any]]:
+    """Per robot and ghost node, its position and quaternion at every frame (float32, times in frames)."""
     frames = np.arange(playback.n_frames, dtype=np.float32)
     tracks = []
     for name, _key, _shape, _material, k in _item_nodes(visuals, playback):
         source = playback.ghost if name.startswith("ghost__") else playback.robot
         assert source is not None
         position, quaternion = _position_quaternion(source[:, k])
-        tracks.append({"name": f"{name}.position", "type": "vector3", "times": typed_array(frames),
+        tracks.append({"name": f"{prefix}{name}.position", "type": "vector3", "times": typed_array(frames),
                        "values": typed_array(position.astype(np.float32).ravel())})
-        tracks.append({"name": f"{name}.quaternion", "type": "quaternion", "times": typed_array(frames),
+        tracks.append({"name": f"{prefix}{name}.quaternion", "type": "quaternion", "times": typed_array(frames),
                        "values": typed_array(quaternion.astype(np.float32).ravel())})
-    hud_tracks = []
+    return tracks
+
+
+def hud_tracks(labels: Sequence[Label], playback: Playback) -> list[dict[str, Any]]:
+    """Per HUD label, its visibility switches over ``playback``'s frames."""
+    tracks = []
     last = float(playback.n_frames - 1)
     for label in labels:
         times, values = _switches(label, playback)
         times.append(last)
         values.append(label.visible(playback.end_time))
-        hud_tracks.append({"name": f"{label.name}.visible", "type": "boolean",
-                           "times": typed_array(np.array(times, dtype=np.float32)), "values": values})
-    clip = {"fps": playback.fps, "name": "default"}
+        tracks.append({"name": f"{label.name}.visible", "type": "boolean",
+                       "times": typed_array(np.array(times, dtype=np.float32)), "values": values})
+    return tracks
+
+
+def animation(path: str, uuid: str, fps: float, tracks: list[dict[str, Any]]) -> dict[str, Any]:
+    """One entry of ``set_animation``: a clip of ``tracks`` on the object at ``path``."""
+    return {"path": f"{path}/<object>", "clip": {"fps": fps, "name": "default", "uuid": uuid, "tracks": tracks}}
+
+
+def animation_command(playback: Playback, visuals: VisualModel, labels: Sequence[Label], *,
+                      autoplay: bool = True, loop: bool = False) -> Command:
+    """One ``set_animation``: node transforms per frame, HUD visibility switches (times in frames)."""
     return {"type": "set_animation", "path": "",
-            "animations": [{"path": f"{ROBOT}/<object>", "clip": {**clip, "uuid": "pinsmc-robot-clip",
-                                                                   "tracks": tracks}},
-                           {"path": f"{HUD}/<object>", "clip": {**clip, "uuid": "pinsmc-hud-clip",
-                                                                 "tracks": hud_tracks}}],
+            "animations": [animation(ROBOT, "pinsmc-robot-clip", playback.fps, robot_tracks(playback, visuals)),
+                           animation(HUD, "pinsmc-hud-clip", playback.fps, hud_tracks(labels, playback))],
             "options": {"play": bool(autoplay), "repetitions": math.inf if loop else 1}}
 
 
@@ -370,6 +425,7 @@ class LiveScene:
         for name, key, shape, material, _k in self._nodes:
             builder = ObjectJSON(name)
             commands.append(_set_object(f"{ROBOT}/{name}", builder.to_json(builder.shape(key, shape, material))))
+        commands.append(_set_object(GROUND, ground_object(self.framing)))
         commands.append(_set_object(TRACE, trace_object(self.playback)))
         for label in self.labels:
             builder = ObjectJSON(label.name)

@@ -42,11 +42,14 @@ _TEMPLATE = """<!DOCTYPE html>
 <head>
 <meta charset="utf-8">
 <title>{title}</title>
-<style>body {{ margin: 0; }} #meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}</style>
+<style>body {{ margin: 0; }} #meshcat-pane {{ width: 100vw; height: 100vh; overflow: hidden; }}
+#pinsmc-caption {{ position: absolute; left: 8px; bottom: 8px; font: 13px sans-serif; color: #fff;
+  background: rgba(0, 0, 0, 0.45); padding: 4px 8px; border-radius: 4px; }}</style>
 </head>
 <body>
 <div id="meshcat-pane"></div>
-<script>{viewer}</script>
+{caption}
+{viewer}
 {blocks}
 <script>
 var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
@@ -74,20 +77,58 @@ var viewer = new MeshCat.Viewer(document.getElementById("meshcat-pane"));
 """
 
 
+VIEWER_SCRIPT = "meshcat.js"
+"""File name of the shared viewer script that the pages of one output folder reference."""
+
+
 def viewer_script() -> str:
     """The meshcat viewer bundle (``main.min.js``), as meshcat's ``static_html()`` embeds it."""
     mc = meshcat()
     path = Path(str(mc.__file__)).parent / "viewer" / "dist" / "main.min.js"
-    return path.read_text(encoding="utf-8").replace("</script", "<\\/script")
+    return path.read_text(encoding="utf-8")
 
 
-def static_html(commands: list[Command], title: str = "pinsmc playback") -> str:
-    """A standalone meshcat page replaying ``commands`` (each encoded once)."""
+def write_viewer_script(path: str | os.PathLike[str]) -> Path:
+    """Write meshcat's viewer bundle to ``path`` (e.g. ``out/meshcat.js``) unless it is already there; return it.
+
+    Pages exported with ``viewer_script=path`` load it with a relative ``<script src>``, so an output folder
+    holds one copy (0.85 MB) however many pages it has.
+    """
+    data = viewer_script().encode("utf-8")
+    target = Path(path)
+    if not (target.is_file() and target.stat().st_size == len(data) and target.read_bytes() == data):
+        atomic_write(target, lambda stream: stream.write(data))
+    return target
+
+
+def static_html(commands: list[Command], title: str = "pinsmc playback", *, viewer_src: str | None = None,
+                caption: str | None = None) -> str:
+    """A standalone meshcat page replaying ``commands`` (each encoded once).
+
+    Args:
+        commands: the scene's meshcat commands.
+        title: the page title.
+        viewer_src: URL (relative to the page) of a shared viewer script; None embeds the viewer.
+        caption: text shown at the bottom left of the page.
+    """
     packb = umsgpack().packb
     blocks = "\n".join(f'<script type="{COMMAND_BLOCK}">{base64.b64encode(packb(c)).decode("ascii")}</script>'
                        for c in commands)
-    return _TEMPLATE.format(title=html_lib.escape(title), viewer=viewer_script(), blocks=blocks,
-                            block_type=COMMAND_BLOCK)
+    if viewer_src is not None:
+        viewer = f'<script src="{html_lib.escape(viewer_src, quote=True)}"></script>'
+    else:
+        viewer = "<script>" + viewer_script().replace("</script", "<\\/script") + "</script>"
+    caption_html = f'<div id="pinsmc-caption">{html_lib.escape(caption)}</div>' if caption else ""
+    return _TEMPLATE.format(title=html_lib.escape(title), viewer=viewer, blocks=blocks, block_type=COMMAND_BLOCK,
+                            caption=caption_html)
+
+
+def viewer_src_for(page: str | os.PathLike[str], script: str | os.PathLike[str] | None) -> str | None:
+    """The relative URL from ``page`` to the shared ``script`` (written when missing); None without one."""
+    if script is None:
+        return None
+    script = write_viewer_script(script)
+    return Path(os.path.relpath(script.resolve(), Path(page).resolve().parent)).as_posix()
 
 
 def scene_commands(result: Any, fps: float = 30.0, *, robot: RobotModel | None = None,
@@ -101,19 +142,21 @@ def scene_commands(result: Any, fps: float = 30.0, *, robot: RobotModel | None =
     return static_commands(playback, visuals, autoplay=autoplay, loop=loop)
 
 
-def result_html(result: Any, fps: float = 30.0, *, title: str | None = None, **options: Any) -> str:
+def result_html(result: Any, fps: float = 30.0, *, title: str | None = None, viewer_src: str | None = None,
+                **options: Any) -> str:
     """The standalone page of ``result`` (see :func:`export_html` for the options)."""
     commands = scene_commands(result, fps, **options)
     metadata = getattr(result, "metadata", {}) or {}
     title = title or (f"pinsmc: {metadata.get('robot', 'robot')}, {metadata.get('controller', 'controller')}"
                       f" ({result.status})")
-    return static_html(commands, title)
+    return static_html(commands, title, viewer_src=viewer_src)
 
 
 def export_html(result: Any, path: str | os.PathLike[str], fps: float = 30.0, *,
                 robot: RobotModel | None = None, ee_frame: str | None = None, ghost: bool = True,
-                autoplay: bool = True, loop: bool = False, title: str | None = None) -> Path:
-    """Write a self-contained HTML playback of ``result`` to ``path`` atomically; return the path.
+                autoplay: bool = True, loop: bool = False, title: str | None = None,
+                viewer_script: str | os.PathLike[str] | None = None) -> Path:
+    """Write an HTML playback of ``result`` to ``path`` atomically; return the path.
 
     Args:
         result: a :class:`pinsmc.SimulationResult` (in memory, or loaded: its robot is rebuilt from the
@@ -126,9 +169,11 @@ def export_html(result: Any, path: str | os.PathLike[str], fps: float = 30.0, *,
         autoplay: start playing on open (else press "play" in the Animations panel).
         loop: repeat forever.
         title: the page title.
+        viewer_script: a shared viewer script file (e.g. ``out/meshcat.js``, written when missing) that the
+            page loads relatively; None embeds the viewer, making the page self-contained.
     """
     page = result_html(result, fps, robot=robot, ee_frame=ee_frame, ghost=ghost, autoplay=autoplay,
-                       loop=loop, title=title)
+                       loop=loop, title=title, viewer_src=viewer_src_for(path, viewer_script))
     data = page.encode("utf-8")
     return atomic_write(path, lambda stream: stream.write(data))
 

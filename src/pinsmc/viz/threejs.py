@@ -133,15 +133,16 @@ class ObjectJSON:
                              self.material({**material, "side": 2}), np.diag([*shape.scale, 1.0]), name=name)
         return self._primitive(key, shape, self.material(material), name)
 
-    def line(self, points: np.ndarray, color: Iterable[float], name: str = "") -> dict[str, Any]:
-        """A polyline through ``points`` ``(n, 3)`` [m] (drawn 1 px wide by WebGL)."""
+    def line(self, points: np.ndarray, color: Iterable[float], name: str = "",
+             segments: bool = False) -> dict[str, Any]:
+        """A polyline through ``points`` ``(n, 3)`` [m] (1 px wide); with ``segments``, one line per point pair."""
         pts = np.asarray(points, dtype=np.float32).reshape(-1, 3)
         geometry = self.geometry(f"line:{self._count}", lambda uid: {
             "uuid": uid, "type": "BufferGeometry",
             "data": {"attributes": {"position": buffer_attribute(pts, 3)}}})
         material = self.material({"type": "LineBasicMaterial", "color": color_hex(color), "linewidth": 2})
-        return {"uuid": self.uuid("line"), "type": "Line", "name": name, "geometry": geometry,
-                "material": material, "matrix": matrix(None)}
+        return {"uuid": self.uuid("line"), "type": "LineSegments" if segments else "Line", "name": name,
+                "geometry": geometry, "material": material, "matrix": matrix(None)}
 
     def sphere(self, radius: float, color: Iterable[float], transform: np.ndarray | None = None,
                name: str = "") -> dict[str, Any]:
