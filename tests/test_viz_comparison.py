@@ -111,3 +111,23 @@ def test_comparison_needs_runs_of_one_robot(runs):
     result = pinsmc.simulate(pinsmc.Plant(other), controller, Sinusoid(0.1, 1.0, size=3), duration=0.1, dt=1e-3)
     with pytest.raises(pinsmc.errors.InvalidParameterError, match="one robot"):
         viz.comparison_commands({"two": runs["stiff"], "three": result}, 10.0)
+
+
+def test_scenario_outputs_share_one_viewer_script(runs, tmp_path):
+    from pinsmc.artifacts import write_scenario_results
+    from pinsmc.scenarios import load_scenario
+
+    scenario = load_scenario("quickstart")
+    write_scenario_results(scenario, runs, tmp_path, figures=False, html_fps=10.0)
+    folder = tmp_path / scenario.name
+    pages = sorted(folder.rglob("*.html"))
+    assert [p.relative_to(folder).as_posix() for p in pages] == (
+        ["comparison.html"] + sorted(f"{label}/playback.html" for label in runs))
+    script = (tmp_path / "meshcat.js").read_bytes()
+    assert b"MeshCat" in script and sorted(p.name for p in tmp_path.rglob("*.js")) == ["meshcat.js"]
+    for page in pages:
+        text = page.read_text(encoding="utf-8")
+        depth = len(page.relative_to(tmp_path).parts) - 1
+        assert f'<script src="{"../" * depth}meshcat.js"></script>' in text, page
+        middle = script[len(script) // 2:len(script) // 2 + 300].decode("utf-8", "ignore")
+        assert len(text) < 300_000 and middle not in text, page  # the viewer is not embedded
