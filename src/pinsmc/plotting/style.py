@@ -61,24 +61,8 @@ def joint_names(result: SimulationResult) -> list[str]:
 
 
 def joint_angles(result: SimulationResult, which: str = "q") -> np.ndarray:
-    """The joint coordinates of ``result.q`` (or ``result.q_ref``), shape ``(N, nv)`` [rad] (m if prismatic).
-
-    Column ``j`` is velocity coordinate ``j``: a continuous joint's ``(cos, sin)`` pair becomes its angle,
-    unwrapped along time so that it does not jump by 2 pi.
-    """
-    q = np.asarray(getattr(result, which), dtype=float)
-    nv = result.v.shape[1]
-    if q.shape[1] == nv:
-        return q
-    model = result.load_robot().pin_model
-    angles = np.empty((q.shape[0], nv))
-    for joint in list(model.joints)[1:]:
-        iq, iv = joint.idx_q, joint.idx_v
-        if joint.nq == 2 and joint.nv == 1:  # continuous: (cos, sin)
-            angles[:, iv] = np.unwrap(np.arctan2(q[:, iq + 1], q[:, iq]))
-        else:
-            angles[:, iv:iv + joint.nv] = q[:, iq:iq + joint.nq]
-    return angles
+    """``result.joint_angles(which)``: ``(N, nv)`` [rad], continuous joints unwrapped, by velocity coordinate."""
+    return result.joint_angles(which)  # type: ignore[arg-type]
 
 
 def mark_faults(ax: Any, result: SimulationResult) -> list[Any]:
