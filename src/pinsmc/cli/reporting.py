@@ -24,15 +24,15 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 
 def report_command(args: argparse.Namespace) -> int:
     """Write the report, print the claims summary and where it is; 1 if a claim that the tests hold failed."""
-    from pinsmc.report import write_report
+    from pinsmc.studies.report import write_report
 
     outcome = write_report(args.out, html=args.html, progress=None if args.quiet else _announced(progress_bars))
-    rows = [[v.claim.paper, "reproduced" if v.held else "not reproduced", "yes" if v.as_tested else "NO",
-             v.claim.statement] for v in outcome.verdicts]
+    rows = [[v.claim.paper, v.outcome, "yes" if v.as_expected else "NO", v.claim.statement]
+            for v in outcome.verdicts]
     table(["paper", "verdict", "as tested", "claim"], rows)
-    agree = sum(v.as_tested for v in outcome.verdicts)
-    say(f"{agree} of {len(outcome.verdicts)} claim checks agree with the tests "
-        f"({sum(v.held for v in outcome.verdicts)} reproduced)")
+    agree = sum(v.as_expected for v in outcome.verdicts)
+    say(f"{agree} of {len(outcome.verdicts)} claim verdicts agree with the tests "
+        f"({sum(v.outcome == 'reproduced' for v in outcome.verdicts)} reproduced)")
     say(f"wrote {outcome.path}")
     return 0 if outcome.all_claims_hold else 1
 
