@@ -47,7 +47,7 @@ def continuous_first_result():
 @pytest.fixture(scope="module")
 def completed_and_diverged():
     robot = pinsmc.load_robot("two_link")
-    reference = pinsmc.references.paper000_reference()
+    reference = Sinusoid([1.0, -1.0], [0.4, 0.4])  # [rad], [rad/s]
     plant = pinsmc.Plant(robot, [pinsmc.Saturation(), pinsmc.LossOfEffectiveness([0.7, 0.7], start=1.0)])
     kwargs = {"duration": 2.0, "dt": 1e-3, "q0": reference.sample(0.0).position + [0.2, -0.2]}
     good = pinsmc.simulate(plant, pinsmc.controllers.make("computed_torque", robot, kp=100.0, kd=20.0),
@@ -165,7 +165,7 @@ def test_fault_onsets_are_named_in_words_and_a_healthy_wiring_is_no_fault(comple
     healthy = pinsmc.Plant(robot, [pinsmc.Wiring([1.0, 1.0]), pinsmc.Wiring({"elbow": 1.0}, start=0.5)])
     reversed_ = pinsmc.Plant(robot, [pinsmc.Wiring({"elbow": -1.0}, start=0.5)])
     controller = pinsmc.controllers.make("computed_torque", robot, kp=100.0, kd=20.0)
-    reference = pinsmc.references.paper000_reference()
+    reference = Sinusoid([1.0, -1.0], [0.4, 0.4])  # [rad], [rad/s]
     assert pinsmc.simulate(healthy, controller, reference, duration=0.6, dt=1e-3).fault_onsets() == ()
     onsets = pinsmc.simulate(reversed_, controller, reference, duration=0.6, dt=1e-3).fault_onsets()
     assert [(o.kind, o.name, o.start) for o in onsets] == [("Wiring", "reversed wiring", 0.5)]
