@@ -5,7 +5,7 @@ PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT ?= out
 
-.PHONY: setup browser run test bench lint clean
+.PHONY: setup browser run test bench lint notebooks clean
 
 setup: $(STAMP)
 
@@ -27,6 +27,10 @@ test: setup browser
 
 bench: setup
 	$(PY) benchmarks/run.py
+
+# Execute every notebook and store it with its outputs (figures included), as the repository ships them.
+notebooks: setup
+	$(PY) scripts/run_notebooks.py notebooks/*.ipynb
 
 lint: setup
 	$(VENV)/bin/ruff check src tests benchmarks

@@ -184,3 +184,20 @@ def test_direction_estimates_get_one_panel_per_joint(completed_and_diverged):
         np.testing.assert_array_equal(_lines_with_label(ax, "run")[0].get_ydata(), estimate[:, j])
         assert ax.get_ylabel() == rf"direction estimate $\hat d_{{{j + 1}}}$"
     pyplot().close("all")
+
+
+def test_the_zoom_is_scaled_to_the_best_runs(completed_and_diverged):
+    good, _ = completed_and_diverged
+    robot = pinsmc.load_robot("two_link")
+    plant = pinsmc.Plant(robot, [pinsmc.Saturation()])
+    loose = pinsmc.simulate(plant, pinsmc.controllers.make("computed_torque", robot, kp=1e-3, kd=1e-3),
+                            Sinusoid([1.0, -1.0], [0.4, 0.4]), duration=2.0, dt=1e-3, q0=good.q[0] + 0.5)
+    window = (1.5, 2.0)
+    peak = {name: np.abs(r.error[r.window(*window), 0]).max() for name, r in (("good", good), ("loose", loose))}
+    assert loose.success and peak["loose"] > 20 * peak["good"]
+    zoom = plot_comparison({"good": good, "loose": loose}, "error", steady_state=window).axes[1]
+    low, high = zoom.get_ylim()
+    assert max(abs(low), abs(high)) < 1.2 * peak["good"]
+    loose_line = [line for line in zoom.get_lines() if line.get_color() == "C1"][0]
+    assert np.all((loose_line.get_ydata() >= low) & (loose_line.get_ydata() <= high))  # drawn, clipped
+    pyplot().close("all")

@@ -1,7 +1,8 @@
-"""Every notebook executes from a clean kernel (a failing cell fails the build)."""
+"""The notebooks: stored with their outputs (``make notebooks``), public API only, and they run from a clean kernel."""
 
 from __future__ import annotations
 
+import ast
 import re
 from pathlib import Path
 
@@ -10,6 +11,33 @@ import pytest
 from nbclient import NotebookClient
 
 NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("*.ipynb"))
+FIGURE_CALL = re.compile(r"\b(plot_\w+|Image)\(")
+"""A code cell calling one of these makes a figure."""
+PUBLIC_MODULES = {"pinsmc", "pinsmc.controllers", "pinsmc.metrics", "pinsmc.references", "pinsmc.errors",
+                  "pinsmc.plotting", "pinsmc.viz", "pinsmc.scenarios", "pinsmc.sweep", "pinsmc.tuning",
+                  "pinsmc.studies"}
+"""The packages a notebook may import from (their ``__init__``: the documented API)."""
+MAX_NOTEBOOK_BYTES = 1_500_000
+MAX_HTML_OUTPUT = 20_000
+
+
+def _code(book) -> list:
+    return [cell for cell in book.cells if cell.cell_type == "code"]
+
+
+def _has_png(cell) -> bool:
+    return any("image/png" in o.get("data", {}) for o in cell.get("outputs", []))
+
+
+def _imports(source: str) -> set[str]:
+    python = "\n".join(line for line in source.splitlines() if not line.lstrip().startswith(("%", "!")))
+    names = set()
+    for node in ast.walk(ast.parse(python)):
+        if isinstance(node, ast.ImportFrom) and node.module:
+            names.add(node.module)
+        elif isinstance(node, ast.Import):
+            names.update(alias.name for alias in node.names)
+    return {n for n in names if n.split(".")[0] == "pinsmc"}
 
 
 def test_the_tutorials_are_there():
@@ -18,16 +46,49 @@ def test_the_tutorials_are_there():
             "05_sweep.ipynb"} <= names
 
 
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_stored_notebook_holds_its_outputs(path):
+    """Every code cell was executed, none failed, every cell that draws a figure holds its PNG; small files."""
+    book = nbformat.read(path, as_version=4)
+    cells = _code(book)
+    assert cells and all(cell.get("execution_count") for cell in cells), f"{path.name}: run `make notebooks`"
+    assert [cell.execution_count for cell in cells] == list(range(1, len(cells) + 1)), "one clean run, in order"
+    outputs = [o for cell in cells for o in cell.get("outputs", [])]
+    assert not [o for o in outputs if o.get("output_type") == "error"]
+    drawing = [cell for cell in cells if FIGURE_CALL.search(cell.source)]
+    assert drawing, f"{path.name} shows no figure"
+    missing = [cell.source.splitlines()[0] for cell in drawing if not _has_png(cell)]
+    assert not missing, f"{path.name}: cells without their figure (run `make notebooks`): {missing}"
+    assert path.stat().st_size < MAX_NOTEBOOK_BYTES
+    html = [len(o["data"]["text/html"]) for o in outputs if "text/html" in o.get("data", {})]
+    assert all(size < MAX_HTML_OUTPUT for size in html), html
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebooks_use_the_public_api_only(path):
+    book = nbformat.read(path, as_version=4)
+    used = set().union(*(_imports(cell.source) for cell in _code(book)))
+    assert used <= PUBLIC_MODULES, f"{path.name} imports internal modules: {sorted(used - PUBLIC_MODULES)}"
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
-def test_notebook_executes(path, tmp_path):
+def test_notebook_executes_and_its_stored_figures_are_current(path, tmp_path):
+    stored = nbformat.read(path, as_version=4)
     book = nbformat.read(path, as_version=4)
-    NotebookClient(book, timeout=600, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
-    outputs = [o for cell in book.cells if cell.cell_type == "code" for o in cell.get("outputs", [])]
+    NotebookClient(book, timeout=1200, kernel_name="python3", resources={"metadata": {"path": str(tmp_path)}}).execute()
+    cells = _code(book)
+    outputs = [o for cell in cells for o in cell.get("outputs", [])]
     assert not [o for o in outputs if o.get("output_type") == "error"]
-    assert any("image/png" in o.get("data", {}) for o in outputs), "a tutorial shows its figures inline"
+    # Current enough: every cell that draws a figure now held one when the notebook was stored.
+    for fresh, kept in zip(cells, _code(stored), strict=True):
+        assert fresh.source == kept.source
+        if _has_png(fresh):
+            assert _has_png(kept), f"{path.name}: the stored outputs lack the figure of {fresh.source[:60]!r}"
+    assert any(_has_png(cell) for cell in cells), "a tutorial shows its figures inline"
     if path.stem in ("01_quick_start", "04_your_robot"):
         assert any("text/html" in o.get("data", {}) for o in outputs), "the 3-D playback is shown inline"
+        assert list(tmp_path.glob("playback/*.html")) and (tmp_path / "playback" / "meshcat.js").is_file()
     if path.stem == "05_sweep":  # the failure rate of each of paper 000's controllers, as a table
         tables = [o["data"]["text/markdown"] for o in outputs if "text/markdown" in o.get("data", {})]
         rates = [t for t in tables if "failure rate" in t]

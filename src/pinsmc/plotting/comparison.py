@@ -101,11 +101,20 @@ def plot_comparison(results: Mapping[str, SimulationResult], quantity: str = "er
     return fig
 
 
+ZOOM_SPAN = 10.0
+"""The zoom is scaled to the completed runs whose largest error in it is within this factor of the smallest."""
+
+
 def _zoom(ax: Any, results: Mapping[str, SimulationResult], j: int, window: tuple[float, float]) -> None:
-    """Joint ``j``'s error of every result within ``window`` [s], scaled to the completed runs there."""
+    """Joint ``j``'s error of every result within ``window`` [s], scaled to the best completed runs there.
+
+    A run that diverged, or whose error there is more than :data:`ZOOM_SPAN` times the smallest, is clipped.
+    """
     curves = [(r, r.error[:, j], {"color": f"C{k}", "linewidth": 1.0}) for k, r in enumerate(results.values())
               if r.window(*window).any()]
-    plot_runs(ax, curves, window)
+    peaks = [float(np.abs(v[r.window(*window)]).max()) if r.success else np.inf for r, v, _ in curves]
+    best = min((p for p in peaks if p > 0), default=np.inf)
+    plot_runs(ax, curves, window, off_scale=[np.isfinite(best) and p > ZOOM_SPAN * best for p in peaks])
     ax.set_xlim(*window)
     ax.axhline(0.0, color="0.5", linewidth=0.6)
     ax.grid(True, alpha=0.3)

@@ -76,34 +76,37 @@ def mark_faults(ax: Any, result: SimulationResult) -> list[Any]:
                        label=f"{' + '.join(names)} from {start:g} s") for start, names in by_time.items()]
 
 
-def mark_limits(ax: Any, limit: float, label: str = "saturation limit") -> None:
+def mark_limits(ax: Any, limit: float, label: str = "saturation limit", color: str | None = None) -> None:
     """Dashed horizontal lines at ``+-limit`` (nothing for an infinite limit)."""
     if np.isfinite(limit):
-        ax.axhline(limit, **LIMIT_STYLE, label=label)
-        ax.axhline(-limit, **LIMIT_STYLE)
+        style = {**LIMIT_STYLE, **({"color": color} if color is not None else {})}
+        ax.axhline(limit, **style, label=label)
+        ax.axhline(-limit, **style)
 
 
 def plot_runs(ax: Any, curves: Sequence[tuple[SimulationResult, np.ndarray, dict[str, Any]]],
-              window: tuple[float, float] | None = None) -> None:
+              window: tuple[float, float] | None = None, off_scale: Sequence[bool] = ()) -> None:
     """Draw ``(result, values (N,), line options)`` curves; diverged runs are clipped to the others' axes.
 
     The completed runs (and whatever the axes already hold, such as limits) set the y range; each diverged
-    run is drawn clipped to it, with a cross where it diverged. With ``window`` only the samples in it are
-    drawn.
+    run is drawn clipped to it, with a cross where it diverged. A completed curve flagged in ``off_scale``
+    is clipped too (no cross). With ``window`` only the samples in it are drawn.
     """
     def visible(result: SimulationResult, values: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         mask = np.ones(result.t.shape, bool) if window is None else result.window(*window)
         return result.t[mask], values[mask]
 
-    diverged = []
-    for result, values, style in curves:
-        if result.success:
+    flags = list(off_scale) + [False] * (len(curves) - len(off_scale))
+    diverged, scaled = [], False
+    for (result, values, style), flag in zip(curves, flags, strict=True):
+        if result.success and not flag:
             ax.plot(*visible(result, values), **style)
+            scaled = True
         else:
             diverged.append((result, values, style))
     if not diverged:
         return
-    if any(r.success for r, _, _ in curves):
+    if scaled:
         low, high = ax.get_ylim()
     else:  # only diverged runs: their range before the blow-up
         finite = np.concatenate([v[: max(1, int(0.9 * v.size))] for _, v, _ in diverged])
@@ -113,6 +116,8 @@ def plot_runs(ax: Any, curves: Sequence[tuple[SimulationResult, np.ndarray, dict
     for result, values, style in diverged:
         t, v = visible(result, values)
         lines = ax.plot(t, np.clip(v, low, high), **style)
+        if result.success:
+            continue
         at = result.diverged_at if result.diverged_at is not None else (float(result.t[-1]) if t.size else None)
         if at is not None and t.size and (window is None or window[0] <= at <= window[1]):
             ax.plot([at], [float(np.clip(v[-1], low, high))], color=lines[0].get_color(), **DIVERGED_MARKER)

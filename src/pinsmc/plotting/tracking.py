@@ -48,7 +48,7 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
         color = f"C{j % 10}"
         axes[0].plot(result.t, reference[:, j], color=color, linestyle="--", linewidth=0.9)
         if not shared_limit:
-            mark_limits(axes[2], float(limits[j]), label=f"{name} saturation limit")
+            mark_limits(axes[2], float(limits[j]), label=f"{name} saturation limit", color=color)
     curves: list[list[Any]] = [[], [], []]
     for j, name in enumerate(names):
         style = {"color": f"C{j % 10}", "linewidth": 1.1}

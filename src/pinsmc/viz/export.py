@@ -178,12 +178,24 @@ def export_html(result: Any, path: str | os.PathLike[str], fps: float = 30.0, *,
     return atomic_write(path, lambda stream: stream.write(data))
 
 
-def show_inline(result: Any, fps: float = 30.0, *, height: int = 480, **options: Any) -> Any:
-    """An IPython display object playing ``result`` inline (an ``<iframe srcdoc>``, no server).
+def show_inline(result: Any, fps: float = 30.0, *, height: int = 480, file: str | os.PathLike[str] | None = None,
+                **options: Any) -> Any:
+    """An IPython display object playing ``result`` inline; make it the last expression of a notebook cell.
 
-    Make it the last expression of a notebook cell. ``options`` are those of :func:`export_html`.
+    Without ``file`` the page travels in the cell (an ``<iframe srcdoc>`` of about 1 MB or more: meshcat's
+    viewer and the meshes). With ``file`` (a path relative to the notebook, e.g. ``"playback/run.html"``)
+    the page is written there, with the viewer script shared next to it (``meshcat.js``), and the cell holds
+    only an ``<iframe>`` to it and a link: a stored notebook stays small. ``options`` are those of
+    :func:`export_html`.
     """
     display = _ipython_display()
+    style = f"width: 100%; height: {int(height)}px; border: none"
+    if file is not None:
+        page = export_html(result, file, fps, viewer_script=Path(file).parent / VIEWER_SCRIPT, **options)
+        src = html_lib.escape(Path(file).as_posix(), quote=True)
+        return display.HTML(f'<iframe src="{src}" style="{style}"></iframe>'
+                            f'<p>3-D playback: <a href="{src}" target="_blank">{src}</a> '
+                            f'({page.stat().st_size / 1e6:.2f} MB; opens in any browser, no server)</p>')
     page = result_html(result, fps, **options)
     return display.HTML(
         f'<div style="height: {int(height)}px; width: 100%; overflow-x: auto; overflow-y: hidden; '
