@@ -28,6 +28,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
+from pinsmc.viz._deps import meshcat
 from pinsmc.viz.playback import Playback
 from pinsmc.viz.threejs import ObjectJSON, color_hex, decode_typed_array, matrix, typed_array
 from pinsmc.viz.visuals import VisualModel
@@ -373,7 +374,8 @@ def _switches(label: Label, playback: Playback) -> tuple[list[float], list[bool]
 def _position_quaternion(transforms: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Translations ``(F, 3)`` and quaternions ``(F, 4)`` (x, y, z, w; sign-continuous) of ``(F, 4, 4)``."""
     position = transforms[:, :3, 3]
-    quaternion = np.array([pin.Quaternion(t[:3, :3]).coeffs() for t in transforms]).reshape(-1, 4)
+    js_quaternion = meshcat().animation.js_quaternion  # (x, y, z, w), three.js's order
+    quaternion = np.array([js_quaternion(t) for t in transforms], dtype=float).reshape(-1, 4)
     for i in range(1, len(quaternion)):
         if float(quaternion[i] @ quaternion[i - 1]) < 0.0:
             quaternion[i] = -quaternion[i]

@@ -1,10 +1,14 @@
 """three.js object JSON (the payload of meshcat's ``set_object``), with each geometry and material once.
 
 A :class:`ObjectJSON` collects the ``geometries``, ``materials`` and ``textures`` of one object tree by key,
-so nodes that show the same mesh (a robot link and its ghost, the Panda's two fingers) reference one
-geometry by uuid and the mesh is sent, and embedded in an export, once. Arrays travel as msgpack
-extension types that meshcat's JavaScript decodes into typed arrays (``Float32Array``, ``Uint16Array``,
-...). UUIDs are deterministic, so the same result always gives the same bytes.
+so nodes that show the same mesh (a robot link and its ghost, the Panda's two fingers, the robots of a
+comparison page) reference one geometry by uuid and the mesh is sent, and embedded in an export, once.
+
+The geometries are lowered by the meshcat package (``meshcat.geometry.Box``, ``Sphere``, ``Cylinder``,
+``pack_numpy_array``); what is ours is what meshcat lacks: the shared tree (meshcat sends one object per
+``set_object``), deterministic UUIDs (so the same result always gives the same bytes), 16-bit mesh indices
+and the raw float32 arrays of animation clips (``pack_numpy_array`` has no ``Uint16Array``), and the few
+material fields meshcat's materials do not carry (polygon offset, depth write, render order).
 """
 
 from __future__ import annotations
@@ -14,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.viz._deps import umsgpack
+from pinsmc.viz._deps import meshcat, umsgpack
 from pinsmc.viz.visuals import MeshFile, MeshShape, Primitive, Shape
 
 _TYPED_ARRAYS = {
@@ -45,9 +49,18 @@ def decode_typed_array(ext: Any) -> np.ndarray:
 
 
 def buffer_attribute(array: np.ndarray, item_size: int) -> dict[str, Any]:
-    """A ``BufferAttribute`` JSON of ``array``."""
-    name, _ = _TYPED_ARRAYS[np.asarray(array).dtype]
-    return {"itemSize": item_size, "type": name, "array": typed_array(array), "normalized": False}
+    """A ``BufferAttribute`` JSON of ``array``: meshcat's ``pack_numpy_array`` (ours for 16-bit indices)."""
+    array = np.asarray(array)
+    if array.dtype == np.uint16:
+        return {"itemSize": item_size, "type": "Uint16Array", "array": typed_array(array), "normalized": False}
+    packed = np.ascontiguousarray(array.reshape(-1, item_size).T) if item_size > 1 else array.ravel()
+    return dict(meshcat().geometry.pack_numpy_array(packed))
+
+
+def lowered(geometry: Any, uid: str) -> dict[str, Any]:
+    """A ``meshcat.geometry`` geometry lowered to three.js JSON under the deterministic ``uid``."""
+    geometry.uuid = uid
+    return dict(geometry.lower({}))
 
 
 def matrix(transform: np.ndarray | None) -> list[float]:
@@ -147,9 +160,8 @@ class ObjectJSON:
     def sphere(self, radius: float, color: Iterable[float], transform: np.ndarray | None = None,
                name: str = "") -> dict[str, Any]:
         """A small unlit sphere (markers, lamps)."""
-        geometry = self.geometry(f"sphere:{radius:.6g}", lambda uid: {
-            "uuid": uid, "type": "SphereGeometry", "radius": float(radius), "widthSegments": 20,
-            "heightSegments": 14})
+        geometry = self.geometry(f"sphere:{radius:.6g}",
+                                 lambda uid: lowered(meshcat().geometry.Sphere(float(radius)), uid))
         return self.mesh(geometry, self.material({"type": "MeshBasicMaterial", "color": color_hex(color)}),
                          transform, name=name)
 
@@ -165,18 +177,16 @@ class ObjectJSON:
         return self.mesh(geometry, material, transform, name=name, render_order=10)
 
     def _primitive(self, key: str, shape: Primitive, material: str, name: str) -> dict[str, Any]:
+        geometries = meshcat().geometry
         if shape.kind == "box":
-            x, y, z = shape.size
-            geometry = self.geometry(key, lambda uid: {"uuid": uid, "type": "BoxGeometry", "width": x,
-                                                       "height": y, "depth": z})
-            return self.mesh(geometry, material, name=name)
+            box = geometries.Box([float(x) for x in shape.size])
+            return self.mesh(self.geometry(key, lambda uid: lowered(box, uid)), material, name=name)
         if shape.kind == "sphere":
             return self.mesh(self._sphere_geometry(shape.size[0]), material, name=name)
-        radius, length = shape.size
+        radius, length = (float(x) for x in shape.size)
         top = 0.0 if shape.kind == "cone" else radius
-        cylinder = self.geometry(f"cylinder:{top}:{radius}:{length}", lambda uid: {
-            "uuid": uid, "type": "CylinderGeometry", "radiusTop": top, "radiusBottom": radius,
-            "height": length, "radialSegments": 32})
+        cylinder = self.geometry(f"cylinder:{top}:{radius}:{length}", lambda uid: lowered(
+            geometries.Cylinder(length, radiusTop=top, radiusBottom=radius), uid))
         body = self.mesh(cylinder, material, _Y_TO_Z, name="" if shape.kind == "capsule" else name)
         if shape.kind != "capsule":
             return body
@@ -185,9 +195,8 @@ class ObjectJSON:
         return self.group(name, None, [body, *caps])
 
     def _sphere_geometry(self, radius: float) -> str:
-        return self.geometry(f"sphere-shape:{radius:.9g}", lambda uid: {
-            "uuid": uid, "type": "SphereGeometry", "radius": float(radius), "widthSegments": 32,
-            "heightSegments": 20})
+        return self.geometry(f"sphere-shape:{radius:.9g}",
+                             lambda uid: lowered(meshcat().geometry.Sphere(float(radius)), uid))
 
 
 def _mesh_geometry(uid: str, shape: MeshShape) -> dict[str, Any]:
