@@ -131,3 +131,30 @@ def test_scenario_outputs_share_one_viewer_script(runs, tmp_path):
         assert f'<script src="{"../" * depth}meshcat.js"></script>' in text, page
         middle = script[len(script) // 2:len(script) // 2 + 300].decode("utf-8", "ignore")
         assert len(text) < 300_000 and middle not in text, page  # the viewer is not embedded
+
+
+def test_a_healthy_wiring_shows_no_fault_and_the_ground_is_at_the_base():
+    from pinsmc.viz.commands import GROUND, HUD, TRACE
+
+    robot = pinsmc.load_robot("two_link")
+    controller = pinsmc.controllers.make("computed_torque", robot, kp=100.0, kd=20.0)
+    reference = Sinusoid([0.5, 0.5], 2.0, offset=[0.3, 0.2])
+    healthy = pinsmc.simulate(pinsmc.Plant(robot, [pinsmc.Wiring([1.0, 1.0])]), controller, reference,
+                              duration=1.0, dt=1e-3)
+    reversed_ = pinsmc.simulate(pinsmc.Plant(robot, [pinsmc.Wiring({"elbow": -1.0}, start=0.5)]), controller,
+                                reference, duration=1.0, dt=1e-3)
+    for result, faults in ((healthy, 0), (reversed_, 1)):
+        commands = viz.scene_commands(result, fps=10)
+        hud = next(c for c in commands if c["type"] == "set_object" and c["path"] == HUD)
+        names = [node["name"] for node in hud["object"]["object"]["children"]]
+        assert len([n for n in names if n.startswith("fault_") and n.count("_") == 1]) == faults, names
+        trace = next(c for c in commands if c["type"] == "set_object" and c["path"] == TRACE)
+        segments = [n for n in trace["object"]["object"]["children"] if n["name"].startswith("segment_")]
+        assert len(segments) == 1 + faults  # a red segment only after a real fault
+        # meshcat's own grid is hidden; ours lies in the plane z = 0 of the robot's base, in world coordinates
+        assert {"type": "set_property", "path": "/Grid", "property": "visible", "value": False} in commands
+        ground = next(c for c in commands if c["type"] == "set_object" and c["path"] == GROUND)
+        points = np.frombuffer(ground["object"]["geometries"][0]["data"]["attributes"]["position"]["array"].data,
+                               dtype=np.float32).reshape(-1, 3)
+        assert ground["object"]["object"]["type"] == "LineSegments" and len(points) >= 8
+        np.testing.assert_array_equal(points[:, 2], 0.0)
