@@ -27,7 +27,7 @@ FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg", ".eps": "eps"}
 DEFAULT_DPI = 200
 """Resolution of PNG figures [dots per inch] (vector formats ignore it)."""
 LIMIT_STYLE = {"color": "0.25", "linestyle": (0, (6, 3)), "linewidth": 0.9}
-DIVERGED_MARKER = {"marker": "X", "markersize": 8, "markeredgecolor": "black", "markeredgewidth": 0.6,
+DIVERGED_MARKER: dict[str, Any] = {"marker": "X", "markersize": 8, "markeredgecolor": "black", "markeredgewidth": 0.6,
                    "linestyle": "none", "zorder": 5}
 
 

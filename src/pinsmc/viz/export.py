@@ -191,11 +191,11 @@ def show_inline(result: Any, fps: float = 30.0, *, height: int = 480, file: str 
     display = _ipython_display()
     style = f"width: 100%; height: {int(height)}px; border: none"
     if file is not None:
-        page = export_html(result, file, fps, viewer_script=Path(file).parent / VIEWER_SCRIPT, **options)
+        written = export_html(result, file, fps, viewer_script=Path(file).parent / VIEWER_SCRIPT, **options)
         src = html_lib.escape(Path(file).as_posix(), quote=True)
         return display.HTML(f'<iframe src="{src}" style="{style}"></iframe>'
                             f'<p>3-D playback: <a href="{src}" target="_blank">{src}</a> '
-                            f'({page.stat().st_size / 1e6:.2f} MB; opens in any browser, no server)</p>')
+                            f'({written.stat().st_size / 1e6:.2f} MB; opens in any browser, no server)</p>')
     page = result_html(result, fps, **options)
     return display.HTML(
         f'<div style="height: {int(height)}px; width: 100%; overflow-x: auto; overflow-y: hidden; '
