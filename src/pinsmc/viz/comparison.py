@@ -1,7 +1,7 @@
 """A comparison page: every controller's run of one scenario side by side, time-synced, on one timeline.
 
-Each run gets its robot (and reference ghost) and end-effector trace, placed in a row (rows of at most
-:data:`MAX_PER_ROW`, further rows behind) facing the camera, its name above it and, if it diverged, a
+Each run gets its robot (and reference ghost) and end-effector trace, placed in a row (balanced rows of at
+most :data:`MAX_PER_ROW`, further rows behind) facing the camera, its name above it and, if it diverged, a
 ``DIVERGED @ t s`` banner under it from then on (the robot stays at its last finite state). One clock and
 the fault banners of the scenario are shared. All runs are decimated to the same frame times
 ``k / fps`` (:func:`pinsmc.viz.compute_playback`), so frame ``k`` of every robot is the same simulated
@@ -23,6 +23,7 @@ from pinsmc.errors import InvalidParameterError
 from pinsmc.io import atomic_write
 from pinsmc.viz._deps import meshcat
 from pinsmc.viz.commands import (
+    FIELD_OF_VIEW,
     HUD,
     ROOT,
     VIEW_DIRECTION,
@@ -50,7 +51,9 @@ from pinsmc.viz.threejs import ObjectJSON
 from pinsmc.viz.visuals import build_visual_model
 
 RUNS = f"{ROOT}/runs"
-MAX_PER_ROW = 4
+MAX_PER_ROW = 6
+SCREEN_ASPECT = 1.4
+"""Width / height of the screen the initial view is framed for (a browser window is wider than high)."""
 
 
 def run_prefix(index: int) -> str:
@@ -59,19 +62,20 @@ def run_prefix(index: int) -> str:
 
 
 def layout(framings: list[Framing]) -> list[np.ndarray]:
-    """World offsets [m] of the runs: rows of at most :data:`MAX_PER_ROW` across the view, centred."""
+    """World offsets [m] of the runs: balanced rows (at most :data:`MAX_PER_ROW`) across the view, then behind."""
     spacing = 1.3 * max(f.radius for f in framings)
     direction = VIEW_DIRECTION / np.linalg.norm(VIEW_DIRECTION)
     across = np.cross(-direction, [0.0, 0.0, 1.0])
     across /= np.linalg.norm(across)
     back = -np.array([direction[0], direction[1], 0.0]) / np.linalg.norm(direction[:2])
     n = len(framings)
-    per_row = min(n, MAX_PER_ROW)
+    rows = math.ceil(n / MAX_PER_ROW)
+    per_row = math.ceil(n / rows)  # balanced rows: 7 runs are 4 + 3, not 6 + 1
     offsets = []
     for i in range(n):
         row, column = divmod(i, per_row)
         in_row = min(per_row, n - row * per_row)
-        offsets.append((column - (in_row - 1) / 2) * spacing * across + row * spacing * back)
+        offsets.append((column - (in_row - 1) / 2) * spacing * across + row * 1.25 * spacing * back)
     return offsets
 
 
@@ -91,7 +95,8 @@ def comparison_commands(results: Mapping[str, Any], fps: float = 30.0, *, robot:
                  for r, rb in zip(results.values(), robots, strict=True)]
     own = [frame_scene(p) for p in playbacks]
     offsets = layout(own)
-    framing = frame_points(np.concatenate([scene_points(p) + o for p, o in zip(playbacks, offsets, strict=True)]))
+    framing = fit_row(frame_points(np.concatenate([scene_points(p) + o for p, o in zip(playbacks, offsets,
+                                                                                    strict=True)])), own, offsets)
     longest = max(playbacks, key=lambda p: p.n_frames)
 
     builder = ObjectJSON("runs")
@@ -122,9 +127,22 @@ def comparison_commands(results: Mapping[str, Any], fps: float = 30.0, *, robot:
     return commands
 
 
+def fit_row(framing: Framing, own: list[Framing], offsets: list[np.ndarray]) -> Framing:
+    """``framing`` moved closer: the bounding sphere of a wide row wastes the screen's height.
+
+    The camera distance is chosen so that the row's half-width fits a screen :data:`SCREEN_ASPECT` times wider
+    than high, and every run's own sphere fits vertically.
+    """
+    half_width = max(abs(float((f.center + o - framing.center) @ framing.right)) + f.radius
+                     for f, o in zip(own, offsets, strict=True))
+    radius = min(framing.radius, max(max(f.radius for f in own), half_width / SCREEN_ASPECT))
+    eye = framing.eye / np.linalg.norm(framing.eye) * radius / math.sin(FIELD_OF_VIEW / 2)
+    return Framing(framing.center, radius, eye, framing.right, framing.up)
+
+
 def run_labels(index: int, label: str, playback: Playback, framing: Framing, scene_radius: float) -> list[Label]:
     """The name of run ``index`` above its robot and, if it diverged, a banner under it from then on."""
-    width = 0.3 * scene_radius
+    width = min(0.3 * scene_radius, 1.1 * framing.radius)  # no wider than the gap to the next run
     items = [Label(f"name_{index}", framing.hud_transform(0.0, 0.95), ((-math.inf, math.inf),),
                    label, width, font_size=44)]
     if playback.status == "diverged":
