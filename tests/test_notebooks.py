@@ -15,8 +15,9 @@ FIGURE_CALL = re.compile(r"\b(plot_\w+|Image)\(")
 """A code cell calling one of these makes a figure."""
 PUBLIC_MODULES = {"pinsmc", "pinsmc.controllers", "pinsmc.metrics", "pinsmc.references", "pinsmc.errors",
                   "pinsmc.plotting", "pinsmc.viz", "pinsmc.scenarios", "pinsmc.sweep", "pinsmc.tuning",
-                  "pinsmc.studies"}
-"""The packages a notebook may import from (their ``__init__``: the documented API)."""
+                  "pinsmc.studies", "pinsmc.studies.claims"}
+"""The packages a notebook may import from (their ``__init__``: the documented API), and the claims module
+the glossary documents."""
 MAX_NOTEBOOK_BYTES = 1_500_000
 MAX_HTML_OUTPUT = 20_000
 

@@ -20,7 +20,9 @@ from typing import Any
 import numpy as np
 
 from pinsmc import metrics
+from pinsmc.scenarios import load_scenario
 from pinsmc.simulation import SimulationResult
+from pinsmc.studies.case import Case, make_case
 
 REPRODUCED, PARTLY, NOT_REPRODUCED = "reproduced", "partly reproduced", "not reproduced"
 OUTCOMES = (REPRODUCED, PARTLY, NOT_REPRODUCED)
@@ -46,11 +48,8 @@ class Run:
     overrides: tuple[tuple[str, Any], ...] = ()
     without: tuple[str, ...] = ()
 
-    def case(self) -> Any:
+    def case(self) -> Case:
         """The :class:`~pinsmc.studies.case.Case` that simulates this run."""
-        from pinsmc.scenarios import load_scenario
-        from pinsmc.studies.case import make_case
-
         scenario = load_scenario(self.scenario)
         if self.without:
             scenario = scenario.replace(effects=[dict(e) for e in scenario.data.get("effects", [])
@@ -61,11 +60,11 @@ class Run:
         return make_case(scenario, self.label, mode=self.mode, dt=dt, duration=self.duration,
                          **dict(self.overrides))
 
-    def simulate(self) -> SimulationResult:
-        """Simulate (continuous runs are logged every millisecond at most)."""
+    def simulate(self, progress: Callable[[float], None] | None = None) -> SimulationResult:
+        """Simulate (continuous runs are logged every millisecond at most); ``progress`` as in :func:`simulate`."""
         case = self.case()
         every = max(1, round(1e-3 / case.dt)) if self.mode == CONTINUOUS else 1
-        result = case.run(log_every=every)
+        result = case.run(log_every=every, progress=progress)
         result.metadata["scenario"], result.metadata["controller_label"] = self.scenario, self.label
         return result
 
@@ -90,8 +89,10 @@ class Check:
 
     @property
     def condition(self) -> str:
-        """The threshold as text, e.g. ``">= 10 x"``."""
-        return f"{self.compare} {self.threshold:g} {self.unit}".strip()
+        """The threshold as text, e.g. ``">= 10 x"`` (``"never (completes)"`` for a time that must be infinite)."""
+        if self.compare == "==" and self.threshold == float("inf"):
+            return "never (completes)"
+        return f"{self.compare} {self.threshold:.3g} {self.unit}".strip()
 
     def holds(self, value: float) -> bool:
         """True when ``value`` meets the threshold (NaN never does)."""
@@ -113,6 +114,11 @@ class Claim:
     """A sentence describing what the runs show (e.g. when tracking was lost), for the report."""
 
     @property
+    def judged_runs(self) -> tuple[Run, ...]:
+        """The runs the verdict depends on (the other mode's left out)."""
+        return tuple(dict.fromkeys(run for check in self.checks for run in check.runs))
+
+    @property
     def runs(self) -> tuple[Run, ...]:
         """Every run the checks need (the other mode's included), in first-use order."""
         needed: list[Run] = []
@@ -124,9 +130,11 @@ class Claim:
         return tuple(needed)
 
     def evaluate(self, runs: Runs) -> Verdict:
-        """Measure and judge every check on ``runs``."""
-        values = tuple(_safe(check.measure, runs) for check in self.checks)
-        others = tuple(_safe(c.other_mode.measure, runs) if c.other_mode is not None else None for c in self.checks)
+        """Measure and judge every check on ``runs`` (the other mode's numbers only where its runs are given)."""
+        values = tuple(float(check.measure(runs)) for check in self.checks)
+        others = tuple(float(c.other_mode.measure(runs))
+                       if c.other_mode is not None and all(r in runs for r in c.other_mode.runs) else None
+                       for c in self.checks)
         return Verdict(self, values, tuple(c.holds(v) for c, v in zip(self.checks, values, strict=True)), others,
                        self.observe(runs) if self.observe is not None else "")
 
@@ -150,11 +158,6 @@ class Verdict:
     def as_expected(self) -> bool:
         """True when the outcome is the one the tests pin."""
         return self.outcome == self.claim.expected
-
-
-def _safe(measure: Measure, runs: Runs) -> float:
-    value = float(measure(runs))
-    return value if not np.isnan(value) else float("nan")
 
 
 # ------------------------------------------------------------------------------------------ measures
@@ -214,7 +217,7 @@ CHATTER_MEASURES: dict[str, ChatterMeasure] = {
     "torque total variation": lambda result, start, end: metrics.torque_total_variation(result, start, end),
 }
 """Per-joint chattering measures of the commanded torque over ``[start, end]`` [s]: each chattering claim has
-one check per entry (docs/metrics.md)."""
+one check per entry (docs/simulation.md)."""
 
 
 def chatter_ratio(name: str, run: Run, reference: Run, start: float, end: float, combine: str) -> Measure:
@@ -410,15 +413,16 @@ PAPER000 = (
           PARTLY, observe=lost_tracking(P0["ntsmc1"], LOST)),
     Claim("000.ntsmc2_chatters", "000", "NTSMC2 (bound high) chatters in the first 1.5 s",
           _chatter_checks(P0["ntsmc2"], P0["antsmc"], 0.0, 1.5, ">=", 3.0, "min"), REPRODUCED,
-          note="the other mode: continuous, the controller evaluated in every RK4 stage (docs/simulation.md)"),
+          note="in continuous mode (the controller evaluated in every RK4 stage, docs/simulation.md) NTSMC2's torque "
+               "varies less than ANTSMC's: the chattering is the sampled loop's"),
     Claim("000.ntsmc2_saturates", "000", "NTSMC2 saturates in the first 1.5 s",
           (_check("NTSMC2 time at the 50 N m limit over 0-1.5 s (shortest joint)", (P0["ntsmc2"],),
                   saturated_time(P0["ntsmc2"], 0.0, 1.5), ">=", 0.15, "s"),), REPRODUCED,
-          note="threshold: 10 % of the window on every joint [C]"),
+          note="threshold: 10 % of the window on every joint, our choice (docs/paper000.md#our-thresholds)"),
     Claim("000.antsmc_smooth", "000", "ANTSMC's torque is smooth over 1-20 s (with and without the faults)",
           _smooth_checks(P0["antsmc"], 1.0, 10.0) + _smooth_checks(P0F["antsmc"], 10.0, 20.0), NOT_REPRODUCED,
           note=f"smooth: at most {SMOOTH:g} x the chattering of the same law evaluated continuously, i.e. without "
-               "the sampling artefact [C]"),
+               "the sampling artefact, our choice (docs/paper000.md#our-thresholds)"),
     Claim("000.estimates", "000", "ANTSMC's estimates start low and rise, levelling off",
           (_check("smallest final / initial b_hat", (P0["antsmc"],), estimate_growth(P0["antsmc"], "b_hat"),
                   ">=", 5.0, "x"),
@@ -492,7 +496,8 @@ PAPER001 = (
     Claim("001.asmc", "001", "With B = I, ASMC tracks", (_tracks(P1["asmc"], "ASMC"),), REPRODUCED),
     Claim("001.asmc_chatters_less", "001", "ASMC chatters much less than SMC",
           _chatter_checks(P1["asmc"], P1["smc"], 5.0, 10.0, "<=", 1 / 3, "max"), REPRODUCED,
-          note="the other mode: continuous at 50 us (docs/simulation.md)"),
+          note="in continuous mode (50 us steps, docs/simulation.md) the two vary about equally: the difference is "
+               "the sampled loop's"),
     Claim("001.asmc_gain", "001", "The adaptive gain stays below the SMC's fixed gain",
           (_check("ASMC max eta_hat / SMC eta over the paper's 10 s", (P1["asmc"], P1["smc"]),
                   gain_over_fixed(P1["asmc"], P1["smc"]), "<", 1.0, "x"),
