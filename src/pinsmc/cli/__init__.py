@@ -10,16 +10,17 @@ import argparse
 import logging
 import os
 import sys
+import warnings
 from collections.abc import Sequence
 
-from pinsmc.errors import PinsmcError
+from pinsmc.errors import GainWarning, PinsmcError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT = 0, 1, 2
 
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
-    from pinsmc.cli import inspecting, plotting, reporting, running, sweeping
+    from pinsmc.cli import inspecting, plotting, reporting, running, sweeping, tuning
 
     parser = argparse.ArgumentParser(
         prog="pinsmc", description="Robust control of URDF robot arms: controllers on a nominal model against "
@@ -27,7 +28,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="no progress bars or notes on stderr (results still print on stdout)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (inspecting, running, plotting, reporting, sweeping):
+    for module in (inspecting, running, plotting, reporting, sweeping, tuning):
         module.add_commands(sub)
     return parser
 
@@ -44,13 +45,27 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     set_quiet(args.quiet)
     try:
-        return int(args.handler(args))
+        with warnings.catch_warnings():
+            warnings.simplefilter("always", GainWarning)
+            warnings.showwarning = _print_warning(args.command, warnings.showwarning)
+            return int(args.handler(args))
     except PinsmcError as exc:
         print(f"pinsmc {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
     except FileNotFoundError as exc:
         print(f"pinsmc {args.command}: error: {exc}", file=sys.stderr)
         return EXIT_BAD_INPUT
+
+
+def _print_warning(command: str, default):  # type: ignore[no-untyped-def]
+    """Print our GainWarnings as one line on stderr; other warnings as Python would."""
+    def show(message, category, filename, lineno, file=None, line=None):  # type: ignore[no-untyped-def]
+        if issubclass(category, GainWarning):
+            print(f"pinsmc {command}: warning: {message}", file=sys.stderr)
+        else:
+            default(message, category, filename, lineno, file, line)
+
+    return show
 
 
 def run() -> None:
