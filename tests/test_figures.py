@@ -201,3 +201,32 @@ def test_the_zoom_is_scaled_to_the_best_runs(completed_and_diverged):
     loose_line = [line for line in zoom.get_lines() if line.get_color() == "C1"][0]
     assert np.all((loose_line.get_ydata() >= low) & (loose_line.get_ydata() <= high))  # drawn, clipped
     pyplot().close("all")
+
+
+def test_a_command_far_beyond_the_limits_is_clipped_to_the_applied_torque_axes():
+    robot = pinsmc.load_robot("two_link")
+    plant = pinsmc.Plant(robot, [pinsmc.Saturation()])
+    # Gains far too high for the period, but saturated: the command swings by 1e5 N m, the applied torque by 50.
+    bang = pinsmc.simulate(plant, pinsmc.controllers.make("computed_torque", robot, kp=1e7, kd=1e4),
+                           Sinusoid([1.0, -1.0], [0.4, 0.4]), duration=0.5, dt=1e-3, q0=[0.2, -0.2])
+    assert bang.success and np.abs(bang.tau_cmd).max() > 1e4
+    ax = plot_comparison({"bang": bang}, "torque").axes[0]
+    low, high = ax.get_ylim()
+    assert -60.0 < low < -50.0 and 50.0 < high < 60.0  # set by the applied torque and the limits
+    clipped = _lines_with_label(ax, "bang: commanded (clipped to the axes)")[0].get_ydata()
+    assert clipped.max() <= high and clipped.min() >= low
+    pyplot().close("all")
+
+
+def test_plot_tracking_clips_a_far_command_too():
+    robot = pinsmc.load_robot("two_link")
+    plant = pinsmc.Plant(robot, [pinsmc.Saturation()])
+    bang = pinsmc.simulate(plant, pinsmc.controllers.make("computed_torque", robot, kp=1e7, kd=1e4),
+                           Sinusoid([1.0, -1.0], [0.4, 0.4]), duration=0.5, dt=1e-3, q0=[0.2, -0.2])
+    torque = plot_tracking(bang).axes[2]
+    low, high = torque.get_ylim()
+    assert -60.0 < low < -50.0 and 50.0 < high < 60.0
+    applied = _lines_with_label(torque, "shoulder")[0].get_ydata()
+    np.testing.assert_allclose(applied, bang.tau_applied[:, 0])  # the applied torque is drawn unclipped
+    assert _lines_with_label(torque, "shoulder (commanded, clipped to the axes)")
+    pyplot().close("all")

@@ -47,8 +47,9 @@ def plot_comparison(results: Mapping[str, SimulationResult], quantity: str = "er
     Args:
         results: label -> result (the same robot).
         quantity: ``"position"`` (unwrapped joint angles, reference dashed black), ``"error"`` (with a
-            zoomed panel of the steady state on the right), ``"torque"`` (applied solid, commanded dotted,
-            saturation limits dashed), ``"commanded"`` or ``"applied"``.
+            zoomed panel of the steady state on the right), ``"torque"`` (applied solid, commanded dotted and
+            clipped to the axes when it is far beyond the applied torque and the limits, saturation limits
+            dashed), ``"commanded"`` or ``"applied"``.
         axes: axes to draw into, one per joint (the ``"error"`` zoom is then left out).
         title: figure title.
         steady_state: the ``[start, end]`` window [s] of the error zoom (default: the second half of the run).
@@ -76,15 +77,20 @@ def plot_comparison(results: Mapping[str, SimulationResult], quantity: str = "er
             ax.plot(first.t, reference[:, j], color="black", linestyle="--", linewidth=1, label="reference")
         if limits is not None:
             mark_limits(ax, float(limits[j]))
-        curves = []
+        curves, off_scale = [], []
+        scale = _torque_scale(results, values, j, limits) if commanded else np.inf
         for k, (label, result) in enumerate(results.items()):
             tag = label + ("" if result.success else " (diverged)")
             if label in commanded and not np.allclose(commanded[label][:, j], values[label][:, j]):
-                curves.append((result, commanded[label][:, j], {"color": f"C{k}", "linewidth": 0.8,
-                                                                "linestyle": ":", "label": f"{tag}: commanded"}))
+                beyond = bool(np.abs(commanded[label][:, j]).max() > COMMAND_SPAN * scale)
+                curves.append((result, commanded[label][:, j], {
+                    "color": f"C{k}", "linewidth": 0.8, "linestyle": ":",
+                    "label": f"{tag}: commanded" + (" (clipped to the axes)" if beyond else "")}))
+                off_scale.append(beyond)
             curves.append((result, values[label][:, j], {"color": f"C{k}", "linewidth": 1.1,
                                                          "label": f"{tag}: applied" if commanded else tag}))
-        plot_runs(ax, curves)
+            off_scale.append(False)
+        plot_runs(ax, curves, off_scale=off_scale)
         mark_faults(ax, first)
         ax.set_ylabel(ylabel.format(j=j + 1))
         ax.set_title(name, fontsize="small", loc="left")
@@ -99,6 +105,18 @@ def plot_comparison(results: Mapping[str, SimulationResult], quantity: str = "er
     outside_legend(fig, axes, extra)
     fig.suptitle(title or f"{first.metadata.get('scenario', first.metadata.get('robot', ''))}: {quantity}")
     return fig
+
+
+COMMAND_SPAN = 3.0
+"""A command beyond this many times the applied torques and the limits is clipped to the axes they set."""
+
+
+def _torque_scale(results: Mapping[str, SimulationResult], applied: Mapping[str, np.ndarray], j: int,
+                  limits: np.ndarray | None) -> float:
+    """The largest applied torque of joint ``j`` among the completed runs, or its finite limit if larger [N m]."""
+    peaks = [float(np.abs(applied[label][:, j]).max()) for label, r in results.items() if r.success and r.t.size]
+    limit = float(limits[j]) if limits is not None and np.isfinite(limits[j]) else 0.0
+    return max([limit, *peaks]) or np.inf
 
 
 ZOOM_SPAN = 10.0

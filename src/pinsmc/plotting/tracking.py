@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc.plotting.comparison import COMMAND_SPAN
 from pinsmc.plotting.style import (
     diverged_handle,
     joint_angles,
@@ -50,16 +51,25 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
         if not shared_limit:
             mark_limits(axes[2], float(limits[j]), label=f"{name} saturation limit", color=color)
     curves: list[list[Any]] = [[], [], []]
+    off_scale: list[list[bool]] = [[], [], []]
+    finite = limits[np.isfinite(limits)]
+    scale = max([float(np.abs(result.tau_applied).max()) if result.tau_applied.size else 0.0,
+                 float(finite.max()) if finite.size else 0.0]) or np.inf
     for j, name in enumerate(names):
         style = {"color": f"C{j % 10}", "linewidth": 1.1}
         curves[0].append((result, angles[:, j], {**style, "label": name}))
         curves[1].append((result, result.error[:, j], {**style, "label": name}))
         curves[2].append((result, result.tau_applied[:, j], {**style, "label": name}))
+        for panel in (0, 1, 2):
+            off_scale[panel].append(False)
         if not np.allclose(result.tau_applied[:, j], result.tau_cmd[:, j]):
-            curves[2].append((result, result.tau_cmd[:, j], {**style, "linewidth": 0.8, "linestyle": ":",
-                                                              "label": f"{name} (commanded)"}))
-    for ax, panel in zip(axes, curves, strict=True):
-        plot_runs(ax, panel)
+            beyond = bool(np.abs(result.tau_cmd[:, j]).max() > COMMAND_SPAN * scale)
+            curves[2].append((result, result.tau_cmd[:, j], {
+                **style, "linewidth": 0.8, "linestyle": ":",
+                "label": f"{name} (commanded{', clipped to the axes' if beyond else ''})"}))
+            off_scale[2].append(beyond)
+    for ax, panel, flags in zip(axes, curves, off_scale, strict=True):
+        plot_runs(ax, panel, off_scale=flags)
         mark_faults(ax, result)
         ax.grid(True, alpha=0.3)
     axes[0].set_ylabel("joint angle $q$ [rad]\n(-- reference)")
