@@ -75,7 +75,13 @@ def test_report_has_both_papers_tables_figures_and_claims(report):
     links = re.findall(r"\(\./([^)]+/playback\.html)\)", text)
     runs = sum(len(load_scenario(name).labels) for _, names in PAPERS.values() for name in names)
     assert len(links) == len(list(out.glob("*/*/result.npz"))) == runs == 32  # every run links its playback ...
-    assert all((out / link).stat().st_size > 100_000 for link in links)  # ... and the file is there
+    # ... and the file is there, loading the one viewer script of the folder (out/meshcat.js)
+    assert all((out / link).stat().st_size > 20_000 for link in links)
+    assert all('<script src="../../meshcat.js">' in (out / link).read_text() for link in links)
+    assert (out / "meshcat.js").stat().st_size > 500_000 and len(list(out.rglob("*.js"))) == 1
+    comparisons = re.findall(r"\(\./([^)]+/comparison\.html)\)", text)  # one side-by-side page per scenario
+    assert sorted(comparisons) == sorted(f"{s}/comparison.html" for _, names in PAPERS.values() for s in names)
+    assert all((out / page).is_file() for page in comparisons)
 
 
 @pytest.mark.slow
