@@ -34,6 +34,7 @@ def run(path: Path) -> bool:
 
 
 def main(paths: list[str]) -> int:
+    """Run every notebook of ``paths``; 0 when all succeeded, 1 when one failed, 2 without arguments."""
     if not paths:
         print("usage: run_notebooks.py NOTEBOOK.ipynb ...", file=sys.stderr)
         return 2
