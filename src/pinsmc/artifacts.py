@@ -91,7 +91,10 @@ def write_scenario_results(scenario: Scenario, results: Mapping[str, SimulationR
 
         for label, result in results.items():
             export_html(result, folder / label / "playback.html", fps=html_fps, viewer_script=out / VIEWER_SCRIPT)
-        export_comparison_html(results, folder / "comparison.html", fps=html_fps, viewer_script=out / VIEWER_SCRIPT)
+        # The side-by-side page leaves out the reference ghosts (each run keeps its green reference trace):
+        # they would add half again to the page, and every run's own page has them.
+        export_comparison_html(results, folder / "comparison.html", fps=html_fps, ghost=False,
+                               viewer_script=out / VIEWER_SCRIPT)
     return table
 
 

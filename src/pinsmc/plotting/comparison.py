@@ -16,6 +16,7 @@ from pinsmc.plotting.style import (
     outside_legend,
     plot_runs,
     pyplot,
+    set_title,
     steady_window,
 )
 from pinsmc.simulation.result import SimulationResult
@@ -103,7 +104,7 @@ def plot_comparison(results: Mapping[str, SimulationResult], quantity: str = "er
         zooms[-1].set_xlabel(r"time $t$ [s]")
     extra = [] if all(r.success for r in results.values()) else [diverged_handle(axes[0])]
     outside_legend(fig, axes, extra)
-    fig.suptitle(title or f"{first.metadata.get('scenario', first.metadata.get('robot', ''))}: {quantity}")
+    set_title(fig, title or f"{first.metadata.get('scenario', first.metadata.get('robot', ''))}: {quantity}")
     return fig
 
 
@@ -183,5 +184,5 @@ def plot_signal(results: Mapping[str, SimulationResult], name: str, axes: Any = 
         ax.grid(True, alpha=0.3)
     axes[panels - 1].set_xlabel(r"time $t$ [s]")
     outside_legend(fig, axes[:panels])
-    fig.suptitle(title or ylabel.format(j="j").split(" $")[0])
+    set_title(fig, title or ylabel.format(j="j").split(" $")[0])
     return fig

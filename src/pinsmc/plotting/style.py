@@ -52,7 +52,24 @@ def save_figure(figure: Any, path: Any, dpi: int = DEFAULT_DPI) -> None:
     if suffix not in FORMATS:
         raise InvalidParameterError(f"path: expected a file ending in one of {sorted(FORMATS)}, received {path!s}")
     with atomic_open(path, "wb") as stream:
-        figure.savefig(stream, format=FORMATS[suffix], dpi=dpi, bbox_inches="tight")
+        if suffix == ".png":
+            _write_png(figure, stream, dpi)
+        else:
+            figure.savefig(stream, format=FORMATS[suffix], dpi=dpi, bbox_inches="tight")
+
+
+def _write_png(figure: Any, stream: Any, dpi: int) -> None:
+    """The figure as an optimised 256-colour PNG (a line plot has few colours: about 3 times smaller)."""
+    import io
+
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    figure.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight")
+    buffer.seek(0)
+    with Image.open(buffer) as image:
+        palette = image.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
+        palette.save(stream, format="PNG", optimize=True, dpi=(dpi, dpi))
 
 
 def joint_names(result: SimulationResult) -> list[str]:
@@ -141,6 +158,11 @@ def outside_legend(fig: Any, axes: Sequence[Any], extra: Sequence[Any] = ()) -> 
                           frameon=False)
     return axes[0].legend(list(handles.values()), list(handles), loc="upper left", bbox_to_anchor=(1.01, 1.0),
                           fontsize="small", frameon=False)
+
+
+def set_title(fig: Any, text: str) -> None:
+    """The figure title, left-aligned so that the legend on the right never covers it."""
+    fig.suptitle(text, x=0.01, ha="left")
 
 
 def diverged_handle(ax: Any) -> Any:

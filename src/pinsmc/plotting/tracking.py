@@ -16,6 +16,7 @@ from pinsmc.plotting.style import (
     outside_legend,
     plot_runs,
     pyplot,
+    set_title,
 )
 from pinsmc.simulation.result import SimulationResult
 
@@ -79,5 +80,5 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
     outside_legend(fig, axes, [] if result.success else [diverged_handle(axes[0])])
     meta = result.metadata
     label = meta.get("controller_label", meta.get("controller", "controller"))
-    fig.suptitle(title or f"{meta.get('robot', 'robot')}: {label} ({result.status})")
+    set_title(fig, title or f"{meta.get('robot', 'robot')}: {label} ({result.status})")
     return fig
