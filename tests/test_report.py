@@ -75,7 +75,13 @@ def test_report_has_both_papers_tables_figures_and_claims(report):
     links = re.findall(r"\(\./([^)]+/playback\.html)\)", text)
     runs = sum(len(load_scenario(name).labels) for _, names in PAPERS.values() for name in names)
     assert len(links) == len(list(out.glob("*/*/result.npz"))) == runs == 36  # every run links its playback ...
-    assert all((out / link).stat().st_size > 100_000 for link in links)  # ... and the file is there
+    # ... and the file is there, loading the one viewer script of the folder (out/meshcat.js)
+    assert all((out / link).stat().st_size > 20_000 for link in links)
+    assert all('<script src="../../meshcat.js">' in (out / link).read_text() for link in links)
+    assert (out / "meshcat.js").stat().st_size > 500_000 and len(list(out.rglob("*.js"))) == 1
+    comparisons = re.findall(r"\(\./([^)]+/comparison\.html)\)", text)  # one side-by-side page per scenario
+    assert sorted(comparisons) == sorted(f"{s}/comparison.html" for _, names in PAPERS.values() for s in names)
+    assert all((out / page).is_file() for page in comparisons)
     paper001 = text[text.index("## Paper 001"):]
     assert "### Wiring matrix: every B = diag(+-1) on the paper's arm" in paper001  # controllers x 8 wirings
     for label in ("nussbaum_asmc", "monitoring_smc", "direction_asmc"):
@@ -108,7 +114,9 @@ def test_make_run_writes_at_most_40_mb_and_prints_the_report_path(report):
     sizes = {kind: sum(p.stat().st_size for p in files if p.suffix == kind) for kind in {p.suffix for p in files}}
     lines = PRINTED["stdout"].splitlines()
     assert lines[-1] == f"wrote {out / 'report.md'}"
-    assert re.fullmatch(r"\d+ of \d+ claim .* agree with the tests.*", lines[-2])
+    # the report's headline, plain: reproduced / partly / not reproduced counted apart
+    assert re.fullmatch(r"The papers' claims: \d+ reproduced, \d+ partly reproduced, \d+ not reproduced \(of \d+\)\. "
+                        r"Our extensions: .* \d+ of \d+ outcomes are the ones the tests pin\.", lines[-2]), lines[-2]
     assert sizes[".npz"] <= 0.5 * MAKE_RUN_BUDGET, sizes  # the logs: float32, each array once
     assert sum(sizes.values()) <= MAKE_RUN_BUDGET, sizes
 
