@@ -6,21 +6,43 @@ signals are written in the loop; the tracking error is computed for all rows at 
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 
 from pinsmc.controllers.base import Controller, ControlOutput
 from pinsmc.errors import InvalidParameterError
 from pinsmc.model import RobotModel
-from pinsmc.simulation.result import SimulationResult
+from pinsmc.simulation.result import ControlRate, SimulationResult
+
+DIVERGENCE_LIMIT = 1e8
+"""A state component beyond this magnitude (rad, rad/s) counts as diverged."""
+_SQUARED_LIMIT = DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
+
+
+def finite(v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
+    """True when v, z and tau are finite and inside :data:`DIVERGENCE_LIMIT` (one dot product per array)."""
+    # NaN, inf and blow-ups all fail the comparison. q is the integral of v, so a finite v over the past
+    # sample keeps q finite.
+    if z.size:
+        return v.dot(v) + tau.dot(tau) + z.dot(z) < _SQUARED_LIMIT
+    return v.dot(v) + tau.dot(tau) < _SQUARED_LIMIT
 
 
 class Log:
-    """Rows of q, v, torques and signals; the grids of t and the reference are given up front."""
+    """Rows of q, v, torques and signals; the grids of t and the reference are given up front.
+
+    Besides the (possibly decimated) rows, :meth:`feed` keeps the commanded and applied torque at every
+    control sample (``control_rows`` of them, period ``dt_control``): the full-rate torque the chattering
+    metrics need, independent of ``log_every``.
+    """
 
     def __init__(self, controller: Controller, times: np.ndarray,
                  reference: tuple[np.ndarray, np.ndarray, np.ndarray], nq: int, nv: int,
-                 environment: bool) -> None:
+                 environment: bool, control_rows: int) -> None:
         rows = times.size
+        self.control_tau_cmd, self.control_tau_applied = np.empty((control_rows, nv)), np.empty((control_rows, nv))
+        self.control_count = 0
         self.rows, self.count = rows, 0
         self.times, self.reference = times, reference
         self.q, self.v = np.empty((rows, nq)), np.empty((rows, nv))
@@ -51,6 +73,16 @@ class Log:
             self._signal(name, np.size(value))[i] = value
         self.count = i + 1
 
+    def feed(self, tau_cmd: np.ndarray, tau_applied: np.ndarray) -> None:
+        """Keep the torques of the next control sample (every sample, logged or not)."""
+        i = self.control_count
+        self.control_tau_cmd[i], self.control_tau_applied[i] = tau_cmd, tau_applied
+        self.control_count = i + 1
+
+    def last_time(self) -> str:
+        """The time of the last logged row, as text (``"none"`` before the first)."""
+        return f"{self.times[self.count - 1]:.6g} s" if self.count else "none"
+
     def _signal(self, name: str, size: int) -> np.ndarray:
         array = self.signals.get(name)
         if array is None:
@@ -61,9 +93,8 @@ class Log:
         """Close the log at a blow-up detected at time ``t`` [s]."""
         self.status = "diverged"
         self.diverged_at = float(t)
-        last = f"{self.times[self.count - 1]:.6g} s" if self.count else "none"
         self.message = (f"diverged: the state or torque left the finite range at t = {t:.6g} s; "
-                        f"last finite sample at {last}")
+                        f"last finite sample at {self.last_time()}")
         self.final_controller_state = z if np.all(np.isfinite(z)) else controller.initial_state()
         return self
 
@@ -72,7 +103,7 @@ class Log:
         self.final_controller_state = z
         return self
 
-    def result(self, metadata: dict[str, object], robot: RobotModel) -> SimulationResult:
+    def result(self, metadata: dict[str, Any], robot: RobotModel) -> SimulationResult:
         """The result, arrays cut to the rows written (all finite), with the tracking error."""
         n = self.count
         q_ref, v_ref, a_ref = (r[:n].copy() for r in self.reference)
@@ -86,7 +117,10 @@ class Log:
             cut["error"] = cut["q"] - q_ref
         cut["error_dot"] = cut["v"] - v_ref
         last = (cut["q"][-1].copy(), cut["v"][-1].copy()) if self.status == "diverged" and n else None
+        m = self.control_count
+        control = ControlRate(float(metadata["dt_control"]), self.control_tau_cmd[:m].copy(),
+                              self.control_tau_applied[:m].copy())
         return SimulationResult(status=self.status, message=self.message,  # type: ignore[arg-type]
                                 signals={k: v[:n].copy() for k, v in self.signals.items()},
                                 metadata=metadata, diverged_at=self.diverged_at, last_finite_state=last,
-                                **cut)
+                                control_rate=control, **cut)

@@ -30,6 +30,29 @@ class FaultOnset:
         """Short text for a scene or a legend, e.g. ``"FAULT @ 2.00 s"``."""
         return f"FAULT @ {self.start:.2f} s"
 
+@dataclass(frozen=True)
+class ControlRate:
+    """The torques at every control sample ``t_k = k period`` [s], kept apart from the (decimated) log.
+
+    Sampled mode: every controller sample; continuous mode: every step ``dt``; variable-step mode: the grid
+    ``k dt`` of the dense output. ``tau_cmd`` and ``tau_applied`` have shape ``(K, nv)`` [N m].
+    """
+
+    period: float
+    tau_cmd: np.ndarray
+    tau_applied: np.ndarray
+
+    @property
+    def t(self) -> np.ndarray:
+        """The sample times [s]."""
+        return np.arange(self.tau_cmd.shape[0]) * self.period
+
+    def window(self, start: float = -np.inf, end: float = np.inf) -> np.ndarray:
+        """Boolean mask of the samples with ``start <= t <= end`` [s] (1e-9 of a period of slack)."""
+        t, slack = self.t, 1e-9 * self.period
+        return (t >= start - slack) & (t <= end + slack)
+
+
 UNITS = {
     "t": "s", "q": "rad (m for prismatic joints)", "v": "rad/s", "q_ref": "rad", "v_ref": "rad/s",
     "a_ref": "rad/s^2", "error": "rad", "error_dot": "rad/s", "tau_cmd": "N m", "tau_applied": "N m",
@@ -51,7 +74,10 @@ class SimulationResult:
             error (``q (-) q_ref``), error_dot, tau_cmd (controller output), tau_applied (actuator output
             after saturation, wiring and faults), tau_joint (with friction and disturbance): ``(N, nv)``.
         signals: the controller's logged signals (internal states, sliding variables ...), ``(N, k)``.
-        metadata: robot, controller, plant and simulation settings, units.
+        metadata: robot, controller, plant and simulation settings, units; a variable-step run adds the
+            solver's statistics (``rhs_evaluations``, ``accepted_steps``, ``rejected_steps``, ...).
+        control_rate: the torques at every control sample whatever ``log_every`` (:class:`ControlRate`);
+            ``None`` for a result built from a log alone.
     """  # noqa: D405
 
     status: Status
@@ -71,6 +97,7 @@ class SimulationResult:
     metadata: dict[str, Any] = field(default_factory=dict)
     diverged_at: float | None = None
     last_finite_state: tuple[np.ndarray, np.ndarray] | None = None
+    control_rate: ControlRate | None = None
     robot: Any = field(default=None, repr=False, compare=False)
     """The plant's (true) RobotModel in memory; not saved (``metadata["robot_source"]`` rebuilds it)."""
 
@@ -133,8 +160,12 @@ class SimulationResult:
         arrays.update({f"signal/{name}": value for name, value in self.signals.items()})
         if self.last_finite_state is not None:
             arrays["last_finite_q"], arrays["last_finite_v"] = self.last_finite_state
+        control = self.control_rate
+        if control is not None:
+            arrays["control/tau_cmd"], arrays["control/tau_applied"] = control.tau_cmd, control.tau_applied
         header = {"status": self.status, "message": self.message, "diverged_at": self.diverged_at,
-                  "units": UNITS, "metadata": _jsonable(self.metadata)}
+                  "units": UNITS, "metadata": _jsonable(self.metadata),
+                  "control_period": None if control is None else control.period}
         arrays["header"] = np.array(json.dumps(header))
         return atomic_write(path, lambda stream: np.savez_compressed(stream, **arrays))
 
@@ -148,9 +179,11 @@ class SimulationResult:
             arrays = {name: archive[name] for name in _ARRAYS}
             signals = {k.split("/", 1)[1]: archive[k] for k in archive.files if k.startswith("signal/")}
             last = (archive["last_finite_q"], archive["last_finite_v"]) if "last_finite_q" in archive else None
+            control = ControlRate(float(header["control_period"]), archive["control/tau_cmd"],
+                                  archive["control/tau_applied"]) if header.get("control_period") else None
         return cls(status=header["status"], message=header["message"], signals=signals,
                    metadata=header["metadata"], diverged_at=header["diverged_at"], last_finite_state=last,
-                   **arrays)
+                   control_rate=control, **arrays)
 
 
 def _jsonable(value: Any) -> Any:

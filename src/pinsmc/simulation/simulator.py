@@ -6,7 +6,10 @@ Two modes:
   torque is held (zero-order hold) and its internal state advanced by :meth:`Controller.update`; the
   plant is integrated between samples with ``dt_control / dt`` sub-steps of the chosen integrator.
 * ``"continuous"`` (a Simulink model with continuous blocks, a MATLAB ODE script): the controller and
-  its internal state are evaluated inside every RK4 stage and integrated together with the plant.
+  its internal state are evaluated inside every RK4 stage and integrated together with the plant; with
+  ``integrator`` one of scipy's error-controlled solvers (``"RK45"``, ``"DOP853"``, ``"LSODA"``,
+  ``"Radau"``: MATLAB's ode45 and its kin) the step is chosen by ``rtol``/``atol`` instead
+  (:mod:`pinsmc.simulation.variable_step`).
 
 Pacing for real-time display never lives here: the simulator runs as fast as it can.
 """
@@ -23,19 +26,22 @@ from pinsmc.controllers.base import ControlInput, Controller
 from pinsmc.errors import InvalidParameterError, ShapeError, check_positive
 from pinsmc.plant import Plant
 from pinsmc.references.base import Reference, ReferenceSample
+from pinsmc.simulation import variable_step
 from pinsmc.simulation.integrators import get_integrator
-from pinsmc.simulation.log import Log
+from pinsmc.simulation.log import DIVERGENCE_LIMIT, Log
+from pinsmc.simulation.log import finite as _finite
 from pinsmc.simulation.result import SimulationResult
 
 Mode = Literal["sampled", "continuous"]
-DIVERGENCE_LIMIT = 1e8
-"""A state component beyond this magnitude (rad, rad/s) counts as diverged."""
+__all__ = ["DIVERGENCE_LIMIT", "Mode", "simulate"]
 
 
 def simulate(plant: Plant, controller: Controller, reference: Reference, *, duration: float,
              dt: float = 1e-3, dt_control: float | None = None, q0: np.ndarray | None = None,
              v0: np.ndarray | None = None, mode: Mode = "sampled", integrator: str = "rk4",
-             log_every: int = 1, progress: Callable[[float], None] | None = None) -> SimulationResult:
+             log_every: int = 1, progress: Callable[[float], None] | None = None,
+             rtol: float = variable_step.DEFAULT_RTOL, atol: float = variable_step.DEFAULT_ATOL,
+             max_step: float | None = None) -> SimulationResult:
     """Simulate the closed loop for ``duration`` [s] and return the logged result.
 
     Args:
@@ -43,29 +49,38 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
         controller: acts on its own nominal model; its state is reset first (the run is repeatable).
         reference: desired joint trajectory (``size`` must equal the plant's nv).
         duration: simulated time [s].
-        dt: plant integration step [s].
+        dt: plant integration step [s]; with an error-controlled ``integrator``, the spacing of the output
+            grid (the log and the control-rate torque) [s].
         dt_control: controller period [s] (sampled mode), a whole multiple of ``dt``; default ``dt``.
         q0: initial configuration (default: the reference's start on the manifold); v0 likewise [rad/s].
         mode: ``"sampled"`` or ``"continuous"``.
-        integrator: ``"rk4"`` or ``"semi_implicit_euler"`` (continuous mode uses RK4).
+        integrator: ``"rk4"`` or ``"semi_implicit_euler"`` (continuous mode: ``"rk4"``), or in continuous mode
+            one of scipy's error-controlled solvers ``"RK45"``, ``"DOP853"``, ``"LSODA"``, ``"Radau"``.
         log_every: log every k-th control sample (sampled) or step (continuous).
         progress: called with the fraction of simulated time done (0 to 1), about a hundred times.
+        rtol, atol: relative and absolute tolerances of an error-controlled solver.
+        max_step: its largest step [s]; default ``dt``, so no step jumps over a sign change of a switching
+            law by more than one output sample (see docs/simulation.md).
 
     Returns:
         A :class:`SimulationResult`; ``status`` is ``"diverged"`` if the state stopped being finite.
     """
     setup = _Setup(plant, controller, reference, duration, dt, dt_control, mode, integrator, log_every, progress)
+    setup.tolerances(rtol, atol, max_step)
     q, v = _initial_state(plant, reference, q0, v0)
     controller.reset()
     z = controller.initial_state()
+    solver: dict[str, object] = {}
     if mode == "sampled":
         log = _run_sampled(setup, q, v, z)
+    elif setup.variable_step:
+        log, solver = variable_step.run_variable_step(setup, q, v, z)
     else:
         log = _run_continuous(setup, q, v, z)
     if progress is not None:
         progress(1.0)
     controller.state = log.final_controller_state
-    result = log.result(setup.metadata(), plant.robot)
+    result = log.result({**setup.metadata(), **solver}, plant.robot)
     result.robot = plant.robot
     return result
 
@@ -112,16 +127,26 @@ class _Setup:
         self.mode, self.integrator_name, self.log_every = mode, integrator, log_every
         self.progress = progress
         self.progress_stride = max(1, self.samples // 100)
-        self.step = get_integrator(integrator)
-        if mode == "continuous" and integrator != "rk4":
+        self.variable_step = integrator in variable_step.METHODS
+        if self.variable_step and mode != "continuous":
+            raise InvalidParameterError(f"integrator: {integrator!r} (error-controlled) needs mode='continuous'; "
+                                        f"sampled mode steps the plant with 'rk4' or 'semi_implicit_euler'")
+        self.step = None if self.variable_step else get_integrator(integrator)
+        if mode == "continuous" and not self.variable_step and integrator != "rk4":
             raise InvalidParameterError(f"integrator: continuous mode integrates the controller with the plant "
-                                        f"by RK4; received {integrator!r}")
+                                        f"by 'rk4' or one of {sorted(variable_step.METHODS)}; received {integrator!r}")
+        self.rtol, self.atol, self.max_step = variable_step.DEFAULT_RTOL, variable_step.DEFAULT_ATOL, self.dt
         robot = plant.robot
         if robot.has_continuous_joints:
             model = robot.pin_model
             self.advance = lambda q, dq: pin.integrate(model, q, dq)
         else:
             self.advance = np.add
+
+    def tolerances(self, rtol: float, atol: float, max_step: float | None) -> None:
+        """Check and keep the error-controlled solver's settings (unused by the fixed-step modes)."""
+        if self.variable_step:
+            self.rtol, self.atol, self.max_step = variable_step.check_tolerances(rtol, atol, max_step, self.dt)
 
     def reference_grid(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Reference configurations ``(N, nq)``, velocities and accelerations ``(N, nv)`` at ``times``."""
@@ -147,7 +172,7 @@ class _Setup:
             "perturbation": robot.perturbation.as_dict() if robot.perturbation else None,
             "reference": self.reference.describe(),
             "mode": self.mode, "integrator": self.integrator_name,
-            "dt": self.dt, "dt_control": self.dt_control, "duration": self.duration,
+            "dt": self.dt, "dt_control": self.dt_control, "duration": self.duration, "log_every": self.log_every,
             "saturation_limit": self.plant.saturation_limit.tolist(),
         }
 
@@ -170,17 +195,6 @@ def _initial_state(plant: Plant, reference: Reference, q0: np.ndarray | None,
     return q, v
 
 
-def _finite(v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
-    # One dot product per array: NaN, inf and blow-ups all fail the comparison. q is the integral of v,
-    # so a finite v over the past sample keeps q finite.
-    if z.size:
-        return v.dot(v) + tau.dot(tau) + z.dot(z) < _SQUARED_LIMIT
-    return v.dot(v) + tau.dot(tau) < _SQUARED_LIMIT
-
-
-_SQUARED_LIMIT = DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
-
-
 def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance = s.plant, s.controller, s.step, s.advance
     joint, hold = plant.joint_torque, plant.hold
@@ -190,7 +204,7 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     q_ref, v_ref, a_ref = s.reference_grid(times)
     every = s.log_every
     log = Log(controller, times[::every], (q_ref[::every], v_ref[::every], a_ref[::every]), plant.nq,
-              plant.nv, environment)
+              plant.nv, environment, times.size)
     h, substeps, dt_control, last = s.dt, s.substeps, s.dt_control, s.samples
     progress, stride = s.progress, s.progress_stride
     rows = zip(times.tolist(), q_ref, v_ref, a_ref, strict=True)  # Python floats and row views: cheap to index
@@ -203,8 +217,9 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
             if not _finite(v, z, tau):
                 return log.diverged(t, controller, z)
             held = hold(t, t + dt_control, q, v, tau)  # zero-order hold of the sampled command
+            applied = held.tau_applied
+            log.feed(tau, applied)
             if logging:
-                applied = held.tau_applied
                 log.record(q, v, z, out, applied, joint(t, q, v, applied) if environment else None)
             if k == last:
                 break
@@ -228,7 +243,8 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
     every = s.log_every
     environment = plant.has_environment_effects
     log = Log(controller, half_times[::2][::every],
-              (q_ref[::2][::every], v_ref[::2][::every], a_ref[::2][::every]), plant.nq, plant.nv, environment)
+              (q_ref[::2][::every], v_ref[::2][::every], a_ref[::2][::every]), plant.nq, plant.nv, environment,
+              steps + 1)
 
     def derivative(j: int, q_: np.ndarray, v_: np.ndarray, z_: np.ndarray, want_log: bool = False):
         x = ControlInput(float(half_times[j]), q_, v_, q_ref[j], v_ref[j], a_ref[j])
@@ -244,8 +260,9 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
             a1, dz1, x, out = derivative(j, q, v, z, logging)
             if not _finite(v, z, out.tau):
                 return log.diverged(x.t, controller, z)
+            tau_applied = actuator(x.t, q, v, out.tau)
+            log.feed(out.tau, tau_applied)
             if logging:
-                tau_applied = actuator(x.t, q, v, out.tau)
                 log.record(q, v, z, out, tau_applied, joint(x.t, q, v, tau_applied) if environment else None)
             if k == steps:
                 break

@@ -1,0 +1,247 @@
+"""Continuous mode with scipy's error-controlled solvers (RK45, DOP853, LSODA, Radau), stepped one step at a time.
+
+The state handed to the solver is ``y = (delta, v, z)``: ``delta`` [rad] is a tangent vector in a local chart
+``q = base (+) delta`` around a base configuration, ``v`` [rad/s] the joint velocity and ``z`` the controller's
+internal state. Its right-hand side is ``(dIntegrate_dv(base, delta)^-1 v, q'', z')``, exact on any joint's Lie
+group (the identity for vector-space and revolute joints). When ``|delta|`` exceeds :data:`CHART_LIMIT` the chart
+is re-anchored (``base <- base (+) delta``, ``delta <- 0``) and the solver restarts from there; a robot without
+continuous joints has one global chart and never restarts for it. Configurations are never integrated as free
+(cos, sin) coordinates.
+
+The plant's effects that switch on or off at a time (faults, disturbances) are breakpoints: the solver stops
+exactly there and restarts, so no step straddles a jump in time.
+
+Every accepted step is checked by a terminal divergence event, ``|v|^2 + |z|^2 = DIVERGENCE_LIMIT^2``, located on
+the step's dense output; the log and the control-rate torque are the dense output evaluated on the grid ``k dt``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import pinocchio as pin
+from scipy import integrate, optimize
+
+from pinsmc.controllers.base import ControlInput
+from pinsmc.errors import InvalidParameterError, check_positive
+from pinsmc.simulation.log import DIVERGENCE_LIMIT, Log, finite
+
+if TYPE_CHECKING:
+    from pinsmc.simulation.simulator import _Setup
+
+METHODS = {"RK45": integrate.RK45, "DOP853": integrate.DOP853, "LSODA": integrate.LSODA, "Radau": integrate.Radau}
+"""scipy's error-controlled solvers accepted by ``simulate(mode="continuous", integrator=...)``."""
+CHART_LIMIT = 1.0
+"""Largest ``|delta|`` [rad] of the local chart before it is re-anchored (well inside the chart's pi)."""
+DEFAULT_RTOL = 1e-6
+DEFAULT_ATOL = 1e-8
+_RADAU_NODES = 3  # Radau IIA of order 5: every attempt evaluates the right-hand side at three collocation times
+
+
+def check_tolerances(rtol: float, atol: float, max_step: float | None, dt: float) -> tuple[float, float, float]:
+    """Validated ``(rtol, atol, max_step)``; ``max_step`` defaults to ``dt`` (the log grid's spacing) [s]."""
+    rtol = check_positive("rtol", rtol)
+    atol = check_positive("atol", atol)
+    if max_step is None:
+        return rtol, atol, dt
+    if not (isinstance(max_step, int | float) and max_step > 0):
+        raise InvalidParameterError(f"max_step: expected a positive number of seconds or inf, received {max_step!r}")
+    return rtol, atol, float(max_step)
+
+
+class _Chart:
+    """``q = base (+) delta`` and the tangent-space velocity ``delta' = dIntegrate_dv(base, delta)^-1 v``."""
+
+    def __init__(self, setup: _Setup, q0: np.ndarray) -> None:
+        robot = setup.plant.robot
+        self.base = q0.copy()
+        self.euclidean = not robot.has_continuous_joints
+        self._model = robot.pin_model
+        # Revolute (SO(2)) and vector-space joints commute: dIntegrate_dv is the identity for them.
+        self._identity = self.euclidean or all(j.nv == 1 for j in self._model.joints[1:])
+
+    def configuration(self, delta: np.ndarray) -> np.ndarray:
+        return self.base + delta if self.euclidean else pin.integrate(self._model, self.base, delta)
+
+    def tangent_rate(self, delta: np.ndarray, v: np.ndarray) -> np.ndarray:
+        if self._identity:
+            return v
+        jacobian = pin.dIntegrate(self._model, self.base, delta, pin.ArgumentPosition.ARG1)
+        return np.linalg.solve(jacobian, v)
+
+    def needs_anchor(self, delta: np.ndarray) -> bool:
+        return not self.euclidean and float(np.max(np.abs(delta), initial=0.0)) > CHART_LIMIT
+
+
+def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> tuple[Log, dict[str, Any]]:
+    """Integrate the closed loop with ``s.integrator_name``; the log and the solver's statistics."""
+    plant, controller, reference, robot = s.plant, s.controller, s.reference, s.plant.robot
+    accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
+    compute = controller.compute
+    nv, nz = plant.nv, z.size
+    times = np.arange(s.samples + 1) * s.dt
+    every = s.log_every
+    q_ref, v_ref, a_ref = s.reference_grid(times)
+    environment = plant.has_environment_effects
+    log = Log(controller, times[::every], (q_ref[::every], v_ref[::every], a_ref[::every]), plant.nq, nv,
+              environment, control_rows=times.size)
+    chart = _Chart(s, q)
+    continuous = robot.has_continuous_joints
+    calls: list[float] = []
+
+    def rhs(t: float, y: np.ndarray) -> np.ndarray:
+        calls.append(t)
+        delta, v_, z_ = y[:nv], y[nv:2 * nv], y[2 * nv:]
+        q_ = chart.configuration(delta)
+        sample = reference.sample(t)
+        q_d = robot.configuration_from_coordinates(sample.position) if continuous else sample.position
+        out = compute(ControlInput(t, q_, v_, q_d, sample.velocity, sample.acceleration), z_, False)
+        return np.concatenate((chart.tangent_rate(delta, v_), accel(t, q_, v_, out.tau), out.state_derivative))
+
+    def record(k: int, y: np.ndarray) -> bool:
+        """Feed grid point ``k`` (and log it on a log row); False when the torque is not finite there."""
+        delta, v_, z_ = y[:nv], y[nv:2 * nv], y[2 * nv:]
+        q_ = chart.configuration(delta)
+        t = float(times[k])
+        logging = k % every == 0
+        out = compute(ControlInput(t, q_, v_, q_ref[k], v_ref[k], a_ref[k]), z_, logging)
+        if not finite(v_, z_, out.tau):
+            return False
+        applied = actuator(t, q_, v_, out.tau)
+        log.feed(out.tau, applied)
+        if logging:
+            log.record(q_, v_, z_, out, applied, joint(t, q_, v_, applied) if environment else None)
+        return True
+
+    method = METHODS[s.integrator_name]
+    stats = {"accepted_steps": 0, "rejected_steps": 0, "restarts": 0, "smallest_step": math.inf,
+             "largest_step": 0.0}
+    breakpoints = _breakpoints(plant, times[-1])
+    y = np.concatenate((np.zeros(nv), v, z))
+    nfev = 0
+    next_k, first_step = 0, None
+    last_z = z
+    with np.errstate(all="ignore"):
+        if not record(0, y):
+            return log.diverged(0.0, controller, z), _statistics(s, stats, nfev, calls)
+        next_k = 1
+        t0 = 0.0
+        for t_bound in breakpoints:
+            solver = _start(method, rhs, t0, y, t_bound, s, first_step)
+            while solver.status == "running":
+                calls.clear()
+                evaluated_before = solver.nfev
+                t_old = solver.t
+                message = solver.step()
+                stats["rejected_steps"] += _rejections(solver, evaluated_before, calls, t_old)
+                if solver.status == "failed":
+                    nfev += solver.nfev
+                    log.diverged(solver.t, controller, last_z)
+                    log.message = (f"diverged: {s.integrator_name} stopped at t = {solver.t:.6g} s ({message}); "
+                                   f"last finite sample at {log.last_time()}")
+                    return log, _statistics(s, stats, nfev, calls)
+                h = solver.t - t_old
+                stats["accepted_steps"] += 1
+                stats["smallest_step"] = min(stats["smallest_step"], h)
+                stats["largest_step"] = max(stats["largest_step"], h)
+                t_new = solver.t
+                crossing = _divergence_time(solver, nv, t_old)
+                t_end = t_new if crossing is None else crossing
+                stop = np.searchsorted(times, t_end, side="right")
+                if stop > next_k:
+                    dense = solver.dense_output()
+                    points = dense(times[next_k:stop]) if stop - next_k > 1 else dense(times[next_k])[:, None]
+                    for i, k in enumerate(range(next_k, stop)):
+                        if not record(k, points[:, i]):
+                            nfev += solver.nfev
+                            return log.diverged(times[k], controller, points[2 * nv:, i]), \
+                                _statistics(s, stats, nfev, calls)
+                        last_z = points[2 * nv:, i]
+                        if s.progress is not None and k % s.progress_stride == 0:
+                            s.progress(k / s.samples)
+                    next_k = stop
+                if crossing is not None:
+                    nfev += solver.nfev
+                    return log.diverged(crossing, controller, last_z), _statistics(s, stats, nfev, calls)
+                if solver.status == "running" and chart.needs_anchor(solver.y[:nv]):
+                    y, first_step = _anchor(chart, solver.y, nv), h
+                    nfev += solver.nfev
+                    stats["restarts"] += 1
+                    solver = _start(method, rhs, t_new, y, t_bound, s, first_step)
+            nfev += solver.nfev
+            y, t0, first_step = solver.y, solver.t, solver.step_size
+            if t_bound < times[-1]:
+                stats["restarts"] += 1
+    return log.completed(y[2 * nv:]), _statistics(s, stats, nfev, calls)
+
+
+def _start(method: Any, rhs: Any, t0: float, y: np.ndarray, t_bound: float, s: _Setup,
+           first_step: float | None) -> Any:
+    step = None if first_step is None else min(first_step, s.max_step, t_bound - t0)
+    return method(rhs, t0, y, t_bound, rtol=s.rtol, atol=s.atol, max_step=s.max_step, first_step=step or None)
+
+
+def _anchor(chart: _Chart, y: np.ndarray, nv: int) -> np.ndarray:
+    """Move the chart's base to the current configuration; the new state has ``delta = 0``."""
+    chart.base = chart.configuration(y[:nv])
+    y = y.copy()
+    y[:nv] = 0.0
+    return y
+
+
+def _rejections(solver: Any, evaluated_before: int, calls: list[float], t_old: float) -> int:
+    """Rejected attempts inside one ``solver.step()``.
+
+    Explicit Runge-Kutta (RK45, DOP853): every attempt evaluates the right-hand side exactly ``n_stages`` times,
+    so attempts = evaluations / n_stages (exact). Radau: every attempt evaluates it at its three collocation
+    times; LSODA: at its trial end time; so attempts = distinct evaluation times after the step's start (divided by
+    three for Radau). A step that does not complete counts every attempt as rejected.
+    """
+    if isinstance(solver, integrate.RK45 | integrate.DOP853):
+        attempts = (solver.nfev - evaluated_before) // solver.n_stages
+    else:
+        later = len({t for t in calls if t > t_old})
+        attempts = later // _RADAU_NODES if isinstance(solver, integrate.Radau) else later
+    accepted = 1 if solver.status != "failed" else 0
+    return max(attempts - accepted, 0)
+
+
+def _squared_norm(solver: Any, nv: int, t: float | None = None) -> float:
+    y = solver.y if t is None else solver.dense_output()(t)
+    rest = y[nv:]
+    return float(rest.dot(rest))
+
+
+def _divergence_time(solver: Any, nv: int, t_old: float) -> float | None:
+    """The time the step crossed the divergence limit (terminal event), or None when it stayed inside."""
+    limit = DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
+    end = _squared_norm(solver, nv)
+    if end < limit:  # NaN and inf fail this comparison
+        return None
+    if not math.isfinite(end):
+        return float(t_old)
+    dense = solver.dense_output()
+
+    def event(t: float) -> float:
+        rest = dense(t)[nv:]
+        return float(rest.dot(rest)) - limit
+
+    return float(optimize.brentq(event, t_old, solver.t)) if event(t_old) < 0 else float(t_old)
+
+
+def _breakpoints(plant: Any, end: float) -> list[float]:
+    """Times in ``(0, end]`` [s] where a plant effect switches on or off, then ``end``: the solver stops there."""
+    inside = {float(t) for e in plant.effects for t in (e.start, e.end) if 0.0 < t < end and math.isfinite(t)}
+    return [*sorted(inside), float(end)]
+
+
+def _statistics(s: _Setup, stats: dict[str, Any], nfev: int, calls: list[float]) -> dict[str, Any]:
+    counted = ("exact: evaluations per attempt = the method's stage count" if s.integrator_name in ("RK45", "DOP853")
+               else "distinct trial times of the right-hand side per step")
+    return {"rtol": s.rtol, "atol": s.atol, "max_step": s.max_step, "rhs_evaluations": int(nfev),
+            "accepted_steps": stats["accepted_steps"], "rejected_steps": stats["rejected_steps"],
+            "rejected_steps_counted_by": counted, "solver_restarts": stats["restarts"],
+            "smallest_step": stats["smallest_step"] if stats["accepted_steps"] else None,
+            "largest_step": stats["largest_step"] if stats["accepted_steps"] else None}
