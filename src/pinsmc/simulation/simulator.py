@@ -23,11 +23,11 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.controllers.base import ControlInput, Controller
-from pinsmc.errors import InvalidParameterError, ShapeError, check_positive
+from pinsmc.errors import InvalidParameterError, ShapeError, UnknownNameError, check_positive
 from pinsmc.plant import Plant
 from pinsmc.references.base import Reference, ReferenceSample
 from pinsmc.simulation import variable_step
-from pinsmc.simulation.integrators import get_integrator
+from pinsmc.simulation.integrators import INTEGRATORS, get_integrator
 from pinsmc.simulation.log import DIVERGENCE_LIMIT, Log
 from pinsmc.simulation.log import finite as _finite
 from pinsmc.simulation.result import SimulationResult
@@ -128,6 +128,8 @@ class _Setup:
         self.progress = progress
         self.progress_stride = max(1, self.samples // 100)
         self.variable_step = integrator in variable_step.METHODS
+        if not self.variable_step and integrator not in INTEGRATORS:
+            raise UnknownNameError("integrator", integrator, [*INTEGRATORS, *variable_step.METHODS])
         if self.variable_step and mode != "continuous":
             raise InvalidParameterError(f"integrator: {integrator!r} (error-controlled) needs mode='continuous'; "
                                         f"sampled mode steps the plant with 'rk4' or 'semi_implicit_euler'")

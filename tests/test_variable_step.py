@@ -1,0 +1,144 @@
+"""Continuous mode with scipy's error-controlled solvers: conservation, agreement with RK4, events, statistics."""
+
+from __future__ import annotations
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from scipy.integrate._ivp import rk
+
+import pinsmc
+from conftest import load
+from pinsmc.controllers.base import Controller, ControlOutput
+from pinsmc.errors import InvalidParameterError, UnknownNameError
+from pinsmc.papers import paper000_case
+from pinsmc.references import Sinusoid
+
+
+def free_swing(robot, v0, **kwargs):
+    """The unforced, frictionless plant from the default configuration with velocity ``v0``."""
+    start = robot.reference_configurations.get("default")
+    if start is None:
+        start = robot.configuration_from_coordinates(np.array([0.3, 0.5]))
+    hold = Sinusoid(amplitude=0.0, offset=robot.coordinates_from_configuration(start))
+    plant = pinsmc.Plant(robot)
+    result = pinsmc.simulate(plant, pinsmc.controllers.make("open_loop", robot), hold, q0=start, v0=v0,
+                             mode="continuous", **kwargs)
+    energy = np.array([plant.energy(q, v) for q, v in zip(result.q, result.v, strict=True)])
+    return result, energy
+
+
+@pytest.mark.parametrize("name", ["two_link", "panda"])
+def test_dop853_conserves_energy_to_1e_9(name):
+    robot = load(name)
+    v0 = np.random.default_rng(3).uniform(-1.0, 1.0, robot.nv)
+    result, energy = free_swing(robot, v0, duration=10.0, dt=1e-2, integrator="DOP853", rtol=1e-10, atol=1e-12)
+    assert result.success and result.t.size == 1001 and np.ptp(result.q) > 0.5
+    # measured: relative drift 4.4e-10 (two_link), 1.6e-10 (Panda, fingers locked, wrist up to ~100 rad/s)
+    assert np.abs(energy - energy[0]).max() / abs(energy[0]) < 1e-9
+    meta = result.metadata
+    assert meta["integrator"] == "DOP853" and meta["rtol"] == 1e-10 and meta["max_step"] == 1e-2
+    assert meta["accepted_steps"] >= 1000  # max_step = dt by default
+    assert meta["rhs_evaluations"] >= 12 * meta["accepted_steps"]  # 12 stages a step, and more for rejections
+    assert meta["rejected_steps"] >= 0
+
+
+def test_continuous_joints_are_integrated_in_a_re_anchored_chart():
+    """nq != nv, spun fast (the chart is re-anchored every radian): on the circle, energy kept, RK4's answer."""
+    robot = load("double_pendulum_continuous")
+    result, energy = free_swing(robot, [6.0, -8.0], duration=2.0, dt=1e-2, integrator="DOP853", rtol=1e-12,
+                                atol=1e-12, max_step=np.inf)
+    assert result.success and result.metadata["solver_restarts"] >= 10  # ~ every radian travelled
+    cos_sin = result.q.reshape(-1, 2, 2)
+    np.testing.assert_allclose(np.linalg.norm(cos_sin, axis=2), 1.0, atol=1e-15)
+    assert np.abs(energy - energy[0]).max() / abs(energy[0]) < 1e-9  # measured 6e-10 over 10 s
+    rk4, _ = free_swing(robot, [6.0, -8.0], duration=2.0, dt=1e-4, log_every=100)
+    gap = max(np.abs(pin.difference(robot.pin_model, a, b)).max() for a, b in zip(result.q, rk4.q, strict=True))
+    assert gap < 1e-7  # measured 3.9e-9 (a chaotic swing: the two agree until the gap is amplified after ~3 s)
+
+
+@pytest.mark.parametrize("method", ["RK45", "DOP853"])
+def test_rejected_steps_are_counted_exactly_for_runge_kutta(method, monkeypatch):
+    """Every attempt of an explicit RK step is one call of scipy's ``rk_step``: count the calls independently."""
+    attempts = []
+    original = rk.rk_step
+
+    def counting(*args, **kwargs):
+        attempts.append(1)
+        return original(*args, **kwargs)
+
+    monkeypatch.setattr(rk, "rk_step", counting)
+    robot = load("two_link")
+    result, _ = free_swing(robot, [3.0, -3.0], duration=2.0, dt=1e-2, integrator=method, rtol=1e-9, atol=1e-11,
+                           max_step=np.inf)
+    meta = result.metadata
+    assert meta["rejected_steps"] > 0  # a first step that is too long, and more
+    assert meta["accepted_steps"] + meta["rejected_steps"] == len(attempts)
+
+
+@pytest.mark.parametrize("method", ["LSODA", "Radau"])
+def test_implicit_and_multistep_methods_agree_with_dop853(method):
+    robot = load("two_link")
+    reference, _ = free_swing(robot, [1.0, -1.0], duration=2.0, dt=1e-2, integrator="DOP853", rtol=1e-11,
+                              atol=1e-12)
+    result, _ = free_swing(robot, [1.0, -1.0], duration=2.0, dt=1e-2, integrator=method, rtol=1e-8, atol=1e-10)
+    assert result.success and result.metadata["rejected_steps"] >= 0 and result.metadata["accepted_steps"] > 0
+    assert np.abs(result.q - reference.q).max() < 1e-5
+
+
+class FiniteEscape(Controller):
+    """Cancels the dynamics and commands q'' = v |v|: from v(0) = 1 the velocity is 1 / (1 - t), infinite at 1 s."""
+
+    name = "test_finite_escape"
+
+    def compute(self, x, z, log=False):
+        return ControlOutput(pin.rnea(self._model, self._data, x.q, x.v, x.v * np.abs(x.v)), z, {})
+
+
+def test_a_blow_up_is_a_terminal_event_never_nan():
+    robot = load("two_link")
+    result = pinsmc.simulate(pinsmc.Plant(robot), FiniteEscape(robot), Sinusoid(amplitude=0.0, size=2),
+                             duration=2.0, dt=1e-3, v0=[1.0, 0.0], mode="continuous", integrator="DOP853",
+                             rtol=1e-10, atol=1e-12)
+    assert result.status == "diverged"
+    # the event |v| = 1e8 is crossed at t = 1 - 1e-8 s
+    assert result.diverged_at == pytest.approx(1.0 - 1e-8, abs=1e-9)
+    assert result.t[-1] == pytest.approx(0.999) and np.all(np.isfinite(result.v))
+    np.testing.assert_allclose(result.v[:, 0], 1.0 / (1.0 - result.t), rtol=1e-6)
+
+
+def test_log_grid_and_control_rate_do_not_depend_on_log_every():
+    case = paper000_case("antsmc", mode="continuous")
+    every_sample = case.run(duration=0.2, dt=1e-3, integrator="DOP853", rtol=1e-8)
+    every_tenth = case.run(duration=0.2, dt=1e-3, integrator="DOP853", rtol=1e-8, log_every=10)
+    np.testing.assert_allclose(every_sample.t, np.arange(201) * 1e-3, atol=1e-15)
+    np.testing.assert_array_equal(every_tenth.q, every_sample.q[::10])
+    np.testing.assert_array_equal(every_tenth.control_rate.tau_cmd, every_sample.control_rate.tau_cmd)
+    np.testing.assert_array_equal(every_sample.control_rate.tau_cmd, every_sample.tau_cmd)
+
+
+def test_bad_settings_are_refused():
+    robot = load("two_link")
+    plant, ctrl = pinsmc.Plant(robot), pinsmc.controllers.make("open_loop", robot)
+    ref = Sinusoid(amplitude=0.0, size=2)
+    with pytest.raises(InvalidParameterError, match="'DOP853' \\(error-controlled\\) needs mode='continuous'"):
+        pinsmc.simulate(plant, ctrl, ref, duration=0.1, integrator="DOP853")
+    with pytest.raises(InvalidParameterError, match="^rtol: expected a finite positive number, received 0.0"):
+        pinsmc.simulate(plant, ctrl, ref, duration=0.1, mode="continuous", integrator="RK45", rtol=0.0)
+    with pytest.raises(InvalidParameterError, match="^max_step: expected a positive number"):
+        pinsmc.simulate(plant, ctrl, ref, duration=0.1, mode="continuous", integrator="RK45", max_step=-1.0)
+    with pytest.raises(InvalidParameterError, match="by 'rk4' or one of"):
+        pinsmc.simulate(plant, ctrl, ref, duration=0.1, mode="continuous", integrator="semi_implicit_euler")
+    with pytest.raises(UnknownNameError, match="unknown integrator 'ode45'"):
+        pinsmc.simulate(plant, ctrl, ref, duration=0.1, integrator="ode45")
+
+
+@pytest.mark.slow
+def test_antsmc_dop853_agrees_with_rk4_at_1e_5_s_over_20_s():
+    """Paper 000's ANTSMC, continuous: DOP853 (rtol 1e-8) and fixed-step RK4 at 1e-5 s (2e6 steps) over 0-20 s."""
+    case = paper000_case("antsmc", mode="continuous")
+    adaptive = case.run(dt=1e-3, integrator="DOP853", rtol=1e-8, atol=1e-10)
+    fixed = case.run(dt=1e-5, log_every=100)
+    assert adaptive.success and fixed.success
+    np.testing.assert_allclose(adaptive.t, fixed.t, atol=1e-12)
+    assert np.abs(adaptive.q - fixed.q).max() <= 1e-6
