@@ -37,8 +37,9 @@ def check_run_folder(folder, label):
         assert summary["status"] == "diverged" and summary["metrics"] == {}
     else:
         recomputed = metrics.summary(result, start, end, allow_diverged=True)
+        assert summary["metrics"].pop("torque_grid") == recomputed.pop("torque_grid") == "control"
         for key, values in recomputed.items():
-            np.testing.assert_allclose(summary["metrics"][key], values, rtol=1e-12)
+            np.testing.assert_allclose(np.array(summary["metrics"][key], float), np.array(values, float), rtol=1e-12)
     assert summary["status"] == result.status
     assert (folder / label / "tracking.png").stat().st_size > 10_000
     return result

@@ -7,7 +7,8 @@ import pytest
 
 from pinsmc import metrics
 from pinsmc.errors import InvalidParameterError
-from pinsmc.simulation.result import SimulationResult
+from pinsmc.papers import paper000_case
+from pinsmc.simulation.result import ControlRate, SimulationResult
 
 
 def synthetic(status="completed"):
@@ -52,8 +53,66 @@ def test_empty_window_is_an_error():
         metrics.rms_error(synthetic(), 5.0, 6.0)
 
 
-def test_summary_is_json_friendly():
+def test_summary_is_json_friendly_and_names_the_torque_grid():
     summary = metrics.summary(synthetic())
-    assert set(summary) == {"rms_error", "max_error", "torque_total_variation", "time_in_saturation",
-                            "control_energy"}
+    assert summary.pop("torque_grid") == "log"  # built from arrays alone: measured on the log's own grid
+    assert set(summary) == {"rms_error", "max_error", "torque_total_variation", "torque_high_frequency_share",
+                            "time_in_saturation", "control_energy"}
     assert all(isinstance(v, list) and len(v) == 2 for v in summary.values())
+    assert summary["torque_high_frequency_share"] == [0.0, 0.0]  # 0.1 s samples: nothing above 5 Hz exists
+    short = metrics.summary(synthetic(), 0.0, 0.25)  # 3 samples: no spectrum to speak of
+    assert short["torque_high_frequency_share"] == [None, None]
+
+
+def tones(amplitudes, frequencies, rate=1000.0, duration=2.0, period_of_log=1):
+    """A torque of cosines [N m] (whole periods: orthogonal to the detrended line) on a gravity-like ramp, at ``rate``."""
+    t = np.arange(round(duration * rate)) / rate
+    tau = 5.0 + 3.0 * t + sum(a * np.cos(2 * np.pi * f * t) for a, f in zip(amplitudes, frequencies, strict=True))
+    tau = np.stack([tau, np.zeros_like(t)], axis=1)
+    zeros = np.zeros_like(tau)
+    every = slice(None, None, period_of_log)
+    return SimulationResult(status="completed", message="", t=t[every], q=zeros[every], v=zeros[every],
+                            q_ref=zeros[every], v_ref=zeros[every], a_ref=zeros[every], error=zeros[every],
+                            error_dot=zeros[every], tau_cmd=tau[every], tau_applied=tau[every],
+                            tau_joint=tau[every], control_rate=ControlRate(1.0 / rate, tau, tau))
+
+
+def test_high_frequency_share_of_two_tones():
+    """1 Hz at amplitude 1 and 100 Hz at 0.5: the 100 Hz tone carries 0.25 / 1.25 = 20 % of the power."""
+    r = tones([1.0, 0.5], [1.0, 100.0])
+    share = metrics.torque_high_frequency_share(r)
+    assert share[0] == pytest.approx(0.2, abs=1e-3) and share[1] == 0.0  # a zero torque has no power at all
+    assert metrics.torque_high_frequency_share(r, cutoff=200.0)[0] == pytest.approx(0.0, abs=1e-6)
+    # The Hann window spreads a tone over +-1 bin (0.5 Hz here): a cut-off 3 bins below 1 Hz keeps all of it.
+    assert metrics.torque_high_frequency_share(r, cutoff=0.25)[0] == pytest.approx(1.0, abs=1e-6)
+    smooth = tones([1.0], [2.0])  # the ramp and the offset carry no power: detrended
+    assert metrics.torque_high_frequency_share(smooth)[0] == pytest.approx(0.0, abs=1e-6)
+    with pytest.raises(InvalidParameterError, match="cutoff: expected a positive frequency"):
+        metrics.torque_high_frequency_share(r, cutoff=0.0)
+
+
+def test_control_rate_torque_is_used_whatever_the_log_keeps():
+    full, decimated = tones([1.0, 0.5], [1.0, 100.0]), tones([1.0, 0.5], [1.0, 100.0], period_of_log=10)
+    assert metrics.torque_grid(decimated) == "control"
+    for metric in (metrics.torque_total_variation, metrics.torque_high_frequency_share):
+        np.testing.assert_array_equal(metric(decimated, 0.2, 1.7), metric(full, 0.2, 1.7))
+    # The 100 Hz tone sampled every 10 ms is a constant: from the log alone it vanishes.
+    decimated.control_rate = None
+    assert metrics.torque_high_frequency_share(decimated)[0] < 0.01
+
+
+@pytest.mark.parametrize("label", ["ntsmc2", "antsmc"])
+def test_paper000_chattering_measures_do_not_depend_on_the_log_rate(label):
+    """Logged every sample and every 10th: the same TV and spectral share, from the control-rate torque."""
+    every_sample = paper000_case(label).run(duration=1.5)
+    every_tenth = paper000_case(label).run(duration=1.5, log_every=10)
+    for window in ((0.0, 1.5), (0.1234, 0.987)):
+        full, decimated = metrics.summary(every_sample, *window), metrics.summary(every_tenth, *window)
+        assert full["torque_grid"] == decimated["torque_grid"] == "control"
+        for name in ("torque_total_variation", "torque_high_frequency_share"):
+            np.testing.assert_allclose(decimated[name], full[name], rtol=1e-9)
+    # measured over 0-1.5 s: TV (134391, 213329) N m NTSMC2, (7834, 12805) ANTSMC; from every 10th logged
+    # sample alone (3144, 3398) and (398, 532): what this test guards against.
+    every_tenth.control_rate = None
+    assert np.all(metrics.torque_total_variation(every_tenth, 0.0, 1.5)
+                  < 0.2 * metrics.torque_total_variation(every_sample, 0.0, 1.5))

@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc import metrics
 from pinsmc.artifacts import write_json, write_scenario_results
 from pinsmc.io import atomic_write
 from pinsmc.papers.claims import CLAIMS, Verdict, needed_runs
@@ -88,7 +89,9 @@ def _format(value: float, unit: str) -> str:
 
 
 def _cell(values: Any, fmt: str) -> str:
-    return " / ".join(format(v, fmt) for v in values) if isinstance(values, list) else str(values)
+    if isinstance(values, list):
+        return " / ".join("n/a" if v is None else format(v, fmt) for v in values)
+    return str(values)
 
 
 def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, ...], html: bool,
@@ -112,10 +115,12 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
         for name in scenarios:
             lines += _scenario_section(name, tables[name], html, out)
     lines += ["## Notes", "",
-              "- Torque total variation is summed sample to sample over the log (0.5 ms or 1 ms); a sampled "
-              "sliding-mode law alternates at the sampling rate, so these totals are larger than those of a "
-              "decimated log (EQUATIONS.md's ~1966 and ~261 for NTSMC2 and ANTSMC match every 10th and 2nd "
-              "sample); the ratios, which the claims use, are robust to that.",
+              "- Torque total variation is summed over every control sample (0.5 ms or 1 ms) whatever the log "
+              "keeps; a sampled sliding-mode law alternates at the sampling rate, so these totals are larger than "
+              "those of a decimated log (the ~1966 and ~261 once quoted for NTSMC2 and ANTSMC match every 10th and "
+              "2nd sample). The spectral measure, the share of the torque's power above "
+              f"{metrics.CHATTERING_CUTOFF:g} Hz (docs/metrics.md), characterises the signal rather than its "
+              "scale; the chattering claims are judged on both.",
               "- `nussbaum_robust` and `direction_asmc` are our designs, deviations from paper 001 documented "
               "in their docstrings; `nussbaum_asmc` is the paper's law literally.", ""]
     return "\n".join(lines)
@@ -127,14 +132,16 @@ def _scenario_section(name: str, table: Mapping[str, Any], html: bool, out: Path
     start, end = first["window_s"]
     lines = [f"### Scenario `{name}`", "", scenario.data.get("description", "").strip(), "",
              f"Metrics over {start:g}-{end:g} s, per joint (joint 1 / joint 2 / ...):", "",
-             "| controller | status | RMS e [rad] | max abs e [rad] | torque TV [N m] | saturated [s] |",
-             "|---|---|---|---|---|---|"]
+             "| controller | status | RMS e [rad] | max abs e [rad] | torque TV [N m] | torque power above "
+             f"{metrics.CHATTERING_CUTOFF:g} Hz | saturated [s] |",
+             "|---|---|---|---|---|---|---|"]
     for label, summary in table.items():
         m = summary["metrics"]
         status = summary["status"] + (f" at {summary['diverged_at']:.3g} s" if summary["diverged_at"] else "")
         playback = f" ([3-D](./{name}/{label}/playback.html))" if html else ""
         lines.append(f"| {label}{playback} | {status} | {_cell(m.get('rms_error', ''), '.2e')} | "
                      f"{_cell(m.get('max_error', ''), '.2e')} | {_cell(m.get('torque_total_variation', ''), '.3g')} | "
+                     f"{_cell(m.get('torque_high_frequency_share', ''), '.1%')} | "
                      f"{_cell(m.get('time_in_saturation', ''), '.3g')} |")
     lines += ["", f"![tracking error](./{name}/comparison_error.png)", "",
               f"![torque](./{name}/comparison_torque.png)", ""]

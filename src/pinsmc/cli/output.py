@@ -17,14 +17,16 @@ def say(text: str) -> None:
 def metrics_table(rows: Mapping[str, Mapping[str, Any]]) -> str:
     """A fixed-width table: one row per run, per-joint values joined by '/'."""
     columns = [("status", "status", ""), ("rms_error", "RMS e [rad]", ".2e"), ("max_error", "max |e| [rad]", ".2e"),
-               ("torque_total_variation", "TV(tau) [N m]", ".3g"), ("time_in_saturation", "sat. [s]", ".3g")]
+               ("torque_total_variation", "TV(tau) [N m]", ".3g"), ("torque_high_frequency_share", "HF share", ".2f"),
+               ("time_in_saturation", "sat. [s]", ".3g")]
     header = f"{'run':<28}" + "".join(f"{title:>26}" for _, title, _ in columns)
     lines = [header, "-" * len(header)]
     for label, row in rows.items():
         cells = []
         for key, _, fmt in columns:
             value = row.get(key, "")
-            text = "/".join(format(v, fmt) for v in value) if isinstance(value, list) else str(value)
+            text = "/".join("-" if v is None else format(v, fmt) for v in value) if isinstance(value, list) \
+                else str(value)
             cells.append(f"{text:>26}")
         lines.append(f"{label:<28}" + "".join(cells))
     return "\n".join(lines)

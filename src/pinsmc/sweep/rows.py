@@ -9,7 +9,9 @@ Columns, in order::
     message (string), diverged_at (float64, null unless diverged) [s]
     max_abs_error (float64)        max over joints of max |e| in the metrics window [rad]
     rms_error.<joint>, max_error.<joint> [rad], torque_total_variation.<joint> [N m],
-    time_in_saturation.<joint> [s]  (float64, null for a failed row)
+    torque_high_frequency_share.<joint> [1], time_in_saturation.<joint> [s],
+    control_energy.<joint> [N^2 m^2 s]  (float64, null for a failed row)
+                                   the chattering measures from the control-rate torque (pinsmc.metrics)
 """
 
 from __future__ import annotations
