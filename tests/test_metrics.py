@@ -65,7 +65,7 @@ def test_summary_is_json_friendly_and_names_the_torque_grid():
 
 
 def tones(amplitudes, frequencies, rate=1000.0, duration=2.0, period_of_log=1):
-    """A torque of cosines [N m] (whole periods: orthogonal to the detrended line) on a gravity-like ramp, at ``rate``."""
+    """Cosines [N m] (whole periods: orthogonal to the detrended line) on a gravity-like ramp, at ``rate`` [Hz]."""
     t = np.arange(round(duration * rate)) / rate
     tau = 5.0 + 3.0 * t + sum(a * np.cos(2 * np.pi * f * t) for a, f in zip(amplitudes, frequencies, strict=True))
     tau = np.stack([tau, np.zeros_like(t)], axis=1)

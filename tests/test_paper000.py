@@ -195,6 +195,9 @@ def test_ntsmc2_chatters_and_saturates_in_the_first_1_5_s(run):
     tv_high = metrics.torque_total_variation(high, 0.0, 1.5)
     tv_adaptive = metrics.torque_total_variation(adaptive, 0.0, 1.5)
     assert np.all(tv_high >= 3 * tv_adaptive)
+    # measured: share of torque power above 10 Hz (0.973, 0.994) NTSMC2, (0.627, 0.674) ANTSMC
+    share_high = metrics.torque_high_frequency_share(high, 0.0, 1.5)
+    assert np.all(share_high > metrics.torque_high_frequency_share(adaptive, 0.0, 1.5))
     # measured: (0.516, 0.567) s at the 50 N m limit
     assert np.all(metrics.time_in_saturation(high, 0.0, 1.5) > 0)
 

@@ -163,6 +163,9 @@ def test_asmc_chatters_less_than_smc(run) -> None:
     smc_tv = metrics.torque_total_variation(run("smc"), *SECOND_HALF)  # (2.84, 1.45, 1.46)e5 N m
     asmc_tv = metrics.torque_total_variation(run("asmc"), *SECOND_HALF)  # (3.12, 4.43, 2.16)e4 N m
     assert np.all(asmc_tv <= smc_tv / 3)  # ratios 0.110, 0.307, 0.148
+    smc_share = metrics.torque_high_frequency_share(run("smc"), *SECOND_HALF)  # (0.745, 0.606, 0.923)
+    asmc_share = metrics.torque_high_frequency_share(run("asmc"), *SECOND_HALF)  # (0.068, 0.154, 0.311)
+    assert np.all(asmc_share <= smc_share / 2)  # ratios 0.092, 0.255, 0.337
 
 
 def test_asmc_gain_stays_below_the_smc_gain(run) -> None:

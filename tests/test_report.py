@@ -63,12 +63,12 @@ def test_every_claim_verdict_is_what_the_controller_tests_assert(report):
     assert [r["held"] for r in rows] == [c.expected for c in CLAIMS]  # what the tests assert, claim by claim
     assert all(r["as_tested"] for r in rows)
     # the paper-mode Nussbaum-ASMC is recorded as not reproduced, with its time of divergence
-    nussbaum = [r for r in rows if "paper mode" in r["claim"]]
+    nussbaum = [r for r in rows if "paper mode" in r["claim"] and "DOP853" not in r["claim"]]
     assert len(nussbaum) == 4 and all(not r["held"] and 0 < r["measured"] < 1.0 for r in nussbaum)
 
 
 def test_claims_cover_both_papers_and_name_their_runs():
-    assert len(PAPER000) == 9 and len(PAPER001) >= 17
+    assert len(PAPER000) == 10 and len(PAPER001) >= 20
     needed = needed_runs()
     assert set(needed) <= {s for _, names in PAPERS.values() for s in names}
     assert needed["paper000"] == ["antsmc", "ntsmc1", "ntsmc2"]

@@ -13,7 +13,7 @@ import numpy as np
 from pinsmc import metrics
 from pinsmc.artifacts import write_json, write_scenario_results
 from pinsmc.io import atomic_write
-from pinsmc.papers.claims import CLAIMS, Verdict, needed_runs
+from pinsmc.papers.claims import CLAIMS, Verdict, needed_runs, variable_step_runs
 from pinsmc.scenarios import load_scenario
 from pinsmc.simulation import SimulationResult
 
@@ -64,6 +64,7 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     if missing:
         raise RuntimeError(f"claims need scenarios the report does not run: {sorted(missing)}")
     runs, tables = run_scenarios(names, out, progress, html)
+    runs.update(variable_step_runs())  # the paper's Nussbaum-ASMC once more, by an error-controlled solver
     out.mkdir(parents=True, exist_ok=True)
     verdicts = tuple(claim.evaluate(runs) for claim in CLAIMS)
     write_json(out / "claims.json", [{"paper": v.claim.paper, "claim": v.claim.statement, "check": v.claim.check,

@@ -88,6 +88,16 @@ def _tv_ratio(scenario: str, label: str, reference: str, start: float, end: floa
     return measure
 
 
+def _share_ratio(scenario: str, label: str, reference: str, start: float, end: float,
+                 worst: Callable[[np.ndarray], float]) -> Callable[[Runs], float]:
+    """``worst`` over joints of the ratio of the torque's power shares above the cut-off, label / reference."""
+    def measure(runs: Runs) -> float:
+        share = metrics.torque_high_frequency_share(runs[scenario, label], start, end)
+        return float(worst(share / metrics.torque_high_frequency_share(runs[scenario, reference], start, end)))
+
+    return measure
+
+
 def _estimate_rise(runs: Runs) -> float:
     b_hat = runs["paper000", "antsmc"].signals["b_hat"]
     return float(np.min(b_hat[-1] - b_hat[0]))
@@ -151,6 +161,10 @@ PAPER000 = (
           "NTSMC2 torque total variation over 0-1.5 s >= 3x ANTSMC's (every joint)",
           (("paper000", "ntsmc2"), ("paper000", "antsmc")), _tv_ratio("paper000", "ntsmc2", "antsmc", 0.0, 1.5),
           lambda x: x >= 3.0, "x"),
+    Claim("000", "NTSMC2 (bound high) chatters in the first 1.5 s",
+          f"NTSMC2's share of torque power above {metrics.CHATTERING_CUTOFF:g} Hz over 0-1.5 s > ANTSMC's "
+          "(every joint; value: smallest ratio)", (("paper000", "ntsmc2"), ("paper000", "antsmc")),
+          _share_ratio("paper000", "ntsmc2", "antsmc", 0.0, 1.5, np.min), lambda x: x > 1.0, "x"),
     Claim("000", "NTSMC2 saturates in the first 1.5 s", "NTSMC2 time at the 50 N m limit over 0-1.5 s > 0",
           (("paper000", "ntsmc2"),), _saturation, lambda x: x > 0.0, "s"),
     Claim("000", "ANTSMC's estimates start low and rise", "every b_hat ends above its initial value",
@@ -170,6 +184,26 @@ PAPER000 = (
 _MISWIRED = (("paper001_joint1", "actuator 1"), ("paper001_joints12", "actuators 1, 2"),
              ("paper001_all", "all three actuators"))
 
+VARIABLE_STEP = {"mode": "continuous", "integrator": "DOP853", "rtol": 1e-6, "atol": 1e-8, "dt": 1e-3,
+                 "duration": 1.0}
+"""How the report also evaluates the paper's Nussbaum-ASMC: continuously, by an error-controlled solver, over the
+first second (both fixed-step divergences happen before 0.5 s; a sliding phase makes the solver crawl, see
+docs/simulation.md)."""
+VARIABLE_STEP_LABEL = "nussbaum_asmc (DOP853)"
+VARIABLE_STEP_SCENARIOS = (("paper001", "B = I"), ("paper001_joint1", "actuator 1 miswired"))
+
+
+def variable_step_runs() -> dict[tuple[str, str], SimulationResult]:
+    """The paper-mode Nussbaum-ASMC of :data:`VARIABLE_STEP_SCENARIOS` simulated with :data:`VARIABLE_STEP`."""
+    from pinsmc.papers.case import make_case
+
+    settings = dict(VARIABLE_STEP)
+    mode, duration, dt = settings.pop("mode"), settings.pop("duration"), settings.pop("dt")
+    return {(scenario, VARIABLE_STEP_LABEL): make_case(scenario, "nussbaum_asmc", mode=mode, dt=dt,
+                                                       duration=duration).run(**settings)
+            for scenario, _ in VARIABLE_STEP_SCENARIOS}
+
+
 PAPER001 = (
     Claim("001", "With B = I, SMC tracks", "SMC RMS |e| over the second half <= 0.01 rad (every joint)",
           (("paper001", "smc"),), _rms_second_half("paper001", "smc"), lambda x: x <= 0.01, "rad"),
@@ -177,12 +211,20 @@ PAPER001 = (
           (("paper001", "asmc"),), _rms_second_half("paper001", "asmc"), lambda x: x <= 0.01, "rad"),
     Claim("001", "ASMC chatters much less than SMC", "ASMC torque total variation <= 1/3 of SMC's (every joint)",
           (("paper001", "smc"), ("paper001", "asmc")), _asmc_over_smc_tv, lambda x: x <= 1 / 3, "x"),
+    Claim("001", "ASMC chatters much less than SMC",
+          f"ASMC's share of torque power above {metrics.CHATTERING_CUTOFF:g} Hz (second half) <= 1/2 of SMC's "
+          "(every joint)", (("paper001", "smc"), ("paper001", "asmc")),
+          _share_ratio("paper001", "asmc", "smc", 5.0, 10.0, np.max), lambda x: x <= 0.5, "x"),
     Claim("001", "The adaptive gain stays below the SMC's fixed gain", "ASMC final eta_hat / SMC eta < 1",
           (("paper001", "smc"), ("paper001", "asmc")), _eta_ratio, lambda x: x < 1.0, "x"),
     Claim("001", "With B = I the proposed Nussbaum-ASMC tracks (paper mode, 1 kHz)",
           "runs 10 s without diverging (value: time of divergence)", (("paper001", "nussbaum_asmc"),),
           _diverged_at("paper001", "nussbaum_asmc"), lambda x: x == np.inf, "s",
           expected=False),
+    *(Claim("001", f"With {text} the proposed Nussbaum-ASMC tracks (paper mode, continuous, DOP853 at rtol 1e-6)",
+            "runs its first second without diverging (value: time of divergence)", ((scenario, VARIABLE_STEP_LABEL),),
+            _diverged_at(scenario, VARIABLE_STEP_LABEL), lambda x: x == np.inf, "s", expected=False)
+      for scenario, text in VARIABLE_STEP_SCENARIOS),
     *(claim for scenario, text in _MISWIRED for claim in (
         Claim("001", f"With {text} miswired the proposed controller tracks (paper mode)",
               "runs 10 s without diverging (value: time of divergence)", ((scenario, "nussbaum_asmc"),),

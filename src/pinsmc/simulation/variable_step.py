@@ -80,7 +80,7 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
     plant, controller, reference, robot = s.plant, s.controller, s.reference, s.plant.robot
     accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
     compute = controller.compute
-    nv, nz = plant.nv, z.size
+    nv = plant.nv
     times = np.arange(s.samples + 1) * s.dt
     every = s.log_every
     q_ref, v_ref, a_ref = s.reference_grid(times)
