@@ -134,11 +134,32 @@ def test_bad_settings_are_refused():
 
 
 @pytest.mark.slow
-def test_antsmc_dop853_agrees_with_rk4_at_1e_5_s_over_20_s():
-    """Paper 000's ANTSMC, continuous: DOP853 (rtol 1e-8) and fixed-step RK4 at 1e-5 s (2e6 steps) over 0-20 s."""
+def test_antsmc_dop853_against_fixed_step_rk4_over_20_s():
+    """Paper 000's ANTSMC, continuous, 0-20 s: DOP853 (rtol 1e-8) against fixed-step RK4 at 1e-5 s (2e6 steps).
+
+    Measured (loaded machine): DOP853 764 s wall, 231 666 accepted and 28 253 rejected steps, 3.18e6 right-hand
+    sides, smallest step 1.3e-8 s; RK4 at 1e-5 s 1151 s; RK4 at 5e-6 s over 0-8.2 s 1299 s. The two agree to
+    1.8e-8 rad until 7.85 s; there RK4 at 1e-5 s departs (a burst of its b_hat in the stiff boundary layer of the
+    squared smoothing, delta = 1e-5: the step is past RK4's stability limit) and the gap reaches 0.105 rad at
+    8.37 s. RK4 at 5e-6 s does not depart and agrees with DOP853 to 1.6e-8 rad over 0-8.2 s. So the statement
+    "agrees with RK4 at 1e-5 s to 1e-6 rad over 0-20 s" is false, and it is RK4 at 1e-5 s that is wrong.
+    """
     case = paper000_case("antsmc", mode="continuous")
     adaptive = case.run(dt=1e-3, integrator="DOP853", rtol=1e-8, atol=1e-10)
     fixed = case.run(dt=1e-5, log_every=100)
-    assert adaptive.success and fixed.success
+    finer = case.run(dt=5e-6, log_every=200, duration=8.2)
+    assert adaptive.success and fixed.success and finer.success
     np.testing.assert_allclose(adaptive.t, fixed.t, atol=1e-12)
-    assert np.abs(adaptive.q - fixed.q).max() <= 1e-6
+    gap = np.abs(adaptive.q - fixed.q).max(axis=1)
+    before = adaptive.t <= 7.85
+    assert gap[before].max() <= 1e-6  # measured 1.8e-8 rad
+    assert gap.max() > 1e-2  # measured 0.105 rad at 8.37 s: RK4 at 1e-5 s departs at 7.86 s
+    n = finer.t.size
+    assert np.abs(adaptive.q[:n] - finer.q).max() <= 1e-6  # measured 1.6e-8 rad over 0-8.2 s
+    assert np.abs(fixed.q[:n] - finer.q).max() > 1e-2  # measured 0.076 rad
+    # Measured in continuous time (both solvers): |e| stays at 0.158 rad from 1 s to 9 s (e' ~ 0 there, where A
+    # and the robust torque vanish), then converges: max |e| over 10-20 s is 0.0084 rad. Sampled at 0.5 ms the
+    # chatter leaves e' = 0 and max |e| over 2-20 s is 0.0084 rad (test_paper000.py).
+    stuck = (adaptive.t >= 2.0) & (adaptive.t <= 8.0)
+    assert 0.1 < np.abs(adaptive.error[stuck]).max() < 0.2
+    assert np.abs(adaptive.error[adaptive.t >= 10.0]).max() <= 0.01
