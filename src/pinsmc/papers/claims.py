@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -184,8 +185,8 @@ PAPER000 = (
 _MISWIRED = (("paper001_joint1", "actuator 1"), ("paper001_joints12", "actuators 1, 2"),
              ("paper001_all", "all three actuators"))
 
-VARIABLE_STEP = {"mode": "continuous", "integrator": "DOP853", "rtol": 1e-6, "atol": 1e-8, "dt": 1e-3,
-                 "duration": 1.0}
+VARIABLE_STEP: dict[str, Any] = {"mode": "continuous", "integrator": "DOP853", "rtol": 1e-6, "atol": 1e-8,
+                                 "dt": 1e-3, "duration": 1.0}
 """How the report also evaluates the paper's Nussbaum-ASMC: continuously, by an error-controlled solver, over the
 first second (both fixed-step divergences happen before 0.5 s; a sliding phase makes the solver crawl, see
 docs/simulation.md)."""

@@ -133,7 +133,7 @@ class _Setup:
         if self.variable_step and mode != "continuous":
             raise InvalidParameterError(f"integrator: {integrator!r} (error-controlled) needs mode='continuous'; "
                                         f"sampled mode steps the plant with 'rk4' or 'semi_implicit_euler'")
-        self.step = None if self.variable_step else get_integrator(integrator)
+        self.step = get_integrator("rk4" if self.variable_step else integrator)  # the sampled loop's plant step
         if mode == "continuous" and not self.variable_step and integrator != "rk4":
             raise InvalidParameterError(f"integrator: continuous mode integrates the controller with the plant "
                                         f"by 'rk4' or one of {sorted(variable_step.METHODS)}; received {integrator!r}")

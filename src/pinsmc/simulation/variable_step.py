@@ -125,7 +125,7 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
     last_z = z
     with np.errstate(all="ignore"):
         if not record(0, y):
-            return log.diverged(0.0, controller, z), _statistics(s, stats, nfev, calls)
+            return log.diverged(0.0, controller, z), _statistics(s, stats, nfev)
         next_k = 1
         t0 = 0.0
         for t_bound in breakpoints:
@@ -141,7 +141,7 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
                     log.diverged(solver.t, controller, last_z)
                     log.message = (f"diverged: {s.integrator_name} stopped at t = {solver.t:.6g} s ({message}); "
                                    f"last finite sample at {log.last_time()}")
-                    return log, _statistics(s, stats, nfev, calls)
+                    return log, _statistics(s, stats, nfev)
                 h = solver.t - t_old
                 stats["accepted_steps"] += 1
                 stats["smallest_step"] = min(stats["smallest_step"], h)
@@ -149,7 +149,7 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
                 t_new = solver.t
                 crossing = _divergence_time(solver, nv, t_old)
                 t_end = t_new if crossing is None else crossing
-                stop = np.searchsorted(times, t_end, side="right")
+                stop = int(np.searchsorted(times, t_end, side="right"))
                 if stop > next_k:
                     dense = solver.dense_output()
                     points = dense(times[next_k:stop]) if stop - next_k > 1 else dense(times[next_k])[:, None]
@@ -157,14 +157,14 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
                         if not record(k, points[:, i]):
                             nfev += solver.nfev
                             return log.diverged(times[k], controller, points[2 * nv:, i]), \
-                                _statistics(s, stats, nfev, calls)
+                                _statistics(s, stats, nfev)
                         last_z = points[2 * nv:, i]
                         if s.progress is not None and k % s.progress_stride == 0:
                             s.progress(k / s.samples)
                     next_k = stop
                 if crossing is not None:
                     nfev += solver.nfev
-                    return log.diverged(crossing, controller, last_z), _statistics(s, stats, nfev, calls)
+                    return log.diverged(crossing, controller, last_z), _statistics(s, stats, nfev)
                 if solver.status == "running" and chart.needs_anchor(solver.y[:nv]):
                     y, first_step = _anchor(chart, solver.y, nv), h
                     nfev += solver.nfev
@@ -174,7 +174,7 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
             y, t0, first_step = solver.y, solver.t, solver.step_size
             if t_bound < times[-1]:
                 stats["restarts"] += 1
-    return log.completed(y[2 * nv:]), _statistics(s, stats, nfev, calls)
+    return log.completed(y[2 * nv:]), _statistics(s, stats, nfev)
 
 
 def _start(method: Any, rhs: Any, t0: float, y: np.ndarray, t_bound: float, s: _Setup,
@@ -237,11 +237,11 @@ def _breakpoints(plant: Any, end: float) -> list[float]:
     return [*sorted(inside), float(end)]
 
 
-def _statistics(s: _Setup, stats: dict[str, Any], nfev: int, calls: list[float]) -> dict[str, Any]:
+def _statistics(s: _Setup, stats: dict[str, Any], nfev: int) -> dict[str, Any]:
     counted = ("exact: evaluations per attempt = the method's stage count" if s.integrator_name in ("RK45", "DOP853")
                else "distinct trial times of the right-hand side per step")
     return {"rtol": s.rtol, "atol": s.atol, "max_step": s.max_step, "rhs_evaluations": int(nfev),
             "accepted_steps": stats["accepted_steps"], "rejected_steps": stats["rejected_steps"],
             "rejected_steps_counted_by": counted, "solver_restarts": stats["restarts"],
-            "smallest_step": stats["smallest_step"] if stats["accepted_steps"] else None,
-            "largest_step": stats["largest_step"] if stats["accepted_steps"] else None}
+            "smallest_step": float(stats["smallest_step"]) if stats["accepted_steps"] else None,
+            "largest_step": float(stats["largest_step"]) if stats["accepted_steps"] else None}
