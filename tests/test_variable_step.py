@@ -163,3 +163,18 @@ def test_antsmc_dop853_against_fixed_step_rk4_over_20_s():
     stuck = (adaptive.t >= 2.0) & (adaptive.t <= 8.0)
     assert 0.1 < np.abs(adaptive.error[stuck]).max() < 0.2
     assert np.abs(adaptive.error[adaptive.t >= 10.0]).max() <= 0.01
+
+
+@pytest.mark.slow
+def test_paper_nussbaum_asmc_passes_the_zero_of_n_with_an_error_controlled_solver():
+    """B = I: fixed-step RK4 (1e-4 s) diverges at 0.4221 s; DOP853 (rtol 1e-6) comes through and tracks at 0.5 s."""
+    from pinsmc.papers.case import make_case
+
+    fixed = make_case("paper001", "nussbaum_asmc", mode="continuous", dt=1e-4, duration=0.5).run(log_every=10)
+    assert fixed.status == "diverged" and fixed.diverged_at == pytest.approx(0.4221, abs=1e-4)
+    adaptive = make_case("paper001", "nussbaum_asmc", mode="continuous", dt=1e-3, duration=0.5).run(
+        integrator="DOP853", rtol=1e-6, atol=1e-8)
+    assert adaptive.success
+    # measured: zeta ends at (-3.176, -3.161, -3.179), past the zero of N at -1; max |e| 0.056 rad
+    assert np.all(adaptive.signals["zeta"][-1] < -3.0) and np.all(adaptive.signals["N"][-1] > 0)
+    assert np.abs(adaptive.error).max() <= 0.1

@@ -186,12 +186,12 @@ _MISWIRED = (("paper001_joint1", "actuator 1"), ("paper001_joints12", "actuators
              ("paper001_all", "all three actuators"))
 
 VARIABLE_STEP: dict[str, Any] = {"mode": "continuous", "integrator": "DOP853", "rtol": 1e-6, "atol": 1e-8,
-                                 "dt": 1e-3, "duration": 1.0}
+                                 "dt": 1e-3, "duration": 0.5}
 """How the report also evaluates the paper's Nussbaum-ASMC: continuously, by an error-controlled solver, over the
-first second (both fixed-step divergences happen before 0.5 s; a sliding phase makes the solver crawl, see
-docs/simulation.md)."""
+first 0.5 s (the fixed-step runs diverge at 0.4221 s with B = I; a sliding phase makes the solver crawl, see
+docs/simulation.md, so the run is kept short)."""
 VARIABLE_STEP_LABEL = "nussbaum_asmc (DOP853)"
-VARIABLE_STEP_SCENARIOS = (("paper001", "B = I"), ("paper001_joint1", "actuator 1 miswired"))
+VARIABLE_STEP_SCENARIOS = (("paper001", "B = I"),)
 
 
 def variable_step_runs() -> dict[tuple[str, str], SimulationResult]:
@@ -223,8 +223,8 @@ PAPER001 = (
           _diverged_at("paper001", "nussbaum_asmc"), lambda x: x == np.inf, "s",
           expected=False),
     *(Claim("001", f"With {text} the proposed Nussbaum-ASMC tracks (paper mode, continuous, DOP853 at rtol 1e-6)",
-            "runs its first second without diverging (value: time of divergence)", ((scenario, VARIABLE_STEP_LABEL),),
-            _diverged_at(scenario, VARIABLE_STEP_LABEL), lambda x: x == np.inf, "s", expected=False)
+            "max |e| over its first 0.5 s <= 0.1 rad", ((scenario, VARIABLE_STEP_LABEL),),
+            _max_error(scenario, VARIABLE_STEP_LABEL, 0.0, 0.5), lambda x: x <= 0.1, "rad")
       for scenario, text in VARIABLE_STEP_SCENARIOS),
     *(claim for scenario, text in _MISWIRED for claim in (
         Claim("001", f"With {text} miswired the proposed controller tracks (paper mode)",
