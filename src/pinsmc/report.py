@@ -122,6 +122,9 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
               "2nd sample). The spectral measure, the share of the torque's power above "
               f"{metrics.CHATTERING_CUTOFF:g} Hz (docs/metrics.md), characterises the signal rather than its "
               "scale; the chattering claims are judged on both.",
+              "- Paper 001's Nussbaum-ASMC is also run continuously by an error-controlled solver (DOP853, rtol 1e-6, "
+              "first 0.5 s): it passes the zero of N that the fixed-step runs die at (0.4221 s) and tracks; the "
+              "fixed-step divergence belongs to the fixed step (docs/simulation.md).",
               "- `nussbaum_robust` and `direction_asmc` are our designs, deviations from paper 001 documented "
               "in their docstrings; `nussbaum_asmc` is the paper's law literally.", ""]
     return "\n".join(lines)

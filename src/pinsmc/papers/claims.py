@@ -1,8 +1,8 @@
 """The papers' claims as checks on simulation results: what the paper says, what we measure, the verdict.
 
 Each :class:`Claim` names the shipped scenario runs it needs, computes one number from them and compares it
-with the threshold that the tests of the controllers (``tests/test_paper000.py``, ``tests/test_paper001.py``)
-assert. ``expected`` records what those tests hold: ``True`` where the claim is reproduced, ``False`` where
+with the threshold that the tests of the controllers (``tests/test_paper000.py``, ``tests/test_paper001.py``;
+``tests/test_variable_step.py`` for the error-controlled run of :data:`VARIABLE_STEP`) assert. ``expected`` records what those tests hold: ``True`` where the claim is reproduced, ``False`` where
 the tests pin that it is not (the paper-mode Nussbaum-ASMC). The report prints them side by side.
 """
 
