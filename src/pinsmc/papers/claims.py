@@ -2,8 +2,9 @@
 
 Each :class:`Claim` names the shipped scenario runs it needs, computes one number from them and compares it
 with the threshold that the tests of the controllers (``tests/test_paper000.py``, ``tests/test_paper001.py``;
-``tests/test_variable_step.py`` for the error-controlled run of :data:`VARIABLE_STEP`) assert. ``expected`` records what those tests hold: ``True`` where the claim is reproduced, ``False`` where
-the tests pin that it is not (the paper-mode Nussbaum-ASMC). The report prints them side by side.
+``tests/test_variable_step.py`` for the error-controlled run of :data:`VARIABLE_STEP`) assert. ``expected``
+records what those tests hold: ``True`` where the claim is reproduced, ``False`` where the tests pin that it is
+not (the paper-mode Nussbaum-ASMC at fixed steps). The report prints them side by side.
 """
 
 from __future__ import annotations
