@@ -47,6 +47,7 @@ def check_run_folder(folder, label):
         assert summary["status"] == "diverged" and summary["metrics"] == {}
     else:
         recomputed = metrics.summary(result, start, end, allow_diverged=True)
+        assert summary["metrics"].pop("torque_grid") == recomputed.pop("torque_grid") == "control"
         for key, values in recomputed.items():
             np.testing.assert_allclose(summary["metrics"][key], values, rtol=1e-4, atol=1e-9)  # float32 on disk
     assert summary["status"] == result.status

@@ -37,6 +37,28 @@ class FaultOnset:
         from pinsmc.plant import FAULT_NAMES
 
         return FAULT_NAMES.get(self.kind) or self.kind
+@dataclass(frozen=True)
+class ControlRate:
+    """The torques at every control sample ``t_k = k period`` [s], kept apart from the (decimated) log.
+
+    Sampled mode: every controller sample; continuous mode: every step ``dt``; variable-step mode: the grid
+    ``k dt`` of the dense output. ``tau_cmd`` and ``tau_applied`` have shape ``(K, nv)`` [N m].
+    """
+
+    period: float
+    tau_cmd: np.ndarray
+    tau_applied: np.ndarray
+
+    @property
+    def t(self) -> np.ndarray:
+        """The sample times [s]."""
+        return np.arange(self.tau_cmd.shape[0]) * self.period
+
+    def window(self, start: float = -np.inf, end: float = np.inf) -> np.ndarray:
+        """Boolean mask of the samples with ``start <= t <= end`` [s] (1e-9 of a period of slack)."""
+        t, slack = self.t, 1e-9 * self.period
+        return (t >= start - slack) & (t <= end + slack)
+
 
 UNITS = {
     "t": "s", "q": "rad (m for prismatic joints)", "v": "rad/s", "q_ref": "rad", "v_ref": "rad/s",
@@ -57,7 +79,10 @@ class SimulationResult:
             error (``q (-) q_ref``), error_dot, tau_cmd (controller output), tau_applied (actuator output
             after saturation, wiring and faults), tau_joint (with friction and disturbance): ``(N, nv)``.
         signals: the controller's logged signals (internal states, sliding variables ...), ``(N, k)``.
-        metadata: robot, controller, plant and simulation settings, units.
+        metadata: robot, controller, plant and simulation settings, units; a variable-step run adds the
+            solver's statistics (``rhs_evaluations``, ``accepted_steps``, ``rejected_steps``, ...).
+        control_rate: the torques at every control sample whatever ``log_every`` (:class:`ControlRate`);
+            ``None`` for a result built from a log alone.
     """  # noqa: D405
 
     status: Status
@@ -77,6 +102,7 @@ class SimulationResult:
     metadata: dict[str, Any] = field(default_factory=dict)
     diverged_at: float | None = None
     last_finite_state: tuple[np.ndarray, np.ndarray] | None = None
+    control_rate: ControlRate | None = None
     robot: Any = field(default=None, repr=False, compare=False)
     """The plant's (true) RobotModel in memory; not saved (``metadata["robot_source"]`` rebuilds it)."""
 
@@ -185,11 +211,15 @@ class SimulationResult:
 
         logged = {name: getattr(self, name) for name in _ARRAYS}
         logged.update({f"signal/{name}": value for name, value in self.signals.items()})
+        if self.control_rate is not None:  # stored once where the log keeps every control sample (log_every 1)
+            logged["control/tau_cmd"] = self.control_rate.tau_cmd
+            logged["control/tau_applied"] = self.control_rate.tau_applied
         entries, table = storage.encode(logged, self.metadata.get("joint_layout"))
         if self.last_finite_state is not None:
             entries["last_finite_q"], entries["last_finite_v"] = self.last_finite_state
         header = {"status": self.status, "message": self.message, "diverged_at": self.diverged_at,
-                  "units": UNITS, "arrays": table, "metadata": _jsonable(self.metadata)}
+                  "units": UNITS, "arrays": table, "metadata": _jsonable(self.metadata),
+                  "control_period": None if self.control_rate is None else self.control_rate.period}
         entries["header"] = storage.header_text(header)
         return atomic_write(path, lambda stream: np.savez_compressed(stream, **entries))
 
@@ -201,10 +231,11 @@ class SimulationResult:
         empty, truncated, foreign or inconsistent file; sizes are checked before any array is loaded.
         """
         content = read_result_file(path)
-        header = content["header"]
+        header, control = content["header"], content["control"]
+        rate = None if control is None else ControlRate(float(header["control_period"]), *control)
         return cls(status=header["status"], message=header["message"], signals=content["signals"],
                    metadata=header["metadata"], diverged_at=header["diverged_at"], last_finite_state=content["last"],
-                   **content["arrays"])
+                   control_rate=rate, **content["arrays"])
 
 
 def _jsonable(value: Any) -> Any:

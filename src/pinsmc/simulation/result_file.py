@@ -53,11 +53,28 @@ def read_result_file(path: str | os.PathLike[str]) -> dict[str, Any]:
     missing = [name for name in ARRAYS if name not in loaded]
     if missing:
         raise fail(f"arrays missing: {', '.join(missing)}")
+    control = _control_rate({k: loaded.pop(k) for k in list(loaded) if k.startswith("control/")}, header, fail)
     _check_shapes(loaded, fail)
     return {"header": header,
             "arrays": {name: loaded[name] for name in ARRAYS},
             "signals": {k.split("/", 1)[1]: v for k, v in loaded.items() if k.startswith("signal/")},
-            "last": (loaded["last_finite_q"], loaded["last_finite_v"]) if "last_finite_q" in loaded else None}
+            "last": (loaded["last_finite_q"], loaded["last_finite_v"]) if "last_finite_q" in loaded else None,
+            "control": control}
+
+
+def _control_rate(arrays: dict[str, np.ndarray], header: dict[str, Any], fail: Any
+                  ) -> tuple[np.ndarray, np.ndarray] | None:
+    """The control-rate torques ``(tau_cmd, tau_applied)``, each ``(K, nv)``, or None when the file has none."""
+    period = header.get("control_period")
+    if not arrays and period is None:
+        return None
+    if sorted(arrays) != ["control/tau_applied", "control/tau_cmd"] or not (
+            isinstance(period, int | float) and not isinstance(period, bool) and period > 0):
+        raise fail(f"its control-rate torques are incomplete (arrays {sorted(arrays)}, control_period {period!r})")
+    cmd, applied = arrays["control/tau_cmd"], arrays["control/tau_applied"]
+    if cmd.ndim != 2 or cmd.shape != applied.shape or not np.all(np.isfinite(cmd)) or not np.all(np.isfinite(applied)):
+        raise fail(f"its control-rate torques have shapes {cmd.shape} and {applied.shape}, expected one finite (K, nv)")
+    return cmd, applied
 
 
 def _members(archive: zipfile.ZipFile, fail: Any) -> dict[str, zipfile.ZipInfo]:

@@ -10,6 +10,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc import metrics
 from pinsmc.artifacts import write_json, write_scenario_results
 from pinsmc.io import atomic_write
 from pinsmc.scenarios import load_scenario
@@ -122,7 +123,9 @@ def _format(value: float | None, unit: str) -> str:
 
 
 def _cell(values: Any, fmt: str) -> str:
-    return " / ".join(format(v, fmt) for v in values) if isinstance(values, list) else str(values)
+    if isinstance(values, list):
+        return " / ".join("n/a" if v is None else format(v, fmt) for v in values)
+    return str(values)
 
 
 def _claims_table(verdicts: list[Verdict]) -> list[str]:
@@ -174,7 +177,10 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
     lines += ["## Notes", "",
               "- Torque total variation is summed sample to sample over the log (0.5 ms or 1 ms). A sampled "
               "sliding-mode law alternates at the sampling rate, so most of a sampled run's total is that "
-              "alternation; the continuous-mode column shows how much (docs/simulation.md).",
+              "alternation; the continuous-mode column shows how much (docs/simulation.md). Total variation and "
+              f"the spectral measure (the share of the torque's power above {metrics.CHATTERING_CUTOFF:g} Hz, "
+              "[docs/metrics.md](../docs/metrics.md)) are computed from the torque at every control sample, "
+              "whatever the log keeps; the claims still judge chattering on total variation.",
               "- `monitoring_smc` and `direction_asmc` are our designs, deviations from paper 001 "
               "([docs/unknown_direction.md](../docs/unknown_direction.md)); `nussbaum_asmc` is the paper's law "
               "literally; `asmc_banded` is the ASMC with our sampling-aware band, which `direction_asmc` (paper "
@@ -188,14 +194,16 @@ def _scenario_section(name: str, table: Mapping[str, Any], html: bool, out: Path
     start, end = first["window_s"]
     lines = [f"### Scenario `{name}`", "", scenario.data.get("description", "").strip(), "",
              f"Metrics over {start:g}-{end:g} s, per joint (joint 1 / joint 2 / ...):", "",
-             "| controller | status | RMS e [rad] | max abs e [rad] | torque TV [N m] | saturated [s] |",
-             "|---|---|---|---|---|---|"]
+             "| controller | status | RMS e [rad] | max abs e [rad] | torque TV [N m] | torque power above "
+             f"{metrics.CHATTERING_CUTOFF:g} Hz | saturated [s] |",
+             "|---|---|---|---|---|---|---|"]
     for label, summary in table.items():
         m = summary["metrics"]
         status = summary["status"] + (f" at {summary['diverged_at']:.3g} s" if summary["diverged_at"] else "")
         playback = f" ([3-D](./{name}/{label}/playback.html))" if html else ""
         lines.append(f"| {label}{playback} | {status} | {_cell(m.get('rms_error', ''), '.2e')} | "
                      f"{_cell(m.get('max_error', ''), '.2e')} | {_cell(m.get('torque_total_variation', ''), '.3g')} | "
+                     f"{_cell(m.get('torque_high_frequency_share', ''), '.1%')} | "
                      f"{_cell(m.get('time_in_saturation', ''), '.3g')} |")
     if html:
         lines += ["", f"[All controllers side by side in 3-D](./{name}/comparison.html)"]
