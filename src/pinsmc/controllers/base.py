@@ -6,8 +6,11 @@ A controller is a dynamic system in the manner of python-control's I/O systems::
 
 so the simulator can either integrate ``z`` with the plant inside every integrator stage (continuous
 mode) or advance it once per sample (sampled mode, :meth:`Controller.update`, forward Euler by default;
-a controller with a genuinely discrete law overrides it). The controller works on its own nominal
-:class:`~pinsmc.model.RobotModel` only; it never sees the plant.
+a controller with a genuinely discrete law overrides it). A law with discrete transitions (a direction
+switch, an estimator's update) is a hybrid system, flow plus jump: :meth:`Controller.jump` maps the state
+at an instant, and both modes apply it before the law is evaluated there (docs/unknown_direction.md,
+"The hybrid formulation"). The controller works on its own nominal :class:`~pinsmc.model.RobotModel`
+only; it never sees the plant.
 """
 
 from __future__ import annotations
@@ -55,7 +58,8 @@ class Controller(ABC):
 
     Subclasses set ``name`` (the registry name), declare their internal states in :meth:`state_layout`
     (name -> size) with initial values in :meth:`initial_state`, and may override :meth:`update` for a
-    discrete-time adaptation law (then set ``continuous = False`` if it has no continuous form).
+    discrete-time adaptation law (then set ``continuous = False`` if it has no continuous form), and
+    :meth:`jump` for discrete transitions of the state.
     """
 
     name: ClassVar[str] = ""
@@ -124,6 +128,18 @@ class Controller(ABC):
             return z
         return z + dt * output.state_derivative
 
+    def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
+        """The state right after the instant ``x``, applying any discrete transition: default, no jump.
+
+        The jump map of a hybrid law (flow ``z' = f(t, x, z)`` from :meth:`compute`, jump ``z+ = g(x, z-)``,
+        in the sense of Goebel, Sanfelice & Teel, *Hybrid Dynamical Systems*, 2012). Both simulation modes
+        call it at every sample (sampled) or at the end of every integration step (continuous, i.e. at the
+        start of the next), before :meth:`compute` is evaluated there; ``dt`` [s] is the time since the
+        previous call (the control period or the step). Must not modify ``z``; return ``z`` itself when
+        nothing jumps.
+        """
+        return z
+
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
         """The bounds of the internal state: ``z_next`` (one sample or integration step after ``z``) projected.
 
@@ -142,9 +158,11 @@ class Controller(ABC):
         return None
 
     def step(self, x: ControlInput, dt: float) -> np.ndarray:
-        """Stateful use: the torque for ``x`` from ``self.state``, then advance the state by ``dt`` [s]."""
-        output = self.compute(x, self.state)
-        self.state = self.project_state(self.update(x, self.state, output, dt), self.state)
+        """Stateful use: the torque for ``x`` from ``self.state`` (after its jump at ``x``), then advance the
+        state by ``dt`` [s]."""
+        z = self.jump(x, self.state, dt)
+        output = self.compute(x, z)
+        self.state = self.project_state(self.update(x, z, output, dt), z)
         return output.tau
 
     # ---------------------------------------------------------------------------------- helpers

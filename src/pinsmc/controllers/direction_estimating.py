@@ -58,12 +58,13 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
     """A sliding law times an estimated direction per joint; the estimate is model-based (a discrete-time law).
 
     Not a Nussbaum design and not the paper's: it solves paper 001's problem (an unknown sign of ``b_i`` in
-    ``M q'' + C q' + G + F(q') + d = B u``) from the model identity. At each sample ``k`` (period ``T``),
-    with the command ``u_{k-1}`` held over the previous period::
+    ``M q'' + C q' + G + F(q') + d = B u``) from the model identity. At each instant ``k`` (a sample, or
+    the end of an integration step; period ``T``), with ``u_bar_k`` the mean command over the previous period
+    (the command ``u_{k-1}`` itself when it is held, sampled mode)::
 
         y_k = rnea(q_k, q'_k, (q'_k - q'_{k-1}) / T)        (M a + C q' + G on the nominal model)
         v_k = (q'_k + q'_{k-1}) / 2,   d(.)_k = (.)_k - (.)_{k-1}      (increments: a constant part cancels)
-        phi_k,i = (du_{k-1,i}, dv_k,i, d sign(v_k,i))     (u clipped to the URDF effort limits)
+        phi_k,i = (du_bar_k,i, dv_k,i, d sign(v_k,i))     (u clipped to the URDF effort limits)
         R_i <- forgetting R_i + phi phi^T,   r_i <- forgetting r_i + phi dy_k,i   (least squares, per joint)
         gain_hat_i = first entry of R_i^-1 r_i              (the estimate of b_i: friction and bias regressed out)
         direction_i flips once gain_hat_i direction_i < -threshold has held for ``hold`` seconds (the
@@ -76,6 +77,12 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
     jumps at a velocity reversal) are regressors, so none of them biases ``gain_hat``; a loss of
     effectiveness or saturation lowers ``|gain_hat|`` but not its sign; a uniform mass error scales it. The
     sliding law's own switching excites the estimate.
+
+    A hybrid law (docs/unknown_direction.md, "The hybrid formulation"): the law's integral (or ``eta_hat``)
+    and ``U' = clip(tau)``, the command's integral since the last instant, flow; the estimator's update and
+    a flip are the jump map (:meth:`jump`), with ``u_bar_k = U / T`` and ``U`` restarting at 0, applied at
+    every sample (sampled mode) or at the end of every integration step (continuous mode); a flip acts at
+    the instant that decides it.
 
     ``u0``: ``form="paper"`` uses paper 001's ASMC with ``B = I`` (eqs. 6, 10, 12, 13; Table 2's gains; the
     parameters of :class:`~pinsmc.controllers.sliding_mode.AdaptiveSlidingModeBase`), so once the direction
@@ -95,7 +102,6 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
     """
 
     name = "direction_asmc"
-    continuous = False
     PAPER_DEFAULTS = {"lam": 10.0, "k": 3.0, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4, "eta_hat0": 0.0,
                       "band_rule": "decrease", "mu": 0.0, "band_period": 0.0, "band_factor": 1.0,
                       "boundary_layer": 0.0, "forgetting": 0.998, "threshold": 0.1, "hold": 0.01,
@@ -142,7 +148,8 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         n = self.nv
         first = "eta_hat" if self.form == "paper" else "xi"
         return {first: n, "held_direction": n, "evidence": n, "normal": n * REGRESSORS * REGRESSORS,
-                "moment": n * REGRESSORS, "v_prev": n, "u_prev": n, "u_prev2": n, "y_prev": n, "mean_v_prev": n}
+                "moment": n * REGRESSORS, "v_prev": n, "command_integral": n, "mean_command_prev": n, "y_prev": n,
+                "mean_v_prev": n}
 
     def initial_state(self) -> np.ndarray:
         self.require_configured()
@@ -171,19 +178,22 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         signals = NO_SIGNALS
         if log:
             signals = {"s": s, "direction": direction, "gain_hat": self.gain_estimate(z)}
-        return ControlOutput(direction * u0, rate, signals)
+        tau = direction * u0
+        derivative = np.zeros(z.size)
+        derivative[self._parts[0]] = rate
+        derivative[self._parts[6]] = np.clip(tau, -self._effort, self._effort)
+        return ControlOutput(tau, derivative, signals)
 
-    def update(self, x: ControlInput, z: np.ndarray, output: ControlOutput, dt: float) -> np.ndarray:
+    def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
         n = self.nv
-        first, direction, held, normal, moment, v_prev, u_prev, u_prev2, y_prev, mean_v_prev = (
+        first, direction, held, normal, moment, v_prev, command_integral, u_bar_prev, y_prev, mean_v_prev = (
             z[part] for part in self._parts)
         normal, moment = normal.reshape(n, REGRESSORS, REGRESSORS), moment.reshape(n, REGRESSORS)
         y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
-        u_prev, u_prev2 = np.clip(u_prev, -self._effort, self._effort), np.clip(u_prev2, -self._effort, self._effort)
+        u_bar = command_integral / dt  # the mean (clipped) command since the previous instant
         mean_v = 0.5 * (x.v + v_prev)
-        first = first + dt * output.state_derivative
-        if np.any(u_prev2 != 0.0):  # two previous commands: the increments exist
-            phi = np.stack([u_prev - u_prev2, mean_v - mean_v_prev, np.sign(mean_v) - np.sign(mean_v_prev)], axis=1)
+        if np.any(u_bar_prev != 0.0):  # two previous periods with a command: the increments exist
+            phi = np.stack([u_bar - u_bar_prev, mean_v - mean_v_prev, np.sign(mean_v) - np.sign(mean_v_prev)], axis=1)
             rho = self.forgetting
             normal = rho * normal + phi[:, :, None] * phi[:, None, :]
             moment = rho * moment + phi * (y - y_prev)[:, None]
@@ -193,7 +203,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
             if self.form == "designed":
                 first = np.where(flipped != direction, 0.0, first)  # the integral restarts with the direction
             direction = flipped
-        return np.concatenate([first, direction, held, normal.ravel(), moment.ravel(), x.v, output.tau, u_prev, y,
+        return np.concatenate([first, direction, held, normal.ravel(), moment.ravel(), x.v, np.zeros(n), u_bar, y,
                                mean_v])
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:

@@ -49,15 +49,17 @@ def monitor(abs_s: np.ndarray, decaying: np.ndarray, switches: np.ndarray, offse
     return MonitorStep(switched, threshold)
 
 
-def advance_monitor(step: MonitorStep, abs_s: np.ndarray, decaying: np.ndarray, switches: np.ndarray,
-                    decay: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-    """The decaying term and the switch count one sample of ``dt`` [s] later.
+def restart_monitor(step: MonitorStep, abs_s: np.ndarray, decaying: np.ndarray,
+                    switches: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The decaying term and the switch count right after the instant of ``step`` (the jump map).
 
     On a switch at ``t_k`` the switching joint's decaying term restarts from ``|s(t_k)|``, and every other
-    joint's from ``max(its value, |s_j(t_k)|)`` [C]; each then decays as ``exp(-decay (t - t_k))``.
+    joint's from ``max(its value, |s_j(t_k)|)`` [C]; without a switch nothing changes. Between instants the
+    term decays as ``exp(-decay (t - t_k))`` (the flow).
     """
-    restarted = np.where(step.switched, abs_s, np.maximum(decaying, abs_s) if step.switched.any() else decaying)
-    return restarted * np.exp(-decay * dt), switches + step.switched
+    if not step.switched.any():
+        return decaying, switches
+    return np.where(step.switched, abs_s, np.maximum(decaying, abs_s)), switches + step.switched
 
 
 @register
@@ -68,15 +70,17 @@ class MonitoringSMC(DesignedDirectionLaw):
 
         tau = diag(d) u,   u = rnea(q, q', a)   with a the designed law (pinsmc.controllers.unknown_direction)
         phi_k(t) = |s_i(t_k)| exp(-decay (t - t_k)) + c_k,   c_k = offset growth^k        on [t_k, t_k+1)
-        t_k+1 = the first sample with |s_i| >= phi_k(t):  d_i -> -d_i, k -> k + 1, xi_i -> 0
+        t_k+1 = the first instant with |s_i| >= phi_k(t): d_i -> -d_i, k -> k + 1, xi_i -> 0
 
-    At most one joint switches per sample (the one furthest past its function), and a switch restarts the
+    At most one joint switches per instant (the one furthest past its function), and a switch restarts the
     other joints' decaying terms at ``max(value, |s_j|)``: the kick a switch gives the coupled joints is not
-    taken for evidence [C]. The switch acts at the sample that decides it. With a right
+    taken for evidence [C]. A hybrid law: ``xi' = s`` and the decaying term's ``m' = -decay m`` flow, the
+    switch is the jump map (:meth:`jump`), checked at every sample (sampled mode) or at the end of every
+    integration step (continuous mode), and acts at the instant that decides it. With a right
     ``d_i`` and ``decay`` below the closed loop's rate, ``|s_i|`` stays below ``phi_k``; with a wrong one
     that joint's loop is unstable and ``|s_i|`` meets the function in finite time; since ``c_k`` grows
     without bound the number of switches is finite (docs/unknown_direction.md). Only a designed form (the
-    papers have no such law); a discrete-time law (``continuous = False``).
+    papers have no such law).
 
     Measured (tests/test_unknown_direction.py, the robot matrix of docs/design.md plus a wiring, 1 kHz, 10 s):
     the 3-link arm's 8 wirings at friction x1, x1.5, x2 and 12 seeded random wirings each of the UR5 and the
@@ -99,7 +103,6 @@ class MonitoringSMC(DesignedDirectionLaw):
     """
 
     name = "monitoring_smc"
-    continuous = False
     DESIGNED = (*LAW_PARAMETERS, "decay", "offset", "growth", "direction0")
 
     def __init__(self, robot: RobotModel, *, form: str = "designed", lam: object = None, k: object = None,
@@ -136,32 +139,39 @@ class MonitoringSMC(DesignedDirectionLaw):
         z[self._parts[1]] = self.direction0
         return z  # the decaying term starts at 0: phi_0 = c_0
 
-    def _decide(self, x: ControlInput, z: np.ndarray) -> tuple[np.ndarray, np.ndarray, MonitorStep, np.ndarray]:
+    def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
         xi, direction, decaying, switches = (z[part] for part in self._parts)
-        _, de, s = self.surface(x)
-        step = monitor(np.abs(s), decaying, switches, self.offset, self.growth)
-        direction = np.where(step.switched, -direction, direction)
-        xi = np.where(step.switched, 0.0, xi)
-        return s, de, step, np.concatenate([xi, direction])
+        abs_s = np.abs(self.surface(x)[2])
+        step = monitor(abs_s, decaying, switches, self.offset, self.growth)
+        if not step.switched.any():
+            return z
+        decaying, switches = restart_monitor(step, abs_s, decaying, switches)
+        return np.concatenate([np.where(step.switched, 0.0, xi), np.where(step.switched, -direction, direction),
+                               decaying, switches])
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         self.require_configured()
-        s, de, step, now = self._decide(x, z)
-        n = self.nv
-        xi, direction = now[:n], now[n:]
+        xi, direction, decaying, switches = (z[part] for part in self._parts)
+        _, de, s = self.surface(x)
         tau = direction * self.command(x, de, s, xi)
         rate = np.where((np.abs(xi) >= self._xi_max) & (s * xi > 0.0), 0.0, s)
-        derivative = np.concatenate([rate, np.zeros(3 * n)])
+        n = self.nv
+        derivative = np.concatenate([rate, np.zeros(n), -self.decay * decaying, np.zeros(n)])
         signals = NO_SIGNALS
         if log:
-            signals = {"s": s, "direction": direction, "threshold": step.threshold,
-                       "switches": z[self._parts[3]] + step.switched}
+            signals = {"s": s, "direction": direction,
+                       "threshold": monitoring_threshold(decaying, switches, self.offset, self.growth),
+                       "switches": switches}
         return ControlOutput(tau, derivative, signals)
 
     def update(self, x: ControlInput, z: np.ndarray, output: ControlOutput, dt: float) -> np.ndarray:
-        s, _, step, now = self._decide(x, z)
-        n = self.nv
-        xi = self.clamp_integral(now[:n] + dt * output.state_derivative[:n])
-        decaying, switches = advance_monitor(step, np.abs(s), z[self._parts[2]], z[self._parts[3]],
-                                             self.decay, dt)
-        return np.concatenate([xi, now[n:], decaying, switches])
+        """One sample of the flow: forward Euler for ``xi``, the exact ``exp(-decay dt)`` for the decaying term."""
+        z_next = z + dt * output.state_derivative
+        part = self._parts[2]
+        z_next[part] = z[part] * np.exp(-self.decay * dt)
+        return z_next
+
+    def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
+        part = self._parts[0]
+        z_next[part] = self.clamp_integral(z_next[part])
+        return z_next

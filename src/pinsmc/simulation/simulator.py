@@ -8,6 +8,9 @@ Two modes:
 * ``"continuous"`` (a Simulink model with continuous blocks, a MATLAB ODE script): the controller and
   its internal state are evaluated inside every RK4 stage and integrated together with the plant.
 
+In both modes :meth:`Controller.jump` (a hybrid law's discrete transitions) is applied at every sample or
+at the end of every step, before the controller is evaluated there.
+
 Pacing for real-time display never lives here: the simulator runs as fast as it can.
 """
 
@@ -189,7 +192,7 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance = s.plant, s.controller, s.step, s.advance
     joint, hold = plant.joint_torque, plant.hold
     environment = plant.has_environment_effects
-    compute, update, project = controller.compute, controller.update, controller.project_state
+    compute, update, project, jump = controller.compute, controller.update, controller.project_state, controller.jump
     times = np.arange(s.samples + 1) * s.dt_control
     q_ref, v_ref, a_ref = s.reference_grid(times)
     every = s.log_every
@@ -202,6 +205,7 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
         for k, (t, q_d, v_d, a_d) in enumerate(rows):
             x = ControlInput(t, q, v, q_d, v_d, a_d)
             logging = k % every == 0
+            z = jump(x, z, dt_control)
             out = compute(x, z, logging)
             tau = out.tau
             if not _finite(v, z, tau):
@@ -224,7 +228,7 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
 def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, advance = s.plant, s.controller, s.advance
     accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
-    compute, project = controller.compute, controller.project_state
+    compute, project, jump = controller.compute, controller.project_state, controller.jump
     h = s.dt
     steps = s.samples
     half_times = np.arange(2 * steps + 1) * (0.5 * h)  # t_k and t_k + h/2
@@ -245,6 +249,7 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
         for k in range(steps + 1):
             j = 2 * k
             logging = k % every == 0
+            z = jump(ControlInput(float(half_times[j]), q, v, q_ref[j], v_ref[j], a_ref[j]), z, h)  # the step's end
             a1, dz1, x, out = derivative(j, q, v, z, logging)
             if not _finite(v, z, out.tau):
                 return log.diverged(x.t, controller, z)
