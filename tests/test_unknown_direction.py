@@ -11,7 +11,8 @@ import pytest
 import pinsmc
 from pinsmc.controllers import make
 from pinsmc.controllers.direction_estimating import flip_evidence, least_squares
-from pinsmc.controllers.monitoring import advance_monitor, monitor, monitoring_threshold
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
+from pinsmc.controllers.monitoring import monitor, monitoring_threshold, restart_monitor
 from pinsmc.errors import InvalidParameterError
 from pinsmc.papers.wiring_matrix import all_wirings, outcome, random_wirings
 from pinsmc.plant import Friction, Plant, Wiring
@@ -37,14 +38,24 @@ def test_one_joint_switches_per_sample_the_one_furthest_past_its_function() -> N
 def test_a_switch_restarts_the_functions_and_counts() -> None:
     abs_s, decaying, count = np.array([0.3, 0.5, 0.05]), np.array([0.0, 0.0, 0.2]), np.zeros(3)
     step = monitor(abs_s, decaying, count, np.full(3, 0.1), 2.0)
-    new, new_count = advance_monitor(step, abs_s, decaying, count, np.full(3, 10.0), 0.01)
-    decay = math.exp(-0.1)
-    # the switching joint restarts at |s|; the others at max(value, |s_j|); all decay by exp(-a dt)
-    np.testing.assert_allclose(new, np.array([0.3, 0.5, 0.2]) * decay)
+    new, new_count = restart_monitor(step, abs_s, decaying, count)
+    # the switching joint restarts at |s|; the others at max(value, |s_j|)
+    np.testing.assert_allclose(new, [0.3, 0.5, 0.2])
     np.testing.assert_array_equal(new_count, [0, 1, 0])
     quiet = monitor(np.full(3, 0.01), decaying, count, np.full(3, 0.1), 2.0)
-    np.testing.assert_allclose(advance_monitor(quiet, np.full(3, 0.01), decaying, count, np.full(3, 10.0),
-                                               0.01)[0], decaying * decay)  # no switch: only the decay
+    unchanged, same_count = restart_monitor(quiet, np.full(3, 0.01), decaying, count)
+    np.testing.assert_array_equal(unchanged, decaying)  # no switch: no jump
+    np.testing.assert_array_equal(same_count, count)
+
+
+def test_the_sampled_flow_decays_the_function_exactly() -> None:
+    controller = make("monitoring_smc", load_matrix_robot("three_link"), dt=1e-3)
+    z = controller.initial_state()
+    z[6:9] = [0.3, 0.0, 1.0]  # the decaying terms
+    x = ControlInput(0.0, np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3))
+    out = controller.compute(x, z)
+    np.testing.assert_allclose(out.state_derivative[6:9], -controller.decay * z[6:9])  # the flow m' = -decay m
+    np.testing.assert_allclose(controller.update(x, z, out, 0.01)[6:9], z[6:9] * np.exp(-0.01 * controller.decay))
 
 
 def test_switches_are_finite_on_a_scalar_loop_with_unknown_sign() -> None:
@@ -60,9 +71,8 @@ def test_switches_are_finite_on_a_scalar_loop_with_unknown_sign() -> None:
                 d, last_switch = -d, t
             elif t > last_switch + 0.5:
                 bounded &= abs(s) <= step.threshold[0]
-            mm, cc = advance_monitor(step, np.array([abs(s)]), np.array([m]), np.array([count]),
-                                     np.array([decay]), dt)
-            m, count = float(mm[0]), float(cc[0])
+            mm, cc = restart_monitor(step, np.array([abs(s)]), np.array([m]), np.array([count]))
+            m, count = float(mm[0]) * math.exp(-decay * dt), float(cc[0])
             s += dt * (b * (-d * k * s) + 0.2 * math.sin(3.0 * t))
         assert d == b and count <= 3 and last_switch < 0.5 and bounded
 
@@ -114,6 +124,42 @@ def test_monitoring_smc_has_only_the_designed_form() -> None:
         make("monitoring_smc", load_matrix_robot("three_link"), dt=1e-3, growth=1.0)
 
 
+# ------------------------------------------------------------------------------ the hybrid contract
+class SampleAndHold(Controller):
+    """A jump-only law: the jump stores (t, q) of the instant; the torque pushes towards the stored q."""
+
+    name = "sample_and_hold_test"
+
+    def state_layout(self) -> dict[str, int]:
+        return {"t_jump": 1, "q_held": self.nv, "jumps": 1}
+
+    def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        return ControlOutput(-10.0 * (x.q - z[1:1 + self.nv]), np.zeros(z.size), NO_SIGNALS)
+
+    def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
+        return np.concatenate([[x.t], x.q, [z[-1] + dt]])
+
+
+@pytest.mark.parametrize("mode", ["sampled", "continuous"])
+def test_both_loops_apply_the_jump_at_every_instant_before_the_law(mode: str) -> None:
+    robot = load_matrix_robot("three_link")
+    ref = reference(robot)
+    result = pinsmc.simulate(Plant(robot, []), SampleAndHold(robot), ref, duration=0.05, dt=1e-3, mode=mode)
+    t_jump, q_held, jumps = (result.signals[name] for name in ("t_jump", "q_held", "jumps"))
+    np.testing.assert_allclose(t_jump[:, 0], result.t)  # the logged state is the one right after the jump
+    np.testing.assert_allclose(q_held, result.q)
+    np.testing.assert_allclose(jumps[:, 0], result.t + 1e-3)  # one jump per instant, t = 0 included
+    np.testing.assert_allclose(result.tau_cmd, 0.0, atol=1e-12)  # the law saw the jumped state
+
+
+def test_the_stateful_step_jumps_first() -> None:
+    robot = load_matrix_robot("three_link")
+    controller = SampleAndHold(robot)
+    x = ControlInput(0.3, np.full(3, 0.2), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3))
+    np.testing.assert_allclose(controller.step(x, 1e-3), 0.0)
+    np.testing.assert_allclose(controller.state, [0.3, 0.2, 0.2, 0.2, 1e-3])
+
+
 # ------------------------------------------------------------------------------ the wiring matrix
 SEEDS = {"ur5": 5, "panda": 7}
 
@@ -151,6 +197,22 @@ def test_wiring_matrix(arms, controller: str, robot_name: str, signs: tuple[floa
     robot, ref, base = arms[robot_name]
     result = pinsmc.simulate(_wired(base, signs, friction_scale), make(controller, robot), ref, duration=10.0,
                              dt=1e-3)
+    case = outcome(result, signs)
+    assert case.completed
+    assert case.max_error <= 0.02
+    assert case.direction_right_after is not None and case.direction_right_after <= 1.0
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", UNKNOWN_DIRECTION)
+@pytest.mark.parametrize("friction_scale", [1.0, 2.0])
+@pytest.mark.parametrize("signs", all_wirings(3))
+def test_wiring_matrix_continuous(arms, controller: str, signs: tuple[float, ...], friction_scale: float) -> None:
+    """Continuous mode (the controller inside every RK4 stage at 1 kHz; the switches and the estimator's update
+    as the jump map at each step's end). Measured: max |e| over 6-10 s 3.2e-4 rad; direction = B from <= 0.04 s."""
+    robot, ref, base = arms["three_link"]
+    result = pinsmc.simulate(_wired(base, signs, friction_scale), make(controller, robot), ref, duration=10.0,
+                             dt=1e-3, mode="continuous")
     case = outcome(result, signs)
     assert case.completed
     assert case.max_error <= 0.02
