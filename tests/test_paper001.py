@@ -18,6 +18,7 @@ from pinsmc.controllers.base import ControlInput
 from pinsmc.controllers.registry import available, make
 from pinsmc.errors import InvalidParameterError, ShapeError
 from pinsmc.papers import paper001 as P
+from pinsmc.papers.wiring_matrix import outcome
 
 SECOND_HALF = (5.0, 10.0)
 SMC_ETA = np.array([30.0, 15.0, 15.0])  # Table 2: 15 diag(2, 1, 1)
@@ -87,10 +88,18 @@ def test_nussbaum_function_and_paper_mode_start() -> None:
     np.testing.assert_array_equal(ctrl.initial_state(), np.zeros(6))  # eta_hat(0) = 0, zeta(0) = 0: N = +1
 
 
-def test_direction_estimator_is_discrete_only() -> None:
-    case = P.paper001_case("direction_asmc", "joint1", mode="continuous", dt=1e-4, duration=0.01)
-    with pytest.raises(InvalidParameterError, match="mode: controller 'direction_asmc' has a discrete-time"):
-        case.run()
+@pytest.mark.slow
+@pytest.mark.parametrize("wiring", ["joint1", "all"])
+def test_direction_estimator_runs_in_continuous_mode(wiring: str) -> None:
+    """The estimator's update is the jump map at each step's end (1 kHz RK4, the law inside every stage).
+
+    Measured: direction right from 0.03 s; RMS over 5-10 s (0.40, 0.23, 1.6)e-3 rad (actuator 1 reversed),
+    (0.11, 0.69, 3.5)e-3 rad (all three)."""
+    result = P.paper001_case("direction_asmc", wiring, mode="continuous", dt=1e-3).run()
+    assert result.success
+    assert np.all(metrics.rms_error(result, 5.0, 10.0) <= 0.01)
+    case = outcome(result, P.WIRING_CASES[wiring])
+    assert case.direction_right_after is not None and case.direction_right_after <= 0.06
 
 
 @pytest.mark.parametrize(("name", "params", "error", "match"), [

@@ -10,8 +10,8 @@ import pytest
 
 import pinsmc
 from pinsmc.controllers import make
-from pinsmc.controllers.direction_estimating import flip_evidence, least_squares
 from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
+from pinsmc.controllers.direction_estimating import flip_evidence, least_squares
 from pinsmc.controllers.monitoring import monitor, monitoring_threshold, restart_monitor
 from pinsmc.errors import InvalidParameterError
 from pinsmc.papers.wiring_matrix import all_wirings, outcome, random_wirings

@@ -158,8 +158,7 @@ class Controller(ABC):
         return None
 
     def step(self, x: ControlInput, dt: float) -> np.ndarray:
-        """Stateful use: the torque for ``x`` from ``self.state`` (after its jump at ``x``), then advance the
-        state by ``dt`` [s]."""
+        """Stateful use: jump at ``x``, the torque for ``x`` from that state, then advance it by ``dt`` [s]."""
         z = self.jump(x, self.state, dt)
         output = self.compute(x, z)
         self.state = self.project_state(self.update(x, z, output, dt), z)
