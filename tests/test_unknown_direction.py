@@ -152,6 +152,15 @@ def test_both_loops_apply_the_jump_at_every_instant_before_the_law(mode: str) ->
     np.testing.assert_allclose(result.tau_cmd, 0.0, atol=1e-12)  # the law saw the jumped state
 
 
+def test_continuous_mode_refuses_a_law_without_a_continuous_form() -> None:
+    class SampledOnly(SampleAndHold):
+        continuous = False
+
+    robot = load_matrix_robot("three_link")
+    with pytest.raises(InvalidParameterError, match="has a discrete-time law only"):
+        pinsmc.simulate(Plant(robot, []), SampledOnly(robot), reference(robot), duration=0.01, mode="continuous")
+
+
 def test_the_stateful_step_jumps_first() -> None:
     robot = load_matrix_robot("three_link")
     controller = SampleAndHold(robot)

@@ -55,7 +55,7 @@ def flip_evidence(gain_hat: np.ndarray, direction: np.ndarray, held: np.ndarray,
 
 @register
 class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
-    """A sliding law times an estimated direction per joint; the estimate is model-based (a discrete-time law).
+    """A sliding law times an estimated direction per joint; the estimate is model-based (a hybrid law).
 
     Not a Nussbaum design and not the paper's: it solves paper 001's problem (an unknown sign of ``b_i`` in
     ``M q'' + C q' + G + F(q') + d = B u``) from the model identity. At each instant ``k`` (a sample, or
