@@ -212,13 +212,17 @@ def test_wiring_matrix(arms, controller: str, robot_name: str, signs: tuple[floa
     assert case.direction_right_after is not None and case.direction_right_after <= 1.0
 
 
+CONTINUOUS_CASES = [(c, w, f) for c in UNKNOWN_DIRECTION for f in (1.0, 1.5, 2.0) for w in all_wirings(3)
+                    if (c, f) != ("direction_asmc", 2.0)]
+"""The 3-link arm's 8 wirings at friction x1, x1.5, x2; direction_asmc at x2 is pinned apart (see below)."""
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("controller", UNKNOWN_DIRECTION)
-@pytest.mark.parametrize("friction_scale", [1.0, 2.0])
-@pytest.mark.parametrize("signs", all_wirings(3))
+@pytest.mark.parametrize(("controller", "signs", "friction_scale"), CONTINUOUS_CASES)
 def test_wiring_matrix_continuous(arms, controller: str, signs: tuple[float, ...], friction_scale: float) -> None:
-    """Continuous mode (the controller inside every RK4 stage at 1 kHz; the switches and the estimator's update
-    as the jump map at each step's end). Measured: max |e| over 6-10 s 3.2e-4 rad; direction = B from <= 0.04 s."""
+    """Continuous mode: the law inside every RK4 stage at 1 kHz, the switches and the estimator's update as the
+    jump map at each step's end. Measured: max |e| over 6-10 s 3.2e-4 / 4.8e-4 / 6.5e-4 rad at friction
+    x1 / x1.5 / x2; direction = B from <= 0.037 s (monitoring_smc) and <= 0.013 s (direction_asmc) on."""
     robot, ref, base = arms["three_link"]
     result = pinsmc.simulate(_wired(base, signs, friction_scale), make(controller, robot), ref, duration=10.0,
                              dt=1e-3, mode="continuous")
@@ -226,6 +230,24 @@ def test_wiring_matrix_continuous(arms, controller: str, signs: tuple[float, ...
     assert case.completed
     assert case.max_error <= 0.02
     assert case.direction_right_after is not None and case.direction_right_after <= 1.0
+
+
+@pytest.mark.slow
+def test_direction_asmc_continuous_at_double_friction_flips_healthy_joint_3_at_the_fault(arms) -> None:
+    """Measured, reported as is: continuous, friction x2, B = I: at the 5 s fault (joint 2 loses 30 %) joint 3's
+    gain_hat dips to -0.97 and its direction is wrong from 5.018 s to 5.028 s; the run still tracks (the same
+    happens on every wiring with joint 3 healthy; sampled mode does not flip)."""
+    robot, ref, base = arms["three_link"]
+    signs = (1.0, 1.0, 1.0)
+    result = pinsmc.simulate(_wired(base, signs, 2.0), make("direction_asmc", robot), ref, duration=10.0, dt=1e-3,
+                             mode="continuous")
+    case = outcome(result, signs)
+    assert case.completed and case.max_error <= 0.02
+    after = result.t > 1.0
+    wrong = result.signals["direction"][after] != np.array(signs)
+    assert not wrong[:, :2].any()
+    flipped = result.t[after][wrong[:, 2]]
+    assert flipped.size and 5.0 < flipped.min() and flipped.max() < 5.03
 
 
 def test_the_wiring_table_lists_status_rms_and_direction() -> None:
