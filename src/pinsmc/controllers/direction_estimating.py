@@ -82,7 +82,9 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
     and ``U' = clip(tau)``, the command's integral since the last instant, flow; the estimator's update and
     a flip are the jump map (:meth:`jump`), with ``u_bar_k = U / T`` and ``U`` restarting at 0, applied at
     every sample (sampled mode) or at the end of every integration step (continuous mode); a flip acts at
-    the instant that decides it.
+    the instant that decides it. Measured in continuous mode (RK4 at 1 ms, the 3-link arm of the robot matrix,
+    8 wirings): friction x1 and x1.5, ``direction`` = B from 0.013 s on; friction x2, the healthy joint 3 is
+    wrong for 10 ms at the 5 s fault (docs/unknown_direction.md).
 
     ``u0``: ``form="paper"`` uses paper 001's ASMC with ``B = I`` (eqs. 6, 10, 12, 13; Table 2's gains; the
     parameters of :class:`~pinsmc.controllers.sliding_mode.AdaptiveSlidingModeBase`), so once the direction

@@ -84,10 +84,12 @@ class MonitoringSMC(DesignedDirectionLaw):
 
     Measured (tests/test_unknown_direction.py, the robot matrix of docs/design.md plus a wiring, 1 kHz, 10 s):
     the 3-link arm's 8 wirings at friction x1, x1.5, x2 and 12 seeded random wirings each of the UR5 and the
-    Panda: every case completes, max |e| over 6-10 s <= 0.02 rad, ``direction`` = B from 0.1 s on.
+    Panda: every case completes, max |e| over 6-10 s <= 0.02 rad, ``direction`` = B from 0.1 s on. Continuous
+    mode (RK4 at 1 ms, the 3-link arm's 8 wirings at friction x1, x1.5, x2): max |e| <= 6.5e-4 rad,
+    ``direction`` = B from 0.037 s on.
 
-    Logged: ``s`` [rad/s], ``direction`` (+1/-1), ``threshold`` (the monitoring function) [rad/s] and
-    ``switches`` (the count ``k``).
+    Logged: ``s`` [rad/s], ``direction`` (+1/-1), ``threshold`` (the monitoring function right after the
+    instant's jump) [rad/s] and ``switches`` (the count ``k``).
 
     Args:
         robot: the nominal model.
