@@ -83,19 +83,19 @@ def test_locking_the_mimicked_joint_locks_its_mimic(robots):
         pinsmc.load_robot(MIMIC, lock_joints=["joint3"])
 
 
-def test_inspect_shows_the_relation(tmp_path, caplog):
-    caplog.set_level("INFO")
+def test_inspect_shows_the_relation(tmp_path, capsys):
     urdf = tmp_path / "mimic.urdf"
     urdf.write_text(MIMIC)
     assert main(["inspect", str(urdf)]) == 0
-    assert "robot three_link: 2 DOF" in caplog.text
-    assert "mimic joint (not a DOF): joint3 = 2 * joint2 + 0.1" in caplog.text
+    out = capsys.readouterr().out
+    assert "robot three_link: 2 DOF" in out
+    assert "mimic joint (not a DOF): joint3 = 2 * joint2 + 0.1" in out
 
 
 def test_a_side_file_entry_for_a_mimic_joint_is_refused(tmp_path):
     urdf = tmp_path / "mimic.urdf"
     urdf.write_text(MIMIC)
-    (tmp_path / "mimic.toml").write_text("[armature]\njoint3 = 0.1\n")
+    (tmp_path / "mimic.side.toml").write_text("[armature]\njoint3 = 0.1\n")
     with pytest.raises(pinsmc.errors.InvalidParameterError, match=r"side file \[armature\]: joint 'joint3' is a "
                        r"mimic joint \(joint3 = 2 \* joint2 \+ 0.1\), not a degree of freedom; give the value to "
                        r"'joint2'"):

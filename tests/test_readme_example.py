@@ -13,7 +13,7 @@ def python_examples() -> list[str]:
 
 
 def test_the_python_example_designs_antsmc_on_the_ur5_and_runs(tmp_path, monkeypatch, capsys):
-    example = next(block for block in python_examples() if "pinsmc.simulate(" in block)
+    example = next(block for block in python_examples() if 'load_robot("ur5")' in block)
     assert 'load_robot("ur5")' in example and 'tuning.design("antsmc", robot' in example
     assert 'make("antsmc", robot, **gains.params)' in example
     made = re.findall(r"controllers\.make\((.*?)\)", example)

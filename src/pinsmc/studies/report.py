@@ -26,6 +26,10 @@ PAPERS = {
             ("paper001", "paper001_joint1", "paper001_joints12", "paper001_all", "paper001_ur5")),
 }
 """Paper -> (title line, scenarios the report runs and tabulates)."""
+PLAYBACK_FPS = 20.0
+"""Frame rate of the report's playbacks [1/s]: smooth enough to follow the arm, and ``make run`` stays under 40 MB."""
+
+
 def _wiring_matrix(runs: Runs, out: Path) -> list[str]:
     """Paper 001: every wiring B = diag(+-1) of the paper's arm, and the Nussbaum-ASMC with a scaled zeta update."""
     from pinsmc.studies import wiring_matrix as matrix
@@ -71,7 +75,7 @@ def run_scenarios(names: tuple[str, ...], out: Path, progress: Progress | None =
     for name in names:
         scenario = load_scenario(name)
         results = scenario.run(progress=progress(name) if progress else None)
-        tables[name] = write_scenario_results(scenario, results, out, html_fps=30.0 if html else None)
+        tables[name] = write_scenario_results(scenario, results, out, html_fps=PLAYBACK_FPS if html else None)
         runs.update({Run(name, label): result for label, result in results.items()})
     return runs, tables
 
