@@ -61,8 +61,8 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
         curves[0].append((result, angles[:, j], {**style, "label": name}))
         curves[1].append((result, result.error[:, j], {**style, "label": name}))
         curves[2].append((result, result.tau_applied[:, j], {**style, "label": name}))
-        for panel in (0, 1, 2):
-            off_scale[panel].append(False)
+        for flags in off_scale:
+            flags.append(False)
         if not np.allclose(result.tau_applied[:, j], result.tau_cmd[:, j]):
             beyond = bool(np.abs(result.tau_cmd[:, j]).max() > COMMAND_SPAN * scale)
             curves[2].append((result, result.tau_cmd[:, j], {

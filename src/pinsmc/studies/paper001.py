@@ -60,10 +60,14 @@ _LAZY: dict[str, Callable[[], Any]] = {
 """
 
 
-@cache
 def __getattr__(name: str) -> Any:
     if name not in _LAZY:
         raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    return _lazy_value(name)
+
+
+@cache
+def _lazy_value(name: str) -> Any:
     return _LAZY[name]()
 
 

@@ -108,13 +108,13 @@ SMALL_ZETA_GAIN = 0.01
 
 def nussbaum_small_gain_lines(zeta_gain: float = SMALL_ZETA_GAIN, dt: float = 1e-4) -> list[str]:
     """``nussbaum_asmc`` with ``zeta_gain`` on the paper's 4 wiring cases, evaluated continuously: a table."""
-    from pinsmc.studies.paper001 import MISWIRED_CASES, WIRING_CASES, paper001_case
+    from pinsmc.studies import paper001
 
     lines = ["| wiring | outcome | RMS e over 5-10 s [rad] | final N | direction right |", "|---|---|---|---|---|"]
-    for wiring in ("healthy", *MISWIRED_CASES):
-        result = paper001_case("nussbaum_asmc", wiring, mode="continuous", dt=dt, zeta_gain=zeta_gain).run(
+    for wiring in ("healthy", *paper001.MISWIRED_CASES):
+        result = paper001.paper001_case("nussbaum_asmc", wiring, mode="continuous", dt=dt, zeta_gain=zeta_gain).run(
             log_every=max(1, round(1e-3 / dt)))
-        signs = WIRING_CASES[wiring]
+        signs = paper001.WIRING_CASES[wiring]  # read from the scenario files on first use
         case = outcome(result, signs, window=(5.0, 10.0))
         if not case.completed:
             lines.append(f"| {wiring} | diverged at {case.diverged_at:.4g} s | | | |")
