@@ -174,8 +174,8 @@ def test_simulation_settings_are_checked():
 def test_continuous_mode_refuses_another_integrator():
     robot = load("two_link")
     plant, ctrl = pinsmc.Plant(robot), pinsmc.controllers.make("computed_torque", robot)
-    with pytest.raises(InvalidParameterError, match=r"integrator: continuous mode .* by RK4; received "
-                       r"'semi_implicit_euler'"):
+    with pytest.raises(InvalidParameterError, match=r"integrator: continuous mode .* by 'rk4' or one of "
+                       r"\['DOP853', 'LSODA', 'RK45', 'Radau'\]; received 'semi_implicit_euler'"):
         pinsmc.simulate(plant, ctrl, pinsmc.references.Sinusoid(0.1, size=2), duration=0.1, mode="continuous",
                         integrator="semi_implicit_euler")
     with pytest.raises(UnknownNameError, match="unknown integrator 'rk45'"):

@@ -96,6 +96,13 @@ class Controller(ABC):
         """Names and sizes of the internal states, in the order they sit in the state vector."""
         return {}
 
+    def logged_states(self) -> tuple[str, ...]:
+        """The internal states the simulator logs as signals (default: all of :meth:`state_layout`).
+
+        A controller leaves out bookkeeping that only its own update reads (e.g. least-squares sums).
+        """
+        return tuple(self.state_layout())
+
     def initial_state(self) -> np.ndarray:
         """The internal state at t = 0 (a fresh array)."""
         return np.zeros(sum(self.state_layout().values()))

@@ -156,6 +156,14 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
                 "moment": n * REGRESSORS, "v_prev": n, "command_integral": n, "mean_command_prev": n, "y_prev": n,
                 "mean_v_prev": n}
 
+    def logged_states(self) -> tuple[str, ...]:
+        """The logged states: the law's integral (or gain), the held direction, its evidence, the last velocity.
+
+        Not logged: the least-squares sums and held commands that only the estimator reads.
+        """
+        internal = {"normal", "moment", "command_integral", "mean_command_prev", "y_prev", "mean_v_prev"}
+        return tuple(name for name in self.state_layout() if name not in internal)
+
     def initial_state(self) -> np.ndarray:
         self.require_configured()
         z = np.zeros(self._parts[-1].stop)

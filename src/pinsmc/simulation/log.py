@@ -49,7 +49,11 @@ class Log:
         self.tau_cmd, self.tau_applied = np.empty((rows, nv)), np.empty((rows, nv))
         self.tau_joint = np.empty((rows, nv)) if environment else self.tau_applied
         self.signals: dict[str, np.ndarray] = {}
-        self._layout = controller.state_layout()
+        layout, logged = controller.state_layout(), set(controller.logged_states())
+        offsets = np.cumsum([0, *layout.values()])
+        self._layout = layout
+        self._logged = [(name, int(offsets[i]), size) for i, (name, size) in enumerate(layout.items())
+                        if name in logged]
         self.status, self.message = "completed", "completed"
         self.diverged_at: float | None = None
         self.final_controller_state = controller.initial_state()
@@ -61,11 +65,8 @@ class Log:
         self.q[i], self.v[i], self.tau_cmd[i], self.tau_applied[i] = q, v, out.tau, tau_applied
         if tau_joint is not None:
             self.tau_joint[i] = tau_joint
-        if self._layout:
-            start = 0
-            for name, size in self._layout.items():
-                self._signal(name, size)[i] = z[start:start + size]
-                start += size
+        for name, start, size in self._logged:
+            self._signal(name, size)[i] = z[start:start + size]
         for name, value in out.signals.items():
             if name in self._layout:
                 raise InvalidParameterError(f"controller signal {name!r} has the name of one of its states "
