@@ -1,8 +1,16 @@
-"""Cost of one closed-loop step (computed torque + RK4 plant), against the bare Pinocchio calls it needs.
+"""Cost of one closed-loop step (computed torque + RK4 plant at 1 ms): pinsmc, MuJoCo, bare Pinocchio.
 
-Measured side by side in one run, interleaved, median of repeats. The bare loop makes exactly the
-Pinocchio calls of a step (one RNEA for the controller, four ABA for the RK4 stages) on the same arrays,
-with no Python around them beyond the loop itself.
+Measured side by side in one run, interleaved, median of repeats:
+
+* **pinsmc**: ``pinsmc.simulate`` (sampled, dt_control = dt, RK4, saturation at the URDF limits);
+* **MuJoCo + Python CT** (optional peer, the ``bench`` extra): the same URDF compiled by MuJoCo, a
+  Python computed-torque law on ``mj_fullM`` and ``qfrc_bias``, RK4 at 1 ms (see ``mujoco_peer.py``);
+  skipped with a note when ``mujoco`` is not installed;
+* **bare Pinocchio**: exactly the Pinocchio calls a step needs (one RNEA for the controller, four ABA for
+  the RK4 stages) on the same arrays, with no Python around them beyond the loop itself.
+
+Before timing, the MuJoCo and pinsmc loops run 2 s on the unperturbed model and their final
+configurations are compared, so the two time the same dynamics.
 """
 
 from __future__ import annotations
@@ -13,6 +21,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
+import mujoco_peer
 import pinsmc
 from pinsmc.references import Sinusoid
 
@@ -22,25 +31,30 @@ ROBOTS = {
     "ur5": {},
     "panda": {"lock_joints": ["panda_finger_joint1", "panda_finger_joint2"]},
 }
-TARGETS = {"two_link": 6.0, "panda": 4.0}
+TARGETS = {"two_link": ("bare", 3.5), "ur5": ("mujoco", 1.0), "panda": ("mujoco", 1.0)}
+"""Issue 12's targets: pinsmc / bare <= 3.5 on two_link; pinsmc / MuJoCo <= 1.0 (and / bare <= 2.0)."""
 STEPS = 2000
 REPEATS = 9
+DT = 1e-3
+KP, KD = 100.0, 20.0
 
 
-def _pinsmc_case(name: str):
+def case(name: str, mass_scale: float = 1.2):
+    """The nominal robot, the plant (masses x mass_scale, saturation), the CT controller, the reference."""
     robot = pinsmc.load_robot(name, **ROBOTS[name])
-    plant = pinsmc.Plant(robot.perturbed(mass_scale=1.2), [pinsmc.Saturation()])
-    ctrl = pinsmc.controllers.make("computed_torque", robot, kp=100.0, kd=20.0)
+    true = robot.perturbed(mass_scale=mass_scale) if mass_scale != 1.0 else robot
+    plant = pinsmc.Plant(true, [pinsmc.Saturation()])
+    ctrl = pinsmc.controllers.make("computed_torque", robot, kp=KP, kd=KD)
     start = robot.reference_configurations.get("default", robot.neutral())
     ref = Sinusoid(amplitude=0.2, frequency=1.0, offset=robot.coordinates_from_configuration(start))
     return robot, plant, ctrl, ref
 
 
-def time_pinsmc(plant, ctrl, ref, dt=1e-3) -> float:
+def time_pinsmc(plant, ctrl, ref, steps: int = STEPS) -> float:
     """Seconds per closed-loop step of pinsmc.simulate (sampled, dt_control = dt, RK4)."""
     start = time.perf_counter()
-    pinsmc.simulate(plant, ctrl, ref, duration=STEPS * dt, dt=dt)
-    return (time.perf_counter() - start) / (STEPS + 1)
+    pinsmc.simulate(plant, ctrl, ref, duration=steps * DT, dt=DT)
+    return (time.perf_counter() - start) / (steps + 1)
 
 
 def time_bare(robot, plant) -> float:
@@ -60,45 +74,56 @@ def time_bare(robot, plant) -> float:
     return (time.perf_counter() - start) / STEPS
 
 
-def time_numpy_port(dt=1e-3) -> float:
-    """Seconds per step of the straightforward numpy closed-form two-link loop (same work: CT + RK4)."""
-    import numpy_two_link as port
+class MujocoLoop:
+    """The MuJoCo peer on the plant's masses, with the reference sampled once."""
 
-    ref = Sinusoid(amplitude=0.2, frequency=1.0, size=2)
-    grid = ref.sample_grid(np.arange(STEPS) * dt)
-    q, v = np.zeros(2), np.zeros(2)
-    kp, kd = np.full(2, 100.0), np.full(2, 20.0)
-    start = time.perf_counter()
-    for k in range(STEPS):
-        q, v, _ = port.step(q, v, grid.position[k], grid.velocity[k], grid.acceleration[k], kp, kd, dt, 1.2)
-        np.clip(_, -50, 50)
-    return (time.perf_counter() - start) / STEPS
+    def __init__(self, robot, ref, mass_scale: float = 1.2) -> None:
+        self.peer = mujoco_peer.MujocoComputedTorque(robot, DT, mass_scale=mass_scale)
+        grid = ref.sample_grid(np.arange(STEPS + 1) * DT)
+        self.grid = grid.position[:-1], grid.velocity[:-1], grid.acceleration[:-1]
+        self.q0 = grid.position[0]
+
+    def final_q(self) -> np.ndarray:
+        return self.peer.run(self.q0, *self.grid, KP, KD)
+
+    def time(self) -> float:
+        start = time.perf_counter()
+        self.final_q()
+        return (time.perf_counter() - start) / STEPS
+
+
+def agreement(name: str) -> float:
+    """Max |q_mujoco - q_pinsmc| [rad] after 2 s on the unperturbed model (same dynamics check)."""
+    robot, plant, ctrl, ref = case(name, mass_scale=1.0)
+    result = pinsmc.simulate(plant, ctrl, ref, duration=STEPS * DT, dt=DT)
+    return float(np.abs(MujocoLoop(robot, ref, mass_scale=1.0).final_q() - result.q[-1]).max())
 
 
 def main() -> dict[str, dict[str, float]]:
-    """Print and return per robot: our step [us], the bare calls [us], their ratio; and the numpy port."""
-    print(f"closed-loop step (computed torque + RK4 plant), median of {REPEATS} x {STEPS} steps")
-    print(f"{'robot':<12}{'pinsmc [us]':>13}{'bare pin [us]':>15}{'ratio':>8}{'target':>8}")
+    """Print and return per robot: our step, MuJoCo's, the bare calls' [us] and the ratios."""
+    peer = mujoco_peer.available()
+    print(f"closed-loop step (computed torque + RK4 plant at 1 ms), median of {REPEATS} x {STEPS} steps")
+    if not peer:
+        print("MuJoCo peer skipped: the 'mujoco' package is not installed (pip install 'pinsmc[bench]')")
+    print(f"{'robot':<12}{'pinsmc':>9}{'MuJoCo':>9}{'bare pin':>10}{'/MuJoCo':>9}{'/bare':>8}"
+          f"{'target':>16}{'same q':>10}  [us per step]")
     results = {}
     for name in ROBOTS:
-        robot, plant, ctrl, ref = _pinsmc_case(name)
-        ours, bare = [], []
-        for _ in range(REPEATS):  # interleaved, so both see the same machine load
+        robot, plant, ctrl, ref = case(name)
+        mj = MujocoLoop(robot, ref) if peer else None
+        ours, bare, theirs = [], [], []
+        for _ in range(REPEATS):  # interleaved, so all see the same machine load
             ours.append(time_pinsmc(plant, ctrl, ref))
             bare.append(time_bare(robot, plant))
+            if mj is not None:
+                theirs.append(mj.time())
         o, b = statistics.median(ours) * 1e6, statistics.median(bare) * 1e6
-        results[name] = {"pinsmc_us": o, "bare_us": b, "ratio": o / b}
-        target = f"<= {TARGETS[name]:g}" if name in TARGETS else ""
-        print(f"{name:<12}{o:>13.1f}{b:>15.1f}{o / b:>8.2f}{target:>8}")
-    robot, plant, ctrl, ref = _pinsmc_case("two_link")
-    ours, port = [], []
-    for _ in range(REPEATS):
-        ours.append(time_pinsmc(plant, ctrl, ref))
-        port.append(time_numpy_port())
-    o, p = statistics.median(ours) * 1e6, statistics.median(port) * 1e6
-    results["two_link_vs_numpy_port"] = {"pinsmc_us": o, "numpy_port_us": p, "speedup": p / o}
-    print(f"two_link vs numpy closed-form port: pinsmc {o:.1f} us, numpy port {p:.1f} us, "
-          f"pinsmc is {p / o:.2f}x faster (target > 1)")
+        m = statistics.median(theirs) * 1e6 if theirs else float("nan")
+        results[name] = {"pinsmc_us": o, "mujoco_us": m, "bare_us": b, "vs_mujoco": o / m, "vs_bare": o / b}
+        kind, bound = TARGETS.get(name, ("", 0.0))
+        target = f"{kind} <= {bound:g}" if kind else ""
+        same = f"{agreement(name):.1e}" if peer else "-"
+        print(f"{name:<12}{o:>9.1f}{m:>9.1f}{b:>10.1f}{o / m:>9.2f}{o / b:>8.2f}{target:>16}{same:>10}")
     return results
 
 

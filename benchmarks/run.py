@@ -7,6 +7,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+import bench_controllers  # noqa: E402
 import bench_step  # noqa: E402
 import bench_sweep  # noqa: E402
 
@@ -14,6 +15,8 @@ import bench_sweep  # noqa: E402
 def main() -> None:
     """Run the benchmarks in turn."""
     bench_step.main()
+    print()
+    bench_controllers.main()
     print()
     bench_sweep.main()
 
