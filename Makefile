@@ -25,7 +25,9 @@ run: setup
 test: setup browser
 	$(PY) -m pytest
 
+# The MuJoCo peer (extra 'bench') is installed here, not by setup: the tests never need it.
 bench: setup
+	$(PY) -m pip install --quiet -e '.[bench]'
 	$(PY) benchmarks/run.py
 
 # Execute every notebook and store it with its outputs (figures included), as the repository ships them.
