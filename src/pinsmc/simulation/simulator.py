@@ -143,7 +143,7 @@ class _Setup:
         if self.variable_step and mode != "continuous":
             raise InvalidParameterError(f"integrator: {integrator!r} (error-controlled) needs mode='continuous'; "
                                         f"sampled mode steps the plant with 'rk4' or 'semi_implicit_euler'")
-        if self.variable_step and type(controller).jump is not Controller.jump:
+        if self.variable_step and _overrides(controller, "jump"):
             raise InvalidParameterError(f"integrator: {integrator!r} cannot apply the discrete transitions (jump) of "
                                         f"controller {controller.name!r}; use integrator='rk4' (its jumps act between "
                                         "steps) or mode='sampled'")
@@ -220,11 +220,17 @@ def _initial_state(plant: Plant, reference: Reference, q0: np.ndarray | None,
     return q, v
 
 
+def _overrides(controller: Controller, method: str) -> bool:
+    """True when ``controller``'s class replaces the base's default ``method``."""
+    return getattr(type(controller), method) is not getattr(Controller, method)
+
+
 def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance = s.plant, s.controller, s.step, s.advance
     joint, hold = plant.joint_torque, plant.hold
     environment = plant.has_environment_effects
     compute, update, project, jump = controller.compute, controller.update, controller.project_state, controller.jump
+    jumps = _overrides(controller, "jump")  # a law without discrete transitions pays no call per sample
     times = np.arange(s.samples + 1) * s.dt_control
     q_ref, v_ref, a_ref = s.reference_grid(times)
     every = s.log_every
@@ -237,7 +243,8 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
         for k, (t, q_d, v_d, a_d) in enumerate(rows):
             x = ControlInput(t, q, v, q_d, v_d, a_d)
             logging = k % every == 0
-            z = jump(x, z, dt_control)
+            if jumps:
+                z = jump(x, z, dt_control)
             out = compute(x, z, logging)
             tau = out.tau
             if not _finite(v, z, tau):
@@ -262,6 +269,7 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
     plant, controller, advance = s.plant, s.controller, s.advance
     accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
     compute, project, jump = controller.compute, controller.project_state, controller.jump
+    jumps = _overrides(controller, "jump")
     h = s.dt
     steps = s.samples
     half_times = np.arange(2 * steps + 1) * (0.5 * h)  # t_k and t_k + h/2
@@ -283,7 +291,8 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
         for k in range(steps + 1):
             j = 2 * k
             logging = k % every == 0
-            z = jump(ControlInput(float(half_times[j]), q, v, q_ref[j], v_ref[j], a_ref[j]), z, h)  # the step's end
+            if jumps:  # at the previous step's end
+                z = jump(ControlInput(float(half_times[j]), q, v, q_ref[j], v_ref[j], a_ref[j]), z, h)
             a1, dz1, x, out = derivative(j, q, v, z, logging)
             if not _finite(v, z, out.tau):
                 return log.diverged(x.t, controller, z)
