@@ -12,8 +12,7 @@ An ``.npz`` (a zip of ``.npy`` files) with a JSON ``header`` (status, message, u
   ``last_finite_q``/``last_finite_v`` of a diverged run (to restart from it).
 * **no duplicates**: an array equal to one before it (``tau_applied`` when nothing acts between the
   controller and the joints, ``tau_joint`` without friction or disturbance) is stored as
-  ``{"same_as": name}``, one equal to another delayed by a sample (a controller state holding the previous
-  velocity or command) as ``{"same_as": name, "shift": 1, "first": row 0}``; ``q`` is rebuilt as
+  ``{"same_as": name}``; ``q`` is rebuilt as
   ``q_ref (+) error`` (``pin.integrate`` on the manifold: a continuous joint's angle advanced by its error)
   and ``v`` as ``v_ref + error_dot``. ``tau_applied`` and ``tau_joint`` may be stored relative to a torque
   before them in the chain controller -> actuators -> joints, whichever compresses best: ``{"xor": ref}``
@@ -71,7 +70,7 @@ def encode(arrays: Mapping[str, np.ndarray], layout: Sequence[Mapping[str, int]]
             seen.append(name)
             if duplicate is not None:
                 table[name] = duplicate
-                if duplicate["same_as"] in decoded and not duplicate.get("shift"):
+                if duplicate["same_as"] in decoded:
                     decoded[name] = decoded[duplicate["same_as"]]
                 continue
         dtype = np.float64 if name in EXACT else np.float32
@@ -106,11 +105,7 @@ def _smallest_coding(name: str, array: np.ndarray, decoded: Mapping[str, np.ndar
 
 
 def _duplicate(name: str, arrays: Mapping[str, np.ndarray], seen: Sequence[str]) -> dict[str, Any] | None:
-    """How ``arrays[name]`` repeats an array before it, or None.
-
-    ``{"same_as": other}`` for an equal array; ``{"same_as": other, "shift": 1, "first": row 0}`` for one a
-    sample behind (a controller state holding the previous velocity or command).
-    """
+    """``{"same_as": other}`` when ``arrays[name]`` equals an array before it, else None."""
     array = arrays[name]
     for other in seen:
         candidate = arrays[other]
@@ -118,8 +113,6 @@ def _duplicate(name: str, arrays: Mapping[str, np.ndarray], seen: Sequence[str])
             continue
         if np.array_equal(candidate, array, equal_nan=True):
             return {"same_as": other}
-        if array.ndim == 2 and len(array) > 1 and np.array_equal(candidate[:-1], array[1:], equal_nan=True):
-            return {"same_as": other, "shift": 1, "first": array[0].tolist()}
     return None
 
 
@@ -171,10 +164,7 @@ def _rebuild(name: str, entry: Mapping[str, Any], arrays: Mapping[str, np.ndarra
         return (payloads[name] ^ base).view(np.float32).astype(np.float64)
     if "minus" in entry:
         return arrays[entry["minus"]] + payloads[name]
-    source = arrays[entry["same_as"]]
-    if entry.get("shift"):
-        return np.vstack([np.asarray(entry["first"], dtype=float)[None, :], source[:-1]])
-    return source.copy()
+    return arrays[entry["same_as"]].copy()
 
 
 # -------------------------------------------------------------------------------------------- helpers
