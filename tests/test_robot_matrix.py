@@ -34,6 +34,9 @@ def check(robot_name: str, controller: str, dt: float) -> None:
     assert np.all(outcome.saturated <= SATURATED), f"{label}: saturated fraction {outcome.saturated.tolist()}"
     for name, growth in outcome.growth.items():
         assert np.all(growth < GROWTH), f"{label}: {name} grew {growth.tolist()} times from 5 s to 10 s"
+    if "direction" in outcome.result.signals:  # B = I: an unknown-direction law never flips a healthy joint
+        after = outcome.result.t > 1.0
+        assert np.all(outcome.result.signals["direction"][after] == 1.0), f"{label}: a direction flipped"
     designed = outcome.result.metadata["controller_parameters"]
     assert designed["form"] == "designed" and len(designed) > 3  # the designed values are in the metadata
 
@@ -45,10 +48,7 @@ def test_designed_gains_at_1_khz(robot_name: str, controller: str) -> None:
     check(robot_name, controller, 1e-3)
 
 
-KNOWN_FAILURES = {("panda", 2e-3, "direction_asmc"): (
-    "measured: the healthy Panda's joint 3 estimate stays past the dead zone for 20 ms after the 5 s fault and "
-    "flips twice (5.138 s, 5.160 s); max |e| over 6-10 s 0.0223 rad on joint 3 (limit 0.02). A longer evidence "
-    "hold (2 / omega) made it worse (the arm lost tracking). Open: issue 9, point 2.")}
+KNOWN_FAILURES: dict[tuple[str, float, str], str] = {}
 """Matrix cases that fail, pinned as measured: strict, so a fix must remove its entry."""
 
 

@@ -11,7 +11,7 @@ import pytest
 import pinsmc
 from pinsmc.controllers import make
 from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
-from pinsmc.controllers.direction_estimating import flip_evidence, least_squares
+from pinsmc.controllers.direction_estimating import flip_evidence, huber_weight, least_squares
 from pinsmc.controllers.monitoring import monitor, monitoring_threshold, restart_monitor
 from pinsmc.errors import InvalidParameterError
 from pinsmc.plant import Friction, Plant, Wiring
@@ -85,10 +85,18 @@ def test_least_squares_recovers_gain_and_friction_from_increments() -> None:
     y = np.einsum("kij,ij->ki", phi, theta)
     normal = np.einsum("kij,kil->ijl", phi, phi)
     moment = np.einsum("kij,ki->ij", phi, y)
-    gain, inflation = least_squares(normal, moment)
-    np.testing.assert_allclose(gain, [-0.8, 1.2], rtol=1e-6)
+    estimate, inflation = least_squares(normal, moment)
+    np.testing.assert_allclose(estimate, theta, rtol=1e-6, atol=1e-9)
     assert np.all(inflation < 1.2)  # independent regressors: inflation about 1
     assert np.all(least_squares(np.zeros((2, 3, 3)), np.zeros((2, 3)))[1] == np.inf)  # no data: undetermined
+
+
+def test_a_sample_beyond_three_residual_deviations_weighs_huber() -> None:
+    squares, weights, determined = np.array([4.0, 4.0, 4.0, 0.0]), np.array([1.0, 1.0, 1.0, 0.0]), np.ones(4, bool)
+    weight = huber_weight(np.array([5.0, -60.0, 60.0, 60.0]), squares, weights, determined)
+    np.testing.assert_allclose(weight, [1.0, 0.1, 0.1, 1.0])  # sigma = 2: the bound is 6; no sigma yet: 1
+    undetermined = huber_weight(np.array([60.0]), squares[:1], weights[:1], np.array([False]))
+    assert undetermined[0] == 1.0
 
 
 def test_a_flip_needs_the_evidence_to_hold_with_hysteresis() -> None:
@@ -111,7 +119,7 @@ def test_a_flip_needs_the_evidence_to_hold_with_hysteresis() -> None:
 def test_gains_are_designed_from_the_period(name: str) -> None:
     arm = load_matrix_robot("ur5")
     fast, slow = design(name, arm, 1e-3), design(name, arm, 4e-3)
-    assert fast.params["k"] == pytest.approx(100.0) and slow.params["k"] == pytest.approx(25.0)  # 2 omega
+    assert fast.params["k"] == pytest.approx(100.0) and slow.params["k"] == pytest.approx(50.0)  # 2 omega
     assert set(fast.params) == set(fast.reasons)
     controller = make(name, arm, dt=1e-3)
     np.testing.assert_allclose(controller.parameters()["lam"], 25.0)
@@ -212,9 +220,8 @@ def test_wiring_matrix(arms, controller: str, robot_name: str, signs: tuple[floa
     assert case.direction_right_after is not None and case.direction_right_after <= 1.0
 
 
-CONTINUOUS_CASES = [(c, w, f) for c in UNKNOWN_DIRECTION for f in (1.0, 1.5, 2.0) for w in all_wirings(3)
-                    if (c, f) != ("direction_asmc", 2.0)]
-"""The 3-link arm's 8 wirings at friction x1, x1.5, x2; direction_asmc at x2 is pinned apart (see below)."""
+CONTINUOUS_CASES = [(c, w, f) for c in UNKNOWN_DIRECTION for f in (1.0, 1.5, 2.0) for w in all_wirings(3)]
+"""The 3-link arm's 8 wirings at friction x1, x1.5, x2."""
 
 
 @pytest.mark.slow
@@ -233,21 +240,25 @@ def test_wiring_matrix_continuous(arms, controller: str, signs: tuple[float, ...
 
 
 @pytest.mark.slow
-def test_direction_asmc_continuous_at_double_friction_flips_healthy_joint_3_at_the_fault(arms) -> None:
-    """Measured, reported as is: continuous, friction x2, B = I: at the 5 s fault (joint 2 loses 30 %) joint 3's
-    gain_hat dips to -0.97 and its direction is wrong from 5.018 s to 5.028 s; the run still tracks (the same
-    happens on every wiring with joint 3 healthy; sampled mode does not flip)."""
+def test_the_outlier_weight_keeps_the_healthy_joint_3_at_the_fault(arms, monkeypatch) -> None:
+    """Continuous, friction x2, B = I: the 5 s fault on joint 2 is a step of its y with no increment of any
+    regressor. Weighted (Huber), no direction is ever wrong after 1 s; every sample weighing 1 (the gate off),
+    the healthy joint 3's gain_hat dips below -threshold and its direction is wrong within 5.0-5.03 s."""
+    from pinsmc.controllers import direction_estimating
+
     robot, ref, base = arms["three_link"]
     signs = (1.0, 1.0, 1.0)
-    result = pinsmc.simulate(_wired(base, signs, 2.0), make("direction_asmc", robot), ref, duration=10.0, dt=1e-3,
-                             mode="continuous")
-    case = outcome(result, signs)
-    assert case.completed and case.max_error <= 0.02
-    after = result.t > 1.0
-    wrong = result.signals["direction"][after] != np.array(signs)
-    assert not wrong[:, :2].any()
-    flipped = result.t[after][wrong[:, 2]]
-    assert flipped.size and 5.0 < flipped.min() and flipped.max() < 5.03
+
+    def wrong_times(outlier: float) -> np.ndarray:
+        monkeypatch.setattr(direction_estimating, "OUTLIER", outlier)
+        result = pinsmc.simulate(_wired(base, signs, 2.0), make("direction_asmc", robot), ref, duration=6.0,
+                                 dt=1e-3, mode="continuous")
+        after = result.t > 1.0
+        return result.t[after][np.any(result.signals["direction"][after] != np.array(signs), axis=1)]
+
+    assert wrong_times(3.0).size == 0
+    ungated = wrong_times(np.inf)
+    assert ungated.size and 5.0 < ungated.min() and ungated.max() < 5.03
 
 
 def test_the_wiring_table_lists_status_rms_and_direction() -> None:

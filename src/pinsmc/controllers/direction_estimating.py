@@ -25,19 +25,35 @@ RIDGE = 1e-9
 INFLATION = 100.0
 """Evidence counts only while the estimate of ``gain`` is well determined: its variance inflation
 ``R_uu (R^-1)_uu`` (1 when the command is uncorrelated with the friction regressors) is below this [C]."""
+OUTLIER = 3.0
+"""A sample whose residual exceeds this many residual standard deviations counts with the weight
+``OUTLIER sigma / |residual|`` (Huber's): a step in the plant itself (a fault: a jump of ``dy`` with no
+increment of any regressor) cannot swing the estimate [C]."""
 ESTIMATOR = ("forgetting", "threshold", "hold", "direction0")
 
 
 def least_squares(normal: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Per joint, ``gain`` of ``normal theta = moment`` (ridge-regularised) and its variance inflation.
+    """Per joint, ``theta`` of ``normal theta = moment`` (ridge-regularised) and its variance inflation.
 
-    The inflation is ``R_uu (R^-1)_uu`` (``inf`` without data); both have shape ``(nv,)``.
+    ``theta`` has shape ``(nv, REGRESSORS)``, the gain first; the inflation is ``R_uu (R^-1)_uu`` (``inf``
+    without data), shape ``(nv,)``.
     """
     scale = np.trace(normal, axis1=1, axis2=2)[:, None, None] * RIDGE + 1e-12
     inverse = np.linalg.inv(normal + scale * np.eye(REGRESSORS))
     theta = (inverse @ moment[..., None])[..., 0]
     inflation = np.where(normal[:, 0, 0] > 0.0, normal[:, 0, 0] * inverse[:, 0, 0], np.inf)
-    return theta[:, 0], inflation
+    return theta, inflation
+
+
+def huber_weight(residual: np.ndarray, square_sum: np.ndarray, weight_sum: np.ndarray,
+                 determined: np.ndarray) -> np.ndarray:
+    """Per joint, the weight of a sample: 1 within ``OUTLIER`` residual deviations, ``OUTLIER sigma / |r|``
+    beyond (``sigma^2 = square_sum / weight_sum``, the forgetting-weighted mean square residual). Until
+    the estimate is determined and ``sigma`` is known, every sample weighs 1."""
+    bound = OUTLIER * np.sqrt(np.divide(square_sum, weight_sum, out=np.zeros_like(square_sum),
+                                        where=weight_sum > 0.0))
+    gated = determined & (bound > 0.0) & (np.abs(residual) > bound)
+    return np.where(gated, bound / np.where(gated, np.abs(residual), 1.0), 1.0)
 
 
 def flip_evidence(gain_hat: np.ndarray, direction: np.ndarray, held: np.ndarray, threshold: float,
@@ -68,7 +84,8 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         y_k = rnea(q_k, q'_k, (q'_k - q'_{k-1}) / T)        (M a + C q' + G on the nominal model)
         v_k = (q'_k + q'_{k-1}) / 2,   d(.)_k = (.)_k - (.)_{k-1}      (increments: a constant part cancels)
         phi_k,i = (du_bar_k,i, dv_k,i, d sign(v_k,i))     (u clipped to the URDF effort limits)
-        R_i <- forgetting R_i + phi phi^T,   r_i <- forgetting r_i + phi dy_k,i   (least squares, per joint)
+        w_i = Huber's weight of the residual dy_k,i - theta_i . phi_k,i (1 within OUTLIER deviations)
+        R_i <- forgetting R_i + w_i phi phi^T,   r_i <- forgetting r_i + w_i phi dy_k,i   (least squares, per joint)
         gain_hat_i = first entry of R_i^-1 r_i              (the estimate of b_i: friction and bias regressed out)
         direction_i flips once gain_hat_i direction_i < -threshold has held for ``hold`` seconds (the
         evidence is kept in the dead zone |gain_hat_i| <= threshold and cleared beyond it: hysteresis; it
@@ -78,16 +95,16 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
     The regression sees the command actually sent, so it does not depend on ``direction``. In increments
     the gravity mismatch and any slowly varying disturbance cancel, and friction (viscous and Coulomb, which
     jumps at a velocity reversal) are regressors, so none of them biases ``gain_hat``; a loss of
-    effectiveness or saturation lowers ``|gain_hat|`` but not its sign; a uniform mass error scales it. The
-    sliding law's own switching excites the estimate.
+    effectiveness or saturation lowers ``|gain_hat|`` but not its sign; a uniform mass error scales it; the
+    step a fault makes in ``dy`` (with no increment of any regressor) is an outlier that the weight bounds.
+    The sliding law's own switching excites the estimate.
 
     A hybrid law (docs/unknown_direction.md, "The hybrid formulation"): the law's integral (or ``eta_hat``)
     and ``U' = clip(tau)``, the command's integral since the last instant, flow; the estimator's update and
     a flip are the jump map (:meth:`jump`), with ``u_bar_k = U / T`` and ``U`` restarting at 0, applied at
     every sample (sampled mode) or at the end of every integration step (continuous mode); a flip acts at
     the instant that decides it. Measured in continuous mode (RK4 at 1 ms, the 3-link arm of the robot matrix,
-    8 wirings): friction x1 and x1.5, ``direction`` = B from 0.013 s on; friction x2, the healthy joint 3 is
-    wrong for 10 ms at the 5 s fault (docs/unknown_direction.md).
+    8 wirings, friction x1, x1.5 and x2): ``direction`` = B from 0.013 s on (docs/unknown_direction.md).
 
     ``u0``: ``form="paper"`` uses paper 001's ASMC with ``B = I`` (eqs. 6, 10, 12, 13; Table 2's gains; the
     parameters of :class:`~pinsmc.controllers.sliding_mode.AdaptiveSlidingModeBase`), so once the direction
@@ -144,7 +161,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         self.direction0 = check_signs("direction0", params.get("direction0", 1.0), self.nv)
         n = self.nv
         self._effort = np.where(np.isfinite(self.robot.effort_limit), self.robot.effort_limit, np.inf)
-        sizes = [n, n, n, n * REGRESSORS * REGRESSORS, n * REGRESSORS, n, n, n, n, n]
+        sizes = [n, n, n, n * REGRESSORS * REGRESSORS, n * REGRESSORS, n, n, n, n, n, n, n, n * REGRESSORS, n]
         bounds = np.cumsum([0, *sizes])
         self._parts = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
 
@@ -154,14 +171,16 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         first = "eta_hat" if self.form == "paper" else "xi"
         return {first: n, "held_direction": n, "evidence": n, "normal": n * REGRESSORS * REGRESSORS,
                 "moment": n * REGRESSORS, "v_prev": n, "command_integral": n, "mean_command_prev": n, "y_prev": n,
-                "mean_v_prev": n}
+                "mean_v_prev": n, "residual_squares": n, "residual_weights": n, "theta": n * REGRESSORS,
+                "determined": n}
 
     def logged_states(self) -> tuple[str, ...]:
         """The logged states: the law's integral (or gain), the held direction, its evidence, the last velocity.
 
         Not logged: the least-squares sums and held commands that only the estimator reads.
         """
-        internal = {"normal", "moment", "command_integral", "mean_command_prev", "y_prev", "mean_v_prev"}
+        internal = {"normal", "moment", "command_integral", "mean_command_prev", "y_prev", "mean_v_prev",
+                    "residual_squares", "residual_weights", "theta", "determined"}
         return tuple(name for name in self.state_layout() if name not in internal)
 
     def initial_state(self) -> np.ndarray:
@@ -173,10 +192,8 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         return z  # the first two samples, without previous values, add nothing to the sums
 
     def gain_estimate(self, z: np.ndarray) -> np.ndarray:
-        """``gain_hat``: the least-squares estimate of each ``b_i`` from the state."""
-        n = self.nv
-        return least_squares(z[self._parts[3]].reshape(n, REGRESSORS, REGRESSORS),
-                             z[self._parts[4]].reshape(n, REGRESSORS))[0]
+        """``gain_hat``: the least-squares estimate of each ``b_i`` from the state (as of the last instant)."""
+        return z[self._parts[12]].reshape(self.nv, REGRESSORS)[:, 0]
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         self.require_configured()
@@ -199,25 +216,31 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
 
     def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
         n = self.nv
-        first, direction, held, normal, moment, v_prev, command_integral, u_bar_prev, y_prev, mean_v_prev = (
-            z[part] for part in self._parts)
+        (first, direction, held, normal, moment, v_prev, command_integral, u_bar_prev, y_prev, mean_v_prev,
+         squares, weights, theta, determined) = (z[part] for part in self._parts)
         normal, moment = normal.reshape(n, REGRESSORS, REGRESSORS), moment.reshape(n, REGRESSORS)
         y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
         u_bar = command_integral / dt  # the mean (clipped) command since the previous instant
         mean_v = 0.5 * (x.v + v_prev)
         if np.any(u_bar_prev != 0.0):  # two previous periods with a command: the increments exist
             phi = np.stack([u_bar - u_bar_prev, mean_v - mean_v_prev, np.sign(mean_v) - np.sign(mean_v_prev)], axis=1)
+            dy = y - y_prev
+            residual = dy - np.einsum("ij,ij->i", theta.reshape(n, REGRESSORS), phi)  # theta of the last instant
+            weight = huber_weight(residual, squares, weights, determined > 0.0)
             rho = self.forgetting
-            normal = rho * normal + phi[:, :, None] * phi[:, None, :]
-            moment = rho * moment + phi * (y - y_prev)[:, None]
-            gain_hat, inflation = least_squares(normal, moment)
-            flipped, held = flip_evidence(gain_hat, direction, held, self.threshold, self.hold, dt,
-                                          inflation < INFLATION)
+            normal = rho * normal + weight[:, None, None] * phi[:, :, None] * phi[:, None, :]
+            moment = rho * moment + (weight * dy)[:, None] * phi
+            squares = rho * squares + weight * residual * residual
+            weights = rho * weights + 1.0
+            estimate, inflation = least_squares(normal, moment)
+            theta, determined = estimate.ravel(), (inflation < INFLATION).astype(float)
+            flipped, held = flip_evidence(estimate[:, 0], direction, held, self.threshold, self.hold, dt,
+                                          determined > 0.0)
             if self.form == "designed":
                 first = np.where(flipped != direction, 0.0, first)  # the integral restarts with the direction
             direction = flipped
         return np.concatenate([first, direction, held, normal.ravel(), moment.ravel(), x.v, np.zeros(n), u_bar, y,
-                               mean_v])
+                               mean_v, squares, weights, theta, determined])
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
         part = self._parts[0]

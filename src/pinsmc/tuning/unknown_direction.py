@@ -11,8 +11,9 @@ import numpy as np
 
 from pinsmc.tuning.workspace import Workspace
 
-RATE_PERIOD = 0.05
-"""``omega dt``: the closed loop's rate ``omega`` [1/s] is 0.05 / dt (20 samples per time constant) [C]."""
+RATE_PERIOD = 0.1
+"""``omega dt``: the closed loop's rate ``omega`` [1/s] is at most 0.1 / dt (10 samples per time constant), so
+``k dt = 2 omega dt <= 0.2``, the first-order laws' sampled-data margin ``Gamma dt`` (docs/design.md) [C]."""
 MAX_RATE = 50.0
 """[1/s]: ``omega`` never exceeds this, whatever the period [C]."""
 TOLERANCE = 0.01
