@@ -25,9 +25,8 @@ run: setup
 test: setup browser
 	$(PY) -m pytest
 
-# The MuJoCo peer (extra 'bench') is installed here, not by setup: the tests never need it.
+# The MuJoCo peer (extra 'bench') comes with setup ('all'); without it the benchmark says so and skips it.
 bench: setup
-	$(PY) -m pip install --quiet -e '.[bench]'
 	$(PY) benchmarks/run.py
 
 # Execute every notebook and store it with its outputs (figures included), as the repository ships them.

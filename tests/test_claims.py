@@ -67,6 +67,8 @@ MUTATIONS: dict[str, tuple[dict[Run, Run], tuple[bool, ...]]] = {
     "001.asmc_gain": ({C.P1["asmc"]: replace(C.P1["asmc"], overrides=NO_ADAPTATION_ASMC),
                        C.ASMC_30S: replace(C.ASMC_30S, overrides=NO_ADAPTATION_ASMC)}, (True, True)),
     "001.proposed": ({C.P1["nussbaum_asmc"]: C.P1["asmc"]}, (True, True)),  # N = 1: exactly the ASMC
+    "001.proposed_variable_step": ({C.NUSSBAUM_VARIABLE: replace(C.NUSSBAUM_VARIABLE, mode=C.CONTINUOUS)},
+                                   (False, False, False)),  # the error control removed: fixed RK4 at 50 us
     "001.reduce_to_banded": ({C.P1["direction_asmc"]: Run("paper001_joint1", "direction_asmc",
                                                           duration=C.P1["direction_asmc"].duration)},
                              (False,)),  # B != I
@@ -143,7 +145,8 @@ def test_chattering_checks_have_one_check_per_measure_and_the_other_mode():
 
 def test_the_papers_settings_are_judged_sampled_and_ours_are_marked():
     for claim in CLAIMS:
-        if claim.key != "000.antsmc_smooth":  # compares the two modes by definition
+        if claim.key not in ("000.antsmc_smooth", "001.proposed_variable_step"):  # about a mode, by definition
             assert all(run.mode == C.SAMPLED for run in claim.judged_runs), claim.key
     assert {c.key for c in CLAIMS if c.source == "ours"} == {
-        "001.reduce_to_banded", "001.joint1.ours", "001.joints12.ours", "001.all.ours", "001.ur5"}
+        "001.proposed_variable_step", "001.reduce_to_banded", "001.joint1.ours", "001.joints12.ours", "001.all.ours",
+        "001.ur5"}

@@ -57,6 +57,7 @@ def test_summary_is_json_friendly_and_names_the_torque_grid():
     summary = metrics.summary(synthetic())
     assert summary.pop("torque_grid") == "log"  # built from arrays alone: measured on the log's own grid
     assert set(summary) == {"rms_error", "max_error", "torque_total_variation", "torque_high_frequency_share",
+                            "torque_high_frequency_rms",
                             "time_in_saturation", "control_energy"}
     assert all(isinstance(v, list) and len(v) == 2 for v in summary.values())
     assert summary["torque_high_frequency_share"] == [0.0, 0.0]  # 0.1 s samples: nothing above 5 Hz exists
@@ -91,10 +92,21 @@ def test_high_frequency_share_of_two_tones():
         metrics.torque_high_frequency_share(r, cutoff=0.0)
 
 
+def test_high_frequency_rms_of_two_tones_is_the_fast_tone_amplitude_over_root_2():
+    """1 Hz at amplitude 1 and 100 Hz at 0.5: above 10 Hz, an RMS of 0.5 / sqrt(2) [N m]; nothing above 200 Hz."""
+    r = tones([1.0, 0.5], [1.0, 100.0])
+    rms = metrics.torque_high_frequency_rms(r)
+    assert rms[0] == pytest.approx(0.5 / np.sqrt(2.0), rel=1e-3) and rms[1] == 0.0
+    assert metrics.torque_high_frequency_rms(r, cutoff=200.0)[0] == pytest.approx(0.0, abs=1e-6)
+    doubled = tones([2.0, 1.0], [1.0, 100.0])  # twice the chattering: twice the measure (the share stays)
+    assert metrics.torque_high_frequency_rms(doubled)[0] == pytest.approx(2.0 * rms[0], rel=1e-9)
+
+
 def test_control_rate_torque_is_used_whatever_the_log_keeps():
     full, decimated = tones([1.0, 0.5], [1.0, 100.0]), tones([1.0, 0.5], [1.0, 100.0], period_of_log=10)
     assert metrics.torque_grid(decimated) == "control"
-    for metric in (metrics.torque_total_variation, metrics.torque_high_frequency_share):
+    for metric in (metrics.torque_total_variation, metrics.torque_high_frequency_share,
+                   metrics.torque_high_frequency_rms):
         np.testing.assert_array_equal(metric(decimated, 0.2, 1.7), metric(full, 0.2, 1.7))
     # The 100 Hz tone sampled every 10 ms is a constant: from the log alone it vanishes.
     decimated.control_rate = None
@@ -109,7 +121,7 @@ def test_paper000_chattering_measures_do_not_depend_on_the_log_rate(label):
     for window in ((0.0, 1.5), (0.1234, 0.987)):
         full, decimated = metrics.summary(every_sample, *window), metrics.summary(every_tenth, *window)
         assert full["torque_grid"] == decimated["torque_grid"] == "control"
-        for name in ("torque_total_variation", "torque_high_frequency_share"):
+        for name in ("torque_total_variation", "torque_high_frequency_share", "torque_high_frequency_rms"):
             np.testing.assert_allclose(decimated[name], full[name], rtol=1e-9)
     # measured over 0-1.5 s: TV (134391, 213329) N m NTSMC2, (7834, 12805) ANTSMC; from every 10th logged
     # sample alone (3144, 3398) and (398, 532): what this test guards against.

@@ -3,7 +3,8 @@
 Every function refuses a window that reaches past the blow-up of a diverged run (the log there is
 truncated, so the number would describe a different window) unless ``allow_diverged=True``.
 
-The chattering measures (:func:`torque_total_variation`, :func:`torque_high_frequency_share`) need the torque
+The chattering measures (:func:`torque_total_variation`, :func:`torque_high_frequency_share`,
+:func:`torque_high_frequency_rms`) need the torque
 at every control sample: they use the result's control-rate torques (``result.control_rate``, kept by the
 simulator whatever ``log_every``); a result without them (built from a log alone) is measured on the log's own
 grid, and :func:`torque_grid` (the ``"torque_grid"`` entry of :func:`summary`) says which. Definitions and
@@ -104,6 +105,23 @@ def torque_total_variation(result: SimulationResult, start: float = -np.inf, end
     return np.abs(np.diff(tau, axis=0)).sum(axis=0)
 
 
+def _high_frequency_power(result: SimulationResult, start: float, end: float, cutoff: float, signal: str,
+                          allow_diverged: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Per joint, the torque's mean-square power [N^2 m^2] above ``cutoff`` [Hz] and in all.
+
+    From the detrended (a straight line removed), Hann-windowed periodogram; both NaN for a window of
+    fewer than 4 samples.
+    """
+    if not (np.isfinite(cutoff) and cutoff > 0):
+        raise InvalidParameterError(f"cutoff: expected a positive frequency [Hz], received {cutoff!r}")
+    tau, period = _torque(result, start, end, signal, allow_diverged)
+    if tau.shape[0] < 4:  # no spectrum to speak of
+        return np.full(tau.shape[1], np.nan), np.full(tau.shape[1], np.nan)
+    frequency, density = sps.periodogram(tau, fs=1.0 / period, window="hann", detrend="linear", axis=0)
+    resolution = frequency[1] - frequency[0]
+    return density[frequency > cutoff].sum(axis=0) * resolution, density.sum(axis=0) * resolution
+
+
 def torque_high_frequency_share(result: SimulationResult, start: float = -np.inf, end: float = np.inf, *,
                                 cutoff: float = CHATTERING_CUTOFF, signal: str = "tau_cmd",
                                 allow_diverged: bool = False) -> np.ndarray:
@@ -115,15 +133,21 @@ def torque_high_frequency_share(result: SimulationResult, start: float = -np.inf
     than 4 samples. Independent of the torque's scale, of ``log_every``
     and, for a sampled law, of how often the log keeps a sample.
     """
-    if not (np.isfinite(cutoff) and cutoff > 0):
-        raise InvalidParameterError(f"cutoff: expected a positive frequency [Hz], received {cutoff!r}")
-    tau, period = _torque(result, start, end, signal, allow_diverged)
-    if tau.shape[0] < 4:  # no spectrum to speak of
-        return np.full(tau.shape[1], np.nan)
-    frequency, power = sps.periodogram(tau, fs=1.0 / period, window="hann", detrend="linear", axis=0)
-    total = power.sum(axis=0)
-    above = power[frequency > cutoff].sum(axis=0)
-    return np.divide(above, total, out=np.zeros_like(total), where=total > 0)
+    above, total = _high_frequency_power(result, start, end, cutoff, signal, allow_diverged)
+    return np.divide(above, total, out=np.where(np.isnan(total), np.nan, 0.0), where=total > 0)
+
+
+def torque_high_frequency_rms(result: SimulationResult, start: float = -np.inf, end: float = np.inf, *,
+                              cutoff: float = CHATTERING_CUTOFF, signal: str = "tau_cmd",
+                              allow_diverged: bool = False) -> np.ndarray:
+    """RMS [N m] of the torque's part above ``cutoff`` [Hz], per joint: the spectral measure's amplitude.
+
+    The square root of the periodogram of :func:`torque_high_frequency_share` integrated above ``cutoff`` (a
+    tone of amplitude ``A`` above it gives ``A / sqrt(2)``). Unlike the share it grows with the chattering's
+    size, so the ratio of two controllers' values says how many times more one chatters; NaN for a window of
+    fewer than 4 samples.
+    """
+    return np.sqrt(_high_frequency_power(result, start, end, cutoff, signal, allow_diverged)[0])
 
 
 def time_in_saturation(result: SimulationResult, start: float = -np.inf, end: float = np.inf, *,
@@ -148,10 +172,12 @@ def control_energy(result: SimulationResult, start: float = -np.inf, end: float 
 
 WINDOW_METRICS = {"rms_error": rms_error, "max_error": max_error, "torque_total_variation": torque_total_variation,
                   "torque_high_frequency_share": torque_high_frequency_share,
+                  "torque_high_frequency_rms": torque_high_frequency_rms,
                   "time_in_saturation": time_in_saturation, "control_energy": control_energy}
 """The per-joint metrics over a window, by name (the keys of :func:`summary`)."""
 UNITS = {"rms_error": "rad", "max_error": "rad", "torque_total_variation": "N m",
          "torque_high_frequency_share": f"1 (share of torque power above {CHATTERING_CUTOFF:g} Hz)",
+         "torque_high_frequency_rms": f"N m (RMS of the torque above {CHATTERING_CUTOFF:g} Hz)",
          "time_in_saturation": "s", "control_energy": "N^2 m^2 s", "settling_time": "s"}
 """Unit of every metric."""
 

@@ -62,7 +62,9 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[Any]], right: Sequence
 
 METRIC_COLUMNS = (("rms_error", "RMS e [rad]", ".3e"), ("max_error", "max |e| [rad]", ".3e"),
                   ("torque_total_variation", "TV(tau) [N m]", ".4g"),
-                  ("torque_high_frequency_share", "HF share", ".2f"), ("time_in_saturation", "saturated [s]", ".3g"))
+                  ("torque_high_frequency_share", "HF share", ".2f"),
+                  ("torque_high_frequency_rms", "HF RMS [N m]", ".3g"),
+                  ("time_in_saturation", "saturated [s]", ".3g"))
 
 
 def status_text(row: Mapping[str, Any]) -> str:

@@ -47,9 +47,11 @@ def least_squares(normal: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, n
 
 def huber_weight(residual: np.ndarray, square_sum: np.ndarray, weight_sum: np.ndarray,
                  determined: np.ndarray) -> np.ndarray:
-    """Per joint, the weight of a sample: 1 within ``OUTLIER`` residual deviations, ``OUTLIER sigma / |r|``
-    beyond (``sigma^2 = square_sum / weight_sum``, the forgetting-weighted mean square residual). Until
-    the estimate is determined and ``sigma`` is known, every sample weighs 1."""
+    """Per joint, the weight of a sample: 1 within ``OUTLIER`` deviations, ``OUTLIER sigma / |r|`` beyond.
+
+    ``sigma^2 = square_sum / weight_sum`` is the forgetting-weighted mean square residual. Until the
+    estimate is determined and ``sigma`` is known, every sample weighs 1.
+    """
     bound = OUTLIER * np.sqrt(np.divide(square_sum, weight_sum, out=np.zeros_like(square_sum),
                                         where=weight_sum > 0.0))
     gated = determined & (bound > 0.0) & (np.abs(residual) > bound)

@@ -26,17 +26,21 @@ from pinsmc.studies.case import Case, make_case
 
 REPRODUCED, PARTLY, NOT_REPRODUCED = "reproduced", "partly reproduced", "not reproduced"
 OUTCOMES = (REPRODUCED, PARTLY, NOT_REPRODUCED)
-SAMPLED, CONTINUOUS = "sampled", "continuous"
+SAMPLED, CONTINUOUS, VARIABLE_STEP = "sampled", "continuous", "variable step"
 CONTINUOUS_DT = {"paper000": 5e-4, "paper001": 5e-5}
 """Plant step [s] of a continuous-mode run, by paper family: paper 000's own step; 50 us for paper 001's
 1 kHz sign terms (docs/simulation.md) [C]."""
+VARIABLE_STEP_SOLVER = {"integrator": "DOP853", "rtol": 1e-6, "atol": 1e-8}
+"""A ``"variable step"`` run: continuous mode with scipy's error-controlled DOP853 (the kin of MATLAB's ode45,
+the papers' usual setting), output every millisecond (docs/simulation.md) [C]."""
 
 
 @dataclass(frozen=True)
 class Run:
     """One simulation a claim needs: a controller of a shipped scenario, optionally varied.
 
-    ``mode`` ``"sampled"`` is the scenario's own setting; ``"continuous"`` uses :data:`CONTINUOUS_DT`.
+    ``mode`` ``"sampled"`` is the scenario's own setting; ``"continuous"`` uses :data:`CONTINUOUS_DT`;
+    ``"variable step"`` is continuous with :data:`VARIABLE_STEP_SOLVER`, its output every millisecond.
     ``duration`` [s] shortens (or lengthens) the run; ``overrides`` replace controller parameters;
     ``without`` removes plant effects by type (e.g. ``("saturation",)``).
     """
@@ -54,17 +58,21 @@ class Run:
         if self.without:
             scenario = scenario.replace(effects=[dict(e) for e in scenario.data.get("effects", [])
                                                  if e["type"] not in self.without])
-        dt = None
+        dt, mode = None, self.mode
         if self.mode == CONTINUOUS:
             dt = CONTINUOUS_DT[self.scenario.split("_")[0]]
-        return make_case(scenario, self.label, mode=self.mode, dt=dt, duration=self.duration,
-                         **dict(self.overrides))
+        elif self.mode == VARIABLE_STEP:
+            dt, mode = 1e-3, CONTINUOUS  # the output grid
+        return make_case(scenario, self.label, mode=mode, dt=dt, duration=self.duration, **dict(self.overrides))
 
     def simulate(self, progress: Callable[[float], None] | None = None) -> SimulationResult:
         """Simulate (continuous runs are logged every millisecond at most); ``progress`` as in :func:`simulate`."""
         case = self.case()
-        every = max(1, round(1e-3 / case.dt)) if self.mode == CONTINUOUS else 1
-        result = case.run(log_every=every, progress=progress)
+        if self.mode == VARIABLE_STEP:
+            result = case.run(progress=progress, **VARIABLE_STEP_SOLVER)
+        else:
+            every = max(1, round(1e-3 / case.dt)) if self.mode == CONTINUOUS else 1
+            result = case.run(log_every=every, progress=progress)
         result.metadata["scenario"], result.metadata["controller_label"] = self.scenario, self.label
         return result
 
@@ -215,9 +223,11 @@ def diverged_at(run: Run) -> Measure:
 ChatterMeasure = Callable[[SimulationResult, float, float], np.ndarray]
 CHATTER_MEASURES: dict[str, ChatterMeasure] = {
     "torque total variation": lambda result, start, end: metrics.torque_total_variation(result, start, end),
+    f"torque RMS above {metrics.CHATTERING_CUTOFF:g} Hz":
+        lambda result, start, end: metrics.torque_high_frequency_rms(result, start, end),
 }
 """Per-joint chattering measures of the commanded torque over ``[start, end]`` [s]: each chattering claim has
-one check per entry (docs/simulation.md)."""
+one check per entry, judged on the same threshold: the ratio of two runs' values (docs/metrics.md)."""
 
 
 def chatter_ratio(name: str, run: Run, reference: Run, start: float, end: float, combine: str) -> Measure:
@@ -282,6 +292,15 @@ def direction_estimate(result: SimulationResult) -> np.ndarray:
         if name in result.signals:
             return np.sign(result.signals[name][-1])
     raise KeyError(f"{result.metadata.get('controller_label')}: no direction estimate logged")
+
+
+def smallest_final_zeta(run: Run) -> Measure:
+    """Smallest final ``|zeta_i|`` of a Nussbaum law (NaN when the run diverged)."""
+    def measure(runs: Runs) -> float:
+        result = _result(runs, run)
+        return float(np.abs(result.signals["zeta"][-1]).min()) if result.success else float("nan")
+
+    return measure
 
 
 def direction_mismatch(run: Run) -> Measure:
@@ -409,7 +428,7 @@ PAPER000 = (
                   worst_error(P0["ntsmc1"], 6.5, 10.0), "<=", LOST, "rad")),
           PARTLY, observe=lost_tracking(P0["ntsmc1"], LOST)),
     Claim("000.ntsmc2_chatters", "000", "NTSMC2 (bound high) chatters in the first 1.5 s",
-          _chatter_checks(P0["ntsmc2"], P0["antsmc"], 0.0, 1.5, ">=", 3.0, "min"), REPRODUCED,
+          _chatter_checks(P0["ntsmc2"], P0["antsmc"], 0.0, 1.5, ">=", 3.0, "min"), PARTLY,
           note="in continuous mode (the controller evaluated in every RK4 stage, docs/simulation.md) NTSMC2's torque "
                "varies less than ANTSMC's: the chattering is the sampled loop's"),
     Claim("000.ntsmc2_saturates", "000", "NTSMC2 saturates in the first 1.5 s",
@@ -417,7 +436,7 @@ PAPER000 = (
                   saturated_time(P0["ntsmc2"], 0.0, 1.5), ">=", 0.15, "s"),), REPRODUCED,
           note="threshold: 10 % of the window on every joint, our choice (docs/paper000.md#our-thresholds)"),
     Claim("000.antsmc_smooth", "000", "ANTSMC's torque is smooth over 1-20 s (with and without the faults)",
-          _smooth_checks(P0["antsmc"], 1.0, 10.0) + _smooth_checks(P0F["antsmc"], 10.0, 20.0), NOT_REPRODUCED,
+          _smooth_checks(P0["antsmc"], 1.0, 10.0) + _smooth_checks(P0F["antsmc"], 10.0, 20.0), PARTLY,
           note=f"smooth: at most {SMOOTH:g} x the chattering of the same law evaluated continuously, i.e. without "
                "the sampling artefact, our choice (docs/paper000.md#our-thresholds)"),
     Claim("000.estimates", "000", "ANTSMC's estimates start low and rise, levelling off",
@@ -450,6 +469,9 @@ MISWIRED = (("paper001_joint1", "actuator 1"), ("paper001_joints12", "actuators 
             ("paper001_all", "all three actuators"))
 TRACKS = 0.01
 """Tracking [rad]: RMS |e_i| over the second half below it, every joint [C]."""
+NUSSBAUM_VARIABLE = Run("paper001", "nussbaum_asmc", mode=VARIABLE_STEP, duration=0.5)
+"""The paper's law with B = I and an error-controlled solver, over 0-0.5 s: past the fixed steps' divergence at
+0.42 s; a 10 s run at these tolerances did not get past 0.6 s in nine minutes (docs/simulation.md)."""
 
 
 def _tracks(run: Run, who: str) -> Check:
@@ -492,7 +514,7 @@ PAPER001 = (
     Claim("001.smc", "001", "With B = I, SMC tracks", (_tracks(P1["smc"], "SMC"),), REPRODUCED),
     Claim("001.asmc", "001", "With B = I, ASMC tracks", (_tracks(P1["asmc"], "ASMC"),), REPRODUCED),
     Claim("001.asmc_chatters_less", "001", "ASMC chatters much less than SMC",
-          _chatter_checks(P1["asmc"], P1["smc"], 5.0, 10.0, "<=", 1 / 3, "max"), REPRODUCED,
+          _chatter_checks(P1["asmc"], P1["smc"], 5.0, 10.0, "<=", 1 / 3, "max"), PARTLY,
           note="in continuous mode (50 us steps, docs/simulation.md) the two vary about equally: the difference is "
                "the sampled loop's"),
     Claim("001.asmc_gain", "001", "The adaptive gain stays below the SMC's fixed gain",
@@ -503,6 +525,16 @@ PAPER001 = (
           note="the gain is still rising at 10 s; our sampling-aware band keeps it below 4 N m (docs/paper001.md)"),
     Claim("001.proposed", "001", "With B = I the proposed Nussbaum-ASMC tracks (paper mode, 1 kHz)",
           (_completes(P1["nussbaum_asmc"]), _tracks(P1["nussbaum_asmc"], "nussbaum_asmc")), NOT_REPRODUCED),
+    Claim("001.proposed_variable_step", "001", "With B = I and an error-controlled solver (DOP853, as MATLAB's "
+          "ode45), the proposed Nussbaum-ASMC passes the first zero of N, where every fixed step diverges (0-0.5 s)",
+          (_check("nussbaum_asmc (variable step): time of divergence", (NUSSBAUM_VARIABLE,),
+                  diverged_at(NUSSBAUM_VARIABLE), "==", float("inf"), "s"),
+           _check("nussbaum_asmc (variable step): max |e| over 0-0.5 s", (NUSSBAUM_VARIABLE,),
+                  worst_error(NUSSBAUM_VARIABLE, 0.0, 0.5), "<=", LOST, "rad"),
+           _check("smallest final |zeta_i| (the first zero of N is at 1)", (NUSSBAUM_VARIABLE,),
+                  smallest_final_zeta(NUSSBAUM_VARIABLE), ">", 1.0)), REPRODUCED, source="ours",
+          note="the same law at fixed steps of 1e-4 and 5e-5 s diverges at 0.4221 s (claim 001.proposed: 1 kHz "
+               "sampled); whether it keeps tracking over 10 s in continuous time is not known (docs/simulation.md)"),
     Claim("001.reduce_to_banded", "001", "With B = I, direction_asmc (paper form) is the ASMC with the "
           "sampling-aware band: its edge over `asmc` comes from the band, not from its direction logic",
           (_check("direction_asmc: max |tau_cmd - banded ASMC's tau_cmd|", (P1["direction_asmc"], BANDED_ASMC),

@@ -133,7 +133,7 @@ def _cell(values: Any, fmt: str) -> str:
 
 
 def _claims_table(verdicts: list[Verdict]) -> list[str]:
-    lines = ["| claim | verdict | check | measured (sampled) | needed | check holds | continuous mode |",
+    lines = ["| claim | verdict | check | measured | needed | check holds | continuous mode |",
              "|---|---|---|---|---|---|---|"]
     for v in verdicts:
         verdict = v.outcome if v.outcome == REPRODUCED else f"**{v.outcome}**"
@@ -162,11 +162,12 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
              f"Written by `pinsmc report` (`make run`) on {datetime.date.today().isoformat()}. Every number below "
              "was measured by this run. A claim is *reproduced* when every check holds, *partly reproduced* when "
              "some do, *not reproduced* when none does. Checks are judged in the papers' setting (the controller "
-             "sampled at the paper's step, zero-order hold); the continuous-mode column shows the same number with "
-             "the controller evaluated in every integrator stage, where it was measured. The thresholds are "
-             "defined once, in `pinsmc.studies.claims`, for this report and the tests. Mathematics and every choice "
-             "of ours: [docs/paper000.md](../docs/paper000.md), [docs/paper001.md](../docs/paper001.md); the "
-             "scenario files are in `src/pinsmc/studies/data/`.", ""]
+             "sampled at the paper's step, zero-order hold) unless the check says \"variable step\" "
+             "(scipy's error-controlled DOP853, the kin of MATLAB's ode45); the continuous-mode column shows the "
+             "same number with the controller evaluated in every integrator stage, where it was measured. The "
+             "thresholds are defined once, in `pinsmc.studies.claims`, for this report and the tests. Mathematics "
+             "and every choice of ours: [docs/paper000.md](../docs/paper000.md), "
+             "[docs/paper001.md](../docs/paper001.md); the scenario files are in `src/pinsmc/studies/data/`.", ""]
     for paper, (title, scenarios) in PAPERS.items():
         chosen = [v for v in verdicts if v.claim.paper == paper]
         lines += [f"## Paper {paper}: {title}", "", "### The paper's claims and what this run measured", "",
@@ -199,8 +200,9 @@ def _scenario_section(name: str, table: Mapping[str, Any], html: bool, out: Path
     lines = [f"### Scenario `{name}`", "", scenario.data.get("description", "").strip(), "",
              f"Metrics over {start:g}-{end:g} s, per joint (joint 1 / joint 2 / ...):", "",
              "| controller | status | RMS e [rad] | max abs e [rad] | torque TV [N m] | torque power above "
-             f"{metrics.CHATTERING_CUTOFF:g} Hz | saturated [s] |",
-             "|---|---|---|---|---|---|---|"]
+             f"{metrics.CHATTERING_CUTOFF:g} Hz | torque RMS above {metrics.CHATTERING_CUTOFF:g} Hz [N m] | "
+             "saturated [s] |",
+             "|---|---|---|---|---|---|---|---|"]
     for label, summary in table.items():
         m = summary["metrics"]
         status = summary["status"] + (f" at {summary['diverged_at']:.3g} s" if summary["diverged_at"] else "")
@@ -208,6 +210,7 @@ def _scenario_section(name: str, table: Mapping[str, Any], html: bool, out: Path
         lines.append(f"| {label}{playback} | {status} | {_cell(m.get('rms_error', ''), '.2e')} | "
                      f"{_cell(m.get('max_error', ''), '.2e')} | {_cell(m.get('torque_total_variation', ''), '.3g')} | "
                      f"{_cell(m.get('torque_high_frequency_share', ''), '.1%')} | "
+                     f"{_cell(m.get('torque_high_frequency_rms', ''), '.3g')} | "
                      f"{_cell(m.get('time_in_saturation', ''), '.3g')} |")
     if html:
         lines += ["", f"[All controllers side by side in 3-D](./{name}/comparison.html)"]
