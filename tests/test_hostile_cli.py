@@ -66,9 +66,10 @@ def test_a_swallowed_ctrl_c_is_raised_again_at_the_next_safe_point(monkeypatch, 
         return 0
 
     monkeypatch.setattr(inspecting, "list_command", swallowing)
+    before = signal.getsignal(signal.SIGINT)  # Python's default, or SIG_IGN in a job started in the background
     assert main(["list"]) == 130
     assert capsys.readouterr().err.strip() == "pinsmc list: interrupted"
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # restored after the command
+    assert signal.getsignal(signal.SIGINT) is before  # restored after the command
 
 
 def _read_until(fd: int, marker: bytes, timeout: float) -> bytes:
