@@ -272,11 +272,11 @@ def test_direction_estimator_tracks_miswired_three_link(run, wiring: str) -> Non
     result = run("direction_asmc", wiring)
     direction = np.array(P.WIRING_CASES[wiring])
     assert result.success
-    # second-half RMS: joint1 (0.6, 1.6, 3.3)e-3, joints12 (0.3, 0.6, 1.9)e-3, all (0.5, 1.2, 3.1)e-3 rad
+    # second-half RMS: joint1 (0.6, 1.5, 3.2)e-3, joints12 (0.35, 0.7, 2.0)e-3, all (0.4, 1.1, 3.0)e-3 rad
     assert np.all(second_half_rms(result) <= TRACKS)
     estimate = result.signals["direction"]
     np.testing.assert_array_equal(estimate[-1], direction)  # -1 on exactly the miswired joints
-    assert np.all(estimate[result.t >= 0.04] == direction)  # found by 31 ms (hold 10 ms), never changed after
+    assert np.all(estimate[result.t >= 0.04] == direction)  # found by 30 ms (hold 10 ms), never changed after
     assert np.all(estimate[:, direction > 0] == 1.0)  # a healthy joint never flipped
 
 
@@ -298,7 +298,7 @@ def test_direction_estimator_tracks_miswired_ur5(run) -> None:
     """UR5, joints 1 and 3 reversed; gains P.UR5_CONTROLLERS (Table 2's, scalar kappa1 = 1e-2, band T)."""
     result = run("direction_asmc", P.UR5_MISWIRED, ur5=True)
     assert result.success
-    assert np.all(second_half_rms(result) <= TRACKS)  # (0.1, 0.1, 0.4, 0.2, 0.1, 0.6)e-3 rad
+    assert np.all(second_half_rms(result) <= TRACKS)  # (0.15, 0.3, 0.4, 0.45, 0.16, 0.7)e-3 rad
     estimate = result.signals["direction"]
     np.testing.assert_array_equal(estimate[-1], P.UR5_MISWIRED)
     # the shoulder lift (healthy) flips and back within 41 ms while the elbow's reversal shakes the arm;
@@ -316,7 +316,7 @@ def test_direction_estimator_without_the_band_diverges_after_15_s(run) -> None:
     """Table 2's gains with the paper's fixed band: fine over the paper's 10 s, then the ASMC gain runaway."""
     result = run("direction_asmc", "all", duration=40.0, band_period=0.0)
     assert np.all(second_half_rms(result) <= 0.011)  # (3.5, 5.2, 10.3)e-3 rad
-    assert not result.success and result.diverged_at == pytest.approx(16.64, abs=1.0)  # diverged at 16.64 s
+    assert not result.success and result.diverged_at == pytest.approx(17.31, abs=1.0)  # diverged at 17.31 s
 
 
 @pytest.mark.parametrize("friction_scale", [1.5, 2.0])
