@@ -48,8 +48,11 @@ def check_run_folder(folder, label):
     else:
         recomputed = metrics.summary(result, start, end, allow_diverged=True)
         assert summary["metrics"].pop("torque_grid") == recomputed.pop("torque_grid") == "control"
+        rounding = float(np.finfo(np.float32).eps * np.abs(result.tau_cmd).max())  # [N m]: float32 on disk
         for key, values in recomputed.items():
-            np.testing.assert_allclose(summary["metrics"][key], values, rtol=1e-4, atol=1e-9)  # float32 on disk
+            # the torque's RMS above the cut-off can be as small as the stored torque's rounding
+            atol = rounding if key == "torque_high_frequency_rms" else 1e-9
+            np.testing.assert_allclose(summary["metrics"][key], values, rtol=1e-4, atol=atol)
     assert summary["status"] == result.status
     assert (folder / label / "tracking.png").stat().st_size > 10_000
     return result
