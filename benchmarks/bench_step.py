@@ -22,6 +22,7 @@ import numpy as np
 import pinocchio as pin
 
 import mujoco_peer
+import numpy_two_link
 import pinsmc
 from pinsmc.references import Sinusoid
 
@@ -92,6 +93,33 @@ class MujocoLoop:
         return (time.perf_counter() - start) / STEPS
 
 
+def time_numpy_port(ref, mass_scale: float = 1.2, steps: int = STEPS) -> tuple[float, np.ndarray]:
+    """Seconds per step of the straightforward numpy port of the two-link loop, and its final q [rad]."""
+    grid = ref.sample_grid(np.arange(steps + 1) * DT)
+    q, v = grid.position[0].copy(), grid.velocity[0].copy()
+    start = time.perf_counter()
+    for k in range(steps):
+        q, v, _ = numpy_two_link.step(q, v, grid.position[k], grid.velocity[k], grid.acceleration[k], KP, KD, DT,
+                                      mass_scale)
+    return (time.perf_counter() - start) / steps, q
+
+
+def port_comparison() -> dict[str, float]:
+    """Print and return pinsmc's two-link step against the numpy port's, timed interleaved, and their agreement."""
+    robot, plant, ctrl, ref = case("two_link")
+    ours, port = [], []
+    for _ in range(REPEATS):
+        ours.append(time_pinsmc(plant, ctrl, ref))
+        port.append(time_numpy_port(ref)[0])
+    o, p = statistics.median(ours) * 1e6, statistics.median(port) * 1e6
+    _, plant1, ctrl1, ref1 = case("two_link", mass_scale=1.0)
+    final = pinsmc.simulate(plant1, ctrl1, ref1, duration=STEPS * DT, dt=DT).q[-1]
+    gap = float(np.abs(time_numpy_port(ref1, mass_scale=1.0)[1] - final).max())
+    print(f"two_link against a straightforward numpy port (closed-form M, C, G; np.linalg.solve): pinsmc {o:.1f} us, "
+          f"port {p:.1f} us, port / pinsmc {p / o:.2f}; same q to {gap:.1e} rad")
+    return {"pinsmc_us": o, "port_us": p, "speed_up": p / o, "same_q": gap}
+
+
 def agreement(name: str) -> float:
     """Max |q_mujoco - q_pinsmc| [rad] after 2 s on the unperturbed model (same dynamics check)."""
     robot, plant, ctrl, ref = case(name, mass_scale=1.0)
@@ -124,6 +152,7 @@ def main() -> dict[str, dict[str, float]]:
         target = f"{kind} <= {bound:g}" if kind else ""
         same = f"{agreement(name):.1e}" if peer else "-"
         print(f"{name:<12}{o:>9.1f}{m:>9.1f}{b:>10.1f}{o / m:>9.2f}{o / b:>8.2f}{target:>16}{same:>10}")
+    port_comparison()
     return results
 
 
