@@ -92,11 +92,12 @@ def test_least_squares_recovers_gain_and_friction_from_increments() -> None:
 
 
 def test_a_sample_beyond_three_residual_deviations_weighs_huber() -> None:
-    squares, weights, determined = np.array([4.0, 4.0, 4.0, 0.0]), np.array([1.0, 1.0, 1.0, 0.0]), np.ones(4, bool)
-    weight = huber_weight(np.array([5.0, -60.0, 60.0, 60.0]), squares, weights, determined)
+    squares, determined = np.array([4.0, 4.0, 4.0, 0.0]), np.ones(4, bool)
+    weight = huber_weight(np.array([5.0, -60.0, 60.0, 60.0]), squares, 1.0, determined)
     np.testing.assert_allclose(weight, [1.0, 0.1, 0.1, 1.0])  # sigma = 2: the bound is 6; no sigma yet: 1
-    undetermined = huber_weight(np.array([60.0]), squares[:1], weights[:1], np.array([False]))
+    undetermined = huber_weight(np.array([60.0]), squares[:1], 1.0, np.array([False]))
     assert undetermined[0] == 1.0
+    assert huber_weight(np.array([60.0]), squares[:1], 0.0, determined[:1])[0] == 1.0  # no sample yet: no sigma
 
 
 def test_a_flip_needs_the_evidence_to_hold_with_hysteresis() -> None:

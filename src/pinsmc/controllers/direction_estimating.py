@@ -45,15 +45,15 @@ def least_squares(normal: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, n
     return theta, inflation
 
 
-def huber_weight(residual: np.ndarray, square_sum: np.ndarray, weight_sum: np.ndarray,
+def huber_weight(residual: np.ndarray, square_sum: np.ndarray, count: float,
                  determined: np.ndarray) -> np.ndarray:
     """Per joint, the weight of a sample: 1 within ``OUTLIER`` deviations, ``OUTLIER sigma / |r|`` beyond.
 
-    ``sigma^2 = square_sum / weight_sum`` is the forgetting-weighted mean square residual. Until the
-    estimate is determined and ``sigma`` is known, every sample weighs 1.
+    ``sigma^2 = square_sum / count`` is the forgetting-weighted mean square residual (``count``: the
+    forgetting-weighted number of samples, the same for every joint). Until the estimate is determined and
+    ``sigma`` is known, every sample weighs 1.
     """
-    bound = OUTLIER * np.sqrt(np.divide(square_sum, weight_sum, out=np.zeros_like(square_sum),
-                                        where=weight_sum > 0.0))
+    bound = OUTLIER * np.sqrt(square_sum / count) if count > 0.0 else np.zeros_like(square_sum)
     gated = determined & (bound > 0.0) & (np.abs(residual) > bound)
     return np.where(gated, bound / np.where(gated, np.abs(residual), 1.0), 1.0)
 
@@ -163,7 +163,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         self.direction0 = check_signs("direction0", params.get("direction0", 1.0), self.nv)
         n = self.nv
         self._effort = np.where(np.isfinite(self.robot.effort_limit), self.robot.effort_limit, np.inf)
-        sizes = [n, n, n, n * REGRESSORS * REGRESSORS, n * REGRESSORS, n, n, n, n, n, n, n, n * REGRESSORS, n]
+        sizes = [n, n, n, n * REGRESSORS * REGRESSORS, n * REGRESSORS, n, n, n, n, n, n, 1, n * REGRESSORS, n]
         bounds = np.cumsum([0, *sizes])
         self._parts = [slice(int(a), int(b)) for a, b in zip(bounds[:-1], bounds[1:], strict=True)]
 
@@ -173,7 +173,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         first = "eta_hat" if self.form == "paper" else "xi"
         return {first: n, "held_direction": n, "evidence": n, "normal": n * REGRESSORS * REGRESSORS,
                 "moment": n * REGRESSORS, "v_prev": n, "command_integral": n, "mean_command_prev": n, "y_prev": n,
-                "mean_v_prev": n, "residual_squares": n, "residual_weights": n, "theta": n * REGRESSORS,
+                "mean_v_prev": n, "residual_squares": n, "residual_count": 1, "theta": n * REGRESSORS,
                 "determined": n}
 
     def logged_states(self) -> tuple[str, ...]:
@@ -182,7 +182,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         Not logged: the least-squares sums and held commands that only the estimator reads.
         """
         internal = {"normal", "moment", "command_integral", "mean_command_prev", "y_prev", "mean_v_prev",
-                    "residual_squares", "residual_weights", "theta", "determined"}
+                    "residual_squares", "residual_count", "theta", "determined"}
         return tuple(name for name in self.state_layout() if name not in internal)
 
     def initial_state(self) -> np.ndarray:
@@ -219,7 +219,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
     def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
         n = self.nv
         (first, direction, held, normal, moment, v_prev, command_integral, u_bar_prev, y_prev, mean_v_prev,
-         squares, weights, theta, determined) = (z[part] for part in self._parts)
+         squares, count, theta, determined) = (z[part] for part in self._parts)
         normal, moment = normal.reshape(n, REGRESSORS, REGRESSORS), moment.reshape(n, REGRESSORS)
         y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
         u_bar = command_integral / dt  # the mean (clipped) command since the previous instant
@@ -228,12 +228,12 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
             phi = np.stack([u_bar - u_bar_prev, mean_v - mean_v_prev, np.sign(mean_v) - np.sign(mean_v_prev)], axis=1)
             dy = y - y_prev
             residual = dy - np.einsum("ij,ij->i", theta.reshape(n, REGRESSORS), phi)  # theta of the last instant
-            weight = huber_weight(residual, squares, weights, determined > 0.0)
+            weight = huber_weight(residual, squares, float(count[0]), determined > 0.0)
             rho = self.forgetting
             normal = rho * normal + weight[:, None, None] * phi[:, :, None] * phi[:, None, :]
             moment = rho * moment + (weight * dy)[:, None] * phi
             squares = rho * squares + weight * residual * residual
-            weights = rho * weights + 1.0
+            count = rho * count + 1.0
             estimate, inflation = least_squares(normal, moment)
             theta, determined = estimate.ravel(), (inflation < INFLATION).astype(float)
             flipped, held = flip_evidence(estimate[:, 0], direction, held, self.threshold, self.hold, dt,
@@ -242,7 +242,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
                 first = np.where(flipped != direction, 0.0, first)  # the integral restarts with the direction
             direction = flipped
         return np.concatenate([first, direction, held, normal.ravel(), moment.ravel(), x.v, np.zeros(n), u_bar, y,
-                               mean_v, squares, weights, theta, determined])
+                               mean_v, squares, count, theta, determined])
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
         part = self._parts[0]
