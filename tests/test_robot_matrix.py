@@ -10,7 +10,16 @@ import numpy as np
 import pytest
 
 from pinsmc.errors import GainWarning
-from robot_matrix import MATRIX_CONTROLLERS, MATRIX_ROBOTS, load_matrix_robot, run_case
+from pinsmc.tuning.posture import coordinate_limits
+from robot_matrix import (
+    MATRIX_CONTROLLERS,
+    MATRIX_ROBOTS,
+    TORQUE_SHARE,
+    load_matrix_robot,
+    nominal_torques,
+    reference,
+    run_case,
+)
 
 TOLERANCE = 0.02  # [rad]
 SATURATED = 0.05  # fraction of the run
@@ -39,6 +48,20 @@ def check(robot_name: str, controller: str, dt: float) -> None:
         assert np.all(outcome.result.signals["direction"][after] == 1.0), f"{label}: a direction flipped"
     designed = outcome.result.metadata["controller_parameters"]
     assert designed["form"] == "designed" and len(designed) > 3  # the designed values are in the metadata
+
+
+@pytest.mark.parametrize("robot_name", MATRIX_ROBOTS)
+def test_the_matrix_reference_is_small_and_its_posture_quiet(robot_name: str) -> None:
+    """Per joint a 0.25 Hz sinusoid of at most 0.3 rad and a sixth of the range, inside the limits, whose nominal
+    torques stay within 40 % of the effort limits (measured worst: 26 %, the two-link arm)."""
+    arm = robot(robot_name)
+    ref = reference(arm)
+    position = ref.sample_grid(np.linspace(0.0, 4.0, 401)).position  # one period
+    amplitude = (position.max(axis=0) - position.min(axis=0)) / 2.0
+    lower, upper = coordinate_limits(arm)
+    assert np.all(amplitude <= np.minimum(0.3, (upper - lower) / 6.0) + 1e-9)
+    assert np.all((position >= lower) & (position <= upper))
+    assert np.all(nominal_torques(arm, ref).max(axis=0) <= TORQUE_SHARE * arm.effort_limit)
 
 
 @pytest.mark.slow
