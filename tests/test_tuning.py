@@ -43,6 +43,7 @@ def test_designed_gains_respect_the_sampled_data_bounds(controller, dt):
     params = result.params
     assert set(result.reasons) >= set(params) and all(result.reasons.values())
     assert not check_gains(controller, "designed", params, robot, dt)
+    assert len(check_gains(controller, "designed", {**params, "k": 1e6}, robot, dt)) == robot.nv  # it can fail
     layer = np.asarray(params["boundary_layer"])
     eta = np.asarray(params.get("eta", params.get("eta_hat0")))
     if controller in ("smc", "asmc"):
@@ -128,24 +129,33 @@ def test_given_parameters_win_and_foreign_ones_are_named():
         make("antsmc", robot, form="literal")
 
 
-def test_paper_001_gains_on_the_stress_arm_warn_before_the_run():
+TABLE2 = {"lam": 10.0, "k": 3.0}
+TABLE2_ADAPTIVE = {**TABLE2, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4}
+
+
+@pytest.mark.parametrize(("kind", "params"), [
+    ("smc", {"form": "paper", **TABLE2, "eta": 15.0}), ("asmc", {"form": "paper", **TABLE2_ADAPTIVE}),
+    ("direction_asmc", {"form": "paper", **TABLE2_ADAPTIVE}), ("nussbaum_asmc", TABLE2_ADAPTIVE)])
+def test_paper_001_gains_on_the_stress_arm_warn_before_the_run(kind, params):
     """k dt (M^-1)_jj = 3 x 1e-3 x 5110 = 15 on the light wrist: the warning names the joint and the bound.
 
-    Table 2's gains, on four joints (the per-joint diag(2, 1, 1) factors are for the paper's three)."""
+    Table 2's gains, on four joints (the per-joint diag(2, 1, 1) factors are for the paper's three), for every
+    law built on paper 001's torque-level sliding law."""
     robot = pinsmc.load_robot("stress_arm")
-    table2 = {"smc": {"lam": 10.0, "k": 3.0, "eta": 15.0},
-              "asmc": {"lam": 10.0, "k": 3.0, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4}}
-    for kind, gains in table2.items():
-        params = {"form": "paper", **gains}
-        with pytest.warns(GainWarning, match=r"joint 'wrist_roll' \(index 3\) violates the sampled-data bound "
-                                             r"k dt \(M\^-1\)_jj <= 1: k = 3 N m s/rad, dt = 0\.001 s") as caught:
-            make(kind, robot, dt=1e-3, **params)
-        assert len(caught) == 1  # only the light wrist
-        ctrl = make(kind, robot, **params)
-        with warnings.catch_warnings():
-            warnings.simplefilter("error", GainWarning)
-            with pytest.raises(GainWarning, match="wrist_roll"):  # raised before the first sample
-                pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=1.0, dt=1e-3)
+    message = (r"joint 'wrist_roll' \(index 3\) violates the sampled-data bound k dt \(M\^-1\)_jj <= 1: "
+               r"k = 3 N m s/rad, dt = 0\.001 s, max \(M\^-1\)_jj = 5\d{3}(\.\d+)? 1/\(kg m\^2\) gives 15\.\d")
+    with pytest.warns(GainWarning, match=message) as caught:
+        make(kind, robot, dt=1e-3, **params)
+    assert len(caught) == 1  # only the light wrist
+    ctrl = make(kind, robot, **params)
+    computed = []
+    law = ctrl.compute
+    ctrl.compute = lambda *args, **kwargs: computed.append(1) or law(*args, **kwargs)  # type: ignore[method-assign]
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GainWarning)
+        with pytest.raises(GainWarning, match="wrist_roll"):
+            pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=1.0, dt=1e-3)
+    assert computed == []  # raised before the first sample
 
 
 def test_designed_gains_on_the_stress_arm_do_not_warn():
@@ -158,13 +168,18 @@ def test_designed_gains_on_the_stress_arm_do_not_warn():
 
 @pytest.mark.parametrize("mode", ["sampled", "continuous"])
 def test_adaptive_estimates_are_projected_in_both_modes(mode):
-    """The projection lives in project_state, which both loops call: eta_hat never passes eta_max."""
+    """The projection lives in project_state, which both loops call: eta_hat never passes eta_max.
+
+    The thin layer under the ceiling breaks the sampled-data bound, and both make and simulate say so."""
     robot = load("three_link")
     ceiling = 2.0
-    ctrl = make("asmc", robot, dt=1e-3, eta_hat0=1.0, eta_max=ceiling, adaptation=500.0, leakage=0.0,
-                boundary_layer=1e-4)
+    bound = r"\(k \+ eta / boundary_layer\) dt <= 1: 20\.1 at dt = 0\.001 s"  # eta_max / layer = 2e4 /s
+    with pytest.warns(GainWarning, match=bound):
+        ctrl = make("asmc", robot, dt=1e-3, eta_hat0=1.0, eta_max=ceiling, adaptation=500.0, leakage=0.0,
+                    boundary_layer=1e-4)
     plant = pinsmc.Plant(robot, [pinsmc.plant.BiasFault(bias=[20.0, 10.0, 5.0])])
-    result = pinsmc.simulate(plant, ctrl, reference_for(robot), duration=0.3, dt=1e-3, mode=mode)
+    with pytest.warns(GainWarning, match=bound):
+        result = pinsmc.simulate(plant, ctrl, reference_for(robot), duration=0.3, dt=1e-3, mode=mode)
     eta_hat = result.signals["eta_hat"]
     assert eta_hat.max() == pytest.approx(ceiling) and np.all(eta_hat <= ceiling)
 
@@ -191,6 +206,9 @@ def test_tune_writes_a_scenario_that_pinsmc_runs(tmp_path, monkeypatch, capsys):
 
     monkeypatch.chdir(tmp_path)
     assert main(["tune", "ur5", "--controller", "antsmc", "--dt", "1e-3", "--out", "f.toml"]) == 0
+    tuned_text = (tmp_path / "f.toml").read_text()
+    assert "\nleakage = 0.2  #" in tuned_text
+    (tmp_path / "f.toml").write_text(tuned_text.replace("\nleakage = 0.2  #", "\nleakage = 0.25  #"))  # a user's edit
     (tmp_path / "g.toml").write_text('extends = "f.toml"\nname = "heavier"\n\n[robot]\ntrue = { mass_scale = 1.2 }\n'
                                      '\n[simulation]\nduration = 2.0\n\n[metrics]\nwindow = [1.0, 2.0]\n')
     assert main(["run", "g.toml", "--out", "out", "--no-figures"]) == 0
@@ -199,6 +217,16 @@ def test_tune_writes_a_scenario_that_pinsmc_runs(tmp_path, monkeypatch, capsys):
     metrics = json.loads((tmp_path / "out" / "heavier" / "antsmc" / "metrics.json").read_text())
     assert metrics["status"] == "completed"
     assert max(metrics["metrics"]["max_error"]) < 0.02
+    import tomllib
+
+    tuned = tomllib.loads((tmp_path / "f.toml").read_text())["controllers"][0]
+    used = pinsmc.SimulationResult.load(tmp_path / "out" / "heavier" / "antsmc" / "result.npz").metadata[
+        "controller_parameters"]
+    assert tuned["leakage"] == 0.25
+    for name, value in tuned.items():  # the run used the file's gains (the edit too), not a fresh design
+        if name not in ("label", "type"):
+            np.testing.assert_allclose(np.broadcast_to(used[name], np.shape(used[name])),
+                                       np.broadcast_to(value, np.shape(used[name])), rtol=1e-12, err_msg=name)
 
 
 def test_the_cli_prints_gain_warnings_and_findings(tmp_path, capsys):

@@ -162,9 +162,17 @@ class Controller(ABC):
 
         Controllers whose gains are designed from the period (see :mod:`pinsmc.tuning`) complete their
         design here, and controllers check their gains against the sampled-data bounds, warning with
-        :class:`pinsmc.errors.GainWarning`. The default does nothing.
+        :class:`pinsmc.errors.GainWarning`. The default only checks.
         """
-        return None
+        self.warn_about_gains(dt)
+
+    def warn_about_gains(self, dt: float) -> None:
+        """One :class:`pinsmc.errors.GainWarning` per sampled-data bound the gains break at ``dt`` [s]."""
+        from pinsmc.tuning import check_gains
+
+        form = getattr(self, "form", "paper")  # a law with a single form is its paper's
+        for message in check_gains(self.name, form, self.parameters(), self.robot, dt):
+            warnings.warn(message, GainWarning, stacklevel=4)
 
     def step(self, x: ControlInput, dt: float) -> np.ndarray:
         """Stateful use: jump at ``x``, the torque for ``x`` from that state, then advance it by ``dt`` [s]."""
@@ -271,10 +279,7 @@ class TwoForms(Controller):
         elif self.designed_for is not None and self.designed_for != dt:
             warnings.warn(f"{self.name}: gains designed for dt={self.designed_for} s, run at dt={dt} s "
                           "(give no dt to make() to design for the run's period)", GainWarning, stacklevel=3)
-        from pinsmc.tuning import check_gains
-
-        for message in check_gains(self.name, self.form, self.parameters(), self.robot, dt):
-            warnings.warn(message, GainWarning, stacklevel=3)
+        self.warn_about_gains(dt)
 
     def require_configured(self) -> None:
         """Raise a clear error when the designed gains are still waiting for the control period."""
