@@ -26,7 +26,6 @@ FREQUENCY = 2 * np.pi * 0.25  # [rad/s]
 DURATION = 10.0
 FAULT_START = 5.0
 TORQUE_SHARE = 0.4
-ADAPTIVE_STATES = ("eta_hat", "b_hat", "gain_hat")
 
 
 def load_matrix_robot(name: str) -> pinsmc.RobotModel:
@@ -71,10 +70,10 @@ def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.R
     if result.status != "completed":
         return Outcome(result.status, np.full(robot.nv, np.inf), np.ones(robot.nv), {}, result)
     growth = {}
-    for name in ADAPTIVE_STATES:
-        if name in result.signals:
-            values = np.abs(result.signals[name])
-            at5 = values[np.searchsorted(result.t, FAULT_START)]
-            growth[name] = values[-1] / np.maximum(at5, 1e-300)
+    estimates = [name for name in ctrl.ADAPTIVE_STATES if name in ctrl.state_layout()]  # every one is logged
+    for name in estimates + (["gain_hat"] if "gain_hat" in result.signals else []):  # direction_asmc's b_i
+        values = np.abs(result.signals[name])
+        at5 = values[np.searchsorted(result.t, FAULT_START)]
+        growth[name] = values[-1] / np.maximum(at5, 1e-300)
     saturated = metrics.time_in_saturation(result) / DURATION
     return Outcome(result.status, metrics.max_error(result, 6.0, DURATION), saturated, growth, result)

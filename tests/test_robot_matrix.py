@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from pinsmc.errors import GainWarning
+from pinsmc.tuning import design
 from pinsmc.tuning.posture import coordinate_limits
 from robot_matrix import (
     MATRIX_CONTROLLERS,
@@ -46,8 +47,14 @@ def check(robot_name: str, controller: str, dt: float) -> None:
     if "direction" in outcome.result.signals:  # B = I: an unknown-direction law never flips a healthy joint
         after = outcome.result.t > 1.0
         assert np.all(outcome.result.signals["direction"][after] == 1.0), f"{label}: a direction flipped"
-    designed = outcome.result.metadata["controller_parameters"]
-    assert designed["form"] == "designed" and len(designed) > 3  # the designed values are in the metadata
+    used = outcome.result.metadata["controller_parameters"]
+    assert used["form"] == "designed"
+    for name, value in design(controller, robot(robot_name), dt).params.items():  # designed for this period
+        if isinstance(value, str | bool):
+            assert used[name] == value, f"{label}: {name}"
+        else:
+            np.testing.assert_allclose(np.broadcast_to(used[name], np.shape(used[name])),
+                                       np.broadcast_to(value, np.shape(used[name])), rtol=1e-12, err_msg=label)
 
 
 @pytest.mark.parametrize("robot_name", MATRIX_ROBOTS)

@@ -14,7 +14,7 @@ RNEA and one Coriolis matrix (Pinocchio's, with ``M' - 2C`` skew-symmetric, as t
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 import pinocchio as pin
@@ -230,6 +230,8 @@ class AdaptiveSlidingModeBase(SlidingModeBase):
             7.8e-3 rad against 2.1e-3 with 1).
     """
 
+    ADAPTIVE_STATES: ClassVar[tuple[str, ...]] = ("eta_hat",)  # ASMC, the Nussbaum law, direction_asmc (paper)
+
     def __init__(self, robot: RobotModel, *, lam: object, k: object, eps1: float, kappa1: object,
                  kappa2: object, eta_hat0: object, band_rule: str, mu: float, band_period: float,
                  band_factor: float, smoothing: float) -> None:
@@ -295,7 +297,6 @@ class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase, DesignedSlidingMode):
     """
 
     name = "asmc"
-    ADAPTIVE_STATES = ("eta_hat",)
     PAPER_DEFAULTS = {"lam": 10.0, "k": 3.0, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4, "eta_hat0": 0.0,
                       "band_rule": "decrease", "mu": 0.0, "band_period": 0.0, "band_factor": 1.0,
                       "known_direction": 1.0, "boundary_layer": 0.0}
