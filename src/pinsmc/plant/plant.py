@@ -69,6 +69,15 @@ class Plant:
         """Total joint torque: the actuator output with friction and disturbances added [N m]."""
         return _apply(self._environment, t, q, v, tau_applied)
 
+    def torques(self, t: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The actuator output and the total joint torque [N m] for ``tau_cmd``, in one pass over the effects."""
+        applied = _apply(self._actuator, t, q, v, tau_cmd)
+        return applied, _apply(self._environment, t, q, v, applied)
+
+    def response(self, q: np.ndarray, v: np.ndarray, tau_joint: np.ndarray) -> np.ndarray:
+        """Joint acceleration ``q''`` [rad/s^2] of the rigid body under the total joint torque ``tau_joint``."""
+        return self._aba(self._model, self._data, q, v, tau_joint)
+
     def acceleration(self, t: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> np.ndarray:
         """Joint acceleration ``q''`` [rad/s^2] under the command ``tau_cmd`` [N m]."""
         return self._aba(self._model, self._data, q, v, _apply(self.effects, t, q, v, tau_cmd))

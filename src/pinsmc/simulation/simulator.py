@@ -267,7 +267,7 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
 
 def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, advance = s.plant, s.controller, s.advance
-    accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
+    accel, torques, response = plant.acceleration, plant.torques, plant.response
     compute, project, jump = controller.compute, controller.project_state, controller.jump
     jumps = _overrides(controller, "jump")
     h = s.dt
@@ -280,10 +280,10 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
               (q_ref[::2][::every], v_ref[::2][::every], a_ref[::2][::every]), plant.nq, plant.nv, environment,
               steps + 1)
 
-    def derivative(j: int, q_: np.ndarray, v_: np.ndarray, z_: np.ndarray, want_log: bool = False):
-        x = ControlInput(float(half_times[j]), q_, v_, q_ref[j], v_ref[j], a_ref[j])
-        out = compute(x, z_, want_log)
-        return accel(x.t, q_, v_, out.tau), out.state_derivative, x, out
+    def derivative(j: int, q_: np.ndarray, v_: np.ndarray, z_: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        t_ = float(half_times[j])
+        out = compute(ControlInput(t_, q_, v_, q_ref[j], v_ref[j], a_ref[j]), z_, False)
+        return accel(t_, q_, v_, out.tau), out.state_derivative
 
     half = 0.5 * h
     sixth = h / 6.0
@@ -291,25 +291,28 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
         for k in range(steps + 1):
             j = 2 * k
             logging = k % every == 0
+            t = float(half_times[j])
+            x = ControlInput(t, q, v, q_ref[j], v_ref[j], a_ref[j])
             if jumps:  # at the previous step's end
-                z = jump(ControlInput(float(half_times[j]), q, v, q_ref[j], v_ref[j], a_ref[j]), z, h)
-            a1, dz1, x, out = derivative(j, q, v, z, logging)
+                z = jump(x, z, h)
+            out = compute(x, z, logging)
             if not _finite(v, z, out.tau):
-                return log.diverged(x.t, controller, z)
-            tau_applied = actuator(x.t, q, v, out.tau)
+                return log.diverged(t, controller, z)
+            tau_applied, tau_joint = torques(t, q, v, out.tau)  # the first stage's effects, applied once
             log.feed(out.tau, tau_applied)
             if logging:
-                log.record(q, v, z, out, tau_applied, joint(x.t, q, v, tau_applied) if environment else None)
+                log.record(q, v, z, out, tau_applied, tau_joint if environment else None)
             if k == steps:
                 break
             if s.progress is not None and k % s.progress_stride == 0:
                 s.progress(k / steps)
+            a1, dz1 = response(q, v, tau_joint), out.state_derivative
             v2, z2 = v + half * a1, z + half * dz1
-            a2, dz2, _, _ = derivative(j + 1, advance(q, half * v), v2, z2)
+            a2, dz2 = derivative(j + 1, advance(q, half * v), v2, z2)
             v3, z3 = v + half * a2, z + half * dz2
-            a3, dz3, _, _ = derivative(j + 1, advance(q, half * v2), v3, z3)
+            a3, dz3 = derivative(j + 1, advance(q, half * v2), v3, z3)
             v4, z4 = v + h * a3, z + h * dz3
-            a4, dz4, _, _ = derivative(j + 2, advance(q, h * v3), v4, z4)
+            a4, dz4 = derivative(j + 2, advance(q, h * v3), v4, z4)
             q = advance(q, sixth * (v + 2.0 * (v2 + v3) + v4))
             v = v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
             z = project(z + sixth * (dz1 + 2.0 * (dz2 + dz3) + dz4), z)
