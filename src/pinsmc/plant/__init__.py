@@ -23,8 +23,6 @@ EFFECTS: dict[str, type[Effect]] = {
     "disturbance": Disturbance,
 }
 """Effects by name, for scenario files and the CLI (the same classes as the Python API)."""
-FAULT_TYPES = frozenset(cls.__name__ for cls in EFFECTS.values() if cls.is_fault)
-"""Class names of the kinds of fault effect, as they appear in a result's ``metadata["plant_effects"]``."""
 FAULT_NAMES = {cls.__name__: cls.fault_name for cls in EFFECTS.values() if cls.is_fault}
 """Each fault class name -> the fault in words (``"LossOfEffectiveness"`` -> ``"loss of effectiveness"``)."""
 
@@ -40,7 +38,6 @@ def is_fault_description(description: object) -> bool:
 __all__ = [
     "EFFECTS",
     "FAULT_NAMES",
-    "FAULT_TYPES",
     "BiasFault",
     "Disturbance",
     "Effect",

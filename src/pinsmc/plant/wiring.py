@@ -35,11 +35,6 @@ class Wiring(Effect):
                                         f"received {signs.tolist()}")
         self.signs = signs
 
-    @property
-    def healthy(self) -> bool:
-        """True when every gain is +1 (``B = I``): the wiring is then no fault."""
-        return _all_plus_one(self.signs)
-
     @classmethod
     def describes_fault(cls, description: Mapping[str, object]) -> bool:
         """A wiring is a fault unless every gain is +1 (``B = I`` is the healthy wiring)."""

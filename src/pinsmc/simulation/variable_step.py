@@ -208,9 +208,9 @@ def _rejections(solver: Any, evaluated_before: int, calls: list[float], t_old: f
     return max(attempts - accepted, 0)
 
 
-def _squared_norm(solver: Any, nv: int, t: float | None = None) -> float:
-    y = solver.y if t is None else solver.dense_output()(t)
-    rest = y[nv:]
+def _squared_norm(solver: Any, nv: int) -> float:
+    """``|v|^2 + |z|^2`` at the solver's current state."""
+    rest = solver.y[nv:]
     return float(rest.dot(rest))
 
 
