@@ -84,6 +84,25 @@ def _runs(runs: list[Run]) -> dict:
     return {run: _CACHE[run] for run in runs}
 
 
+PINNED = {
+    "000.feng": REPRODUCED, "000.all_converge": PARTLY, "000.antsmc_tracks": REPRODUCED,
+    "000.ntsmc1_window": PARTLY, "000.ntsmc2_chatters": PARTLY, "000.ntsmc2_saturates": REPRODUCED,
+    "000.antsmc_smooth": PARTLY, "000.estimates": REPRODUCED, "000.faults_antsmc": REPRODUCED,
+    "000.faults_ntsmc2": REPRODUCED, "000.faults_ntsmc1": REPRODUCED,
+    "001.smc": REPRODUCED, "001.asmc": REPRODUCED, "001.asmc_chatters_less": PARTLY, "001.asmc_gain": PARTLY,
+    "001.proposed": NOT_REPRODUCED, "001.proposed_variable_step": REPRODUCED, "001.reduce_to_banded": REPRODUCED,
+    **{f"001.{w}.{c}": outcome for w in ("joint1", "joints12", "all")
+       for c, outcome in (("proposed", NOT_REPRODUCED), ("asmc_fails", REPRODUCED), ("ours", REPRODUCED))},
+    "001.ur5": REPRODUCED,
+}
+"""Every claim's verdict, written out here: a change of a verdict must change this table too (the mutation
+tests check that each claim's measured verdict is its ``expected``)."""
+
+
+def test_every_verdict_is_pinned_here():
+    assert {claim.key: claim.expected for claim in CLAIMS} == PINNED
+
+
 def test_every_claim_has_a_mutation_test():
     assert set(MUTATIONS) == set(BY_KEY)
     assert len(BY_KEY) == len(CLAIMS)  # keys are unique

@@ -208,7 +208,7 @@ def test_literal_asmc_gain_runs_away_after_the_paper_horizon(run) -> None:
 def test_nussbaum_paper_mode_diverges_at_1khz_with_correct_wiring(run) -> None:
     result = run("nussbaum_asmc")
     assert not result.success
-    assert 0.40 <= result.diverged_at <= 0.46  # diverged at 0.429 s
+    assert result.diverged_at == pytest.approx(0.429, abs=1e-3)  # diverged at 0.429 s
     zeta = result.signals["zeta"]
     first_out = result.t[np.argmax(np.abs(zeta).max(axis=1) > 1.0)]  # 0.418 s: zeta leaves [-1, 1] ...
     assert 0.40 <= first_out <= 0.43
