@@ -31,10 +31,13 @@ def test_the_estimate_counts_the_rows_and_grid_points_a_run_has():
     result = scenario.run()["computed_torque"]
     size = run_size(0.05, 1e-3, 2e-3, "sampled", 3, 2, 2)
     assert size.grid_points == 26  # 25 control periods and t = 0
-    assert abs(size.rows - result.t.size) <= 1
+    assert size.rows == result.t.size  # samples 0, 3, ..., 24
     logged = sum(getattr(result, n).nbytes for n in ("t", "q", "v", "q_ref", "v_ref", "a_ref", "tau_cmd",
                                                       "tau_applied", "tau_joint", "error", "error_dot"))
     assert size.log_bytes >= logged  # the estimate covers what is kept
+    control = result.control_rate.tau_cmd.nbytes + result.control_rate.tau_applied.nbytes  # every control sample
+    grid = 26 * (1 + 3 * 2) * 8  # t and the reference at every control sample
+    assert size.grid_bytes == 2 * (grid + control)  # held by the simulator, then copied into the result
 
 
 def test_a_huge_run_is_refused_by_simulate_before_anything_is_allocated():

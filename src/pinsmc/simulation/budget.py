@@ -1,8 +1,9 @@
 """The memory a run will need, estimated before anything is allocated, and the limit it must stay under.
 
 The simulator holds the time grid and the reference (position, velocity, acceleration) at every control
-sample (every half step in continuous mode), and logs ``nq + 4 nv`` numbers plus the controller's signals
-per logged row; the result copies the logged rows once more. A run whose estimate exceeds
+sample (every half step in continuous mode) and the commanded and applied torque at every control sample
+(every step in continuous mode), whatever ``log_every``; it logs ``nq + 4 nv`` numbers plus the controller's
+signals per logged row; the result copies the logged rows and the torques once more. A run whose estimate exceeds
 :data:`MAX_RUN_BYTES` is refused with a message saying what to change.
 """
 
@@ -36,7 +37,8 @@ def run_size(duration: float, dt: float, dt_control: float, mode: str, log_every
     """Estimate the memory of a run of ``duration`` [s] at steps ``dt`` and ``dt_control`` [s] (no allocation)."""
     grid = duration / dt_control + 1 if mode == "sampled" else 2 * duration / dt + 1
     rows = (duration / dt_control if mode == "sampled" else duration / dt) / log_every + 1
-    grid_bytes = _FLOAT * grid * (1 + 3 * nv) * 2  # times and reference; the sampled rows are copied once
+    control = duration / dt_control + 1 if mode == "sampled" else duration / dt + 1
+    grid_bytes = _FLOAT * (grid * (1 + 3 * nv) + control * 2 * nv) * 2  # times, reference, control-rate torques
     log_bytes = _FLOAT * rows * (1 + 3 * nv + nq + (7 + _SIGNALS_PER_JOINT) * nv) * 2  # log, then the result
     return RunSize(int(min(grid, 2**62)), int(min(rows, 2**62)), int(min(grid_bytes, 2**62)),
                    int(min(log_bytes, 2**62)))
