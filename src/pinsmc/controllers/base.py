@@ -166,6 +166,10 @@ class Controller(ABC):
         """
         self.warn_about_gains(dt)
 
+    def fix_period(self, dt: float) -> None:
+        """Get ready for period ``dt`` [s] now and keep it (``make(..., dt=...)``); the default is :meth:`prepare`."""
+        self.prepare(dt)
+
     def warn_about_gains(self, dt: float) -> None:
         """One :class:`pinsmc.errors.GainWarning` per sampled-data bound the gains break at ``dt`` [s]."""
         from pinsmc.tuning import check_gains

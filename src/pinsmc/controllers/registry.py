@@ -51,9 +51,7 @@ def make(name: str | type[Controller], robot: RobotModel, dt: float | None = Non
                                     f"accepted: {accepted}")
     controller = cls(robot, **params)
     if dt is not None:
-        from pinsmc.controllers.base import TwoForms
-
-        (controller.fix_period if isinstance(controller, TwoForms) else controller.prepare)(dt)
+        controller.fix_period(dt)
     return controller
 
 
