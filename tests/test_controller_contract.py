@@ -7,11 +7,13 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 import pinsmc
 from conftest import ROBOT_NAMES, load
 from pinsmc.controllers import available, make
-from pinsmc.controllers.base import ControlInput
+from pinsmc.controllers.base import ControlInput, clamp, sat
 
 CONTROLLERS = available()
 SRC = Path(pinsmc.__file__).parent / "controllers"
@@ -98,3 +100,19 @@ def test_docstring_gives_equations_numbers_and_whose_parameters(name):
     assert re.search(r"[=']", doc) and ("::" in doc or "``" in doc), f"{name}: no equations"
     assert re.search(r"paper'?s", doc, re.IGNORECASE), f"{name}: does not say which parameters are the paper's"
     assert re.search(r"\[C\]|our choice|\bours\b", doc, re.IGNORECASE), f"{name}: does not name our choices"
+
+
+@settings(max_examples=200, deadline=None)
+@given(values=st.lists(st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([-0.0, 0.0, -1.0, 1.0]),
+                       min_size=1, max_size=8),
+       bounds=st.tuples(st.floats(-10, 0), st.floats(0, 10)))
+def test_clamp_and_sat_are_np_clip_to_the_last_bit(values, bounds):
+    """The controllers' cheap clip gives np.clip's values: NaN stays NaN, infinities are clipped (a zero's sign
+    at a zero bound may differ: -0.0 == 0.0)."""
+    x = np.array(values)
+    lower, upper = bounds
+    np.testing.assert_array_equal(clamp(x, lower, upper), np.clip(x, lower, upper), strict=True)
+    np.testing.assert_array_equal(sat(x), np.clip(x, -1.0, 1.0), strict=True)
+    into = x.copy()
+    assert clamp(into, lower, upper, out=into) is into
+    np.testing.assert_array_equal(into, np.clip(x, lower, upper))

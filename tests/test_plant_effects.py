@@ -128,3 +128,28 @@ def test_held_command_equals_full_torque_path_across_window_boundaries():
         for t in (t0, t0 + 0.0005, t0 + 0.0051, t0 + 0.0099):
             np.testing.assert_allclose(held.acceleration(t, Q, V), plant.acceleration(t, Q, V, tau), rtol=0,
                                        atol=1e-12)
+
+
+def test_hold_schedule_gives_the_held_command_of_plant_hold_bit_for_bit(monkeypatch):
+    """The per-run schedule keeps one effect chain between switch times, and its numbers are Plant.hold's."""
+    robot = load("two_link")
+    effects = [Saturation(), Wiring([-1, 1], start=0.0105), LossOfEffectiveness([0.7, 0.9], start=0.02),
+               StuckActuator("elbow", 1.0, start=0.0302, end=0.041), BiasFault(Sine(offset=1.0, amplitude=0.5),
+                                                                               start=0.01),
+               Friction(viscous=0.3, coulomb=0.2)]
+    plant = Plant(robot, effects)
+    exact = plant.hold
+    calls = []
+    monkeypatch.setattr(plant, "hold", lambda *args: calls.append(args[0]) or exact(*args))
+    schedule = plant.hold_schedule()
+    rng = np.random.default_rng(3)
+    dt, samples = 1e-3, 60  # switch times on a sample (0.01, 0.02), inside one (0.0105, 0.0302) and at the end (0.041)
+    for k in range(samples):
+        t0 = k * dt
+        q, v, tau = rng.normal(size=2), rng.normal(size=2), 80.0 * rng.normal(size=2)
+        kept, reference = schedule.hold(t0, t0 + dt, q, v, tau), exact(t0, t0 + dt, q, v, tau)
+        np.testing.assert_array_equal(kept.tau_applied, reference.tau_applied)
+        for t in (t0, t0 + 0.5 * dt, t0 + dt):  # the RK4 stage times
+            np.testing.assert_array_equal(kept.acceleration(t, q, v), reference.acceleration(t, q, v))
+    near = [t0 for t0 in calls if not any(abs(t0 - b) < 2.5 * dt for b in (0.01, 0.0105, 0.02, 0.0302, 0.041))]
+    assert near == [] and 0 < len(calls) < samples / 3  # the exact path only next to a switch time

@@ -7,7 +7,7 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput, clamp
 from pinsmc.controllers.registry import register
 from pinsmc.controllers.terminal_sliding import TerminalSlidingMode
 from pinsmc.errors import InvalidParameterError, check_number, check_vector
@@ -158,5 +158,5 @@ class ANTSMC(TerminalSlidingMode):
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
         """Projected onto ``[0 (with sigma, or designed), b_max]`` when an add-on or the design needs it."""
         if self._project:
-            np.clip(z_next[:3], self._lower, self._upper, out=z_next[:3])
+            clamp(z_next[:3], self._lower, self._upper, out=z_next[:3])
         return z_next

@@ -208,9 +208,16 @@ FORMS = ("designed", "paper")
 ``"paper"``: the paper's literal torque-level law with the paper's numbers (docs/design.md)."""
 
 
+def clamp(x: np.ndarray, lower: object, upper: object, out: np.ndarray | None = None) -> np.ndarray:
+    """The values of ``np.clip(x, lower, upper)`` (NaN stays NaN) at a third of its cost on ``(nv,)``."""
+    if out is None:
+        return np.minimum(np.maximum(x, lower), upper)
+    return np.minimum(np.maximum(x, lower, out=out), upper, out=out)
+
+
 def sat(x: np.ndarray) -> np.ndarray:
     """The unit saturation ``clip(x, -1, 1)`` of a boundary layer, element-wise."""
-    return np.clip(x, -1.0, 1.0)
+    return np.minimum(np.maximum(x, -1.0), 1.0)
 
 
 class TwoForms(Controller):

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput, clamp
 from pinsmc.controllers.registry import register
 from pinsmc.controllers.sliding_mode import AdaptiveSlidingModeBase
 from pinsmc.controllers.unknown_direction import LAW_PARAMETERS, DesignedDirectionLaw, check_signs
@@ -213,7 +213,7 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         tau = direction * u0
         derivative = np.zeros(z.size)
         derivative[self._parts[0]] = rate
-        derivative[self._parts[6]] = np.clip(tau, -self._effort, self._effort)
+        derivative[self._parts[6]] = clamp(tau, -self._effort, self._effort)
         return ControlOutput(tau, derivative, signals)
 
     def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:

@@ -19,7 +19,7 @@ from typing import Any, ClassVar
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput, TwoForms, sat
+from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput, TwoForms, clamp, sat
 from pinsmc.controllers.registry import register
 from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model import RobotModel
@@ -187,7 +187,7 @@ class SlidingModeControl(SlidingModeBase, DesignedSlidingMode):
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
         if z_next.size:
-            np.clip(z_next, -self._integral_bound, self._integral_bound, out=z_next)
+            clamp(z_next, -self._integral_bound, self._integral_bound, out=z_next)
         return z_next
 
 
@@ -363,7 +363,7 @@ class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase, DesignedSlidingMode):
         e, s, a = self.designed_surface(x, z[n:])
         ratio = np.abs(s) * self._inv_layer
         tau = self.torque(x, a - eta_hat * sat(s * self._inv_layer))
-        rate = self._growth * np.clip(ratio - 1.0, 0.0, 1.0) - self.leakage * (eta_hat - self.eta_hat0)
+        rate = self._growth * clamp(ratio - 1.0, 0.0, 1.0) - self.leakage * (eta_hat - self.eta_hat0)
         derivative = np.concatenate([rate, e]) if self.integral else rate
         return ControlOutput(tau, derivative, {"s": s} if log else NO_SIGNALS)
 
@@ -371,7 +371,7 @@ class AdaptiveSlidingModeControl(AdaptiveSlidingModeBase, DesignedSlidingMode):
         n = self.nv
         if self.form == "paper":
             return self.floor_gain(z, z_next)
-        np.clip(z_next[:n], 0.0, self.eta_max, out=z_next[:n])
+        clamp(z_next[:n], 0.0, self.eta_max, out=z_next[:n])
         if self.integral:
-            np.clip(z_next[n:], -self._integral_bound, self._integral_bound, out=z_next[n:])
+            clamp(z_next[n:], -self._integral_bound, self._integral_bound, out=z_next[n:])
         return z_next

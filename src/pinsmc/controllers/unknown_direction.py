@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.controllers.base import ControlInput, TwoForms, sat
+from pinsmc.controllers.base import ControlInput, TwoForms, clamp, sat
 from pinsmc.errors import InvalidParameterError, check_vector
 
 LAW_PARAMETERS = ("lam", "k", "integral_gain", "eta", "boundary_layer", "integral_limit")
@@ -68,4 +68,4 @@ class DesignedDirectionLaw(TwoForms):
 
     def clamp_integral(self, xi: np.ndarray) -> np.ndarray:
         """``xi`` inside ``|integral_gain xi| <= integral_limit``."""
-        return np.clip(xi, -self._xi_max, self._xi_max)
+        return clamp(xi, -self._xi_max, self._xi_max)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import bisect
+import math
 from collections.abc import Callable, Sequence
 from typing import NamedTuple
 
@@ -109,6 +111,10 @@ class Plant:
         applied = _apply([e for e in rest if e.stage.on_actuator], t0, q, v, tau)
         return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, _apply(rest, t, q_, v_, tau)), applied)
 
+    def hold_schedule(self) -> HoldSchedule:
+        """:meth:`hold` for one run over increasing intervals, each chain of effects sorted out once."""
+        return HoldSchedule(self)
+
     def energy(self, q: np.ndarray, v: np.ndarray) -> float:
         """Mechanical energy (kinetic + potential) of the true robot [J]."""
         return self.robot.kinetic_energy(q, v) + self.robot.potential_energy(q)
@@ -126,4 +132,61 @@ def _apply(effects: Sequence[Effect], t: float, q: np.ndarray, v: np.ndarray, ta
     for effect in effects:
         if effect.start <= t < effect.end:
             tau = effect.apply(t, q, v, tau)
+    return tau
+
+
+class HoldSchedule:
+    """:meth:`Plant.hold` for one run: the effect chain is sorted out once per activation interval.
+
+    The effects switch only at their ``start`` and ``end``, known before the run. Between two switch times
+    the chain of a held sample is always the same: the constant leading effects active at ``t0``, applied
+    once, then the others active there, applied at every stage with no window test. That chain is kept
+    until the next switch time comes within one interval of ``t1``; samples that close to a switch use
+    :meth:`Plant.hold` itself (each stage tests each window), so the numbers are the same to the last bit.
+    Call :meth:`hold` with increasing, equally long intervals (a simulation's samples).
+    """
+
+    def __init__(self, plant: Plant) -> None:
+        self._plant = plant
+        self._switches = sorted({b for e in plant.effects for b in (e.start, e.end) if math.isfinite(b)})
+        self._from, self._until = math.inf, -math.inf  # [from, until): where the kept chain holds
+        self._once: tuple[Effect, ...] = ()
+        self._stages: tuple[Effect, ...] = ()
+        self._actuator_stages: tuple[Effect, ...] = ()
+
+    def hold(self, t0: float, t1: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> HeldCommand:
+        """As :meth:`Plant.hold` over ``[t0, t1)``."""
+        if not (self._from <= t0 and t1 + (t1 - t0) < self._until) and not self._keep_chain(t0, t1):
+            return self._plant.hold(t0, t1, q, v, tau_cmd)
+        tau: np.ndarray = tau_cmd
+        for effect in self._once:
+            tau = effect.apply(t0, q, v, tau)
+        plant = self._plant
+        model, data, aba = plant._model, plant._data, plant._aba
+        stages = self._stages
+        if not stages:
+            return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, tau), tau)
+        applied = tau
+        for effect in self._actuator_stages:
+            applied = effect.apply(t0, q, v, applied)
+        return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, _apply_all(stages, t, q_, v_, tau)), applied)
+
+    def _keep_chain(self, t0: float, t1: float) -> bool:
+        """Sort out the chain from ``t0`` when no switch time lies in ``(t0, t1 + (t1 - t0)]``; False otherwise."""
+        following = self._switches[bisect.bisect_right(self._switches, t0):]
+        until = following[0] if following else math.inf
+        if until <= t1 + (t1 - t0):
+            return False
+        active = [e for e in self._plant.effects if e.start <= t0 < e.end]
+        lead = next((i for i, e in enumerate(active) if not e.constant_while_active), len(active))
+        self._once, self._stages = tuple(active[:lead]), tuple(active[lead:])
+        self._actuator_stages = tuple(e for e in self._stages if e.stage.on_actuator)
+        self._from, self._until = t0, until
+        return True
+
+
+def _apply_all(effects: Sequence[Effect], t: float, q: np.ndarray, v: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """``tau`` after every effect of ``effects`` (all known to be active at ``t``), in order."""
+    for effect in effects:
+        tau = effect.apply(t, q, v, tau)
     return tau

@@ -34,7 +34,8 @@ class Log:
 
     Besides the (possibly decimated) rows, :meth:`feed` keeps the commanded and applied torque at every
     control sample (``control_rows`` of them, period ``dt_control``): the full-rate torque the chattering
-    metrics need, independent of ``log_every``.
+    metrics need, independent of ``log_every``. When every control sample is logged (``times`` has
+    ``control_rows`` entries) the rows' torques are those arrays, written once by :meth:`feed`.
     """
 
     def __init__(self, controller: Controller, times: np.ndarray,
@@ -46,32 +47,46 @@ class Log:
         self.rows, self.count = rows, 0
         self.times, self.reference = times, reference
         self.q, self.v = np.empty((rows, nq)), np.empty((rows, nv))
-        self.tau_cmd, self.tau_applied = np.empty((rows, nv)), np.empty((rows, nv))
+        self._torques_fed = rows == control_rows
+        if self._torques_fed:
+            self.tau_cmd, self.tau_applied = self.control_tau_cmd, self.control_tau_applied
+        else:
+            self.tau_cmd, self.tau_applied = np.empty((rows, nv)), np.empty((rows, nv))
         self.tau_joint = np.empty((rows, nv)) if environment else self.tau_applied
-        self.signals: dict[str, np.ndarray] = {}
+        self.states: dict[str, np.ndarray] = {}  # the logged parts of the controller's state
+        self.signals: dict[str, np.ndarray] = {}  # the controller's own signals
         layout, logged = controller.state_layout(), set(controller.logged_states())
         offsets = np.cumsum([0, *layout.values()])
         self._layout = layout
-        self._logged = [(name, int(offsets[i]), size) for i, (name, size) in enumerate(layout.items())
-                        if name in logged]
+        self._logged = [(name, int(start), int(start) + size)
+                        for (name, size), start in zip(layout.items(), offsets[:-1], strict=True) if name in logged]
         self.status, self.message = "completed", "completed"
         self.diverged_at: float | None = None
         self.final_controller_state = controller.initial_state()
 
     def record(self, q: np.ndarray, v: np.ndarray, z: np.ndarray, out: ControlOutput,
                tau_applied: np.ndarray, tau_joint: np.ndarray | None) -> None:
-        """Write one row; ``tau_joint`` is None when no friction or disturbance acts (it equals tau_applied)."""
+        """Write one row, after :meth:`feed` of the same sample.
+
+        ``tau_joint`` is None when no friction or disturbance acts (it equals tau_applied).
+        """
         i = self.count
-        self.q[i], self.v[i], self.tau_cmd[i], self.tau_applied[i] = q, v, out.tau, tau_applied
+        self.q[i], self.v[i] = q, v
+        if not self._torques_fed:
+            self.tau_cmd[i], self.tau_applied[i] = out.tau, tau_applied
         if tau_joint is not None:
             self.tau_joint[i] = tau_joint
-        for name, start, size in self._logged:
-            self._signal(name, size)[i] = z[start:start + size]
+        states, signals = self.states, self.signals
+        for name, start, stop in self._logged:
+            array = states.get(name)
+            if array is None:
+                array = states[name] = np.full((self.rows, stop - start), np.nan)
+            array[i] = z[start:stop]
         for name, value in out.signals.items():
-            if name in self._layout:
-                raise InvalidParameterError(f"controller signal {name!r} has the name of one of its states "
-                                            f"({sorted(self._layout)}); rename the signal")
-            self._signal(name, np.size(value))[i] = value
+            array = signals.get(name)
+            if array is None:
+                array = self._new_signal(name, value)
+            array[i] = value
         self.count = i + 1
 
     def feed(self, tau_cmd: np.ndarray, tau_applied: np.ndarray) -> None:
@@ -84,10 +99,12 @@ class Log:
         """The time of the last logged row, as text (``"none"`` before the first)."""
         return f"{self.times[self.count - 1]:.6g} s" if self.count else "none"
 
-    def _signal(self, name: str, size: int) -> np.ndarray:
-        array = self.signals.get(name)
-        if array is None:
-            array = self.signals[name] = np.full((self.rows, size), np.nan)
+    def _new_signal(self, name: str, value: object) -> np.ndarray:
+        """The rows of a controller signal first seen with ``value`` (NaN until written)."""
+        if name in self._layout:
+            raise InvalidParameterError(f"controller signal {name!r} has the name of one of its states "
+                                        f"({sorted(self._layout)}); rename the signal")
+        array = self.signals[name] = np.full((self.rows, np.size(value)), np.nan)
         return array
 
     def diverged(self, t: float, controller: Controller, z: np.ndarray) -> Log:
@@ -122,6 +139,6 @@ class Log:
         control = ControlRate(float(metadata["dt_control"]), self.control_tau_cmd[:m].copy(),
                               self.control_tau_applied[:m].copy())
         return SimulationResult(status=self.status, message=self.message,  # type: ignore[arg-type]
-                                signals={k: v[:n].copy() for k, v in self.signals.items()},
+                                signals={k: v[:n].copy() for k, v in {**self.states, **self.signals}.items()},
                                 metadata=metadata, diverged_at=self.diverged_at, last_finite_state=last,
                                 control_rate=control, **cut)

@@ -147,7 +147,8 @@ class _Setup:
             raise InvalidParameterError(f"integrator: {integrator!r} cannot apply the discrete transitions (jump) of "
                                         f"controller {controller.name!r}; use integrator='rk4' (its jumps act between "
                                         "steps) or mode='sampled'")
-        self.step = get_integrator("rk4" if self.variable_step else integrator)  # the sampled loop's plant step
+        # the sampled loop's plant step
+        self.step = get_integrator("rk4" if self.variable_step else integrator, self.dt)
         if mode == "continuous" and not self.variable_step and integrator != "rk4":
             raise InvalidParameterError(f"integrator: continuous mode integrates the controller with the plant "
                                         f"by 'rk4' or one of {sorted(variable_step.METHODS)}; received {integrator!r}")
@@ -227,10 +228,11 @@ def _overrides(controller: Controller, method: str) -> bool:
 
 def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance = s.plant, s.controller, s.step, s.advance
-    joint, hold = plant.joint_torque, plant.hold
+    joint, hold = plant.joint_torque, plant.hold_schedule().hold
     environment = plant.has_environment_effects
     compute, update, project, jump = controller.compute, controller.update, controller.project_state, controller.jump
     jumps = _overrides(controller, "jump")  # a law without discrete transitions pays no call per sample
+    stateful = z.size > 0 or _overrides(controller, "update") or _overrides(controller, "project_state")
     times = np.arange(s.samples + 1) * s.dt_control
     q_ref, v_ref, a_ref = s.reference_grid(times)
     every = s.log_every
@@ -258,10 +260,11 @@ def _run_sampled(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
                 break
             if progress is not None and k % stride == 0:
                 progress(k / last)
-            z = project(update(x, z, out, dt_control), z)
+            if stateful:
+                z = project(update(x, z, out, dt_control), z)
             accel = held.acceleration
             for i in range(substeps):
-                q, v = step(accel, advance, t + i * h, q, v, h)
+                q, v = step(accel, advance, t + i * h, q, v)
     return log.completed(z)
 
 
@@ -285,8 +288,7 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
         out = compute(ControlInput(t_, q_, v_, q_ref[j], v_ref[j], a_ref[j]), z_, False)
         return accel(t_, q_, v_, out.tau), out.state_derivative
 
-    half = 0.5 * h
-    sixth = h / 6.0
+    half, full, sixth, two = np.array(0.5 * h), np.array(h), np.array(h / 6.0), np.array(2.0)  # see integrators
     with np.errstate(all="ignore"):
         for k in range(steps + 1):
             j = 2 * k
@@ -311,9 +313,9 @@ def _run_continuous(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> L
             a2, dz2 = derivative(j + 1, advance(q, half * v), v2, z2)
             v3, z3 = v + half * a2, z + half * dz2
             a3, dz3 = derivative(j + 1, advance(q, half * v2), v3, z3)
-            v4, z4 = v + h * a3, z + h * dz3
-            a4, dz4 = derivative(j + 2, advance(q, h * v3), v4, z4)
-            q = advance(q, sixth * (v + 2.0 * (v2 + v3) + v4))
-            v = v + sixth * (a1 + 2.0 * (a2 + a3) + a4)
-            z = project(z + sixth * (dz1 + 2.0 * (dz2 + dz3) + dz4), z)
+            v4, z4 = v + full * a3, z + full * dz3
+            a4, dz4 = derivative(j + 2, advance(q, full * v3), v4, z4)
+            q = advance(q, sixth * (v + two * (v2 + v3) + v4))
+            v = v + sixth * (a1 + two * (a2 + a3) + a4)
+            z = project(z + sixth * (dz1 + two * (dz2 + dz3) + dz4), z)
     return log.completed(z)
