@@ -64,8 +64,8 @@ def _write_png(figure: Any, stream: Any, dpi: int) -> None:
 
     from PIL import Image
 
-    buffer = io.BytesIO()
-    figure.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight")
+    buffer = io.BytesIO()  # uncompressed: only PIL reads it back (same file, about 10 % sooner)
+    figure.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", pil_kwargs={"compress_level": 0})
     buffer.seek(0)
     with Image.open(buffer) as image:
         palette = image.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
