@@ -7,7 +7,10 @@ Measured side by side in one run, interleaved, median of repeats:
   Python computed-torque law on ``mj_fullM`` and ``qfrc_bias``, RK4 at 1 ms (see ``mujoco_peer.py``);
   skipped with a note when ``mujoco`` is not installed;
 * **bare Pinocchio**: exactly the Pinocchio calls a step needs (one RNEA for the controller, four ABA for
-  the RK4 stages) on the same arrays, with no Python around them beyond the loop itself.
+  the RK4 stages) on the same arrays, with no Python around them beyond the loop itself;
+* **hand loop**: the least Python around those calls that computes the same run (``hand_loop.py``: the
+  law, saturation, divergence test, log rows and RK4 inline), the floor of any Python loop on Pinocchio.
+  Its final q equals pinsmc's to the last bit (column ``same``).
 
 Before timing, the MuJoCo and pinsmc loops run 2 s on the unperturbed model and their final
 configurations are compared, so the two time the same dynamics.
@@ -21,6 +24,7 @@ import time
 import numpy as np
 import pinocchio as pin
 
+import hand_loop
 import mujoco_peer
 import numpy_two_link
 import pinsmc
@@ -73,6 +77,23 @@ def time_bare(robot, plant) -> float:
         aba(true, d_true, q, v, tau)
         aba(true, d_true, q, v, tau)
     return (time.perf_counter() - start) / STEPS
+
+
+class HandLoop:
+    """The hand-written floor (``hand_loop.run``) on the plant's masses, with the reference sampled once."""
+
+    def __init__(self, robot, plant, ref) -> None:
+        grid = ref.sample_grid(np.arange(STEPS + 1) * DT)
+        self.args = (robot.pin_model, plant.robot.pin_model, grid.position, grid.velocity, grid.acceleration,
+                     KP, KD, plant.saturation_limit, DT)
+
+    def final_q(self) -> np.ndarray:
+        return hand_loop.run(*self.args)
+
+    def time(self) -> float:
+        start = time.perf_counter()
+        self.final_q()
+        return (time.perf_counter() - start) / (STEPS + 1)
 
 
 class MujocoLoop:
@@ -133,25 +154,31 @@ def main() -> dict[str, dict[str, float]]:
     print(f"closed-loop step (computed torque + RK4 plant at 1 ms), median of {REPEATS} x {STEPS} steps")
     if not peer:
         print("MuJoCo peer skipped: the 'mujoco' package is not installed (pip install 'pinsmc[bench]')")
-    print(f"{'robot':<12}{'pinsmc':>9}{'MuJoCo':>9}{'bare pin':>10}{'/MuJoCo':>9}{'/bare':>8}"
-          f"{'target':>16}{'same q':>10}  [us per step]")
+    print(f"{'robot':<12}{'pinsmc':>9}{'MuJoCo':>9}{'bare pin':>10}{'hand':>7}{'/MuJoCo':>9}{'/bare':>8}"
+          f"{'/hand':>7}{'hand/bare':>10}{'target':>16}{'same q':>9}{'same':>6}  [us per step]")
     results = {}
     for name in ROBOTS:
         robot, plant, ctrl, ref = case(name)
         mj = MujocoLoop(robot, ref) if peer else None
-        ours, bare, theirs = [], [], []
+        hand = HandLoop(robot, plant, ref)
+        ours, bare, theirs, floor = [], [], [], []
         for _ in range(REPEATS):  # interleaved, so all see the same machine load
             ours.append(time_pinsmc(plant, ctrl, ref))
             bare.append(time_bare(robot, plant))
+            floor.append(hand.time())
             if mj is not None:
                 theirs.append(mj.time())
-        o, b = statistics.median(ours) * 1e6, statistics.median(bare) * 1e6
+        o, b, f = (statistics.median(x) * 1e6 for x in (ours, bare, floor))
         m = statistics.median(theirs) * 1e6 if theirs else float("nan")
-        results[name] = {"pinsmc_us": o, "mujoco_us": m, "bare_us": b, "vs_mujoco": o / m, "vs_bare": o / b}
+        results[name] = {"pinsmc_us": o, "mujoco_us": m, "bare_us": b, "hand_us": f, "vs_mujoco": o / m,
+                         "vs_bare": o / b, "vs_hand": o / f, "hand_vs_bare": f / b}
         kind, bound = TARGETS.get(name, ("", 0.0))
         target = f"{kind} <= {bound:g}" if kind else ""
         same = f"{agreement(name):.1e}" if peer else "-"
-        print(f"{name:<12}{o:>9.1f}{m:>9.1f}{b:>10.1f}{o / m:>9.2f}{o / b:>8.2f}{target:>16}{same:>10}")
+        exact = "yes" if np.array_equal(hand.final_q(), pinsmc.simulate(plant, ctrl, ref, duration=STEPS * DT,
+                                                                          dt=DT).q[-1]) else "NO"
+        print(f"{name:<12}{o:>9.1f}{m:>9.1f}{b:>10.1f}{f:>7.1f}{o / m:>9.2f}{o / b:>8.2f}{o / f:>7.2f}{f / b:>10.2f}"
+              f"{target:>16}{same:>9}{exact:>6}")
     port_comparison()
     return results
 
