@@ -3,8 +3,9 @@
 Two mechanisms, each a daemon thread in the child that ends the child with ``os._exit``:
 
 * :func:`exit_when_parent_dies`: polls ``os.getppid()`` (every ``interval`` seconds); when the parent is
-  gone the kernel has re-parented the child, so the pid differs. Used by sweep worker processes (a
-  ``ProcessPoolExecutor``'s, a Dask ``LocalCluster``'s), which cannot be handed a pipe of our own.
+  gone the kernel has re-parented the child, so the pid differs. Used by worker processes (a
+  ``ProcessPoolExecutor``'s, through :func:`init_worker`: the sweep's and the report's; a Dask
+  ``LocalCluster``'s), which cannot be handed a pipe of our own.
 * :func:`exit_at_end_of_file`: blocks reading a pipe whose write end only the parent holds; the kernel
   closes it when the parent dies, the read returns end-of-file. Used by the meshcat server
   (``python -m pinsmc.viz.server --exit-with-stdin``): no polling, no pid reuse.
@@ -16,12 +17,21 @@ Linux's ``prctl(PR_SET_PDEATHSIG)`` is not used: it fires when the *thread* that
 from __future__ import annotations
 
 import os
+import signal
 import threading
 import time
 from typing import BinaryIO
 
 EXIT_ORPHANED = 3
 """Exit status of a child whose parent died."""
+
+
+def cpu_count() -> int:
+    """Cores this process may use."""
+    try:
+        return len(os.sched_getaffinity(0))
+    except AttributeError:  # not Linux
+        return os.cpu_count() or 1
 
 
 def exit_when_parent_dies(parent_pid: int, interval: float = 0.5) -> threading.Thread:
@@ -48,3 +58,12 @@ def exit_at_end_of_file(stream: BinaryIO) -> threading.Thread:
     thread = threading.Thread(target=watch, name="pinsmc-pipe-watch", daemon=True)
     thread.start()
     return thread
+
+
+def init_worker(parent_pid: int) -> None:
+    """Initializer of a pool's worker process: ignore Ctrl-C and end when ``parent_pid`` dies (even by SIGKILL).
+
+    Ctrl-C is the parent's to handle: it stops the pool and keeps what finished.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    exit_when_parent_dies(parent_pid)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import datetime
+import functools
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -15,6 +16,7 @@ from pinsmc.artifacts import write_json, write_scenario_results
 from pinsmc.io import atomic_write
 from pinsmc.scenarios import load_scenario
 from pinsmc.simulation import SimulationResult
+from pinsmc.studies.background import Background, default_workers
 from pinsmc.studies.claims import CLAIMS, REPRODUCED, Run, Runs, Verdict, headline, needed_runs
 
 PAPERS = {
@@ -30,7 +32,19 @@ PLAYBACK_FPS = 20.0
 """Frame rate of the report's playbacks [1/s]: smooth enough to follow the arm, and ``make run`` stays under 40 MB."""
 
 
-def _wiring_matrix(runs: Runs, out: Path) -> list[str]:
+def _wiring_outcomes() -> Any:
+    from pinsmc.studies import wiring_matrix
+
+    return wiring_matrix.paper001_outcomes()
+
+
+def _nussbaum_small_gain() -> list[str]:
+    from pinsmc.studies import wiring_matrix
+
+    return wiring_matrix.nussbaum_small_gain_lines()
+
+
+def _wiring_matrix(measured: Mapping[str, Any]) -> list[str]:
     """Paper 001: every wiring B = diag(+-1) of the paper's arm, and the Nussbaum-ASMC with a scaled zeta update."""
     from pinsmc.studies import wiring_matrix as matrix
 
@@ -38,16 +52,20 @@ def _wiring_matrix(runs: Runs, out: Path) -> list[str]:
             "The paper's 3-link arm and friction, 1 kHz, 10 s; worst-joint RMS |e| over 5-10 s; whether the "
             "logged `direction` ends equal to B (and from when). "
             "[docs/unknown_direction.md](../docs/unknown_direction.md) explains the laws.", "",
-            *matrix.markdown_table(matrix.paper001_outcomes()), "",
+            *matrix.markdown_table(measured["wiring_outcomes"]), "",
             f"### The paper's Nussbaum-ASMC with its adaptation scaled (zeta_gain = {matrix.SMALL_ZETA_GAIN:g}) "
             "[[C]](../docs/paper001.md#our-choices)", "",
             "Evaluated continuously (controller inside every RK4 stage) at 1e-4 s, Table 2's gains; the paper's "
             "zeta_gain = 1 diverges in every case (claims above: not reproduced).", "",
-            *matrix.nussbaum_small_gain_lines(), ""]
+            *measured["nussbaum_small_gain"], ""]
 
 
-SECTIONS: dict[str, tuple[Callable[[Runs, Path], list[str]], ...]] = {"000": (), "001": (_wiring_matrix,)}
-"""Paper -> extra report sections, each ``section(runs, out)`` giving markdown lines (after the claims)."""
+SECTION_JOBS: dict[str, Callable[[], Any]] = {"wiring_outcomes": _wiring_outcomes,
+                                              "nussbaum_small_gain": _nussbaum_small_gain}
+"""What the extra sections measure, by name: each a job of its own (it may run in another process)."""
+SECTIONS: dict[str, tuple[Callable[[Mapping[str, Any]], list[str]], ...]] = {"000": (), "001": (_wiring_matrix,)}
+"""Paper -> extra report sections, each ``section(measured)`` giving markdown lines (after the claims) from the
+values of :data:`SECTION_JOBS`."""
 
 
 @dataclass(frozen=True)
@@ -80,23 +98,45 @@ def run_scenarios(names: tuple[str, ...], out: Path, progress: Progress | None =
     return runs, tables
 
 
-def write_report(out: Path, html: bool = False, progress: Progress | None = None) -> ReportOutcome:
+def write_report(out: Path, html: bool = False, progress: Progress | None = None,
+                 workers: int | None = None) -> ReportOutcome:
     """Run both papers' scenarios and the claims' extra runs, judge every claim, write ``out/report.md``.
 
-    Also writes ``out/claims.json`` (every check's number) and each scenario's files.
+    Also writes ``out/claims.json`` (every check's number) and each scenario's files. The claims' extra runs
+    and the extra sections' measurements are jobs for ``workers`` other processes (default: one per other
+    core; 0: all here) while this process runs the scenarios and draws their figures
+    (:mod:`pinsmc.studies.background`); the numbers are the same either way.
     """
     names = tuple(n for _, scenarios in PAPERS.values() for n in scenarios)
-    runs, tables = run_scenarios(names, out, progress, html)
-    for run in needed_runs():
-        if run not in runs:
-            callback = progress(f"{run.scenario} ({run.mode})")(run.label) if progress else None
-            runs[run] = run.simulate(progress=callback)
+    scenario_runs = {Run(name, label) for name in names for label in load_scenario(name).labels}
+    jobs: dict[Any, Callable[[], Any]] = {**SECTION_JOBS, **{run: functools.partial(_simulate_detached, run)
+                                                             for run in needed_runs() if run not in scenario_runs}}
+    with Background(jobs, default_workers() if workers is None else workers) as background:
+        runs, tables = run_scenarios(names, out, progress, html)
+        measured = background.values(on_done=None if progress is None else _announce_job(progress))
+    runs.update({key: value for key, value in measured.items() if isinstance(key, Run)})
     out.mkdir(parents=True, exist_ok=True)
     verdicts = tuple(claim.evaluate(runs) for claim in CLAIMS)
     write_json(out / "claims.json", [_claim_json(v) for v in verdicts])
-    text = _markdown(tables, verdicts, runs, html, out)
+    text = _markdown(tables, verdicts, {key: measured[key] for key in SECTION_JOBS}, html, out)
     path = atomic_write(out / "report.md", lambda stream: stream.write(text.encode()))
     return ReportOutcome(path, verdicts, runs)
+
+
+def _simulate_detached(run: Run) -> SimulationResult:
+    """``run.simulate()`` without the in-memory robot, so that the result pickles (it rebuilds on demand)."""
+    result = run.simulate()
+    result.robot = None
+    return result
+
+
+def _announce_job(progress: Progress) -> Callable[[Any], None]:
+    """Progress of the background jobs: a finished bar for each as its value is known."""
+    def done(key: Any) -> None:
+        scenario, label = (f"{key.scenario} ({key.mode})", key.label) if isinstance(key, Run) else ("sections", key)
+        progress(scenario)(label)(1.0)
+
+    return done
 
 
 def _claim_json(v: Verdict) -> dict[str, Any]:
@@ -156,8 +196,8 @@ def _claims_table(verdicts: list[Verdict]) -> list[str]:
     return [*lines, ""]
 
 
-def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, ...], runs: Runs, html: bool,
-              out: Path) -> str:
+def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, ...], measured: Mapping[str, Any],
+              html: bool, out: Path) -> str:
     lines = ["# pinsmc: the two papers reproduced", "", headline(verdicts), "",
              f"Written by `pinsmc report` (`make run`) on {datetime.date.today().isoformat()}. Every number below "
              "was measured by this run. A claim is *reproduced* when every check holds, *partly reproduced* when "
@@ -176,7 +216,7 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
         if ours:
             lines += ["### Our extensions (claims of ours, not the paper's)", "", *_claims_table(ours)]
         for section in SECTIONS.get(paper, ()):
-            lines += section(runs, out)
+            lines += section(measured)
         for name in scenarios:
             lines += _scenario_section(name, tables[name], html, out)
     lines += ["## Notes", "",
@@ -185,7 +225,8 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
               "alternation; the continuous-mode column shows how much (docs/simulation.md). Total variation and "
               f"the spectral measure (the share of the torque's power above {metrics.CHATTERING_CUTOFF:g} Hz, "
               "[docs/metrics.md](../docs/metrics.md)) are computed from the torque at every control sample, "
-              "whatever the log keeps; the claims still judge chattering on total variation.",
+              "whatever the log keeps; each chattering claim judges total variation and the torque's RMS above "
+              f"{metrics.CHATTERING_CUTOFF:g} Hz, on the same threshold.",
               "- `monitoring_smc` and `direction_asmc` are our designs, deviations from paper 001 "
               "([docs/unknown_direction.md](../docs/unknown_direction.md)); `nussbaum_asmc` is the paper's law "
               "literally; `asmc_banded` is the ASMC with our sampling-aware band, which `direction_asmc` (paper "

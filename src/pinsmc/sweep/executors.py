@@ -15,7 +15,6 @@ from __future__ import annotations
 import logging
 import multiprocessing
 import os
-import signal
 import time
 from collections.abc import Callable, Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
@@ -23,7 +22,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any, Protocol
 
 from pinsmc.errors import InvalidParameterError
-from pinsmc.lifeline import exit_when_parent_dies
+from pinsmc.lifeline import cpu_count, init_worker
 from pinsmc.sweep.sample import run_sample
 from pinsmc.sweep.schema import SweepError
 
@@ -45,14 +44,6 @@ class Executor(Protocol):
     def __exit__(self, *exc: object) -> None: ...
 
     def run(self, sweep: Sweep, indices: Sequence[int], on_done: OnDone) -> None: ...
-
-
-def cpu_count() -> int:
-    """Cores this process may use."""
-    try:
-        return len(os.sched_getaffinity(0))
-    except AttributeError:  # not Linux
-        return os.cpu_count() or 1
 
 
 def make_executor(name: str | None = None, workers: int | None = None, scheduler: str | None = None) -> Executor:
@@ -95,15 +86,6 @@ class SerialExecutor:
             on_done(index, run_sample(sweep, index))
 
 
-def _init_worker(parent_pid: int) -> None:
-    """Worker initializer: ignore Ctrl-C, and end when the client dies (even by SIGKILL).
-
-    Ctrl-C is the client's to handle (it stops the pool; finished samples are kept); see :mod:`pinsmc.lifeline`.
-    """
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    exit_when_parent_dies(parent_pid)
-
-
 def _warm(seconds: float) -> int:
     time.sleep(seconds)  # keep this worker busy so that the next task goes to another one
     return os.getpid()
@@ -138,7 +120,7 @@ class LocalExecutor:
     def _start(self) -> ProcessPoolExecutor:
         if self._pool is None:
             context = multiprocessing.get_context("spawn")  # no fork of a threaded client (tqdm, Dask)
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=_init_worker,
+            self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=init_worker,
                                              initargs=(os.getpid(),))
         return self._pool
 

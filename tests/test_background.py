@@ -1,0 +1,63 @@
+"""The report's background jobs: the same values wherever they run, in order, errors raised where asked."""
+
+from __future__ import annotations
+
+import functools
+import os
+import time
+
+import numpy as np
+import pytest
+
+from pinsmc.errors import InvalidParameterError
+from pinsmc.studies.background import Background
+from pinsmc.studies.claims import Run
+from pinsmc.studies.report import _simulate_detached
+
+
+def _pid_after(seconds: float) -> int:
+    time.sleep(seconds)
+    return os.getpid()
+
+
+def _fail() -> None:
+    raise ValueError("job failed on purpose")
+
+
+def test_jobs_run_in_a_worker_while_this_process_is_busy_and_the_rest_here():
+    jobs = {i: functools.partial(_pid_after, 0.5) for i in range(10)}  # 5 s of work
+    done = []
+    with Background(jobs, workers=1) as background:
+        time.sleep(1.0)  # the foreground work: the worker starts and takes jobs meanwhile
+        values = background.values(on_done=done.append)
+    assert list(values) == list(range(10)) and sorted(done) == list(range(10))
+    here = [key for key, pid in values.items() if pid == os.getpid()]
+    # the first jobs are handed to the worker at submission, so some always run there; it cannot do all 10 by then
+    assert 0 < len(here) < 10
+    assert here == list(range(10 - len(here), 10))  # taken over from the end of the queue
+
+
+def test_without_workers_every_job_runs_here_in_order():
+    done = []
+    values = Background({"a": os.getpid, "b": os.getpid}, workers=0).values(on_done=done.append)
+    assert values == {"a": os.getpid(), "b": os.getpid()} and done == ["a", "b"]
+
+
+def test_a_job_error_is_raised_by_values_and_bad_workers_are_named():
+    with pytest.raises(ValueError, match="job failed on purpose"), Background({"x": _fail}, workers=1) as background:
+        time.sleep(1.0)
+        background.values()
+    with pytest.raises(InvalidParameterError, match="workers: expected a whole number >= 0, received -1"):
+        Background({}, workers=-1)
+
+
+def test_a_run_simulated_in_a_worker_is_the_run_simulated_here():
+    run = Run("paper001", "asmc", duration=0.3)
+    here = run.simulate()
+    with Background({run: functools.partial(_simulate_detached, run)}, workers=1) as background:
+        time.sleep(1.0)
+        there = background.values()[run]
+    for name in ("t", "q", "v", "tau_cmd", "tau_applied", "tau_joint"):
+        np.testing.assert_array_equal(getattr(there, name), getattr(here, name))
+    assert there.signals.keys() == here.signals.keys() and there.status == here.status
+    assert there.robot is None and there.load_robot().nv == here.robot.nv  # rebuilt from its metadata
