@@ -208,7 +208,8 @@ FORMS = ("designed", "paper")
 ``"paper"``: the paper's literal torque-level law with the paper's numbers (docs/design.md)."""
 
 
-def clamp(x: np.ndarray, lower: object, upper: object, out: np.ndarray | None = None) -> np.ndarray:
+def clamp(x: np.ndarray, lower: float | np.ndarray, upper: float | np.ndarray,
+          out: np.ndarray | None = None) -> np.ndarray:
     """The values of ``np.clip(x, lower, upper)`` (NaN stays NaN) at a third of its cost on ``(nv,)``."""
     if out is None:
         return np.minimum(np.maximum(x, lower), upper)

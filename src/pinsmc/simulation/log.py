@@ -99,12 +99,12 @@ class Log:
         """The time of the last logged row, as text (``"none"`` before the first)."""
         return f"{self.times[self.count - 1]:.6g} s" if self.count else "none"
 
-    def _new_signal(self, name: str, value: object) -> np.ndarray:
+    def _new_signal(self, name: str, value: Any) -> np.ndarray:
         """The rows of a controller signal first seen with ``value`` (NaN until written)."""
         if name in self._layout:
             raise InvalidParameterError(f"controller signal {name!r} has the name of one of its states "
                                         f"({sorted(self._layout)}); rename the signal")
-        array = self.signals[name] = np.full((self.rows, np.size(value)), np.nan)
+        array = self.signals[name] = np.full((self.rows, int(np.size(value))), np.nan)
         return array
 
     def diverged(self, t: float, controller: Controller, z: np.ndarray) -> Log:
