@@ -191,14 +191,25 @@ def test_findings_name_saturation_wind_up_and_chattering():
     tau[:50, 0] = 10.0  # 25 % of the run at the limit
     tau[:, 1] = np.where(np.arange(200) % 2, 3.0, -3.0)  # reverses every sample
     estimates = {"eta_hat": np.linspace(1.0, 50.0, 200)[:, None] * np.ones((1, 3))}
-    found = findings(t, tau, limit, estimates, ["eta_hat"], ["a", "b", "c"])
+    found = findings(tau, limit, t, estimates, ["eta_hat"], ["a", "b", "c"])
     assert any(f.startswith("saturated: joint 'a'") for f in found)
     assert any(f.startswith("chattering: joint 'b'") for f in found)
     assert sum(f.startswith("wind-up: adaptive estimate eta_hat") for f in found) == 0  # grew 2x in the 2nd half
     estimates["eta_hat"][-1] = 1e4
     assert sum(f.startswith("wind-up: adaptive estimate eta_hat") for f in findings(
-        t, tau, limit, estimates, ["eta_hat"], ["a", "b", "c"])) == 3
-    assert findings(t, np.zeros((200, 3)), limit, {}, [], ["a", "b", "c"]) == []
+        tau, limit, t, estimates, ["eta_hat"], ["a", "b", "c"])) == 3
+    assert findings(np.zeros((200, 3)), limit, t, {}, [], ["a", "b", "c"]) == []
+
+
+def test_findings_read_the_control_rate_torque_whatever_the_log_keeps():
+    """A law alternating every sample chatters however sparsely the run is logged (every 2nd row: no reversal)."""
+    robot = pinsmc.load_robot("two_link")
+    ctrl = pinsmc.controllers.make("smc", robot, form="paper", boundary_layer=0.0)
+    ref = reference_for(robot)
+    every = [pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.5, dt=1e-3, log_every=k).metadata["findings"]
+             for k in (1, 2, 10)]
+    assert any(f.startswith("chattering:") for f in every[0])
+    assert every[1] == every[0] and every[2] == every[0]
 
 
 def test_tune_writes_a_scenario_that_pinsmc_runs(tmp_path, monkeypatch, capsys):

@@ -16,20 +16,24 @@ CHATTER_STEP = 0.01
 """... each reversal a step above this share of the joint's torque scale (limit, or largest command)."""
 
 
-def findings(t: np.ndarray, tau_cmd: np.ndarray, limit: np.ndarray, signals: dict[str, np.ndarray],
+def findings(tau_cmd: np.ndarray, limit: np.ndarray, t: np.ndarray, signals: dict[str, np.ndarray],
              adaptive: Sequence[str], joint_names: Sequence[str]) -> list[str]:
-    """Messages about the run logged at times ``t`` [s] (commands ``tau_cmd`` [N m], ``limit`` [N m])."""
+    """Messages about a run: saturation and chattering, wind-up of its adaptive estimates.
+
+    ``tau_cmd`` is the command [N m] at every control sample, whatever the log keeps (so the saturated share
+    and the reversals do not depend on ``log_every``); ``limit`` [N m]; ``signals`` as logged at times ``t`` [s].
+    """
     messages: list[str] = []
-    if t.size < 4:
+    if tau_cmd.shape[0] < 4:
         return messages
     share = (np.abs(tau_cmd) >= limit).mean(axis=0)
     for j in np.flatnonzero(share > SATURATED_SHARE):
         messages.append(f"saturated: joint {joint_names[int(j)]!r} at its torque limit {limit[j]:g} N m for "
                         f"{100 * share[j]:.1f} % of the run (more than {100 * SATURATED_SHARE:g} %)")
-    half = int(np.searchsorted(t, 0.5 * t[-1]))
+    half = int(np.searchsorted(t, 0.5 * t[-1])) if t.size else 0
     for name in adaptive:
         values = signals.get(name)
-        if values is None or values.shape[0] <= half:
+        if values is None or t.size < 4 or values.shape[0] <= half:
             continue
         start, end = np.abs(values[half]), np.abs(values[-1])
         grown = end > WIND_UP_GROWTH * np.maximum(start, 1e-12)

@@ -89,7 +89,9 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
     controller.state = log.final_controller_state
     result = log.result({**setup.metadata(), **solver}, plant.robot)
     result.robot = plant.robot
-    result.metadata["findings"] = findings(result.t, result.tau_cmd, plant.saturation_limit, result.signals,
+    control = result.control_rate
+    assert control is not None  # a simulated result keeps the control-rate torque
+    result.metadata["findings"] = findings(control.tau_cmd, plant.saturation_limit, result.t, result.signals,
                                            controller.ADAPTIVE_STATES, plant.robot.joint_names)
     return result
 
