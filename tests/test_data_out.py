@@ -105,7 +105,7 @@ def test_to_pandas_round_trips_every_logged_array_with_its_unit(spinning_wrist):
     assert frame.attrs["units"]["v"] == "rad/s" and frame.attrs["status"] == "completed"
     from pinsmc.simulation.result import UNITS
 
-    assert all(frame.attrs["units"][k] == UNITS[k] for k in ("v", "a_ref", "error", "error_dot", "tau_joint"))
+    assert all(frame.attrs["units"][k] == UNITS[k] for k in UNITS)  # one table of units, q_ref's included
 
 
 def test_to_pandas_keeps_the_controller_signals(tmp_path):

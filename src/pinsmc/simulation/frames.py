@@ -23,14 +23,12 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from pinsmc.simulation.result import UNITS
+
 if TYPE_CHECKING:
     from pinsmc.simulation.result import SimulationResult
 
 QUANTITIES = ("q", "q_ref", "v", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied", "tau_joint")
-UNITS = {"q": "rad (m for prismatic joints)", "q_ref": "rad (m for prismatic joints)", "v": "rad/s",
-         "v_ref": "rad/s", "a_ref": "rad/s^2", "error": "rad", "error_dot": "rad/s", "tau_cmd": "N m",
-         "tau_applied": "N m", "tau_joint": "N m"}
-"""Unit of each quantity (per velocity coordinate; ``q`` and ``q_ref`` as angles)."""
 SIGNAL_UNIT = "see the controller's docstring"
 
 

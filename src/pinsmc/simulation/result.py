@@ -61,8 +61,8 @@ class ControlRate:
 
 
 UNITS = {
-    "t": "s", "q": "rad (m for prismatic joints)", "v": "rad/s", "q_ref": "rad", "v_ref": "rad/s",
-    "a_ref": "rad/s^2", "error": "rad", "error_dot": "rad/s", "tau_cmd": "N m", "tau_applied": "N m",
+    "t": "s", "q": "rad (m for prismatic joints)", "v": "rad/s", "q_ref": "rad (m for prismatic joints)",
+    "v_ref": "rad/s", "a_ref": "rad/s^2", "error": "rad", "error_dot": "rad/s", "tau_cmd": "N m", "tau_applied": "N m",
     "tau_joint": "N m",
 }
 
