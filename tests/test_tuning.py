@@ -267,3 +267,13 @@ dt = 1e-3
     assert "pinsmc run: warning: smc: joint 'wrist_roll' (index 3) violates the sampled-data bound" in err
     assert "Traceback" not in err and "GainWarning" not in err  # one line, not Python's warning format
     assert "pinsmc: smc: chattering: joint 'elbow'" in err  # a finding of the run, printed after it
+
+
+def test_the_terminal_laws_checked_by_natural_frequency_are_the_terminal_sliding_modes():
+    """check_gains picks the bound by law: the list of terminal laws is every designable TerminalSlidingMode."""
+    from pinsmc.controllers.registry import REGISTRY
+    from pinsmc.controllers.terminal_sliding import TerminalSlidingMode
+    from pinsmc.tuning.checks import TERMINAL_LAWS
+    from pinsmc.tuning.design import DESIGNABLE
+
+    assert set(TERMINAL_LAWS) == {n for n in DESIGNABLE if issubclass(REGISTRY[n], TerminalSlidingMode)}

@@ -17,16 +17,18 @@ TERMINAL_BOUND = 0.5
 """A terminal layer is flagged when its natural frequency times ``dt`` exceeds this."""
 PAPER_TORQUE_LAWS = ("smc", "asmc", "direction_asmc", "nussbaum_asmc")
 """The laws whose paper form is paper 001's torque-level sliding law, with its gain ``k`` [N m s/rad]."""
+TERMINAL_LAWS = ("ntsmc", "antsmc")
+"""The laws whose designed form has a terminal (second-order) boundary layer; the others' is first order."""
 
 
 def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: RobotModel, dt: float) -> list[str]:
     """The sampled-data bounds ``params`` of ``controller`` (in ``form``) violate at period ``dt`` [s].
 
     Paper form of :data:`PAPER_TORQUE_LAWS` (torque-level gain ``k`` [N m s/rad]): ``k dt max_q (M^-1)_jj <= 1``
-    per joint j. Designed first-order forms: ``(k + eta / boundary_layer) dt <= 1``; designed terminal forms:
-    ``sqrt(k + eta / boundary_layer) dt <= 0.5``, with ``eta`` the largest switching gain the law can reach
-    (an adaptive one's ceiling: ``eta_max``, or ``rho_ceiling eta``). One message per violating joint, naming
-    it and the bound.
+    per joint j. Designed first-order forms: ``(k + eta / boundary_layer) dt <= 1``; designed terminal forms
+    (:data:`TERMINAL_LAWS`): ``sqrt(k + eta / boundary_layer) dt <= 0.5``, with ``eta`` the largest switching
+    gain the law can reach (an adaptive one's ceiling: ``eta_max``, or ``rho_ceiling eta``). One message per
+    violating joint, naming it and the bound.
     """
     names = robot.joint_names
     n = robot.nv
@@ -47,12 +49,12 @@ def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: Ro
         eta = np.broadcast_to(np.asarray(largest, float), (n,))
         layer = np.broadcast_to(np.asarray(params["boundary_layer"], float), (n,))
         linear = np.broadcast_to(np.asarray(params.get("k", 0.0), float), (n,))
-        if "lam" in params:
-            value = (linear + eta / layer) * dt
-            bound, text = LINEAR_BOUND, "(k + eta / boundary_layer) dt"
-        else:
+        if controller in TERMINAL_LAWS:
             value = np.sqrt(linear + eta / layer) * dt
             bound, text = TERMINAL_BOUND, "sqrt(k + eta / boundary_layer) dt"
+        else:
+            value = (linear + eta / layer) * dt
+            bound, text = LINEAR_BOUND, "(k + eta / boundary_layer) dt"
         for j in np.flatnonzero(value > bound):
             messages.append(f"{controller}: joint {names[j]!r} (index {j}) violates the sampled-data bound "
                             f"{text} <= {bound:g}: {value[j]:.3g} at dt = {dt:g} s")
