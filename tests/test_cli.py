@@ -15,7 +15,7 @@ import pytest
 
 from pinsmc import metrics
 from pinsmc.cli import build_parser, main
-from pinsmc.scenarios import shipped_scenarios
+from pinsmc.scenarios import load_scenario, shipped_scenarios
 from pinsmc.simulation import SimulationResult
 
 SRC = Path(__file__).resolve().parent.parent / "src"
@@ -124,7 +124,9 @@ def test_diverged_run_exits_1(tmp_path):
     scenario.write_text(UNSTABLE)
     assert main(["-q", "run", str(scenario), "--out", str(tmp_path), "--no-figures"]) == 1
     summary = json.loads((tmp_path / "unstable" / "computed_torque" / "metrics.json").read_text())
-    assert summary["status"] == "diverged" and summary["diverged_at"] > 0
+    result = load_scenario(scenario).run()["computed_torque"]  # the library's own run of the same file
+    assert result.status == "diverged" and 0 < result.diverged_at < 2.0
+    assert summary["status"] == "diverged" and summary["diverged_at"] == result.diverged_at
 
 
 def test_list_and_inspect_print_on_stdout(capsys):

@@ -84,9 +84,29 @@ def test_report_has_both_papers_tables_figures_and_claims(report):
     assert all((out / page).is_file() for page in comparisons)
     paper001 = text[text.index("## Paper 001"):]
     assert "### Wiring matrix: every B = diag(+-1) on the paper's arm" in paper001  # controllers x 8 wirings
-    for label in ("nussbaum_asmc", "monitoring_smc", "direction_asmc"):
-        assert f"| `{label}` |" in paper001
+    matrix = {row[0]: row[1:] for row in _table_after(paper001, "### Wiring matrix")}
+    assert list(matrix) == ["`nussbaum_asmc`", "`monitoring_smc`", "`direction_asmc`"]
+    assert all(len(cells) == 8 for cells in matrix.values())
+    assert all(re.fullmatch(r"diverged at [0-9.]+ s", cell) for cell in matrix["`nussbaum_asmc`"])  # paper mode
+    for label in ("`monitoring_smc`", "`direction_asmc`"):  # every wiring found, tracking kept
+        assert all(re.fullmatch(r"completed, RMS [0-9.e-]+ rad, direction right from [0-9.]+ s", cell)
+                   for cell in matrix[label])
+    small_gain = _table_after(paper001, "### The paper's Nussbaum-ASMC with its adaptation scaled")
+    assert [row[0] for row in small_gain] == ["healthy", "joint1", "joints12", "all"]
+    assert all(row[1] == "completed" or re.fullmatch(r"diverged at [0-9.]+ s", row[1]) for row in small_gain)
     assert "| asmc_banded" in paper001 and "zeta_gain = 0.01" in paper001  # B = I: the banded ASMC is listed
+
+
+def _table_after(text: str, heading: str) -> list[list[str]]:
+    """The cells of the first markdown table after ``heading``, header and rule left out."""
+    lines = text[text.index(heading):].splitlines()
+    start = next(i for i, line in enumerate(lines) if line.startswith("|"))
+    rows = []
+    for line in lines[start + 2:]:
+        if not line.startswith("|"):
+            break
+        rows.append([cell.strip() for cell in line.strip("|").split("|")])
+    return rows
 
 
 @pytest.mark.slow
@@ -103,8 +123,9 @@ def test_every_claim_outcome_is_what_the_tests_pin(report):
     assert [c["held"] for c in by_key["000.ntsmc1_window"]["checks"]] == [False, True, False]
     assert "peak" in by_key["000.ntsmc1_window"]["observed"]
     # the chattering claims carry the continuous-mode number next to the sampled one
-    for key in ("000.ntsmc2_chatters", "001.asmc_chatters_less"):
-        assert all(isinstance(c["other_mode"], float) for c in by_key[key]["checks"])
+    for key in ("000.ntsmc2_chatters", "001.asmc_chatters_less"):  # another run's number, not the sampled one again
+        assert all(isinstance(c["other_mode"], float) and c["other_mode"] != c["measured"]
+                   for c in by_key[key]["checks"])
 
 
 @pytest.mark.slow

@@ -39,8 +39,7 @@ def test_dop853_conserves_energy_to_1e_9(name):
     meta = result.metadata
     assert meta["integrator"] == "DOP853" and meta["rtol"] == 1e-10 and meta["max_step"] == 1e-2
     assert meta["accepted_steps"] >= 1000  # max_step = dt by default
-    assert meta["rhs_evaluations"] >= 12 * meta["accepted_steps"]  # 12 stages a step, and more for rejections
-    assert meta["rejected_steps"] >= 0
+    assert meta["rhs_evaluations"] >= 12 * (meta["accepted_steps"] + meta["rejected_steps"])  # 12 per attempt
 
 
 def test_continuous_joints_are_integrated_in_a_re_anchored_chart():
