@@ -30,6 +30,7 @@ OUTLIER = 3.0
 ``OUTLIER sigma / |residual|`` (Huber's): a step in the plant itself (a fault: a jump of ``dy`` with no
 increment of any regressor) cannot swing the estimate [C]."""
 ESTIMATOR = ("forgetting", "threshold", "hold", "direction0")
+_IDENTITY = np.eye(REGRESSORS)
 
 
 def least_squares(normal: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -39,7 +40,7 @@ def least_squares(normal: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, n
     without data), shape ``(nv,)``.
     """
     scale = np.trace(normal, axis1=1, axis2=2)[:, None, None] * RIDGE + 1e-12
-    inverse = np.linalg.inv(normal + scale * np.eye(REGRESSORS))
+    inverse = np.linalg.inv(normal + scale * _IDENTITY)
     theta = (inverse @ moment[..., None])[..., 0]
     inflation = np.where(normal[:, 0, 0] > 0.0, normal[:, 0, 0] * inverse[:, 0, 0], np.inf)
     return theta, inflation
@@ -224,8 +225,10 @@ class DirectionEstimatingASMC(AdaptiveSlidingModeBase, DesignedDirectionLaw):
         y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
         u_bar = command_integral / dt  # the mean (clipped) command since the previous instant
         mean_v = 0.5 * (x.v + v_prev)
-        if np.any(u_bar_prev != 0.0):  # two previous periods with a command: the increments exist
-            phi = np.stack([u_bar - u_bar_prev, mean_v - mean_v_prev, np.sign(mean_v) - np.sign(mean_v_prev)], axis=1)
+        if u_bar_prev.any():  # two previous periods with a command: the increments exist
+            phi = np.empty((n, REGRESSORS))
+            phi[:, 0], phi[:, 1] = u_bar - u_bar_prev, mean_v - mean_v_prev
+            phi[:, 2] = np.sign(mean_v) - np.sign(mean_v_prev)
             dy = y - y_prev
             residual = dy - np.einsum("ij,ij->i", theta.reshape(n, REGRESSORS), phi)  # theta of the last instant
             weight = huber_weight(residual, squares, float(count[0]), determined > 0.0)
