@@ -44,7 +44,7 @@ def monitor(abs_s: np.ndarray, decaying: np.ndarray, switches: np.ndarray, offse
     threshold = monitoring_threshold(decaying, switches, offset, growth)
     ratio = abs_s / threshold
     switched = np.zeros(abs_s.shape, dtype=bool)
-    worst = int(np.argmax(ratio))
+    worst = int(ratio.argmax())
     switched[worst] = ratio[worst] >= 1.0
     return MonitorStep(switched, threshold)
 
@@ -129,6 +129,7 @@ class MonitoringSMC(DesignedDirectionLaw):
             raise InvalidParameterError(f"growth: expected a factor greater than 1, received {params['growth']!r}")
         self.direction0 = check_signs("direction0", params.get("direction0", 1.0), n)
         self._parts = [slice(i * n, (i + 1) * n) for i in range(4)]
+        self._decay_period, self._decay_factor = math.nan, np.ones(n)  # exp(-decay dt) for the last dt
 
     def state_layout(self) -> dict[str, int]:
         self.require_configured()
@@ -169,8 +170,10 @@ class MonitoringSMC(DesignedDirectionLaw):
     def update(self, x: ControlInput, z: np.ndarray, output: ControlOutput, dt: float) -> np.ndarray:
         """One sample of the flow: forward Euler for ``xi``, the exact ``exp(-decay dt)`` for the decaying term."""
         z_next = z + dt * output.state_derivative
+        if dt != self._decay_period:  # the same period every sample of a run: exp once
+            self._decay_period, self._decay_factor = dt, np.exp(-self.decay * dt)
         part = self._parts[2]
-        z_next[part] = z[part] * np.exp(-self.decay * dt)
+        z_next[part] = z[part] * self._decay_factor
         return z_next
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
