@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import numpy as np
 import pinocchio as pin
 import pytest
@@ -13,6 +15,8 @@ from pinsmc.controllers.base import Controller, ControlOutput
 from pinsmc.errors import InvalidParameterError, UnknownNameError
 from pinsmc.references import Sinusoid
 from pinsmc.studies.paper000 import paper000_case
+
+DATA = Path(__file__).resolve().parent / "data"
 
 
 def free_swing(robot, v0, **kwargs):
@@ -42,18 +46,44 @@ def test_dop853_conserves_energy_to_1e_9(name):
     assert meta["rhs_evaluations"] >= 12 * (meta["accepted_steps"] + meta["rejected_steps"])  # 12 per attempt
 
 
-def test_continuous_joints_are_integrated_in_a_re_anchored_chart():
-    """nq != nv, spun fast (the chart is re-anchored every radian): on the circle, energy kept, RK4's answer."""
+def test_continuous_joints_are_integrated_in_one_global_chart():
+    """nq != nv, spun fast (about 10 turns): on the circle, energy kept, RK4's answer, and no re-anchoring
+    (the circle's group commutes: the chart ``base (+) delta`` covers every angle)."""
     robot = load("double_pendulum_continuous")
     result, energy = free_swing(robot, [6.0, -8.0], duration=2.0, dt=1e-2, integrator="DOP853", rtol=1e-12,
                                 atol=1e-12, max_step=np.inf)
-    assert result.success and result.metadata["solver_restarts"] >= 10  # ~ every radian travelled
+    assert result.success and result.metadata["solver_restarts"] == 0
+    assert np.ptp(result.joint_angles(), axis=0).max() > 10.0  # radians travelled: several charts' worth
     cos_sin = result.q.reshape(-1, 2, 2)
     np.testing.assert_allclose(np.linalg.norm(cos_sin, axis=2), 1.0, atol=1e-15)
     assert np.abs(energy - energy[0]).max() / abs(energy[0]) < 1e-9  # measured 6e-10 over 10 s
     rk4, _ = free_swing(robot, [6.0, -8.0], duration=2.0, dt=1e-4, log_every=100)
     gap = max(np.abs(pin.difference(robot.pin_model, a, b)).max() for a, b in zip(result.q, rk4.q, strict=True))
     assert gap < 1e-7  # measured 3.9e-9 (a chaotic swing: the two agree until the gap is amplified after ~3 s)
+
+
+def test_a_planar_joint_is_integrated_in_a_re_anchored_chart():
+    """A planar joint (SE(2), whose group does not commute) mid-chain: the chart is re-anchored as delta grows,
+    the rotation stays on its circle, energy is kept, and fixed-step RK4 converges to the same motion (at
+    second order: its stage increments are exact only on commuting groups, see pinsmc.simulation.integrators)."""
+    robot = pinsmc.load_robot(DATA / "planar_glide.urdf")
+    start = pinsmc.load_robot(DATA / "planar_glide.urdf").neutral()
+    plant = pinsmc.Plant(robot)
+    hold = Sinusoid(amplitude=0.0, offset=robot.coordinates_from_configuration(start))
+    v0 = np.array([1.0, 0.5, -0.3, 6.0])  # shoulder; the puck's x, y [m/s] and spin [rad/s]
+    runs = {}
+    for name, kwargs in {"dop853": dict(dt=1e-2, integrator="DOP853", rtol=1e-12, atol=1e-12, max_step=np.inf),
+                         "rk4": dict(dt=1e-4, log_every=100), "rk4_half": dict(dt=5e-5, log_every=200)}.items():
+        runs[name] = pinsmc.simulate(plant, pinsmc.controllers.make("open_loop", robot), hold, q0=start, v0=v0,
+                                     duration=1.5, mode="continuous", **kwargs)
+    result = runs["dop853"]
+    assert result.success and result.metadata["solver_restarts"] >= 5  # the puck spins 9 rad, and glides
+    np.testing.assert_allclose(np.linalg.norm(result.q[:, 3:5], axis=1), 1.0, atol=1e-14)  # (cos, sin) of the spin
+    energy = np.array([plant.energy(q, v) for q, v in zip(result.q, result.v, strict=True)])
+    assert np.abs(energy - energy[0]).max() / abs(energy[0]) < 1e-9
+    gap = {name: max(np.abs(pin.difference(robot.pin_model, a, b)).max()
+                     for a, b in zip(result.q, runs[name].q, strict=True)) for name in ("rk4", "rk4_half")}
+    assert gap["rk4_half"] < 1.5e-7 and gap["rk4"] / gap["rk4_half"] > 3.5  # measured 3.7e-7, 9.2e-8: ratio 4.0
 
 
 @pytest.mark.parametrize("method", ["RK45", "DOP853"])

@@ -3,10 +3,10 @@
 The state handed to the solver is ``y = (delta, v, z)``: ``delta`` [rad] is a tangent vector in a local chart
 ``q = base (+) delta`` around a base configuration, ``v`` [rad/s] the joint velocity and ``z`` the controller's
 internal state. Its right-hand side is ``(dIntegrate_dv(base, delta)^-1 v, q'', z')``, exact on any joint's Lie
-group (the identity for vector-space and revolute joints). When ``|delta|`` exceeds :data:`CHART_LIMIT` the chart
-is re-anchored (``base <- base (+) delta``, ``delta <- 0``) and the solver restarts from there; a robot without
-continuous joints has one global chart and never restarts for it. Configurations are never integrated as free
-(cos, sin) coordinates.
+group (the identity for vector-space, revolute and continuous joints, whose groups commute: for them the chart is
+global and never re-anchored). With a joint whose group does not commute (planar), when ``|delta|`` exceeds
+:data:`CHART_LIMIT` the chart is re-anchored (``base <- base (+) delta``, ``delta <- 0``) and the solver restarts
+from there. Configurations are never integrated as free (cos, sin) coordinates.
 
 The plant's effects that switch on or off at a time (faults, disturbances) are breakpoints: the solver stops
 exactly there and restarts, so no step straddles a jump in time.
@@ -72,7 +72,7 @@ class _Chart:
         return np.linalg.solve(jacobian, v)
 
     def needs_anchor(self, delta: np.ndarray) -> bool:
-        return not self.euclidean and float(np.max(np.abs(delta), initial=0.0)) > CHART_LIMIT
+        return not self._identity and float(np.max(np.abs(delta), initial=0.0)) > CHART_LIMIT
 
 
 def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> tuple[Log, dict[str, Any]]:
