@@ -2,7 +2,9 @@
 
 Positions advance with ``integrate(q, v dt)`` (plain addition when every joint is a vector space), so
 continuous joints stay on their circle. RK4 here is the classical scheme with stage velocities as the
-tangent increments (exact RK4 for revolute and continuous joints, whose groups commute).
+tangent increments (exact RK4 for revolute and continuous joints, whose groups commute). On a joint whose
+group does not commute (planar) it is of second order only: halving the step divides its gap to an
+error-controlled reference by 4.0 (``tests/test_variable_step.py``).
 
 An integrator is made once per run for its step ``h`` (``INTEGRATORS[name](h)``): the step's constants
 are then 0-d arrays, which numpy multiplies into an ``(nv,)`` array at the cost of an array product
