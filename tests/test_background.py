@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import functools
 import os
+import subprocess
+import sys
 import time
 
 import numpy as np
@@ -61,3 +63,16 @@ def test_a_run_simulated_in_a_worker_is_the_run_simulated_here():
         np.testing.assert_array_equal(getattr(there, name), getattr(here, name))
     assert there.signals.keys() == here.signals.keys() and there.status == here.status
     assert there.robot is None and there.load_robot().nv == here.robot.nv  # rebuilt from its metadata
+
+
+def test_workers_that_die_leave_their_jobs_to_this_process(tmp_path):
+    """A script without the main guard: its spawned worker re-runs it and dies; the values still come, warned."""
+    script = tmp_path / "unguarded.py"
+    script.write_text("import os, functools\n"
+                      "from pinsmc.studies.background import Background\n"
+                      "values = Background({i: os.getpid for i in range(3)}, workers=1).values()\n"
+                      "print(sorted(values), set(values.values()) == {os.getpid()})\n")
+    done = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "[0, 1, 2] True"
+    assert "WorkerWarning: the worker processes stopped" in done.stderr and "__main__" in done.stderr

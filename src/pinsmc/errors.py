@@ -144,3 +144,11 @@ class GainWarning(UserWarning):
     Issued before a run by :meth:`pinsmc.controllers.Controller.prepare`; the CLI prints it. Filter it with
     ``warnings.simplefilter("error", GainWarning)`` to make such a run fail instead.
     """
+
+
+class WorkerWarning(RuntimeWarning):
+    """Worker processes stopped before finishing their jobs; those ran in the calling process instead.
+
+    Typically a script that spawns workers without ``if __name__ == "__main__":`` (each worker imports it).
+    The numbers are the same.
+    """

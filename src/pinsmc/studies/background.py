@@ -5,18 +5,22 @@ without its in-memory robot: :meth:`SimulationResult.load_robot` rebuilds it). T
 once to a pool of spawned worker processes, which ignore Ctrl-C and end when this process dies
 (:func:`pinsmc.lifeline.init_worker`). When this process is free again, :meth:`Background.values` runs
 here every job no worker has started yet, the last submitted first, then waits for the rest. With no
-worker every job runs here, in order. A job computes the same numbers wherever it runs.
+worker every job runs here, in order; if the workers die (a script that spawns them without
+``if __name__ == "__main__":``, a killed process), their unfinished jobs run here too, with a
+:class:`~pinsmc.errors.WorkerWarning`. A job computes the same numbers wherever it runs.
 """
 
 from __future__ import annotations
 
 import multiprocessing
 import os
+import warnings
 from collections.abc import Callable, Hashable, Mapping
 from concurrent.futures import Future, ProcessPoolExecutor
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import InvalidParameterError, WorkerWarning
 from pinsmc.lifeline import cpu_count, init_worker
 
 Job = Callable[[], Any]
@@ -58,11 +62,21 @@ class Background:
                 values[key] = self._jobs[key]()
                 if on_done is not None:
                     on_done(key)
+        broken = False
         for key, future in self._futures.items():
-            if key not in values:
+            if key in values:
+                continue
+            try:
                 values[key] = future.result()
-                if on_done is not None:
-                    on_done(key)
+            except BrokenProcessPool as error:  # a worker died: whatever it had not finished runs here
+                if not broken:
+                    warnings.warn(f"the worker processes stopped ({error}); their jobs run in this process. A script "
+                                  "that starts them must do so under 'if __name__ == \"__main__\":' (they are "
+                                  "spawned and import it)", WorkerWarning, stacklevel=2)
+                broken = True
+                values[key] = self._jobs[key]()
+            if on_done is not None:
+                on_done(key)
         return {key: values[key] for key in keys}
 
     def close(self, cancel: bool = False) -> None:
