@@ -38,9 +38,9 @@ def report_command(args: argparse.Namespace) -> int:
 
 def _announced(bars: Callable[[str], Callable[[str], Callable[[float], None]]]
                ) -> Callable[[str], Callable[[str], Callable[[float], None]]]:
-    """Progress that also notes each scenario on stderr (the bars are hidden when stderr is not a terminal)."""
-    def start(scenario: str) -> Callable[[str], Callable[[float], None]]:
-        note(f"running scenario {scenario}")
-        return bars(scenario)
+    """Progress that also notes each scenario and the background jobs on stderr (bars only on a terminal)."""
+    def start(what: str) -> Callable[[str], Callable[[float], None]]:
+        note(f"running {what}")
+        return bars(what)
 
     return start

@@ -83,7 +83,8 @@ class ReportOutcome:
 
 
 Progress = Callable[[str], Callable[[str], Callable[[float], None]]]
-"""``progress(scenario)(label)`` gives the progress callback of one run (see :func:`pinsmc.simulate`)."""
+"""``progress(what)(label)`` gives the progress callback of one run (see :func:`pinsmc.simulate`); ``what`` is
+``"scenario NAME"``, or the background jobs (each bar completes when its value is known)."""
 
 
 def run_scenarios(names: tuple[str, ...], out: Path, progress: Progress | None = None, html: bool = False
@@ -92,7 +93,7 @@ def run_scenarios(names: tuple[str, ...], out: Path, progress: Progress | None =
     runs, tables = {}, {}
     for name in names:
         scenario = load_scenario(name)
-        results = scenario.run(progress=progress(name) if progress else None)
+        results = scenario.run(progress=progress(f"scenario {name}") if progress else None)
         tables[name] = write_scenario_results(scenario, results, out, html_fps=PLAYBACK_FPS if html else None)
         runs.update({Run(name, label): result for label, result in results.items()})
     return runs, tables
@@ -112,8 +113,10 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     jobs: dict[Any, Callable[[], Any]] = {**SECTION_JOBS, **{run: functools.partial(_simulate_detached, run)
                                                              for run in needed_runs() if run not in scenario_runs}}
     with Background(jobs, default_workers() if workers is None else workers) as background:
+        where = f"in {background.workers} background worker(s)" if background.workers else "after the scenarios"
+        bars = progress(f"{len(jobs)} jobs {where}: the claims' extra runs, the wiring matrix") if progress else None
         runs, tables = run_scenarios(names, out, progress, html)
-        measured = background.values(on_done=None if progress is None else _announce_job(progress))
+        measured = background.values(on_done=None if bars is None else lambda key: bars(_job_label(key))(1.0))
     runs.update({key: value for key, value in measured.items() if isinstance(key, Run)})
     out.mkdir(parents=True, exist_ok=True)
     verdicts = tuple(claim.evaluate(runs) for claim in CLAIMS)
@@ -130,13 +133,9 @@ def _simulate_detached(run: Run) -> SimulationResult:
     return result
 
 
-def _announce_job(progress: Progress) -> Callable[[Any], None]:
-    """Progress of the background jobs: a finished bar for each as its value is known."""
-    def done(key: Any) -> None:
-        scenario, label = (f"{key.scenario} ({key.mode})", key.label) if isinstance(key, Run) else ("sections", key)
-        progress(scenario)(label)(1.0)
-
-    return done
+def _job_label(key: Any) -> str:
+    """A background job's name in progress bars: ``scenario (mode) label``, or the section's measurement."""
+    return f"{key.scenario} ({key.mode}) {key.label}" if isinstance(key, Run) else str(key)
 
 
 def _claim_json(v: Verdict) -> dict[str, Any]:
