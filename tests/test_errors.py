@@ -181,3 +181,36 @@ def test_continuous_mode_refuses_another_integrator():
     with pytest.raises(UnknownNameError, match="unknown integrator 'rk45'"):
         pinsmc.simulate(plant, ctrl, pinsmc.references.Sinusoid(0.1, size=2), duration=0.1, mode="continuous",
                         integrator="rk45")
+
+
+def test_every_error_survives_pickling_with_its_message():
+    """Errors raised in a worker process (the report's, the sweep's) come back whole, not as a broken pool."""
+    import inspect
+    import pickle
+
+    import pinsmc.errors as errors
+
+    classes = [c for _, c in inspect.getmembers(errors, inspect.isclass)
+               if issubclass(c, BaseException) and c.__module__ == errors.__name__]
+    assert errors.UnknownNameError in classes and len(classes) > 10
+    for cls in classes:
+        error = cls("robot", "wrist", ["elbow", "shoulder"], "see docs") if cls is errors.UnknownNameError \
+            else cls("field: expected 1, received 2")
+        copy = pickle.loads(pickle.dumps(error))
+        assert type(copy) is cls and str(copy) == str(error)
+        if cls is errors.UnknownNameError:
+            assert (copy.kind, copy.name, copy.known) == ("robot", "wrist", ["elbow", "shoulder"])
+
+
+@pytest.mark.parametrize("cls", ["ScenarioError", "SweepError"])
+def test_file_errors_survive_pickling_with_their_message(cls):
+    import pickle
+
+    from pinsmc.scenarios.schema import ScenarioError
+    from pinsmc.sweep.schema import SweepError
+
+    error = {"ScenarioError": ScenarioError, "SweepError": SweepError}[cls]("bad value", file="x.toml",
+                                                                          key="reference.amplitude", line=3)
+    copy = pickle.loads(pickle.dumps(error))
+    assert type(copy) is type(error) and str(copy) == str(error) == "x.toml, line 3: bad value"
+    assert (copy.file, copy.key, copy.line, copy.reason) == ("x.toml", "reference.amplitude", 3, "bad value")

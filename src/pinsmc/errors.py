@@ -61,6 +61,16 @@ class UnknownNameError(PinsmcError, KeyError):
         # KeyError quotes its argument; show the message as written.
         return str(self.args[0])
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # pickles (e.g. back from a worker process) with the arguments it was made from, not its message
+        return _unknown_name, (self.kind, self.name, self.known, str(self.args[0]))
+
+
+def _unknown_name(kind: str, name: object, known: list[str], message: str) -> UnknownNameError:
+    error = UnknownNameError(kind, name, known)
+    error.args = (message,)
+    return error
+
 
 class FloatingBaseError(PinsmcError, ValueError):
     """The model has a floating base; pinsmc simulates fixed-base arms."""

@@ -72,6 +72,15 @@ class ScenarioError(PinsmcError, ValueError):
             where += f", line {line}"
         super().__init__(f"{where}: {message}")
 
+    def __reduce__(self) -> tuple[Any, ...]:
+        # pickles (e.g. back from a worker process) from its parts, so the message is not prefixed twice
+        return _rebuild_error, (type(self), self.reason, self.file, self.key, self.line)
+
+
+def _rebuild_error(cls: type[ScenarioError], message: str, file: Path | str | None, key: str | None,
+                   line: int | None) -> ScenarioError:
+    return cls(message, file=file, key=key, line=line)
+
 
 def kind_of(value: Any) -> str:
     """The schema kind of a TOML value."""
