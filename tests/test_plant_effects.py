@@ -11,6 +11,7 @@ from pinsmc.errors import InvalidParameterError, ShapeError, UnknownNameError
 from pinsmc.plant import (
     BiasFault,
     Disturbance,
+    Effect,
     Friction,
     LossOfEffectiveness,
     Plant,
@@ -153,3 +154,35 @@ def test_hold_schedule_gives_the_held_command_of_plant_hold_bit_for_bit(monkeypa
             np.testing.assert_array_equal(kept.acceleration(t, q, v), reference.acceleration(t, q, v))
     near = [t0 for t0 in calls if not any(abs(t0 - b) < 2.5 * dt for b in (0.01, 0.0105, 0.02, 0.0302, 0.041))]
     assert near == [] and 0 < len(calls) < samples / 3  # the exact path only next to a switch time
+
+
+
+class _Halve(Effect):
+    """A constant effect after friction (a test's own): ``tau / 2`` on the joint torque."""
+
+    stage = Stage.DISTURBANCE
+    constant_while_active = True
+
+    def apply(self, t, q, v, tau):
+        return 0.5 * tau
+
+
+@pytest.mark.parametrize("fault, friction", [(True, True), (True, False), (False, False)])
+def test_a_constant_environment_effect_acts_at_every_stage_and_stays_out_of_the_actuator_output(fault, friction):
+    """With or without a time-varying fault (active only in 30-40 ms) and friction: Plant.hold and the schedule
+    agree bit for bit, and tau_applied is the actuator output, without the environment's effect."""
+    robot = load("two_link")
+    effects = [Saturation(), *([BiasFault(Sine(offset=1.0, amplitude=0.5), start=0.03, end=0.04)] if fault else []),
+               _Halve(), *([Friction(viscous=0.3, coulomb=0.2)] if friction else [])]
+    plant = Plant(robot, effects)
+    schedule = plant.hold_schedule()
+    tau = np.array([300.0, -20.0])
+    for k in range(60):
+        t0 = k * 1e-3
+        kept, exact = schedule.hold(t0, t0 + 1e-3, Q, V, tau), plant.hold(t0, t0 + 1e-3, Q, V, tau)
+        np.testing.assert_array_equal(kept.tau_applied, exact.tau_applied)
+        np.testing.assert_array_equal(exact.tau_applied, plant.actuator_torque(t0, Q, V, tau))
+        for t in (t0, t0 + 5e-4, t0 + 1e-3):
+            np.testing.assert_array_equal(kept.acceleration(t, Q, V), exact.acceleration(t, Q, V))
+            np.testing.assert_allclose(exact.acceleration(t, Q, V), plant.acceleration(t, Q, V, tau), rtol=0,
+                                       atol=1e-12)

@@ -92,15 +92,16 @@ class Plant:
     def hold(self, t0: float, t1: float, q: np.ndarray, v: np.ndarray, tau_cmd: np.ndarray) -> HeldCommand:
         """The plant under a command held constant over ``[t0, t1)`` (zero-order hold), from state ``(q, v)``.
 
-        The leading effects that are constant while active and do not switch inside the interval
+        The leading actuator effects that are constant while active and do not switch inside the interval
         (saturation, wiring, loss of effectiveness, stuck actuators) are applied once here instead of at
-        every integrator stage; the acceleration is the same as :meth:`acceleration` with ``tau_cmd``.
+        every integrator stage; the acceleration is the same as :meth:`acceleration` with ``tau_cmd``, and
+        ``tau_applied`` the actuator output at ``t0``.
         """
         tau: np.ndarray = tau_cmd
         rest: tuple[Effect, ...] = ()
         for i, effect in enumerate(self.effects):
             switches = t0 < effect.start < t1 or t0 < effect.end < t1
-            if not effect.constant_while_active or switches:
+            if not (effect.constant_while_active and effect.stage.on_actuator) or switches:
                 rest = self.effects[i:]
                 break
             if effect.start <= t0 < effect.end:
@@ -139,8 +140,8 @@ class HoldSchedule:
     """:meth:`Plant.hold` for one run: the effect chain is sorted out once per activation interval.
 
     The effects switch only at their ``start`` and ``end``, known before the run. Between two switch times
-    the chain of a held sample is always the same: the constant leading effects active at ``t0``, applied
-    once, then the others active there, applied at every stage with no window test. That chain is kept
+    the chain of a held sample is always the same: the constant leading actuator effects active at ``t0``,
+    applied once, then the others active there, applied at every stage with no window test. That chain is kept
     until the next switch time comes within one interval of ``t1``; samples that close to a switch use
     :meth:`Plant.hold` itself (each stage tests each window), so the numbers are the same to the last bit.
     Call :meth:`hold` with increasing, equally long intervals (a simulation's samples).
@@ -178,7 +179,8 @@ class HoldSchedule:
         if until <= t1 + (t1 - t0):
             return False
         active = [e for e in self._plant.effects if e.start <= t0 < e.end]
-        lead = next((i for i, e in enumerate(active) if not e.constant_while_active), len(active))
+        lead = next((i for i, e in enumerate(active) if not (e.constant_while_active and e.stage.on_actuator)),
+                    len(active))
         self._once, self._stages = tuple(active[:lead]), tuple(active[lead:])
         self._actuator_stages = tuple(e for e in self._stages if e.stage.on_actuator)
         self._from, self._until = t0, until
