@@ -269,11 +269,19 @@ dt = 1e-3
     assert "pinsmc: smc: chattering: joint 'elbow'" in err  # a finding of the run, printed after it
 
 
-def test_the_terminal_laws_checked_by_natural_frequency_are_the_terminal_sliding_modes():
-    """check_gains picks the bound by law: the list of terminal laws is every designable TerminalSlidingMode."""
+def test_the_terminal_bound_goes_to_every_terminal_sliding_mode_whatever_its_name(monkeypatch):
+    """check_gains picks the bound by the law's class: a user's NTSMC registered under its own name is terminal."""
+    from pinsmc.controllers.ntsmc import NTSMC
     from pinsmc.controllers.registry import REGISTRY
-    from pinsmc.controllers.terminal_sliding import TerminalSlidingMode
-    from pinsmc.tuning.checks import TERMINAL_LAWS
-    from pinsmc.tuning.design import DESIGNABLE
 
-    assert set(TERMINAL_LAWS) == {n for n in DESIGNABLE if issubclass(REGISTRY[n], TerminalSlidingMode)}
+    class MyTerminal(NTSMC):
+        name = "my_terminal"
+
+    monkeypatch.setitem(REGISTRY, "my_terminal", MyTerminal)
+    robot = load("two_link")
+    params = {"boundary_layer": 1e-3, "eta": 400.0, "k": 0.0}  # sqrt(4e5) dt = 0.63 > 0.5; first order: 400 > 1
+    terminal = check_gains("my_terminal", "designed", params, robot, 1e-3)
+    assert len(terminal) == 2 and all("sqrt(k + eta / boundary_layer) dt <= 0.5: 0.632" in m for m in terminal)
+    first_order = check_gains("smc", "designed", params, robot, 1e-3)
+    assert len(first_order) == 2 and all("violates the sampled-data bound (k + eta / boundary_layer) dt <= 1: 400"
+                                         in m for m in first_order)

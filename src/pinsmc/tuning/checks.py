@@ -17,8 +17,6 @@ TERMINAL_BOUND = 0.5
 """A terminal layer is flagged when its natural frequency times ``dt`` exceeds this."""
 PAPER_TORQUE_LAWS = ("smc", "asmc", "direction_asmc", "nussbaum_asmc")
 """The laws whose paper form is paper 001's torque-level sliding law, with its gain ``k`` [N m s/rad]."""
-TERMINAL_LAWS = ("ntsmc", "antsmc")
-"""The laws whose designed form has a terminal (second-order) boundary layer; the others' is first order."""
 
 
 def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: RobotModel, dt: float) -> list[str]:
@@ -26,9 +24,9 @@ def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: Ro
 
     Paper form of :data:`PAPER_TORQUE_LAWS` (torque-level gain ``k`` [N m s/rad]): ``k dt max_q (M^-1)_jj <= 1``
     per joint j. Designed first-order forms: ``(k + eta / boundary_layer) dt <= 1``; designed terminal forms
-    (:data:`TERMINAL_LAWS`): ``sqrt(k + eta / boundary_layer) dt <= 0.5``, with ``eta`` the largest switching
-    gain the law can reach (an adaptive one's ceiling: ``eta_max``, or ``rho_ceiling eta``). One message per
-    violating joint, naming it and the bound.
+    (registered subclasses of ``TerminalSlidingMode``): ``sqrt(k + eta / boundary_layer) dt <= 0.5``, with
+    ``eta`` the largest switching gain the law can reach (an adaptive one's ceiling: ``eta_max``, or
+    ``rho_ceiling eta``). One message per violating joint, naming it and the bound.
     """
     names = robot.joint_names
     n = robot.nv
@@ -49,7 +47,7 @@ def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: Ro
         eta = np.broadcast_to(np.asarray(largest, float), (n,))
         layer = np.broadcast_to(np.asarray(params["boundary_layer"], float), (n,))
         linear = np.broadcast_to(np.asarray(params.get("k", 0.0), float), (n,))
-        if controller in TERMINAL_LAWS:
+        if _is_terminal(controller):
             value = np.sqrt(linear + eta / layer) * dt
             bound, text = TERMINAL_BOUND, "sqrt(k + eta / boundary_layer) dt"
         else:
@@ -59,3 +57,12 @@ def check_gains(controller: str, form: str, params: Mapping[str, Any], robot: Ro
             messages.append(f"{controller}: joint {names[j]!r} (index {j}) violates the sampled-data bound "
                             f"{text} <= {bound:g}: {value[j]:.3g} at dt = {dt:g} s")
     return messages
+
+
+def _is_terminal(controller: str) -> bool:
+    """Whether the registered law ``controller`` has a terminal (second-order) boundary layer."""
+    from pinsmc.controllers.registry import REGISTRY
+    from pinsmc.controllers.terminal_sliding import TerminalSlidingMode
+
+    law = REGISTRY.get(controller)
+    return law is not None and issubclass(law, TerminalSlidingMode)
