@@ -106,7 +106,7 @@ def test_docstring_gives_equations_numbers_and_whose_parameters(name):
 @given(values=st.lists(st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([-0.0, 0.0, -1.0, 1.0]),
                        min_size=1, max_size=8),
        bounds=st.tuples(st.floats(-10, 0), st.floats(0, 10)))
-def test_clamp_and_sat_are_np_clip_to_the_last_bit(values, bounds):
+def test_clamp_and_sat_give_the_values_of_np_clip(values, bounds):
     """The controllers' cheap clip gives np.clip's values: NaN stays NaN, infinities are clipped (a zero's sign
     at a zero bound may differ: -0.0 == 0.0)."""
     x = np.array(values)
