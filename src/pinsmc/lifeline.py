@@ -16,10 +16,12 @@ Linux's ``prctl(PR_SET_PDEATHSIG)`` is not used: it fires when the *thread* that
 
 from __future__ import annotations
 
+import multiprocessing
 import os
 import signal
 import threading
 import time
+from concurrent.futures import ProcessPoolExecutor
 from typing import BinaryIO
 
 EXIT_ORPHANED = 3
@@ -67,3 +69,23 @@ def init_worker(parent_pid: int) -> None:
     """
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     exit_when_parent_dies(parent_pid)
+
+
+def worker_pool(workers: int) -> ProcessPoolExecutor:
+    """``workers`` spawned processes (never forked: the parent may run threads), set up by :func:`init_worker`."""
+    return ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"), initializer=init_worker,
+                               initargs=(os.getpid(),))
+
+
+def stop_pool(pool: ProcessPoolExecutor, cancel: bool = False) -> None:
+    """Shut ``pool`` down: after its jobs, or (``cancel``) at once, its own workers terminated by id."""
+    if not cancel:
+        pool.shutdown(wait=True)
+        return
+    processes = list((getattr(pool, "_processes", None) or {}).values())
+    pool.shutdown(wait=False, cancel_futures=True)
+    for process in processes:
+        if process.is_alive():
+            process.terminate()
+    for process in processes:
+        process.join(timeout=5)

@@ -14,8 +14,6 @@ workers run with Python's default warning filters, not the caller's.
 
 from __future__ import annotations
 
-import multiprocessing
-import os
 import threading
 import warnings
 from collections.abc import Callable, Hashable, Mapping
@@ -24,7 +22,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from pinsmc.errors import InvalidParameterError, WorkerWarning
-from pinsmc.lifeline import cpu_count, init_worker
+from pinsmc.lifeline import cpu_count, stop_pool, worker_pool
 
 Job = Callable[[], Any]
 
@@ -53,8 +51,7 @@ class Background:
         workers = min(workers, len(self._keys))
         if workers:
             try:
-                self._pool = ProcessPoolExecutor(workers, mp_context=multiprocessing.get_context("spawn"),
-                                                 initializer=init_worker, initargs=(os.getpid(),))
+                self._pool = worker_pool(workers)
             except (OSError, NotImplementedError) as error:  # no process semaphores here: every job runs here
                 _warn(error)
                 workers = 0
@@ -146,18 +143,8 @@ class Background:
         with self._lock:
             pool, self._pool = self._pool, None
             self._front = self._back  # no more jobs for the workers
-        if pool is None:
-            return
-        if not cancel:
-            pool.shutdown(wait=True)
-            return
-        processes = list((getattr(pool, "_processes", None) or {}).values())  # our own workers
-        pool.shutdown(wait=False, cancel_futures=True)
-        for process in processes:
-            if process.is_alive():
-                process.terminate()
-        for process in processes:
-            process.join(timeout=5)
+        if pool is not None:
+            stop_pool(pool, cancel)
 
 
 def _warn(error: BaseException) -> None:

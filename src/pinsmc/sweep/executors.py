@@ -13,7 +13,6 @@ outside :func:`run_sample` (a worker that kept dying) still gets a record, with 
 from __future__ import annotations
 
 import logging
-import multiprocessing
 import os
 import time
 from collections.abc import Callable, Sequence
@@ -22,7 +21,7 @@ from concurrent.futures.process import BrokenProcessPool
 from typing import TYPE_CHECKING, Any, Protocol
 
 from pinsmc.errors import InvalidParameterError
-from pinsmc.lifeline import cpu_count, init_worker
+from pinsmc.lifeline import cpu_count, stop_pool, worker_pool
 from pinsmc.sweep.sample import run_sample
 from pinsmc.sweep.schema import SweepError
 
@@ -119,9 +118,7 @@ class LocalExecutor:
 
     def _start(self) -> ProcessPoolExecutor:
         if self._pool is None:
-            context = multiprocessing.get_context("spawn")  # no fork of a threaded client (tqdm, Dask)
-            self._pool = ProcessPoolExecutor(self.workers, mp_context=context, initializer=init_worker,
-                                             initargs=(os.getpid(),))
+            self._pool = worker_pool(self.workers)  # spawned: no fork of a threaded client (tqdm, Dask)
         return self._pool
 
     def warm_up(self) -> list[int]:
@@ -137,18 +134,8 @@ class LocalExecutor:
     def close(self, cancel: bool = False) -> None:
         """Stop the workers (``cancel``: at once, dropping samples not finished)."""
         pool, self._pool = self._pool, None
-        if pool is None:
-            return
-        if cancel:
-            processes = list(getattr(pool, "_processes", {}).values())  # our own workers, stopped by id
-            pool.shutdown(wait=False, cancel_futures=True)
-            for process in processes:
-                if process.is_alive():
-                    process.terminate()
-            for process in processes:
-                process.join(timeout=5)
-        else:
-            pool.shutdown(wait=True)
+        if pool is not None:
+            stop_pool(pool, cancel)
 
     def run(self, sweep: Sweep, indices: Sequence[int], on_done: OnDone) -> None:
         pending = list(indices)
