@@ -222,9 +222,8 @@ def diverged_at(run: Run) -> Measure:
 
 ChatterMeasure = Callable[[SimulationResult, float, float], np.ndarray]
 CHATTER_MEASURES: dict[str, ChatterMeasure] = {
-    "torque total variation": lambda result, start, end: metrics.torque_total_variation(result, start, end),
-    f"torque RMS above {metrics.CHATTERING_CUTOFF:g} Hz":
-        lambda result, start, end: metrics.torque_high_frequency_rms(result, start, end),
+    "torque total variation": metrics.torque_total_variation,
+    f"torque RMS above {metrics.CHATTERING_CUTOFF:g} Hz": metrics.torque_high_frequency_rms,
 }
 """Per-joint chattering measures of the commanded torque over ``[start, end]`` [s]: each chattering claim has
 one check per entry, judged on the same threshold: the ratio of two runs' values (docs/metrics.md)."""

@@ -16,6 +16,7 @@ from pinsmc.artifacts import write_json, write_scenario_results
 from pinsmc.io import atomic_write
 from pinsmc.scenarios import load_scenario
 from pinsmc.simulation import SimulationResult
+from pinsmc.studies import wiring_matrix as matrix
 from pinsmc.studies.background import Background, default_workers
 from pinsmc.studies.claims import CLAIMS, REPRODUCED, Run, Runs, Verdict, headline, needed_runs
 
@@ -32,22 +33,8 @@ PLAYBACK_FPS = 20.0
 """Frame rate of the report's playbacks [1/s]: smooth enough to follow the arm, and ``make run`` stays under 40 MB."""
 
 
-def _wiring_outcomes() -> Any:
-    from pinsmc.studies import wiring_matrix
-
-    return wiring_matrix.paper001_outcomes()
-
-
-def _nussbaum_small_gain() -> list[str]:
-    from pinsmc.studies import wiring_matrix
-
-    return wiring_matrix.nussbaum_small_gain_lines()
-
-
 def _wiring_matrix(measured: Mapping[str, Any]) -> list[str]:
     """Paper 001: every wiring B = diag(+-1) of the paper's arm, and the Nussbaum-ASMC with a scaled zeta update."""
-    from pinsmc.studies import wiring_matrix as matrix
-
     return ["### Wiring matrix: every B = diag(+-1) on the paper's arm", "",
             "The paper's 3-link arm and friction, 1 kHz, 10 s; worst-joint RMS |e| over 5-10 s; whether the "
             "logged `direction` ends equal to B (and from when). "
@@ -60,8 +47,8 @@ def _wiring_matrix(measured: Mapping[str, Any]) -> list[str]:
             *measured["nussbaum_small_gain"], ""]
 
 
-SECTION_JOBS: dict[str, Callable[[], Any]] = {"wiring_outcomes": _wiring_outcomes,
-                                              "nussbaum_small_gain": _nussbaum_small_gain}
+SECTION_JOBS: dict[str, Callable[[], Any]] = {"wiring_outcomes": matrix.paper001_outcomes,
+                                              "nussbaum_small_gain": matrix.nussbaum_small_gain_lines}
 """What the extra sections measure, by name: each a job of its own (it may run in another process)."""
 SECTIONS: dict[str, tuple[Callable[[Mapping[str, Any]], list[str]], ...]] = {"000": (), "001": (_wiring_matrix,)}
 """Paper -> extra report sections, each ``section(measured)`` giving markdown lines (after the claims) from the
