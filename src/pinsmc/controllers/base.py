@@ -218,7 +218,7 @@ def clamp(x: np.ndarray, lower: float | np.ndarray, upper: float | np.ndarray,
 
 def sat(x: np.ndarray) -> np.ndarray:
     """The unit saturation ``clip(x, -1, 1)`` of a boundary layer, element-wise."""
-    return np.minimum(np.maximum(x, -1.0), 1.0)
+    return clamp(x, -1.0, 1.0)
 
 
 class TwoForms(Controller):

@@ -149,6 +149,7 @@ class HoldSchedule:
 
     def __init__(self, plant: Plant) -> None:
         self._plant = plant
+        self._rigid = plant._model, plant._data, plant._aba  # Plant.response's arguments, looked up once
         self._switches = sorted({b for e in plant.effects for b in (e.start, e.end) if math.isfinite(b)})
         self._from, self._until = math.inf, -math.inf  # [from, until): where the kept chain holds
         self._once: tuple[Effect, ...] = ()
@@ -162,8 +163,7 @@ class HoldSchedule:
         tau: np.ndarray = tau_cmd
         for effect in self._once:
             tau = effect.apply(t0, q, v, tau)
-        plant = self._plant
-        model, data, aba = plant._model, plant._data, plant._aba
+        model, data, aba = self._rigid
         stages = self._stages
         if not stages:
             return HeldCommand(lambda t, q_, v_: aba(model, data, q_, v_, tau), tau)
