@@ -66,7 +66,7 @@ def test_the_matrix_reference_is_small_and_its_posture_quiet(robot_name: str) ->
     position = ref.sample_grid(np.linspace(0.0, 4.0, 401)).position  # one period
     amplitude = (position.max(axis=0) - position.min(axis=0)) / 2.0
     lower, upper = coordinate_limits(arm)
-    assert np.all(amplitude <= np.minimum(0.3, (upper - lower) / 6.0) + 1e-9)
+    np.testing.assert_allclose(amplitude, np.minimum(0.3, (upper - lower) / 6.0), rtol=1e-9)  # exactly that
     assert np.all((position >= lower) & (position <= upper))
     assert np.all(nominal_torques(arm, ref).max(axis=0) <= TORQUE_SHARE * arm.effort_limit)
 
