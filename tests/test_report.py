@@ -93,7 +93,8 @@ def test_report_has_both_papers_tables_figures_and_claims(report):
                    for cell in matrix[label])
     small_gain = _table_after(paper001, "### The paper's Nussbaum-ASMC with its adaptation scaled")
     assert [row[0] for row in small_gain] == ["healthy", "joint1", "joints12", "all"]
-    assert all(row[1] == "completed" or re.fullmatch(r"diverged at [0-9.]+ s", row[1]) for row in small_gain)
+    # the outcomes test_paper001 measures: tracks with none or one reversed, diverges at 0.2867 s and 2.036 s
+    assert [row[1] for row in small_gain] == ["completed", "completed", "diverged at 0.2867 s", "diverged at 2.036 s"]
     assert "| asmc_banded" in paper001 and "zeta_gain = 0.01" in paper001  # B = I: the banded ASMC is listed
 
 
