@@ -63,6 +63,9 @@ def summarize(robot: RobotModel) -> RobotSummary:
         warnings += _inertia_warnings(name, float(inertia.mass), principal, float(robot.armature[index_v]))
         if not np.isfinite(robot.effort_limit[index_v]):
             warnings.append(f"{name}: no effort limit in the URDF (Saturation() will not clip this joint)")
+        if kind != "continuous" and not np.isfinite(low):
+            raw = float(model.lowerPositionLimit[index_q])
+            warnings.append(f"{name}: the URDF gives no range (lower = upper = {raw:g}): read as unlimited")
     g = robot.gravity_vector
     return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass, (float(g[0]), float(g[1]), float(g[2])),
                         joints, warnings, [str(r) for r in robot.mimic_joints])

@@ -16,6 +16,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.errors import ShapeError, SingularMassMatrixError, UnknownNameError, URDFStructureError
+from pinsmc.model.limits import given_or_infinite, position_limits
 from pinsmc.model.mimic import MimicRelation, aba_function, mimic_relations, potential_energy, symmetric_mass_matrix
 
 if TYPE_CHECKING:
@@ -108,20 +109,24 @@ class RobotModel:
 
     @property
     def position_limits(self) -> tuple[np.ndarray, np.ndarray]:
-        """Lower and upper configuration limits, shape ``(nq,)`` each [rad or m]."""
-        return self._model.lowerPositionLimit.copy(), self._model.upperPositionLimit.copy()
+        """Lower and upper configuration limits, shape ``(nq,)`` each [rad or m].
+
+        ``-inf, inf`` where the URDF gives no range (``lower == upper``, :mod:`pinsmc.model.limits`).
+        """
+        return position_limits(self._model)
 
     @property
     def velocity_limit(self) -> np.ndarray:
-        """Joint velocity limits, shape ``(nv,)`` [rad/s or m/s] (``inf`` where the URDF gives none)."""
-        return self._model.velocityLimit.copy()
+        """Joint velocity limits, shape ``(nv,)`` [rad/s or m/s] (``inf`` where the URDF gives none, or 0)."""
+        return given_or_infinite(self._model.velocityLimit)
 
     @property
     def effort_limit(self) -> np.ndarray:
-        """Joint effort limits, shape ``(nv,)`` [N m or N] (``inf`` where the URDF gives none)."""
-        limit = self._model.effortLimit.copy()
-        limit[limit <= 0] = np.inf  # URDF without <limit effort>: no saturation rather than zero torque
-        return limit
+        """Joint effort limits, shape ``(nv,)`` [N m or N] (``inf`` where the URDF gives none, or 0).
+
+        An effort of 0 reads as "not given": no saturation rather than an actuator without torque.
+        """
+        return given_or_infinite(self._model.effortLimit)
 
     @property
     def armature(self) -> np.ndarray:

@@ -21,6 +21,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.errors import URDFParseError, URDFPhysicsError, URDFStructureError
+from pinsmc.model.limits import position_limits
 from pinsmc.model.mimic import symmetric_mass_matrix
 
 JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "planar")
@@ -353,8 +354,8 @@ def check_dynamics(model: pin.Model, origin: str) -> None:
                                  "joint is fixed (or locked); expected at least one revolute, continuous or "
                                  "prismatic joint")
     data = model.createData()
-    lower = np.where(np.isfinite(model.lowerPositionLimit), model.lowerPositionLimit, -np.pi)
-    upper = np.where(np.isfinite(model.upperPositionLimit), model.upperPositionLimit, np.pi)
+    lower, upper = position_limits(model)
+    lower, upper = np.where(np.isfinite(lower), lower, -np.pi), np.where(np.isfinite(upper), upper, np.pi)
     sample = np.random.default_rng(0).uniform(np.minimum(lower, upper), np.maximum(lower, upper))
     if model.nq != model.nv:
         sample = pin.integrate(model, pin.neutral(model), np.random.default_rng(0).uniform(-np.pi, np.pi, model.nv))

@@ -11,14 +11,15 @@ TEST_AMPLITUDE = 0.3
 
 
 def coordinate_limits(robot: RobotModel) -> tuple[np.ndarray, np.ndarray]:
-    """Lower and upper limits per velocity coordinate [rad] (``-inf, inf`` for continuous joints)."""
+    """Lower and upper limits per velocity coordinate [rad] (``-inf, inf``: continuous, or no range given)."""
     model = robot.pin_model
+    q_lower, q_upper = robot.position_limits  # no range given in the URDF: unlimited
     lower, upper = np.full(robot.nv, -np.inf), np.full(robot.nv, np.inf)
     for joint in model.joints[1:]:
         if joint.nq == joint.nv:
             for k in range(joint.nv):
-                lower[joint.idx_v + k] = model.lowerPositionLimit[joint.idx_q + k]
-                upper[joint.idx_v + k] = model.upperPositionLimit[joint.idx_q + k]
+                lower[joint.idx_v + k] = q_lower[joint.idx_q + k]
+                upper[joint.idx_v + k] = q_upper[joint.idx_q + k]
     return lower, upper
 
 

@@ -25,6 +25,10 @@ FORGETTING_TIME = 0.5
 THRESHOLD = 0.3
 """direction_asmc's dead zone on ``gain_hat`` (the estimate of ``b_i``, about 1 when right): a flip needs it
 past -0.3, far from the wobble of a healthy estimate at a fault (measured down to -0.11) [C]."""
+UNLIMITED_INTEGRAL = 4.0
+"""A joint whose actuator has no effort limit: its integral may ask for this many times the stated uncertainty
+bound ``eta`` of :func:`pinsmc.tuning.design` (the adaptive estimates' ceiling there), as no actuator bound
+applies [C]."""
 HOLD_RATE = 0.5
 """direction_asmc's ``hold`` is ``0.5 / omega`` [s]: half the loop's time constant, so that a wrong
 direction, unstable at about ``omega``, cannot grow much before the flip [C]."""
@@ -34,11 +38,13 @@ def _rounded(values: Any) -> list[float]:
     return [float(f"{v:.4g}") for v in np.asarray(values, float)]
 
 
-def designed_law(space: Workspace, period: float) -> tuple[dict[str, Any], dict[str, str]]:
-    """The shared acceleration-space law's gains and their reasons."""
+def designed_law(space: Workspace, period: float, bound: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
+    """The shared acceleration-space law's gains and their reasons; ``bound``: the stated uncertainty [rad/s^2]."""
     omega = min(RATE_PERIOD / period, MAX_RATE)
     eta = omega / 5.0
-    reachable = space.inverse_abs_max @ np.where(np.isfinite(space.effort_limit), space.effort_limit, 0.0)
+    limited = np.isfinite(space.effort_limit)
+    reachable = space.inverse_abs_max @ np.where(limited, space.effort_limit, 0.0)
+    reachable = np.where(limited, reachable, UNLIMITED_INTEGRAL * np.asarray(bound, float))
     params = {"lam": float(f"{omega / 2:.4g}"), "k": float(f"{2 * omega:.4g}"),
               "integral_gain": float(f"{omega * omega:.4g}"), "eta": float(f"{eta:.4g}"),
               "boundary_layer": float(f"{max(4.0 * eta * period, 0.02):.4g}"),
@@ -49,13 +55,15 @@ def designed_law(space: Workspace, period: float) -> tuple[dict[str, Any], dict[
                "eta": "[rad/s^2] = omega / 5: a small switching term; the integral takes the slow uncertainty",
                "boundary_layer": "[rad/s] = max(4 eta dt, 0.02): the switching term cannot limit-cycle at the "
                                  "sample rate",
-               "integral_limit": "[rad/s^2] = (max |M^-1| . effort)_i: never ask more than the actuators give"}
+               "integral_limit": "[rad/s^2] = (max |M^-1| . effort)_i: never ask more than the actuators give "
+                                 f"({UNLIMITED_INTEGRAL:g} x the uncertainty bound on a joint without an effort "
+                                 "limit)"}
     return params, reasons
 
 
 def design_monitoring(space: Workspace, period: float, eta: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
-    """monitoring_smc: the shared law plus ``decay``, ``offset`` and ``growth`` (``eta`` of the caller unused)."""
-    params, reasons = designed_law(space, period)
+    """monitoring_smc: the shared law plus ``decay``, ``offset`` and ``growth`` (``eta``: the uncertainty bound)."""
+    params, reasons = designed_law(space, period, eta)
     omega = min(RATE_PERIOD / period, MAX_RATE)
     params.update(decay=float(f"{omega / 4:.4g}"), offset=float(f"{0.5 * omega * TOLERANCE:.4g}"), growth=GROWTH)
     reasons.update(decay="[1/s] = omega / 4: below the loop's rate, so a right direction stays under phi_k",
@@ -66,7 +74,7 @@ def design_monitoring(space: Workspace, period: float, eta: np.ndarray) -> tuple
 
 def design_direction(space: Workspace, period: float, eta: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
     """direction_asmc (designed form): the shared law plus the estimator's ``forgetting`` and ``hold``."""
-    params, reasons = designed_law(space, period)
+    params, reasons = designed_law(space, period, eta)
     omega = min(RATE_PERIOD / period, MAX_RATE)
     params.update(forgetting=float(f"{float(np.exp(-period / FORGETTING_TIME)):.6g}"),
                   hold=float(f"{HOLD_RATE / omega:.4g}"), threshold=THRESHOLD)
