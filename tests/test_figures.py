@@ -230,3 +230,45 @@ def test_plot_tracking_clips_a_far_command_too():
     np.testing.assert_allclose(applied, bang.tau_applied[:, 0])  # the applied torque is drawn unclipped
     assert _lines_with_label(torque, "shoulder (commanded, clipped to the axes)")
     pyplot().close("all")
+
+
+def test_save_figure_simplifies_lines_at_one_pixel_and_keeps_the_picture(tmp_path):
+    """A chattering signal (20 000 samples, +-1 alternation on a sinusoid) written by save_figure: drawn with
+    path.simplify_threshold = 1 px, and its pixels match matplotlib's default drawing but for a few."""
+    import io
+
+    import matplotlib
+    from PIL import Image
+
+    from pinsmc.plotting.style import SIMPLIFY_THRESHOLD
+
+    plt = pyplot()
+    t = np.linspace(0.0, 10.0, 20_001)
+    seen = []
+
+    class Probe(matplotlib.artist.Artist):
+        def draw(self, renderer):
+            seen.append(matplotlib.rcParams["path.simplify_threshold"])
+
+    def picture(write):
+        fig, ax = plt.subplots(figsize=(8, 3))
+        ax.plot(t, 10.0 * np.sin(t) + np.where(np.arange(t.size) % 2, 1.0, -1.0), linewidth=1.0)
+        ax.add_artist(Probe())
+        buffer = io.BytesIO()
+        write(fig, buffer)
+        plt.close(fig)
+        buffer.seek(0)
+        return np.asarray(Image.open(buffer).convert("L"), dtype=int)
+
+    def ours(fig, buffer):
+        save_figure(fig, tmp_path / "ours.png")
+        buffer.write((tmp_path / "ours.png").read_bytes())
+
+    simplified = picture(ours)
+    assert seen and set(seen) == {SIMPLIFY_THRESHOLD} and SIMPLIFY_THRESHOLD == 1.0  # every draw pass
+    seen.clear()
+    default = picture(lambda fig, buffer: fig.savefig(buffer, format="png", dpi=200, bbox_inches="tight"))
+    assert seen and all(v == pytest.approx(1.0 / 9.0) for v in seen)  # matplotlib's own (1/9), outside save_figure
+    assert simplified.shape == default.shape
+    difference = np.abs(simplified - default)
+    assert (difference > 128).mean() < 0.001 and (difference > 32).mean() < 0.01  # measured 0.03 %, 0.29 %

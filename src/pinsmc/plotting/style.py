@@ -26,6 +26,11 @@ FORMATS = {".png": "png", ".pdf": "pdf", ".svg": "svg", ".eps": "eps"}
 """File suffix -> matplotlib format written by :func:`save_figure`."""
 DEFAULT_DPI = 200
 """Resolution of PNG figures [dots per inch] (vector formats ignore it)."""
+SIMPLIFY_THRESHOLD = 1.0
+"""[device pixels]: a line drops vertices that deviate less than this from its course (matplotlib's
+``path.simplify_threshold``, default 1/9), applied by :func:`save_figure`. A chattering torque of 10 000 samples
+sweeps each pixel column eight times over; drawn at 1 pixel its figure is written 2.5 times sooner and about
+0.1 % of its pixels differ visibly (docs/figures.md)."""
 LIMIT_STYLE = {"color": "0.25", "linestyle": (0, (6, 3)), "linewidth": 0.9}
 DIVERGED_MARKER: dict[str, Any] = {"marker": "X", "markersize": 8, "markeredgecolor": "black", "markeredgewidth": 0.6,
                    "linestyle": "none", "zorder": 5}
@@ -44,14 +49,17 @@ def pyplot() -> Any:
 def save_figure(figure: Any, path: Any, dpi: int = DEFAULT_DPI) -> None:
     """Write ``figure`` to ``path`` atomically, in the format of its suffix (.pdf, .svg, .eps or .png).
 
-    PNG is written at ``dpi`` (default 200); PDF, SVG and EPS are vector files.
+    PNG is written at ``dpi`` (default 200); PDF, SVG and EPS are vector files. Lines are simplified at
+    :data:`SIMPLIFY_THRESHOLD`.
     """
+    import matplotlib
+
     from pinsmc.io import atomic_open
 
     suffix = os.path.splitext(os.fspath(path))[1].lower()
     if suffix not in FORMATS:
         raise InvalidParameterError(f"path: expected a file ending in one of {sorted(FORMATS)}, received {path!s}")
-    with atomic_open(path, "wb") as stream:
+    with atomic_open(path, "wb") as stream, matplotlib.rc_context({"path.simplify_threshold": SIMPLIFY_THRESHOLD}):
         if suffix == ".png":
             _write_png(figure, stream, dpi)
         else:
