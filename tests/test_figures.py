@@ -272,3 +272,27 @@ def test_save_figure_simplifies_lines_at_one_pixel_and_keeps_the_picture(tmp_pat
     assert simplified.shape == default.shape
     difference = np.abs(simplified - default)
     assert (difference > 128).mean() < 0.001 and (difference > 32).mean() < 0.01  # measured 0.03 %, 0.29 %
+
+
+def test_png_is_a_256_colour_palette_close_to_the_drawing(tmp_path, continuous_first_result):
+    """save_figure's PNG: palette mode at 200 dpi, within a quarter of the intensity range of matplotlib's RGBA
+    drawing everywhere and within 16 of 255 on all but 0.1 % of the pixels (measured: 15 at most)."""
+    import io
+
+    import matplotlib
+    from PIL import Image
+
+    plt = pyplot()
+    figure = plot_tracking(continuous_first_result)
+    save_figure(figure, tmp_path / "tracking.png")
+    buffer = io.BytesIO()
+    with matplotlib.rc_context({"path.simplify_threshold": 1.0}):  # the same drawing: only the palette differs
+        figure.savefig(buffer, format="png", dpi=200, bbox_inches="tight")
+    plt.close(figure)
+    with Image.open(tmp_path / "tracking.png") as image:
+        assert image.mode == "P" and image.info["dpi"] == pytest.approx((200, 200), abs=0.01)
+        ours = np.asarray(image.convert("RGB"), dtype=int)
+    buffer.seek(0)
+    drawing = np.asarray(Image.open(buffer).convert("RGB"), dtype=int)
+    error = np.abs(ours - drawing).max(axis=2)
+    assert error.max() <= 64 and (error > 16).mean() < 0.001

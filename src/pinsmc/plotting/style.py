@@ -67,7 +67,12 @@ def save_figure(figure: Any, path: Any, dpi: int = DEFAULT_DPI) -> None:
 
 
 def _write_png(figure: Any, stream: Any, dpi: int) -> None:
-    """The figure as an optimised 256-colour PNG (a line plot has few colours: about 3 times smaller)."""
+    """The figure as a 256-colour PNG (a line plot has few colours: about 2.6 times smaller than RGBA).
+
+    PIL's fast octree palette at zlib level 6: against median cut with ``optimize`` (before), measured on
+    four report figures, 4 times sooner (0.04-0.07 s instead of 0.16-0.33 s), files 0.9-1.05 times the size,
+    and colours closer to the RGBA drawing (docs/figures.md).
+    """
     import io
 
     from PIL import Image
@@ -76,8 +81,9 @@ def _write_png(figure: Any, stream: Any, dpi: int) -> None:
     figure.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", pil_kwargs={"compress_level": 0})
     buffer.seek(0)
     with Image.open(buffer) as image:
-        palette = image.convert("RGB").quantize(colors=256, method=Image.Quantize.MEDIANCUT, dither=Image.Dither.NONE)
-        palette.save(stream, format="PNG", optimize=True, dpi=(dpi, dpi))
+        palette = image.convert("RGB").quantize(colors=256, method=Image.Quantize.FASTOCTREE,
+                                                dither=Image.Dither.NONE)
+        palette.save(stream, format="PNG", compress_level=6, dpi=(dpi, dpi))
 
 
 def joint_names(result: SimulationResult) -> list[str]:
