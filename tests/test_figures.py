@@ -264,7 +264,7 @@ def test_save_figure_simplifies_lines_at_one_pixel_and_keeps_the_picture(tmp_pat
         save_figure(fig, tmp_path / "ours.png")
         buffer.write((tmp_path / "ours.png").read_bytes())
 
-    simplified = picture(ours)
+    simplified = picture(ours)  # no layout engine: cropped to the drawn extent, like the default below
     assert seen and set(seen) == {SIMPLIFY_THRESHOLD} and SIMPLIFY_THRESHOLD == 1.0  # every draw pass
     seen.clear()
     default = picture(lambda fig, buffer: fig.savefig(buffer, format="png", dpi=200, bbox_inches="tight"))
@@ -287,12 +287,27 @@ def test_png_is_a_256_colour_palette_close_to_the_drawing(tmp_path, continuous_f
     save_figure(figure, tmp_path / "tracking.png")
     buffer = io.BytesIO()
     with matplotlib.rc_context({"path.simplify_threshold": 1.0}):  # the same drawing: only the palette differs
-        figure.savefig(buffer, format="png", dpi=200, bbox_inches="tight")
+        figure.savefig(buffer, format="png", dpi=200)
+    size = tuple(round(200 * inches) for inches in figure.get_size_inches())
     plt.close(figure)
     with Image.open(tmp_path / "tracking.png") as image:
         assert image.mode == "P" and image.info["dpi"] == pytest.approx((200, 200), abs=0.01)
+        assert image.size == size  # constrained layout: written as laid out, not cropped
         ours = np.asarray(image.convert("RGB"), dtype=int)
     buffer.seek(0)
     drawing = np.asarray(Image.open(buffer).convert("RGB"), dtype=int)
     error = np.abs(ours - drawing).max(axis=2)
     assert error.max() <= 64 and (error > 16).mean() < 0.001
+
+
+def test_a_figure_without_constrained_layout_is_cropped_to_what_it_draws(tmp_path):
+    """A user's figure whose text reaches past the canvas is written whole (bbox_inches="tight")."""
+    from PIL import Image
+
+    plt = pyplot()
+    figure, ax = plt.subplots(figsize=(4, 3))
+    ax.text(1.4, 0.5, "a label right of the canvas", transform=ax.transAxes)
+    save_figure(figure, tmp_path / "wide.png")
+    plt.close(figure)
+    with Image.open(tmp_path / "wide.png") as image:
+        assert image.size[0] > 4 * 200 * 1.05

@@ -50,7 +50,8 @@ def save_figure(figure: Any, path: Any, dpi: int = DEFAULT_DPI) -> None:
     """Write ``figure`` to ``path`` atomically, in the format of its suffix (.pdf, .svg, .eps or .png).
 
     PNG is written at ``dpi`` (default 200); PDF, SVG and EPS are vector files. Lines are simplified at
-    :data:`SIMPLIFY_THRESHOLD`.
+    :data:`SIMPLIFY_THRESHOLD`. A figure with constrained layout (all of pinsmc's) is written as laid out;
+    any other is cropped to its drawn extent (``bbox_inches="tight"``, a second layout pass).
     """
     import matplotlib
 
@@ -60,13 +61,21 @@ def save_figure(figure: Any, path: Any, dpi: int = DEFAULT_DPI) -> None:
     if suffix not in FORMATS:
         raise InvalidParameterError(f"path: expected a file ending in one of {sorted(FORMATS)}, received {path!s}")
     with atomic_open(path, "wb") as stream, matplotlib.rc_context({"path.simplify_threshold": SIMPLIFY_THRESHOLD}):
+        crop = None if _constrained(figure) else "tight"
         if suffix == ".png":
-            _write_png(figure, stream, dpi)
+            _write_png(figure, stream, dpi, crop)
         else:
-            figure.savefig(stream, format=FORMATS[suffix], dpi=dpi, bbox_inches="tight")
+            figure.savefig(stream, format=FORMATS[suffix], dpi=dpi, bbox_inches=crop)
 
 
-def _write_png(figure: Any, stream: Any, dpi: int) -> None:
+def _constrained(figure: Any) -> bool:
+    """True when matplotlib's constrained layout fits every artist inside the figure already."""
+    from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+    return isinstance(figure.get_layout_engine(), ConstrainedLayoutEngine)
+
+
+def _write_png(figure: Any, stream: Any, dpi: int, crop: str | None) -> None:
     """The figure as a 256-colour PNG (a line plot has few colours: about 2.6 times smaller than RGBA).
 
     PIL's fast octree palette at zlib level 6: against median cut with ``optimize`` (before), measured on
@@ -78,7 +87,7 @@ def _write_png(figure: Any, stream: Any, dpi: int) -> None:
     from PIL import Image
 
     buffer = io.BytesIO()  # uncompressed: only PIL reads it back (same file, about 10 % sooner)
-    figure.savefig(buffer, format="png", dpi=dpi, bbox_inches="tight", pil_kwargs={"compress_level": 0})
+    figure.savefig(buffer, format="png", dpi=dpi, bbox_inches=crop, pil_kwargs={"compress_level": 0})
     buffer.seek(0)
     with Image.open(buffer) as image:
         palette = image.convert("RGB").quantize(colors=256, method=Image.Quantize.FASTOCTREE,
@@ -166,8 +175,7 @@ def outside_legend(fig: Any, axes: Sequence[Any], extra: Sequence[Any] = ()) -> 
         handles.setdefault(handle.get_label(), handle)
     if not handles:
         return None
-    engine = fig.get_layout_engine()
-    if engine is not None and type(engine).__name__ == "ConstrainedLayoutEngine":
+    if _constrained(fig):
         return fig.legend(list(handles.values()), list(handles), loc="outside right upper", fontsize="small",
                           frameon=False)
     return axes[0].legend(list(handles.values()), list(handles), loc="upper left", bbox_to_anchor=(1.01, 1.0),
