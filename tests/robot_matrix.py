@@ -19,7 +19,8 @@ from pinsmc.references import Sinusoid
 from pinsmc.tuning.posture import quiet_posture, sinusoid_amplitudes
 
 PANDA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
-MATRIX_ROBOTS = ["two_link", "three_link", "ur5", "panda", "ur10", "stress_arm", "double_pendulum"]
+MATRIX_ROBOTS = ["two_link", "three_link", "ur5", "panda", "ur10", "stress_arm", "double_pendulum", "kinova", "xarm7",
+                 "z1"]
 MATRIX_CONTROLLERS = ["smc", "asmc", "ntsmc", "antsmc", "direction_asmc"]  # direction_asmc: B = I here
 """Extend by name: any registered controller whose defaults are designed."""
 FREQUENCY = 2 * np.pi * 0.25  # [rad/s]

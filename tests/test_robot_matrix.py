@@ -71,24 +71,46 @@ def test_the_matrix_reference_is_small_and_its_posture_quiet(robot_name: str) ->
     assert np.all(nominal_torques(arm, ref).max(axis=0) <= TORQUE_SHARE * arm.effort_limit)
 
 
+KNOWN_FAILURES: dict[tuple[str, float, str], str] = {
+    ("z1", 1e-3, "direction_asmc"): "a false flip of the healthy joint 4 at 1.099-1.139 s "
+                                     "(test_direction_asmc_flips_z1s_joint_4_once_and_briefly)"}
+"""Matrix cases that fail, pinned as measured: strict, so a fix must remove its entry."""
+
+
+def _marks(robot_name: str, dt: float, controller: str) -> list:
+    reason = KNOWN_FAILURES.get((robot_name, dt, controller))
+    return [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("controller", MATRIX_CONTROLLERS)
-@pytest.mark.parametrize("robot_name", MATRIX_ROBOTS)
+@pytest.mark.parametrize(("robot_name", "controller"),
+                         [pytest.param(r, c, marks=_marks(r, 1e-3, c), id=f"{r}-{c}")
+                          for r in MATRIX_ROBOTS for c in MATRIX_CONTROLLERS])
 def test_designed_gains_at_1_khz(robot_name: str, controller: str) -> None:
     check(robot_name, controller, 1e-3)
 
 
-KNOWN_FAILURES: dict[tuple[str, float, str], str] = {}
-"""Matrix cases that fail, pinned as measured: strict, so a fix must remove its entry."""
+@pytest.mark.slow
+def test_direction_asmc_flips_z1s_joint_4_once_and_briefly() -> None:
+    """The known failure above, as measured: B = I on the Unitree Z1 (example-robot-data), 1 kHz. Joint 4's
+    gain estimate drifts from 0.83 to -0.43 over 1.0-1.1 s with its standard error at 0.04 (a bias, not noise:
+    the per-joint regression sees the coupling of the 20 % mass error), its direction flips at 1.099 s and back
+    at 1.139 s; the burst reaches 6 rad/s and saturates joints 1-4 for up to 0.1 s; tracking over 6-10 s still
+    holds (docs/unknown_direction.md, "Known limits")."""
+    outcome = run_case("z1", "direction_asmc", robot=robot("z1"))
+    result = outcome.result
+    assert outcome.status == "completed" and np.all(outcome.max_error <= TOLERANCE)
+    wrong = result.signals["direction"] != 1.0
+    assert np.flatnonzero(wrong.any(axis=0)).tolist() == [3]  # joint 4 only
+    assert 0.0 < wrong[:, 3].sum() * 1e-3 <= 0.05 and 1.0 < result.t[wrong[:, 3]].min() < 1.2
 
 
 def _period_cases():
     for robot_name in ("ur5", "panda"):
         for dt in (2e-3, 5e-4):
             for controller in MATRIX_CONTROLLERS:
-                reason = KNOWN_FAILURES.get((robot_name, dt, controller))
-                marks = [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
-                yield pytest.param(robot_name, dt, controller, marks=marks, id=f"{robot_name}-{dt}-{controller}")
+                yield pytest.param(robot_name, dt, controller, marks=_marks(robot_name, dt, controller),
+                                   id=f"{robot_name}-{dt}-{controller}")
 
 
 @pytest.mark.slow

@@ -221,6 +221,46 @@ def test_wiring_matrix(arms, controller: str, robot_name: str, signs: tuple[floa
     assert case.direction_right_after is not None and case.direction_right_after <= 1.0
 
 
+UNSEEN_ARMS = ("kinova", "xarm7", "z1", "double_pendulum")
+"""Arms of example-robot-data that no design constant was chosen on."""
+UNSEEN_FAILURES = {
+    ("monitoring_smc", "kinova", (1.0, 1.0, -1.0, 1.0, -1.0, -1.0)):
+        "false switches of joint 4 at 6.08 s and of joints 2-6 at 7.83-7.84 s: max |e| over 6-10 s 0.144 rad",
+    ("monitoring_smc", "double_pendulum", (-1.0, -1.0)):
+        "both joints switch and back at the 5 s fault (5.02-5.04 s): 0.094 rad over 5-6 s",
+    ("monitoring_smc", "double_pendulum", (1.0, -1.0)): "both joints switch and back at the 5 s fault"}
+"""Measured failures, pinned strict (docs/unknown_direction.md, "Known limits")."""
+
+
+def _unseen_cases() -> list:
+    cases = []
+    for seed, name in enumerate(UNSEEN_ARMS):
+        nv = load_matrix_robot(name).nv
+        for signs in [(-1.0,) * nv, *random_wirings(nv, 1, 100 + seed)]:
+            for controller in UNKNOWN_DIRECTION:
+                reason = UNSEEN_FAILURES.get((controller, name, signs))
+                cases.append(pytest.param(controller, name, signs,
+                                          marks=[pytest.mark.xfail(strict=True, reason=reason)] if reason else [],
+                                          id=f"{controller}-{name}-{''.join('+' if b > 0 else '-' for b in signs)}"))
+    return cases
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("controller", "robot_name", "signs"), _unseen_cases())
+def test_unseen_arms_find_their_wiring(controller: str, robot_name: str, signs: tuple[float, ...]) -> None:
+    """The robot matrix's plant on arms nobody tuned for, B = -I and one random wiring each, 1 kHz: completes,
+    max |e| over 6-10 s <= 0.02 rad, direction = B from <= 1 s on. Measured: direction_asmc in every case (max
+    |e| <= 0.0082 rad, direction = B from <= 23 ms); monitoring_smc fails three, pinned in UNSEEN_FAILURES."""
+    robot = load_matrix_robot(robot_name)
+    ref = reference(robot)
+    result = pinsmc.simulate(_wired(plant(robot, ref), signs, 1.0), make(controller, robot), ref, duration=10.0,
+                             dt=1e-3)
+    case = outcome(result, signs)
+    assert case.completed
+    assert case.max_error <= 0.02
+    assert case.direction_right_after is not None and case.direction_right_after <= 1.0
+
+
 CONTINUOUS_CASES = [(c, w, f) for c in UNKNOWN_DIRECTION for f in (1.0, 1.5, 2.0) for w in all_wirings(3)]
 """The 3-link arm's 8 wirings at friction x1, x1.5, x2."""
 
