@@ -55,3 +55,14 @@ def test_the_design_sees_the_whole_circle_like_the_continuous_twin() -> None:
                 np.testing.assert_allclose(value, design(name, continuous, 1e-3).params[key], rtol=0.05,
                                            err_msg=f"{name}.{key}")
     assert np.all(np.isfinite(quiet_posture(revolute)))
+
+
+def test_the_quiet_posture_of_an_arm_without_effort_limits_is_judged_by_its_gravity_load() -> None:
+    """The two-link arm with effort="0" (none): the posture rule falls back to max |G_i| [N m]; the mid-range
+    posture (both links horizontal, the largest load) is no longer chosen by default."""
+    text = TWO_LINK.read_text().replace('effort="50"', 'effort="0"')
+    robot = pinsmc.load_robot(text, side_file=TWO_LINK.with_suffix(".side.toml"))
+    assert np.all(robot.effort_limit == np.inf)
+    horizontal = np.abs(robot.gravity(robot.configuration_from_coordinates(np.zeros(2)))).max()
+    quiet = np.abs(robot.gravity(robot.configuration_from_coordinates(quiet_posture(robot)))).max()
+    assert horizontal > 25.0 and quiet < 0.1 * horizontal

@@ -9,6 +9,7 @@ import sys
 import tempfile
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -53,8 +54,9 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
     Args:
         source: a URDF path, a URDF XML string, the name of a shipped arm (``"two_link"``,
             ``"three_link"``) or of an example-robot-data robot (``"panda"``, ``"ur5"``, ...).
-        lock_joints: joints to weld, as ``{name: position [rad or m]}``, or a list of names locked at the
-            robot's reference posture (its SRDF default, else zero). The result is a reduced model.
+        lock_joints: joints to weld, as ``{name: position [rad or m]}`` (a continuous joint's angle), or a
+            list of names locked at the robot's reference posture (its SRDF default, else zero). The result is
+            a reduced model.
         package_dirs: extra folders searched for ``package://`` meshes (used by the viewers).
         side_file: the TOML side file: ``True`` looks for ``<stem>.side.toml`` next to the URDF, a
             path names one, ``False`` ignores it (see :mod:`pinsmc.model.side_file`).
@@ -308,7 +310,7 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
         requested = {}
         for joint in lock_joints:
             if joint in names and joint not in followers:
-                requested[joint] = float(posture[model.joints[model.getJointId(joint)].idx_q])
+                requested[joint] = _joint_position(model.joints[model.getJointId(joint)], posture)
             elif joint not in followers:
                 requested[joint] = 0.0
     for joint, value in requested.items():
@@ -316,10 +318,10 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
             raise UnknownNameError("joint", joint, names, hint="Check lock_joints")
         if joint in followers:
             continue
-        coordinates = model.joints[model.getJointId(joint)].nq
-        if coordinates != 1:
-            raise InvalidParameterError(f"lock_joints: joint {joint!r} has {coordinates} configuration coordinates; "
-                                        "only one-coordinate joints can be locked at a value")
+        index = model.joints[model.getJointId(joint)]
+        if index.nv != 1:
+            raise InvalidParameterError(f"lock_joints: joint {joint!r} has {index.nv} degrees of freedom; only "
+                                        "one-degree-of-freedom joints (revolute, continuous, prismatic) can be locked")
         if not np.isfinite(float(value)):
             raise InvalidParameterError(f"lock_joints: position of {joint!r} must be finite, received {value!r}")
     locked = {joint: float(value) for joint, value in requested.items() if joint not in followers}
@@ -337,18 +339,55 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
     return locked
 
 
+def _joint_position(joint: Any, q: np.ndarray) -> float:
+    """A one-DOF joint's position in ``q`` [rad or m]: its coordinate, or a continuous joint's angle."""
+    if joint.nq == 2:  # continuous: (cos, sin)
+        return float(np.arctan2(q[joint.idx_q + 1], q[joint.idx_q]))
+    return float(q[joint.idx_q])
+
+
 def _reduce(model: pin.Model, locked: Mapping[str, float],
             references: Mapping[str, np.ndarray]) -> tuple[pin.Model, dict[str, np.ndarray]]:
     q_locked = next(iter(references.values()), pin.neutral(model)).copy()
     followers = {r.joint for r in mimic_relations(model)}
     for joint, value in locked.items():
         if joint not in followers:  # a mimic joint's position follows from its mimicked joint's
-            q_locked[model.joints[model.getJointId(joint)].idx_q] = value
+            index = model.joints[model.getJointId(joint)]
+            coordinates = [np.cos(value), np.sin(value)] if index.nq == 2 else [value]
+            q_locked[index.idx_q:index.idx_q + index.nq] = coordinates
     joint_ids = [model.getJointId(joint) for joint in locked]
-    reduced = pin.buildReducedModel(model, joint_ids, q_locked)
+    reduced = _build_reduced(model, joint_ids, q_locked)
     kept = [model.getJointId(str(n)) for n in reduced.names[1:]]
     reduced_refs = {}
     for key, q_full in references.items():
         reduced_refs[key] = np.concatenate([
             q_full[model.joints[j].idx_q:model.joints[j].idx_q + model.joints[j].nq] for j in kept])
     return reduced, reduced_refs
+
+
+_LINK_SUFFIX = "\x00link"
+"""Appended, during the reduction only, to a link's frame named like a joint (no URDF name holds a NUL)."""
+
+
+def _build_reduced(model: pin.Model, joint_ids: list[int], q_locked: np.ndarray) -> pin.Model:
+    """``pin.buildReducedModel``, also when a link and a joint share a name (valid URDF).
+
+    Pinocchio 3-4 looks a locked joint's parent frame up by name alone and stops at the ambiguity
+    ("Several frames match the filter"); so the links' frames that share a joint's name are renamed for the
+    reduction and named back after it.
+    """
+    clashing = [i for i, frame in enumerate(model.frames)
+                if frame.type == pin.FrameType.BODY and model.existJointName(frame.name)]
+    if not clashing:
+        return pin.buildReducedModel(model, joint_ids, q_locked)
+    model = model.copy()
+    for i in clashing:
+        frame = model.frames[i]
+        frame.name += _LINK_SUFFIX
+        model.frames[i] = frame
+    reduced = pin.buildReducedModel(model, joint_ids, q_locked)
+    for i, frame in enumerate(reduced.frames):
+        if frame.name.endswith(_LINK_SUFFIX):
+            frame.name = frame.name.removesuffix(_LINK_SUFFIX)
+            reduced.frames[i] = frame
+    return reduced

@@ -256,10 +256,15 @@ class RobotModel:
         return pin.SE3(self._data.oMf[frame_id])
 
     def frame_id(self, frame: str) -> int:
-        """Index of ``frame``; raises UnknownNameError listing the frames."""
-        if not self._model.existFrame(frame):
+        """Index of ``frame``; raises UnknownNameError listing the frames.
+
+        A link and a joint may share a name in a URDF: the name then means the link's (body) frame.
+        """
+        matches = [i for i, f in enumerate(self._model.frames) if f.name == frame]
+        if not matches:
             raise UnknownNameError("frame", frame, [f.name for f in self._model.frames])
-        return int(self._model.getFrameId(frame))
+        bodies = [i for i in matches if self._model.frames[i].type == pin.FrameType.BODY]
+        return (bodies or matches)[0]
 
     def check_mass_matrix(self, q: np.ndarray) -> None:
         """Raise SingularMassMatrixError when M(q) is not positive definite."""

@@ -33,7 +33,9 @@ def quiet_posture(robot: RobotModel, *, samples: int = 256, seed: int = 0) -> np
     """Joint coordinates [rad] of the least gravity-loaded posture with room for the test sinusoid.
 
     The rule: among the mid-range posture and ``samples`` seeded postures at least one amplitude
-    (:func:`sinusoid_amplitudes`) inside every limit, the one with the smallest ``max_i |G_i(q)| / effort_i``.
+    (:func:`sinusoid_amplitudes`) inside every limit, the one with the smallest ``max_i |G_i(q)| / effort_i``
+    over the joints with an effort limit; among equals (every posture, when no joint has a limit), the one
+    with the smallest ``max_i |G_i(q)|`` [N m] over the joints without one.
     """
     lower, upper = coordinate_limits(robot)
     amplitude = sinusoid_amplitudes(robot)
@@ -41,9 +43,8 @@ def quiet_posture(robot: RobotModel, *, samples: int = 256, seed: int = 0) -> np
     high = np.where(np.isfinite(upper), upper - amplitude, np.pi)
     rng = np.random.default_rng(seed)
     candidates = [0.5 * (low + high)] + [rng.uniform(low, high) for _ in range(samples)]
-    effort = robot.effort_limit
-
-    def load(theta: np.ndarray) -> float:
-        return float(np.max(np.abs(robot.gravity(robot.configuration_from_coordinates(theta))) / effort))
-
-    return min(candidates, key=load)
+    loads = np.abs([robot.gravity(robot.configuration_from_coordinates(theta)) for theta in candidates])
+    limited = np.isfinite(robot.effort_limit)
+    share = (loads[:, limited] / robot.effort_limit[limited]).max(axis=1, initial=0.0)
+    unlimited = loads[:, ~limited].max(axis=1, initial=0.0)
+    return candidates[int(np.lexsort((unlimited, share))[0])]
