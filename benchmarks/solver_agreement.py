@@ -39,6 +39,9 @@ def main() -> None:
     parser.add_argument("--duration", type=float, default=20.0, help="[s] simulated (default: the paper's 20)")
     parser.add_argument("--rk4", type=float, nargs="+", default=[1e-5], help="RK4 steps [s] (default 1e-5)")
     args = parser.parse_args()
+    for step in args.rk4:
+        if not 0.0 < step <= 1e-3 or abs(1e-3 / step - round(1e-3 / step)) > 1e-9:
+            parser.error(f"--rk4: expected steps that divide the 1 ms log grid, received {step:g} s")
     with ProcessPoolExecutor(max_workers=1 + len(args.rk4)) as pool:
         futures = {"DOP853": pool.submit(solve, args.duration, None),
                    **{f"RK4 {h:g} s": pool.submit(solve, args.duration, h) for h in args.rk4}}

@@ -232,12 +232,13 @@ def test_plot_tracking_clips_a_far_command_too():
     pyplot().close("all")
 
 
-def test_save_figure_simplifies_lines_at_one_pixel_and_keeps_the_picture(tmp_path):
-    """A chattering signal (20 000 samples, +-1 alternation on a sinusoid) written by save_figure: drawn with
-    path.simplify_threshold = 1 px, and its pixels match matplotlib's default drawing but for a few."""
+def test_save_figure_simplifies_lines_at_one_pixel_and_keeps_the_picture(tmp_path, monkeypatch):
+    """A chattering signal (20 000 samples, +-1 alternation on a sinusoid) written by save_figure: the renderer
+    receives its path with simplify_threshold = 1 px (matplotlib's own savefig: 1/9), and the pixels match
+    matplotlib's default drawing but for a few."""
     import io
 
-    import matplotlib
+    from matplotlib.backends.backend_agg import RendererAgg
     from PIL import Image
 
     from pinsmc.plotting.style import SIMPLIFY_THRESHOLD
@@ -245,15 +246,18 @@ def test_save_figure_simplifies_lines_at_one_pixel_and_keeps_the_picture(tmp_pat
     plt = pyplot()
     t = np.linspace(0.0, 10.0, 20_001)
     seen = []
+    draw_path = RendererAgg.draw_path
 
-    class Probe(matplotlib.artist.Artist):
-        def draw(self, renderer):
-            seen.append(matplotlib.rcParams["path.simplify_threshold"])
+    def recording(self, gc, path, transform, rgbFace=None):  # noqa: N803 (matplotlib's name)
+        if len(path.vertices) > 10_000:  # the chattering line, not ticks or frames
+            seen.append(path.simplify_threshold)
+        return draw_path(self, gc, path, transform, rgbFace)
+
+    monkeypatch.setattr(RendererAgg, "draw_path", recording)
 
     def picture(write):
         fig, ax = plt.subplots(figsize=(8, 3))
         ax.plot(t, 10.0 * np.sin(t) + np.where(np.arange(t.size) % 2, 1.0, -1.0), linewidth=1.0)
-        ax.add_artist(Probe())
         buffer = io.BytesIO()
         write(fig, buffer)
         plt.close(fig)
@@ -265,10 +269,10 @@ def test_save_figure_simplifies_lines_at_one_pixel_and_keeps_the_picture(tmp_pat
         buffer.write((tmp_path / "ours.png").read_bytes())
 
     simplified = picture(ours)  # no layout engine: cropped to the drawn extent, like the default below
-    assert seen and set(seen) == {SIMPLIFY_THRESHOLD} and SIMPLIFY_THRESHOLD == 1.0  # every draw pass
+    assert seen == [SIMPLIFY_THRESHOLD] and SIMPLIFY_THRESHOLD == 1.0
     seen.clear()
     default = picture(lambda fig, buffer: fig.savefig(buffer, format="png", dpi=200, bbox_inches="tight"))
-    assert seen and all(v == pytest.approx(1.0 / 9.0) for v in seen)  # matplotlib's own (1/9), outside save_figure
+    assert seen == [pytest.approx(1.0 / 9.0)]  # matplotlib's own, outside save_figure
     assert simplified.shape == default.shape
     difference = np.abs(simplified - default)
     assert (difference > 128).mean() < 0.001 and (difference > 32).mean() < 0.01  # measured 0.03 %, 0.29 %

@@ -52,6 +52,30 @@ def test_dynamics_match_the_coupled_full_model(robots, rng):
         assert robot.kinetic_energy(q, v) == pytest.approx(pin.computeKineticEnergy(full, data, qf, vf), abs=1e-10)
 
 
+LIMIT2 = '<limit lower="-6.2832" upper="6.2832" effort="300" velocity="10"/>'
+MIDDLE = ARM.replace(LIMIT2, LIMIT2 + '<mimic joint="joint1" multiplier="2" offset="0.1"/>')
+"""The mimic joint not last: joint2 follows joint1 (q2 = 2 q1 + 0.1) and joint3 hangs after it."""
+
+
+def test_a_mimic_joint_with_joints_after_it(rng):
+    """M, forward dynamics and their repeated calls on one RobotModel (its data reused) against the full arm:
+    Pinocchio 4.1's CRBA on reused data gives this model a wrong coupling term (pinsmc uses fresh data)."""
+    assert MIDDLE.count("<mimic") == 1 and MIDDLE.index("<mimic") < MIDDLE.index('name="joint3"')
+    robot, full = pinsmc.load_robot(MIDDLE), pin.buildModelFromXML(ARM)
+    assert robot.joint_names == ["joint1", "joint3"]
+    jac = np.array([[1.0, 0.0], [2.0, 0.0], [0.0, 1.0]])
+    data = full.createData()
+    for _ in range(6):
+        q, v, a = rng.uniform(-2, 2, 2), rng.uniform(-1, 1, 2), rng.uniform(-1, 1, 2)
+        qf = np.array([q[0], 2.0 * q[0] + 0.1, q[1]])
+        robot.inverse_dynamics(q, v, a)  # leave the data of another call behind
+        mass_full = pin.crba(full, data, qf)
+        mass_full = np.triu(mass_full) + np.triu(mass_full, 1).T
+        np.testing.assert_allclose(robot.mass_matrix(q), jac.T @ mass_full @ jac, atol=1e-10)
+        tau = jac.T @ pin.rnea(full, data, qf, jac @ v, jac @ a)
+        np.testing.assert_allclose(robot.forward_dynamics(q, v, tau), a, atol=1e-9)
+
+
 def test_a_mimic_robot_simulates_and_conserves_energy(robots):
     robot, _ = robots
     plant = pinsmc.Plant(robot)

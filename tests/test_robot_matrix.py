@@ -73,13 +73,13 @@ def test_the_matrix_reference_is_small_and_its_posture_quiet(robot_name: str) ->
 
 KNOWN_FAILURES: dict[tuple[str, float, str], str] = {
     ("z1", 1e-3, "direction_asmc"): "a false flip of the healthy joint 4 at 1.099-1.139 s "
-                                     "(test_direction_asmc_flips_z1s_joint_4_once_and_briefly)"}
+                                     "(test_direction_asmc_flips_z1s_joint_4_briefly)"}
 """Matrix cases that fail, pinned as measured: strict, so a fix must remove its entry."""
 
 
 def _marks(robot_name: str, dt: float, controller: str) -> list:
     reason = KNOWN_FAILURES.get((robot_name, dt, controller))
-    return [pytest.mark.xfail(strict=True, reason=reason)] if reason else []
+    return [pytest.mark.xfail(strict=True, raises=AssertionError, reason=reason)] if reason else []
 
 
 @pytest.mark.slow
@@ -91,7 +91,7 @@ def test_designed_gains_at_1_khz(robot_name: str, controller: str) -> None:
 
 
 @pytest.mark.slow
-def test_direction_asmc_flips_z1s_joint_4_once_and_briefly() -> None:
+def test_direction_asmc_flips_z1s_joint_4_briefly() -> None:
     """The known failure above, as measured: B = I on the Unitree Z1 (example-robot-data), 1 kHz. Joint 4's
     gain estimate drifts from 0.83 to -0.43 over 1.0-1.1 s with its standard error at 0.04 (a bias, not noise:
     the per-joint regression sees the coupling of the 20 % mass error), its direction flips at 1.099 s and back

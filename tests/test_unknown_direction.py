@@ -240,7 +240,8 @@ def _unseen_cases() -> list:
             for controller in UNKNOWN_DIRECTION:
                 reason = UNSEEN_FAILURES.get((controller, name, signs))
                 cases.append(pytest.param(controller, name, signs,
-                                          marks=[pytest.mark.xfail(strict=True, reason=reason)] if reason else [],
+                                          marks=[pytest.mark.xfail(strict=True, raises=AssertionError,
+                                                                   reason=reason)] if reason else [],
                                           id=f"{controller}-{name}-{''.join('+' if b > 0 else '-' for b in signs)}"))
     return cases
 

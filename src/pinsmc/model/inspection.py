@@ -6,6 +6,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pinsmc.model.limits import unranged_joints
 from pinsmc.model.robot_model import RobotModel
 
 
@@ -47,6 +48,7 @@ def summarize(robot: RobotModel) -> RobotSummary:
     """Summarize ``robot`` and flag suspicious inertial data (zero or implausible inertias, no limits)."""
     model = robot.pin_model
     lower, upper = robot.position_limits
+    unranged = set(unranged_joints(model))
     joints, warnings = [], []
     for name in robot.joint_names:
         i = model.getJointId(name)
@@ -63,7 +65,7 @@ def summarize(robot: RobotModel) -> RobotSummary:
         warnings += _inertia_warnings(name, float(inertia.mass), principal, float(robot.armature[index_v]))
         if not np.isfinite(robot.effort_limit[index_v]):
             warnings.append(f"{name}: no effort limit in the URDF (Saturation() will not clip this joint)")
-        if kind != "continuous" and not np.isfinite(low):
+        if i in unranged:
             raw = float(model.lowerPositionLimit[index_q])
             warnings.append(f"{name}: the URDF gives no range (lower = upper = {raw:g}): read as unlimited")
     g = robot.gravity_vector

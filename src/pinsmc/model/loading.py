@@ -9,7 +9,6 @@ import sys
 import tempfile
 from collections.abc import Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -23,6 +22,7 @@ from pinsmc.errors import (
     URDFStructureError,
 )
 from pinsmc.model.mimic import mimic_relations
+from pinsmc.model.reduction import joint_position, reduce_model, set_joint_position
 from pinsmc.model.robot_model import FrictionDefaults, ModelSource, RobotModel
 from pinsmc.model.side_file import SideFile, legacy_side_file, read_side_file, side_file_path
 from pinsmc.model.validation import check_dynamics, check_urdf, decode
@@ -240,7 +240,7 @@ def _fix_base(model: pin.Model, fix_base: bool, origin: str) -> pin.Model:
             f"URDF {origin}: root joint(s) {names} are floating; pinsmc simulates fixed-base arms. "
             "Replace the floating joint with a fixed joint in the URDF, or pass fix_base=True to weld "
             "the base to the world at the origin.")
-    return pin.buildReducedModel(model, floating, pin.neutral(model))
+    return reduce_model(model, floating, pin.neutral(model))
 
 
 def _reference_configurations(model: pin.Model, srdf: Path | None) -> dict[str, np.ndarray]:
@@ -310,7 +310,7 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
         requested = {}
         for joint in lock_joints:
             if joint in names and joint not in followers:
-                requested[joint] = _joint_position(model.joints[model.getJointId(joint)], posture)
+                requested[joint] = joint_position(model.joints[model.getJointId(joint)], posture)
             elif joint not in followers:
                 requested[joint] = 0.0
     for joint, value in requested.items():
@@ -339,13 +339,6 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
     return locked
 
 
-def _joint_position(joint: Any, q: np.ndarray) -> float:
-    """A one-DOF joint's position in ``q`` [rad or m]: its coordinate, or a continuous joint's angle."""
-    if joint.nq == 2:  # continuous: (cos, sin)
-        return float(np.arctan2(q[joint.idx_q + 1], q[joint.idx_q]))
-    return float(q[joint.idx_q])
-
-
 def _reduce(model: pin.Model, locked: Mapping[str, float],
             references: Mapping[str, np.ndarray]) -> tuple[pin.Model, dict[str, np.ndarray]]:
     q_locked = next(iter(references.values()), pin.neutral(model)).copy()
@@ -353,10 +346,9 @@ def _reduce(model: pin.Model, locked: Mapping[str, float],
     for joint, value in locked.items():
         if joint not in followers:  # a mimic joint's position follows from its mimicked joint's
             index = model.joints[model.getJointId(joint)]
-            coordinates = [np.cos(value), np.sin(value)] if index.nq == 2 else [value]
-            q_locked[index.idx_q:index.idx_q + index.nq] = coordinates
+            set_joint_position(index, q_locked, value)
     joint_ids = [model.getJointId(joint) for joint in locked]
-    reduced = _build_reduced(model, joint_ids, q_locked)
+    reduced = reduce_model(model, joint_ids, q_locked)
     kept = [model.getJointId(str(n)) for n in reduced.names[1:]]
     reduced_refs = {}
     for key, q_full in references.items():
@@ -364,30 +356,3 @@ def _reduce(model: pin.Model, locked: Mapping[str, float],
             q_full[model.joints[j].idx_q:model.joints[j].idx_q + model.joints[j].nq] for j in kept])
     return reduced, reduced_refs
 
-
-_LINK_SUFFIX = "\x00link"
-"""Appended, during the reduction only, to a link's frame named like a joint (no URDF name holds a NUL)."""
-
-
-def _build_reduced(model: pin.Model, joint_ids: list[int], q_locked: np.ndarray) -> pin.Model:
-    """``pin.buildReducedModel``, also when a link and a joint share a name (valid URDF).
-
-    Pinocchio 3-4 looks a locked joint's parent frame up by name alone and stops at the ambiguity
-    ("Several frames match the filter"); so the links' frames that share a joint's name are renamed for the
-    reduction and named back after it.
-    """
-    clashing = [i for i, frame in enumerate(model.frames)
-                if frame.type == pin.FrameType.BODY and model.existJointName(frame.name)]
-    if not clashing:
-        return pin.buildReducedModel(model, joint_ids, q_locked)
-    model = model.copy()
-    for i in clashing:
-        frame = model.frames[i]
-        frame.name += _LINK_SUFFIX
-        model.frames[i] = frame
-    reduced = pin.buildReducedModel(model, joint_ids, q_locked)
-    for i, frame in enumerate(reduced.frames):
-        if frame.name.endswith(_LINK_SUFFIX):
-            frame.name = frame.name.removesuffix(_LINK_SUFFIX)
-            reduced.frames[i] = frame
-    return reduced

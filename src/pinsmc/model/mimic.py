@@ -45,7 +45,14 @@ def has_mimic(model: pin.Model) -> bool:
 
 
 def symmetric_mass_matrix(model: pin.Model, data: pin.Data, q: np.ndarray) -> np.ndarray:
-    """M(q) from CRBA with both triangles filled, shape ``(nv, nv)`` [kg m^2] (mimic couplings included)."""
+    """M(q) from CRBA with both triangles filled, shape ``(nv, nv)`` [kg m^2] (mimic couplings included).
+
+    With mimic joints CRBA runs on fresh data: Pinocchio 4.1's CRBA of a model whose mimic joint carries
+    further joints depends on what the data held before (the coupling term 0.126 instead of 0.0775 kg m^2 on
+    the arm of ``tests/test_mimic.py::test_a_mimic_joint_with_joints_after_it``; fresh data gives RNEA's).
+    """
+    if has_mimic(model):
+        data = model.createData()
     upper = np.triu(pin.crba(model, data, q))
     return upper + np.triu(upper, 1).T
 

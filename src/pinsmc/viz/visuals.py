@@ -25,6 +25,7 @@ import pinocchio as pin
 
 from pinsmc.errors import InvalidParameterError, RobotFileNotFoundError, URDFParseError
 from pinsmc.model.mimic import mimic_relations
+from pinsmc.model.reduction import reduce_model, set_joint_position
 from pinsmc.model.robot_model import RobotModel
 
 
@@ -160,9 +161,8 @@ def _reduce(full: pin.Model, geometry: pin.GeometryModel,
         followers = {r.joint for r in mimic_relations(full)}  # their position follows their mimicked joint's
         for joint, value in robot.source.locked_joints.items():
             if full.existJointName(joint) and joint not in followers:
-                jid = full.getJointId(joint)
-                q_lock[full.joints[jid].idx_q] = float(value)
-        reduced, geometry = pin.buildReducedModel(full, geometry, lock, q_lock)
+                set_joint_position(full.joints[full.getJointId(joint)], q_lock, float(value))
+        reduced, geometry = reduce_model(full, lock, q_lock, geometry)
     mine = [str(n) for n in reduced.names]
     theirs = [str(n) for n in robot.pin_model.names]
     if mine != theirs or reduced.nq != robot.nq:
