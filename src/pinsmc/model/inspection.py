@@ -1,10 +1,11 @@
-"""A robot's vital statistics and sanity warnings (what ``pinsmc inspect`` prints)."""
+"""A robot's vital statistics and sanity warnings (what ``pinsmc inspect`` prints; docs/validation.md)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
 
 import numpy as np
+import pinocchio as pin
 
 from pinsmc.model.limits import unranged_joints
 from pinsmc.model.robot_model import RobotModel
@@ -68,6 +69,7 @@ def summarize(robot: RobotModel) -> RobotSummary:
         if i in unranged:
             raw = float(model.lowerPositionLimit[index_q])
             warnings.append(f"{name}: the URDF gives no range (lower = upper = {raw:g}): read as unlimited")
+    warnings += _coaxial_warnings(model)
     g = robot.gravity_vector
     return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass, (float(g[0]), float(g[1]), float(g[2])),
                         joints, warnings, [str(r) for r in robot.mimic_joints])
@@ -87,6 +89,37 @@ def joint_kind(shortname: str) -> str:
     if name in ("PX", "PY", "PZ") or name.startswith("PrismaticUnaligned"):
         return "prismatic"
     return name
+
+
+COAXIAL_DISTANCE = 1e-3
+"""[m]: a revolute joint whose axis is parallel to its parent joint's and this close to it turns about the same
+line; a correct arm does not chain two such joints (a CAD export with a misplaced joint frame does) [C]."""
+
+
+def _coaxial_warnings(model: pin.Model) -> list[str]:
+    """A warning per rotating joint that turns about the same line as its parent joint, at the neutral posture."""
+    data = model.createData()
+    pin.forwardKinematics(model, data, pin.neutral(model))
+    lines = {}
+    for i in range(1, model.njoints):
+        if model.joints[i].nv != 1:
+            continue
+        angular = np.asarray(data.joints[i].S).reshape(6, -1)[3:, 0]
+        if np.linalg.norm(angular) > 0.5:  # revolute or continuous (a prismatic joint's is zero)
+            lines[i] = (data.oMi[i].rotation @ angular / np.linalg.norm(angular), data.oMi[i].translation.copy())
+    warnings = []
+    for i, (axis, point) in lines.items():
+        parent = int(model.parents[i])
+        if parent not in lines:
+            continue
+        parent_axis, parent_point = lines[parent]
+        offset = point - parent_point
+        distance = float(np.linalg.norm(offset - (offset @ parent_axis) * parent_axis))
+        if np.linalg.norm(np.cross(axis, parent_axis)) < 1e-6 and distance < COAXIAL_DISTANCE:
+            warnings.append(f"{model.names[i]}: turns about the same line as its parent joint {model.names[parent]} "
+                            f"({distance * 1e3:.2g} mm apart at the neutral posture): fine for a gripper's drive "
+                            "on a wrist, but two arm joints never do (a misplaced joint frame in an export?)")
+    return warnings
 
 
 def _inertia_warnings(name: str, mass: float, principal: np.ndarray, armature: float) -> list[str]:
