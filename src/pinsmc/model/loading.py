@@ -355,4 +355,3 @@ def _reduce(model: pin.Model, locked: Mapping[str, float],
         reduced_refs[key] = np.concatenate([
             q_full[model.joints[j].idx_q:model.joints[j].idx_q + model.joints[j].nq] for j in kept])
     return reduced, reduced_refs
-
