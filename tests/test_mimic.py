@@ -124,3 +124,16 @@ def test_a_side_file_entry_for_a_mimic_joint_is_refused(tmp_path):
                        r"mimic joint \(joint3 = 2 \* joint2 \+ 0.1\), not a degree of freedom; give the value to "
                        r"'joint2'"):
         pinsmc.load_robot(urdf)
+
+
+def test_the_workspace_of_a_mimic_arm_uses_its_true_mass_matrix():
+    """tuning.workspace (the gains' design) on the arm with the mimic joint mid-chain: |M^-1| over the samples
+    equals the one from RobotModel.mass_matrix on the same configurations (CRBA on reused data would not)."""
+    from pinsmc.tuning import workspace
+
+    robot = pinsmc.load_robot(MIDDLE)
+    space = workspace(robot, samples=16, seed=3)
+    rng = np.random.default_rng(3)
+    configurations = [robot.neutral()] + [robot.random_configuration(rng) for _ in range(15)]
+    expected = np.max([np.abs(np.linalg.inv(robot.mass_matrix(q))) for q in configurations], axis=0)
+    np.testing.assert_allclose(space.inverse_abs_max, expected, rtol=1e-12)

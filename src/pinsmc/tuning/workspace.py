@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.model import RobotModel
+from pinsmc.model.mimic import symmetric_mass_matrix
 
 
 @dataclass(frozen=True)
@@ -53,8 +54,7 @@ def workspace(robot: RobotModel, *, samples: int = 64, seed: int = 0) -> Workspa
     configurations = [robot.neutral()] + [robot.random_configuration(rng) for _ in range(max(samples, 1) - 1)]
     diag, inv_diag, inv_abs, gravity, reach = [], [], [], [], []
     for q in configurations:
-        mass = np.triu(pin.crba(model, data, q))
-        mass = mass + np.triu(mass, 1).T
+        mass = symmetric_mass_matrix(model, data, q)
         inverse = np.linalg.inv(mass)
         diag.append(mass.diagonal())
         inv_diag.append(inverse.diagonal())
