@@ -71,14 +71,14 @@ def test_the_quiet_posture_of_an_arm_without_effort_limits_is_judged_by_its_grav
 def test_an_unlimited_joints_integral_bound_is_four_times_the_uncertainty_bound() -> None:
     """monitoring_smc / direction_asmc on the double pendulum (no effort limits): integral_limit = 4 eta of the
     first-order design (smc's eta), not the 1 rad/s^2 of before; a limited joint keeps max |M^-1| . effort."""
-    from pinsmc.tuning.unknown_direction import UNLIMITED_INTEGRAL
+    from pinsmc.tuning.design import CEILING
 
     robot = pinsmc.load_robot("double_pendulum")
     eta = np.asarray(design("smc", robot, 1e-3).params["eta"])
     for name in ("monitoring_smc", "direction_asmc"):
-        np.testing.assert_allclose(design(name, robot, 1e-3).params["integral_limit"], UNLIMITED_INTEGRAL * eta,
+        np.testing.assert_allclose(design(name, robot, 1e-3).params["integral_limit"], CEILING * eta,
                                    rtol=1e-3)
-    assert UNLIMITED_INTEGRAL == 4.0 and np.all(eta > 100.0)  # measured 404 and 734 rad/s^2
+    assert CEILING == 4.0 and np.all(eta > 100.0)  # measured 404 and 734 rad/s^2
     limited = pinsmc.load_robot("two_link")
     space = workspace(limited)
     np.testing.assert_allclose(design("direction_asmc", limited, 1e-3).params["integral_limit"],

@@ -25,10 +25,6 @@ FORGETTING_TIME = 0.5
 THRESHOLD = 0.3
 """direction_asmc's dead zone on ``gain_hat`` (the estimate of ``b_i``, about 1 when right): a flip needs it
 past -0.3, far from the wobble of a healthy estimate at a fault (measured down to -0.11) [C]."""
-UNLIMITED_INTEGRAL = 4.0
-"""A joint whose actuator has no effort limit: its integral may ask for this many times the stated uncertainty
-bound ``eta`` of :func:`pinsmc.tuning.design` (the adaptive estimates' ceiling there), as no actuator bound
-applies [C]."""
 HOLD_RATE = 0.5
 """direction_asmc's ``hold`` is ``0.5 / omega`` [s]: half the loop's time constant, so that a wrong
 direction, unstable at about ``omega``, cannot grow much before the flip [C]."""
@@ -39,12 +35,18 @@ def _rounded(values: Any) -> list[float]:
 
 
 def designed_law(space: Workspace, period: float, bound: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
-    """The shared acceleration-space law's gains and their reasons; ``bound``: the stated uncertainty [rad/s^2]."""
+    """The shared acceleration-space law's gains and their reasons; ``bound``: the stated uncertainty [rad/s^2].
+
+    A joint whose actuator has no effort limit may ask its integral for ``CEILING x bound`` (the ceiling of the
+    first-order laws' adaptive estimates, :data:`pinsmc.tuning.design.CEILING`), as no actuator bound applies [C].
+    """
+    from pinsmc.tuning.design import CEILING  # design imports this module
+
     omega = min(RATE_PERIOD / period, MAX_RATE)
     eta = omega / 5.0
     limited = np.isfinite(space.effort_limit)
     reachable = space.inverse_abs_max @ np.where(limited, space.effort_limit, 0.0)
-    reachable = np.where(limited, reachable, UNLIMITED_INTEGRAL * np.asarray(bound, float))
+    reachable = np.where(limited, reachable, CEILING * np.asarray(bound, float))
     params = {"lam": float(f"{omega / 2:.4g}"), "k": float(f"{2 * omega:.4g}"),
               "integral_gain": float(f"{omega * omega:.4g}"), "eta": float(f"{eta:.4g}"),
               "boundary_layer": float(f"{max(4.0 * eta * period, 0.02):.4g}"),
@@ -56,7 +58,7 @@ def designed_law(space: Workspace, period: float, bound: np.ndarray) -> tuple[di
                "boundary_layer": "[rad/s] = max(4 eta dt, 0.02): the switching term cannot limit-cycle at the "
                                  "sample rate",
                "integral_limit": "[rad/s^2] = (max |M^-1| . effort)_i: never ask more than the actuators give "
-                                 f"({UNLIMITED_INTEGRAL:g} x the uncertainty bound on a joint without an effort "
+                                 f"({CEILING:g} x the uncertainty bound on a joint without an effort "
                                  "limit)"}
     return params, reasons
 
