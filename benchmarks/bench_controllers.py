@@ -1,16 +1,15 @@
 """Cost of every registered controller's closed-loop step, against computed torque on the same robot.
 
-Each controller is built by ``pinsmc.controllers.make(name, robot)`` with its defaults (designed from
-the robot and the control period where the controller supports it), on the plant of ``bench_step``
-(masses x 1.2, saturation), sampled at 1 ms with RK4, 2 s of a 0.2 rad sinusoid. Runs are interleaved
-with the computed-torque run, medians of repeats; a run that did not complete, or that spent more
-than 5 % of it saturated, is marked (its cost is not the cost of tracking). Target (issue 12):
-every sliding-mode step <= 1.3x computed torque's.
+Each controller is built by ``pinsmc.controllers.make(name, robot, period=1e-3)`` with its defaults
+(a designed law's gains designed for the robot and the period), on the plant of ``bench_step`` (masses
+x 1.2, saturation), sampled at 1 ms with RK4, 2 s of a 0.2 rad sinusoid. Runs are interleaved with the
+computed-torque run, medians of repeats; a run that did not complete, or that spent more than 5 % of it
+saturated, is marked (its cost is not the cost of tracking). Targets: a law with a direction estimate or a
+monitoring function at most 2x computed torque's step, every other law at most 1.5x.
 """
 
 from __future__ import annotations
 
-import inspect
 import statistics
 
 import numpy as np
@@ -22,15 +21,20 @@ ROBOTS = ("ur5", "panda")
 SKIP = {"computed_torque", "open_loop"}
 REPEATS = 7
 STEPS = 2000
-TARGET = 1.3
+TARGET = 1.5
+DIRECTION_TARGET = 2.0
+DIRECTION_LAWS = ("monitoring_smc", "direction_asmc", "han_direction_asmc")
+"""The laws that find each actuator's direction: their target is DIRECTION_TARGET."""
+
+
+def target(name: str) -> float:
+    """The largest step ratio to computed torque's that law ``name`` should take."""
+    return DIRECTION_TARGET if name in DIRECTION_LAWS else TARGET
 
 
 def build(name: str, robot):
-    """``make(name, robot)`` with the control period when the controller takes one."""
-    cls = pinsmc.controllers.registry.REGISTRY[name]
-    accepts_dt = "dt" in inspect.signature(pinsmc.controllers.make).parameters or \
-        "dt" in inspect.signature(cls.__init__).parameters
-    return pinsmc.controllers.make(name, robot, dt=DT) if accepts_dt else pinsmc.controllers.make(name, robot)
+    """``make(name, robot)`` built for the benchmark's control period."""
+    return pinsmc.controllers.make(name, robot, period=DT)
 
 
 def outcome(plant, ctrl, ref) -> str:
@@ -46,8 +50,8 @@ def main() -> dict[str, dict[str, float]]:
     """Print and return per robot and controller: the step [us] and its ratio to computed torque's."""
     names = [n for n in pinsmc.controllers.available() if n not in SKIP]
     print(f"controller step vs computed torque (1 ms, RK4), median of {REPEATS} x {STEPS} steps; "
-          f"target <= {TARGET:g}x")
-    print(f"{'robot':<8}{'controller':<18}{'step [us]':>10}{'CT [us]':>9}{'ratio':>7}  run")
+          f"target <= {TARGET:g}x ({DIRECTION_TARGET:g}x for {', '.join(DIRECTION_LAWS)})")
+    print(f"{'robot':<8}{'controller':<20}{'step [us]':>10}{'CT [us]':>9}{'ratio':>7}{'target':>8}  run")
     results: dict[str, dict[str, float]] = {}
     for robot_name in ROBOTS:
         robot, plant, ct, ref = case(robot_name)
@@ -55,7 +59,7 @@ def main() -> dict[str, dict[str, float]]:
             try:
                 ctrl = build(name, robot)
             except pinsmc.PinsmcError as error:
-                print(f"{robot_name:<8}{name:<18}  not built: {error}")
+                print(f"{robot_name:<8}{name:<20}  not built: {error}")
                 continue
             ours, base = [], []
             for _ in range(REPEATS):
@@ -63,7 +67,9 @@ def main() -> dict[str, dict[str, float]]:
                 base.append(time_pinsmc(plant, ct, ref, STEPS))
             o, c = statistics.median(ours) * 1e6, statistics.median(base) * 1e6
             results[f"{robot_name}/{name}"] = {"step_us": o, "ct_us": c, "ratio": o / c}
-            print(f"{robot_name:<8}{name:<18}{o:>10.1f}{c:>9.1f}{o / c:>7.2f}  {outcome(plant, ctrl, ref)}")
+            met = "ok" if o / c <= target(name) else "over"
+            print(f"{robot_name:<8}{name:<20}{o:>10.1f}{c:>9.1f}{o / c:>7.2f}{target(name):>6g}x {met:<4}  "
+                  f"{outcome(plant, ctrl, ref)}")
     return results
 
 

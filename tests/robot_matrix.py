@@ -3,7 +3,7 @@
 Plant: masses x1.2, viscous + Coulomb friction of 5 % / 10 % of each joint's largest nominal torque along the
 reference, saturation at the URDF effort limits, a 30 % loss of effectiveness on the second joint from 5 s.
 Reference: per joint a 0.25 Hz sinusoid of min(0.3 rad, range / 6) around the posture chosen by
-:func:`pinsmc.tuning.posture.quiet_posture` (the rule is the robot's, never per robot by hand). Sampled at ``dt``, 10 s.
+:func:`pinsmc.model.posture.quiet_posture` (the rule is the robot's, never per robot by hand). Sampled at ``dt``, 10 s.
 """
 
 from __future__ import annotations
@@ -14,9 +14,9 @@ import numpy as np
 
 import pinsmc
 from pinsmc import metrics
+from pinsmc.model.posture import quiet_posture, sinusoid_amplitudes
 from pinsmc.plant import Friction, LossOfEffectiveness, Plant, Saturation
 from pinsmc.references import Sinusoid
-from pinsmc.tuning.posture import quiet_posture, sinusoid_amplitudes
 
 PANDA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
 MATRIX_ROBOTS = ["two_link", "three_link", "ur5", "panda", "ur10", "stress_arm", "double_pendulum", "kinova", "xarm7",
@@ -66,7 +66,7 @@ class Outcome:
 def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.RobotModel | None = None) -> Outcome:
     robot = robot or load_matrix_robot(robot_name)
     ref = reference(robot)
-    ctrl = pinsmc.controllers.make(controller, robot)
+    ctrl = pinsmc.controllers.make(controller, robot, period=dt)
     result = pinsmc.simulate(plant(robot, ref), ctrl, ref, duration=DURATION, dt=dt, dt_control=dt)
     if result.status != "completed":
         return Outcome(result.status, np.full(robot.nv, np.inf), np.ones(robot.nv), {}, result)

@@ -1,8 +1,9 @@
-"""One contract over every registered controller, on every test robot (issue 3)."""
+"""One contract over every registered controller, on every test robot."""
 
 from __future__ import annotations
 
 import ast
+import re
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,7 @@ import pinsmc
 from conftest import ROBOT_NAMES, load
 from pinsmc.controllers import available, make
 from pinsmc.controllers.base import ControlInput, clamp, sat
+from pinsmc.controllers.documentation import parameter_docs
 
 CONTROLLERS = available()
 SRC = Path(pinsmc.__file__).parent / "controllers"
@@ -39,14 +41,68 @@ def run_steps(ctrl, robot, seed):
 
 
 def test_every_controller_is_registered():
-    assert {"ntsmc", "antsmc", "smc", "asmc", "nussbaum_asmc", "computed_torque"} <= set(CONTROLLERS)
+    assert {"ntsmc", "antsmc", "smc", "asmc", "nussbaum_asmc", "computed_torque", "feng_ntsmc", "mpe2021_antsmc",
+            "han_smc", "han_asmc", "han_direction_asmc", "monitoring_smc", "direction_asmc"} <= set(CONTROLLERS)
+
+
+GLOSSARY = Path(__file__).resolve().parents[1] / "docs" / "glossary.md"
+_ROW = re.compile(r"^\| ((?:`\w+`(?:, )?)+) \| ((?:\[[^\]]+\](?:, )?)+) \|")
+
+
+def glossary_units() -> dict[str, str]:
+    """The glossary's parameter table: name -> unit (a row of several names gives one unit each, or one for all)."""
+    table = {}
+    for line in GLOSSARY.read_text().splitlines():
+        match = _ROW.match(line)
+        if match:
+            names = re.findall(r"`(\w+)`", match.group(1))
+            units = re.findall(r"\[([^\]]+)\]", match.group(2))
+            for name, unit in zip(names, units if len(units) == len(names) else units * len(names), strict=False):
+                assert name not in table, f"the glossary lists {name!r} twice"
+                table[name] = unit
+    return table
+
+
+@pytest.mark.parametrize("name", CONTROLLERS)
+def test_every_parameter_has_a_real_default_and_the_glossarys_unit(name):
+    table = glossary_units()
+    for doc in parameter_docs(name):
+        assert doc.default not in ("None", "(required)", ""), f"{name}.{doc.name}: no default"
+        assert doc.unit, f"{name}.{doc.name}: no unit in its docstring"
+        assert doc.name in table, f"{name}.{doc.name}: not in the glossary's table"
+        assert table[doc.name] == doc.unit, f"{name}.{doc.name}: [{doc.unit}], the glossary says [{table[doc.name]}]"
+
+
+def test_no_parameter_name_has_two_units_in_the_package():
+    units: dict[str, set[str]] = {}
+    for name in CONTROLLERS:
+        for doc in parameter_docs(name):
+            units.setdefault(doc.name, set()).add(doc.unit)
+    assert {k: v for k, v in units.items() if len(v) > 1} == {}
+    assert len(units) > 40  # every law's parameters were read
+
+
+def test_list_controllers_prints_a_default_and_a_unit_for_every_parameter(capsys):
+    from pinsmc.cli import main
+
+    assert main(["list", "controllers"]) == 0
+    out = capsys.readouterr().out
+    blocks = re.split(r"(?m)^  (\w+)$", out)
+    printed = dict(zip(blocks[1::2], blocks[2::2], strict=True))
+    assert sorted(printed) == sorted(CONTROLLERS)
+    for name in CONTROLLERS:
+        rows = {line.split()[0]: line.split() for line in printed[name].splitlines()[1:] if line.strip()}
+        for doc in parameter_docs(name):
+            row = rows[doc.name]
+            assert row[-1].startswith("[") and row[-1].endswith("]") or "[" in " ".join(row[2:]), (name, row)
+            assert "None" not in row and len(row) >= 3, (name, row)
 
 
 @pytest.mark.parametrize("robot_name", ROBOT_NAMES)
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_contract(name, robot_name):
     robot = load(robot_name)
-    ctrl = make(name, robot, dt=1e-3)  # the period completes a designed form's gains
+    ctrl = make(name, robot, period=1e-3)  # the period completes a designed form's gains
     taus, signals = run_steps(ctrl, robot, seed=1)
     assert taus.shape == (6, robot.nv) and np.all(np.isfinite(taus))
     for logged in signals:
@@ -82,17 +138,15 @@ def test_no_controller_module_can_reach_the_plant():
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_controllers_use_their_own_model_data(name):
     robot = load("two_link")
-    ctrl = make(name, robot, dt=1e-3)
+    ctrl = make(name, robot, period=1e-3)
     assert ctrl.robot is robot and ctrl._data is not robot._data
 
 
-PAPER_CONTROLLERS = ["ntsmc", "antsmc", "smc", "asmc", "nussbaum_asmc", "direction_asmc"]
+PAPER_CONTROLLERS = ["feng_ntsmc", "mpe2021_antsmc", "han_smc", "han_asmc", "nussbaum_asmc", "han_direction_asmc"]
 
 
 @pytest.mark.parametrize("name", PAPER_CONTROLLERS)
 def test_docstring_gives_equations_numbers_and_whose_parameters(name):
-    import re
-
     from pinsmc.controllers.registry import REGISTRY
 
     doc = REGISTRY[name].__doc__ or ""

@@ -113,8 +113,8 @@ def test_to_pandas_keeps_the_controller_signals(tmp_path):
     result = pinsmc.simulate(pinsmc.Plant(robot), pinsmc.controllers.make("antsmc", robot),
                              Sinusoid(amplitude=0.3, frequency=1.0, size=2), duration=0.2, dt=1e-3)
     frame = result.to_pandas()
-    np.testing.assert_array_equal(frame["b_hat"].to_numpy(), result.signals["b_hat"])
-    assert list(frame["b_hat"].columns) == ["0", "1", "2"] and list(frame["s"].columns) == ["shoulder", "elbow"]
+    np.testing.assert_array_equal(frame["bound_factors"].to_numpy(), result.signals["bound_factors"])
+    assert list(frame["bound_factors"].columns) == ["0", "1", "2"] and list(frame["s"].columns) == ["shoulder", "elbow"]
     path = tmp_path / "run.parquet"
     frame.to_parquet(path)
     import pandas as pd

@@ -11,7 +11,7 @@ import pytest
 
 SRC = Path(__file__).resolve().parent.parent / "src" / "pinsmc"
 LAYER = {"errors": 0, "io": 0, "lifeline": 0, "signals": 0, "model": 1, "references": 1, "plant": 2,
-         "controllers": 2, "tuning": 2, "simulation": 3, "metrics": 4, "scenarios": 5, "plotting": 6, "viz": 6,
+         "controllers": 2, "simulation": 3, "metrics": 4, "scenarios": 5, "plotting": 6, "viz": 6,
          "artifacts": 7, "cli": 8, "sweep": 8, "studies": 8}
 
 

@@ -7,9 +7,11 @@ from pathlib import Path
 import numpy as np
 
 import pinsmc
+from pinsmc.controllers import design
+from pinsmc.controllers.design import CEILING
 from pinsmc.model.inspection import summarize
-from pinsmc.tuning import design, quiet_posture, sinusoid_amplitudes, workspace
-from pinsmc.tuning.posture import coordinate_limits
+from pinsmc.model.posture import coordinate_limits, quiet_posture, sinusoid_amplitudes
+from pinsmc.model.workspace import workspace
 
 TWO_LINK = Path(__file__).parents[1] / "robots" / "two_link.urdf"
 ELBOW_LIMIT = '<limit lower="-6.2832" upper="6.2832" effort="50" velocity="20"/>\n  </joint>\n  <link name="link2">'
@@ -70,11 +72,9 @@ def test_the_quiet_posture_of_an_arm_without_effort_limits_is_judged_by_its_grav
 
 def test_an_unlimited_joints_integral_bound_is_four_times_the_uncertainty_bound() -> None:
     """monitoring_smc / direction_asmc on the double pendulum (no effort limits): integral_limit = 4 eta of the
-    first-order design (smc's eta), not the 1 rad/s^2 of before; a limited joint keeps max |M^-1| . effort."""
-    from pinsmc.tuning.design import CEILING
-
+    first-order design (smc's switching gain); a limited joint keeps max |M^-1| . effort."""
     robot = pinsmc.load_robot("double_pendulum")
-    eta = np.asarray(design("smc", robot, 1e-3).params["eta"])
+    eta = np.asarray(design("smc", robot, 1e-3).params["switching_gain"])
     for name in ("monitoring_smc", "direction_asmc"):
         np.testing.assert_allclose(design(name, robot, 1e-3).params["integral_limit"], CEILING * eta,
                                    rtol=1e-3)

@@ -127,9 +127,9 @@ def test_a_side_file_entry_for_a_mimic_joint_is_refused(tmp_path):
 
 
 def test_the_workspace_of_a_mimic_arm_uses_its_true_mass_matrix():
-    """tuning.workspace (the gains' design) on the arm with the mimic joint mid-chain: |M^-1| over the samples
+    """model.workspace (the gains' design) on the arm with the mimic joint mid-chain: |M^-1| over the samples
     equals the one from RobotModel.mass_matrix on the same configurations (CRBA on reused data would not)."""
-    from pinsmc.tuning import workspace
+    from pinsmc.model.workspace import workspace
 
     robot = pinsmc.load_robot(MIDDLE)
     space = workspace(robot, samples=16, seed=3)

@@ -13,11 +13,11 @@ import pytest
 import pinsmc
 from closed_form import two_link_coriolis_times_v, two_link_gravity, two_link_mass
 from pinsmc import metrics
-from pinsmc.controllers.antsmc import ANTSMC
 from pinsmc.controllers.base import ControlInput
-from pinsmc.controllers.ntsmc import NTSMC
+from pinsmc.controllers.feng_ntsmc import FengNTSMC
+from pinsmc.controllers.mpe2021_antsmc import MPE2021ANTSMC
 from pinsmc.controllers.registry import available, make
-from pinsmc.controllers.terminal_sliding import sig
+from pinsmc.controllers.surfaces import sig
 from pinsmc.errors import InvalidParameterError, ShapeError
 from pinsmc.studies import feng_case, nominal_robot, paper000_case
 from pinsmc.studies.references import paper001_reference
@@ -57,7 +57,7 @@ def reference_law(x, bound, p=5, q=3, beta=1.0, delta=1e-5):
 
 
 def test_ntsmc_matches_the_equations():
-    ctrl = NTSMC(nominal_robot(), form="paper", bound=(1.0, 2.0, 3.0))
+    ctrl = FengNTSMC(nominal_robot(), bound=(1.0, 2.0, 3.0))
     out = ctrl.compute(X, ctrl.initial_state(), log=True)
     tau, s, _ = reference_law(X, (1.0, 2.0, 3.0))
     np.testing.assert_allclose(out.tau, tau, rtol=1e-10)
@@ -66,7 +66,7 @@ def test_ntsmc_matches_the_equations():
 
 
 def test_antsmc_matches_the_equations():
-    ctrl = ANTSMC(nominal_robot(), form="paper", b_hat0=(0.1, 0.2, 0.3), gamma=(50.0, 40.0, 30.0))
+    ctrl = MPE2021ANTSMC(nominal_robot(), b_hat0=(0.1, 0.2, 0.3), gamma=(50.0, 40.0, 30.0))
     z = np.array([1.0, 2.0, 3.0])
     out = ctrl.compute(X, z, log=True)
     tau, _, s_a = reference_law(X, z)
@@ -83,8 +83,8 @@ def test_antsmc_matches_the_equations():
 def test_finite_where_a_loses_rank(chattering_form, de):
     """A = 0 (or rank-deficient) when some e'_i = 0: the chattering form turns 0/0 into a finite torque."""
     x = control_input([0.5, -0.4], np.array([0.1, 0.3]) + de, [0.45, -0.45], [0.1, 0.3], [0.0, 0.1])
-    for ctrl in (NTSMC(nominal_robot(), form="paper", chattering_form=chattering_form),
-                 ANTSMC(nominal_robot(), form="paper", chattering_form=chattering_form)):
+    for ctrl in (FengNTSMC(nominal_robot(), chattering_form=chattering_form),
+                 MPE2021ANTSMC(nominal_robot(), chattering_form=chattering_form)):
         out = ctrl.compute(x, ctrl.initial_state(), log=True)
         assert np.all(np.isfinite(out.tau)) and np.all(np.isfinite(out.state_derivative))
         if de == [0.0, 0.0]:  # on e' = 0 the robust part vanishes: tau = M0 q_d'' + C0 q' + G0
@@ -98,11 +98,11 @@ def test_signed_power_is_finite_at_zero():
 
 
 def test_registered_and_parameters_json_friendly():
-    assert {"ntsmc", "antsmc"} <= set(available())
-    ctrl = make("antsmc", nominal_robot(), form="paper", gamma=10.0, beta=[1.0, 2.0])
+    assert {"feng_ntsmc", "mpe2021_antsmc"} <= set(available())
+    ctrl = make("mpe2021_antsmc", nominal_robot(), gamma=10.0, beta=[1.0, 2.0])
     params = ctrl.parameters()
     assert params["gamma"] == [10.0, 10.0, 10.0] and params["beta"] == [1.0, 2.0] and params["p_num"] == 5
-    assert make("ntsmc", nominal_robot(), form="paper").parameters()["bound"] == [1.0, 2.0, 3.0]
+    assert make("feng_ntsmc", nominal_robot()).parameters()["bound"] == [1.0, 2.0, 3.0]
 
 
 # ------------------------------------------------------------------------------------------ validation
@@ -123,9 +123,9 @@ def test_registered_and_parameters_json_friendly():
     ({"chattering_form": "tanh"}, InvalidParameterError, r"^chattering_form: expected one of .*received 'tanh'"),
 ])
 def test_common_parameter_errors(kwargs, error, match):
-    for cls in (NTSMC, ANTSMC):
+    for cls in (FengNTSMC, MPE2021ANTSMC):
         with pytest.raises(error, match=match):
-            cls(nominal_robot(), form="paper", **kwargs)
+            cls(nominal_robot(), **kwargs)
 
 
 @pytest.mark.parametrize(("kwargs", "error", "match"), [
@@ -140,14 +140,14 @@ def test_common_parameter_errors(kwargs, error, match):
 ])
 def test_antsmc_parameter_errors(kwargs, error, match):
     with pytest.raises(error, match=match):
-        ANTSMC(nominal_robot(), form="paper", **kwargs)
+        MPE2021ANTSMC(nominal_robot(), **kwargs)
 
 
 def test_ntsmc_bound_errors():
     with pytest.raises(ShapeError, match=r"^bound: expected shape \(3,\) or a scalar, received shape \(2,\)"):
-        NTSMC(nominal_robot(), form="paper", bound=(1.0, 2.0))
+        FengNTSMC(nominal_robot(), bound=(1.0, 2.0))
     with pytest.raises(InvalidParameterError, match=r"^bound: expected non-negative values"):
-        NTSMC(nominal_robot(), form="paper", bound=(1.0, -2.0, 3.0))
+        FengNTSMC(nominal_robot(), bound=(1.0, -2.0, 3.0))
 
 
 # ------------------------------------------------------------------------------------------ Section 5
@@ -189,7 +189,7 @@ def test_generic_three_dof():
     # gamma = 1: with the paper's gamma = 50 (or 10) the estimates run away on this arm at 0.5 ms (the
     # law's gain scales with M0^-1); measured max |e| over 0.8-1 s: NTSMC (0.036, 0.041, 0.002),
     # ANTSMC (0.048, 0.037, 0.018) rad.
-    for ctrl in (NTSMC(nominal, form="paper", bound=(5.0, 1.0, 1.0)), ANTSMC(nominal, form="paper", gamma=1.0)):
+    for ctrl in (FengNTSMC(nominal, bound=(5.0, 1.0, 1.0)), MPE2021ANTSMC(nominal, gamma=1.0)):
         result = pinsmc.simulate(pinsmc.Plant(true), ctrl, reference, duration=1.0, dt=5e-4,
                                  q0=reference.sample(0.0).position + 0.1)
         assert result.success and result.signals["s"].shape == (result.t.size, 3)
@@ -203,8 +203,8 @@ def test_continuous_joints_use_the_manifold_error():
     q_ref = nominal.configuration_from_coordinates(np.array([-3.0, 3.0]))
     x = ControlInput(0.0, q, np.array([0.1, 0.0]), q_ref, np.zeros(2), np.zeros(2))
     wrapped = np.array([6.0 - 2 * np.pi, 2 * np.pi - 6.0])
-    for ctrl in (NTSMC(nominal, form="paper", bound=(0.05, 0.01, 0.01)),
-                 ANTSMC(nominal, form="paper", b_hat0=0.01, gamma=1.0)):
+    for ctrl in (FengNTSMC(nominal, bound=(0.05, 0.01, 0.01)),
+                 MPE2021ANTSMC(nominal, b_hat0=0.01, gamma=1.0)):
         out = ctrl.compute(x, ctrl.initial_state(), log=True)
         np.testing.assert_allclose(out.signals["s"], wrapped + np.array([0.1 ** (5 / 3), 0.0]), atol=1e-12)
         assert np.all(np.isfinite(out.tau)) and np.all(np.isfinite(out.state_derivative))

@@ -61,13 +61,13 @@ def correlation(a: np.ndarray, b: np.ndarray) -> float:
 
 # ------------------------------------------------------------------------------------------- the law
 def test_the_controllers_are_registered() -> None:
-    assert {"smc", "asmc", "nussbaum_asmc", "direction_asmc"} <= set(available())
+    assert {"han_smc", "han_asmc", "nussbaum_asmc", "han_direction_asmc"} <= set(available())
 
 
 def test_smc_law_applies_coriolis_to_the_reference_vector() -> None:
     """u = M (q_d'' - lam e') + C(q, q') (q_d' - lam e) + G - k s - eta sign(s), against the closed form."""
     arm = P.robot()
-    smc = make("smc", arm, form="paper", lam=10.0, k=3.0, eta=(30.0, 15.0, 15.0))
+    smc = make("han_smc", arm, lam=10.0, k=3.0, eta=(30.0, 15.0, 15.0))
     rng = np.random.default_rng(7)
     for _ in range(5):
         q, v, q_ref, v_ref, a_ref = (rng.uniform(-1.5, 1.5, 3) for _ in range(5))
@@ -106,48 +106,47 @@ def test_direction_estimator_runs_in_continuous_mode(wiring: str) -> None:
 
 
 @pytest.mark.parametrize(("name", "params", "error", "match"), [
-    ("smc", {"lam": -1.0}, InvalidParameterError, r"lam: expected positive values"),
-    ("smc", {"k": 0.0}, InvalidParameterError, r"k: expected positive values"),
-    ("smc", {"eta": [1.0, 2.0]}, ShapeError, r"eta: expected shape \(3,\)"),
-    ("smc", {"known_direction": [1.0, 0.0, 1.0]}, InvalidParameterError, r"known_direction: expected non-zero"),
-    ("smc", {"lambda_": 10.0}, InvalidParameterError, r"unknown parameter\(s\) \['lambda_'\]"),
-    ("smc", {"boundary_layer": -0.1}, InvalidParameterError, r"boundary_layer: expected a finite non-negative"),
-    ("asmc", {"eps1": 0.0}, InvalidParameterError, r"eps1: expected a finite positive number"),
-    ("asmc", {"kappa1": [0.01, 0.02]}, ShapeError, r"kappa1: expected shape \(3,\)"),
-    ("asmc", {"kappa2": -5e-4}, InvalidParameterError, r"kappa2: expected positive values"),
-    ("asmc", {"eta_hat0": -1.0}, InvalidParameterError, r"eta_hat0: expected non-negative values"),
-    ("asmc", {"band_rule": "leak"}, InvalidParameterError, r"band_rule: expected one of \['decrease', 'freeze'\]"),
-    ("asmc", {"mu": -1.0}, InvalidParameterError, r"mu: expected a finite non-negative"),
-    ("asmc", {"band_factor": 0.0}, InvalidParameterError, r"band_factor: expected a finite positive"),
+    ("han_smc", {"lam": -1.0}, InvalidParameterError, r"lam: expected positive values"),
+    ("han_smc", {"k": 0.0}, InvalidParameterError, r"k: expected positive values"),
+    ("han_smc", {"eta": [1.0, 2.0]}, ShapeError, r"eta: expected shape \(3,\)"),
+    ("han_smc", {"known_direction": [1.0, 0.0, 1.0]}, InvalidParameterError, r"known_direction: expected non-zero"),
+    ("han_smc", {"lambda_": 10.0}, InvalidParameterError, r"unknown parameter\(s\) \['lambda_'\]"),
+    ("han_smc", {"boundary_layer": -0.1}, InvalidParameterError, r"boundary_layer: expected a finite non-negative"),
+    ("han_asmc", {"eps1": 0.0}, InvalidParameterError, r"eps1: expected a finite positive number"),
+    ("han_asmc", {"kappa1": [0.01, 0.02]}, ShapeError, r"kappa1: expected shape \(3,\)"),
+    ("han_asmc", {"kappa2": -5e-4}, InvalidParameterError, r"kappa2: expected positive values"),
+    ("han_asmc", {"eta_hat0": -1.0}, InvalidParameterError, r"eta_hat0: expected non-negative values"),
+    ("han_asmc", {"band_rule": "leak"}, InvalidParameterError, r"band_rule: expected one of \['decrease', 'freeze'\]"),
+    ("han_asmc", {"mu": -1.0}, InvalidParameterError, r"mu: expected a finite non-negative"),
+    ("han_asmc", {"band_factor": 0.0}, InvalidParameterError, r"band_factor: expected a finite positive"),
     ("nussbaum_asmc", {"mode": "robust"}, InvalidParameterError, r"unknown parameter\(s\) \['mode'\]"),
     ("nussbaum_asmc", {"zeta_gain": 0.0}, InvalidParameterError, r"zeta_gain: expected positive values"),
     ("nussbaum_asmc", {"zeta0": [0.0, 0.0]}, ShapeError, r"zeta0: expected shape \(3,\)"),
-    ("direction_asmc", {"form": "paper", "forgetting": 1.0}, InvalidParameterError,
+    ("han_direction_asmc", {"forgetting": 1.0}, InvalidParameterError,
      r"forgetting: expected a factor in \(0, 1\)"),
-    ("direction_asmc", {"form": "paper", "threshold": 0.0}, InvalidParameterError,
+    ("han_direction_asmc", {"threshold": 0.0}, InvalidParameterError,
      r"threshold: expected a finite positive"),
-    ("direction_asmc", {"form": "paper", "direction0": [1.0, 0.5, 1.0]}, InvalidParameterError,
+    ("han_direction_asmc", {"direction0": [1.0, 0.5, 1.0]}, InvalidParameterError,
      r"direction0: expected \+1 or -1"),
-    ("direction_asmc", {"form": "paper", "direction0": [1.0, 1.0]}, ShapeError, r"direction0: expected shape \(3,\)"),
-    ("direction_asmc", {"form": "paper", "integral_gain": 1.0}, InvalidParameterError,
-     r"do not belong to form='paper'"),
+    ("han_direction_asmc", {"direction0": [1.0, 1.0]}, ShapeError, r"direction0: expected shape \(3,\)"),
+    ("han_direction_asmc", {"integral_gain": 1.0}, InvalidParameterError,
+     r"unknown parameter\(s\) \['integral_gain'\]"),
 ])
 def test_parameter_validation(name: str, params: dict, error: type, match: str) -> None:
-    form = {"form": "paper"} if name in ("smc", "asmc") else {}
     with pytest.raises(error, match=match):
-        make(name, P.robot(), **form, **params)
+        make(name, P.robot(), **params)
 
 
 def test_scalar_parameters_broadcast_per_joint() -> None:
-    ctrl = make("asmc", P.robot(), form="paper", lam=5.0, kappa1=0.02, eta_hat0=1.0)
+    ctrl = make("han_asmc", P.robot(), lam=5.0, kappa1=0.02, eta_hat0=1.0)
     assert ctrl.lam.shape == ctrl.kappa1.shape == ctrl.eta_hat0.shape == (3,)
     np.testing.assert_array_equal(ctrl.initial_state(), [1.0, 1.0, 1.0])
 
 
 def test_smooth_sign_option() -> None:
-    smc = make("smc", P.robot(), form="paper", boundary_layer=0.1)
+    smc = make("han_smc", P.robot(), boundary_layer=0.1)
     np.testing.assert_allclose(smc.switch(np.array([0.05, -1.0, 0.0])), np.tanh([0.5, -10.0, 0.0]))
-    literal = make("smc", P.robot(), form="paper")
+    literal = make("han_smc", P.robot())
     np.testing.assert_array_equal(literal.switch(np.array([0.05, -1.0, 0.0])), [1.0, -1.0, 0.0])
 
 

@@ -14,10 +14,9 @@ def python_examples() -> list[str]:
 
 def test_the_python_example_designs_antsmc_on_the_ur5_and_runs(tmp_path, monkeypatch, capsys):
     example = next(block for block in python_examples() if 'load_robot("ur5")' in block)
-    assert 'load_robot("ur5")' in example and 'tuning.design("antsmc", robot' in example
-    assert 'make("antsmc", robot, **gains.params)' in example
+    assert 'load_robot("ur5")' in example and 'controllers.design("antsmc", robot' in example
     made = re.findall(r"controllers\.make\((.*?)\)", example)
-    assert made == ['"antsmc", robot, **gains.params']  # no gain typed by hand
+    assert made == ['"antsmc", robot, period=1e-3, **gains.params']  # no gain typed by hand
     monkeypatch.chdir(tmp_path)
     namespace: dict = {}
     exec(compile(example, "README.md", "exec"), namespace)  # noqa: S102 - our own README
@@ -26,5 +25,5 @@ def test_the_python_example_designs_antsmc_on_the_ur5_and_runs(tmp_path, monkeyp
 
     result = namespace["res"]
     assert metrics.max_error(result, 1.0, 6.0).max() < 4e-3 and result.metadata["findings"] == []  # as it says
-    assert "rho_ceiling = " in out and "# " in out  # each designed parameter printed with its reason
+    assert "ceiling_ratio = " in out and "# " in out  # each designed parameter printed with its reason
     assert "completed" in out and (tmp_path / "out" / "ur5.npz").is_file()

@@ -129,6 +129,31 @@ def test_every_claim_outcome_is_what_the_tests_pin(report):
                    for c in by_key[key]["checks"])
 
 
+REFERENCE = Path(__file__).resolve().parent / "data" / "claims_reference.json"
+"""A stored ``claims.json``: the verdicts and numbers the report gives. A change to the code that alters any
+of them fails here; a deliberate one replaces this file in the same change, saying why."""
+
+
+def _printed(value: object) -> object:
+    """A measured value as the report prints it (four significant digits)."""
+    return f"{value:.4g}" if isinstance(value, float) else value
+
+
+@pytest.mark.slow
+def test_every_verdict_and_number_is_the_stored_references(report):
+    _, _, rows = report
+    reference = json.loads(REFERENCE.read_text())
+    assert [r["key"] for r in rows] == [r["key"] for r in reference]
+    for row, stored in zip(rows, reference, strict=True):
+        assert row["outcome"] == stored["outcome"], row["key"]
+        assert len(row["checks"]) == len(stored["checks"]), row["key"]
+        for check, kept in zip(row["checks"], stored["checks"], strict=True):
+            label = f"{row['key']}: {check['check']}"
+            assert check["held"] == kept["held"], label
+            assert _printed(check["measured"]) == _printed(kept["measured"]), label
+            assert _printed(check["other_mode"]) == _printed(kept["other_mode"]), label
+
+
 @pytest.mark.slow
 def test_make_run_writes_at_most_40_mb_and_prints_the_report_path(report):
     out = report[0]

@@ -9,9 +9,9 @@ import warnings
 import numpy as np
 import pytest
 
+from pinsmc.controllers import design
 from pinsmc.errors import GainWarning
-from pinsmc.tuning import design
-from pinsmc.tuning.posture import coordinate_limits
+from pinsmc.model.posture import coordinate_limits
 from robot_matrix import (
     MATRIX_CONTROLLERS,
     MATRIX_ROBOTS,
@@ -48,7 +48,7 @@ def check(robot_name: str, controller: str, dt: float) -> None:
         after = outcome.result.t > 1.0
         assert np.all(outcome.result.signals["direction"][after] == 1.0), f"{label}: a direction flipped"
     used = outcome.result.metadata["controller_parameters"]
-    assert used["form"] == "designed"
+    assert used["period"] == dt
     for name, value in design(controller, robot(robot_name), dt).params.items():  # designed for this period
         if isinstance(value, str | bool):
             assert used[name] == value, f"{label}: {name}"
@@ -125,7 +125,6 @@ def test_adaptation_recovers_an_understated_uncertainty() -> None:
     estimates grow, stay within b_max, and it tracks."""
     import pinsmc
     from pinsmc import metrics
-    from pinsmc.tuning import design
     from robot_matrix import plant, reference
 
     arm = robot("ur5")
@@ -133,13 +132,15 @@ def test_adaptation_recovers_an_understated_uncertainty() -> None:
     errors, estimates = {}, {}
     for name in ("smc", "asmc", "antsmc"):
         params = design(name, arm, 1e-3, uncertainty=0.02).params
-        result = pinsmc.simulate(plant(arm, ref), pinsmc.controllers.make(name, arm, **params), ref,
+        result = pinsmc.simulate(plant(arm, ref), pinsmc.controllers.make(name, arm, uncertainty=0.02), ref,
                                  duration=10.0, dt=1e-3)
         assert result.status == "completed"
         errors[name] = metrics.max_error(result, 6.0, 10.0).max()
-        estimates[name] = (result.signals.get("eta_hat", result.signals.get("b_hat")), params)
+        estimates[name] = (result.signals.get("switching_gain", result.signals.get("bound_factors")), params)
     assert errors["asmc"] < 0.5 * errors["smc"] and errors["antsmc"] < TOLERANCE
-    eta_hat, params = estimates["asmc"]
-    assert np.any(eta_hat[-1] > 2 * np.asarray(params["eta_hat0"])) and np.all(eta_hat <= params["eta_max"])
-    b_hat, params = estimates["antsmc"]
-    assert b_hat[-1][0] > 2 * params["b_hat0"][0] and np.all(b_hat <= np.asarray(params["b_max"]))
+    gain, params = estimates["asmc"]
+    assert np.any(gain[-1] > 2 * np.asarray(params["switching_gain0"])) and np.all(
+        gain <= params["switching_gain_max"])
+    factors, params = estimates["antsmc"]
+    assert factors[-1][0] > 2 * params["bound_factors0"][0] and np.all(factors <= np.asarray(
+        params["bound_factors_max"]))

@@ -61,7 +61,7 @@ def write(tmp_path, text, name="case.toml"):
     # unknown controller parameter
     (("kp = 100.0", "kp = 100.0\nki = 3.0"),
      r"case\.toml, line 21: unknown key 'controllers\[0\]\.ki' for controller type 'computed_torque'; allowed "
-     r"keys: kd, kp, label, type"),
+     r"keys: kd, kp, label, period, type"),
     # bad fault time
     (("start = 0.2", "start = 7.0"),
      r"case\.toml, line 12: key 'effects\[1\]\.start' \(loss_of_effectiveness onset\) must be a time in "

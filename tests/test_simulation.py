@@ -62,17 +62,18 @@ def test_zero_order_hold_keeps_the_command_between_samples():
     assert held.t.size == 11
 
 
-def test_runs_are_repeatable_and_reset_the_controller():
+def test_runs_are_repeatable_and_leave_the_controller_as_it_was():
     robot, plant, ref = _case()
     ctrl = IntegralAction(robot)
+    before = ctrl.parameters()
     first = pinsmc.simulate(plant, ctrl, ref, duration=0.5, q0=[0.2, 0.0])
-    assert np.abs(ctrl.state).max() > 0  # the controller keeps its final state ...
-    second = pinsmc.simulate(plant, ctrl, ref, duration=0.5, q0=[0.2, 0.0])  # ... and starts afresh
+    assert np.abs(first.controller_state).max() > 0  # the result keeps the final state ...
+    np.testing.assert_array_equal(first.controller_state, first.signals["integral"][-1])
+    np.testing.assert_array_equal(ctrl.state, np.zeros(2))  # ... the controller is untouched
+    assert ctrl.parameters() == before
+    second = pinsmc.simulate(plant, ctrl, ref, duration=0.5, q0=[0.2, 0.0])
     np.testing.assert_array_equal(first.q, second.q)
     np.testing.assert_array_equal(first.signals["integral"], second.signals["integral"])
-    np.testing.assert_array_equal(ctrl.state, second.signals["integral"][-1])
-    ctrl.reset()
-    np.testing.assert_array_equal(ctrl.state, np.zeros(2))
 
 
 def test_sampled_state_update_is_forward_euler_at_the_samples():

@@ -9,14 +9,14 @@ import numpy as np
 import pytest
 
 import pinsmc
-from pinsmc.controllers import make
+from pinsmc.controllers import design, make
 from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
-from pinsmc.controllers.direction_estimating import flip_evidence, huber_weight, least_squares
+from pinsmc.controllers.direction_estimator import flip_evidence, huber_weight, least_squares
 from pinsmc.controllers.monitoring import monitor, monitoring_threshold, restart_monitor
+from pinsmc.controllers.state import StateLayout
 from pinsmc.errors import InvalidParameterError
 from pinsmc.plant import Friction, Plant, Wiring
 from pinsmc.studies.wiring_matrix import all_wirings, outcome, random_wirings
-from pinsmc.tuning import design
 from robot_matrix import load_matrix_robot, plant, reference
 
 UNKNOWN_DIRECTION = ("monitoring_smc", "direction_asmc")
@@ -49,13 +49,16 @@ def test_a_switch_restarts_the_functions_and_counts() -> None:
 
 
 def test_the_sampled_flow_decays_the_function_exactly() -> None:
-    controller = make("monitoring_smc", load_matrix_robot("three_link"), dt=1e-3)
+    controller = make("monitoring_smc", load_matrix_robot("three_link"), period=1e-3)
+    monitor_part = controller.layout.parts.monitor
     z = controller.initial_state()
-    z[6:9] = [0.3, 0.0, 1.0]  # the decaying terms
+    z[monitor_part] = [0.3, 0.0, 1.0]  # the decaying terms
     x = ControlInput(0.0, np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3), np.zeros(3))
     out = controller.compute(x, z)
-    np.testing.assert_allclose(out.state_derivative[6:9], -controller.decay * z[6:9])  # the flow m' = -decay m
-    np.testing.assert_allclose(controller.update(x, z, out, 0.01)[6:9], z[6:9] * np.exp(-0.01 * controller.decay))
+    np.testing.assert_allclose(out.state_derivative[monitor_part], -controller.decay * z[monitor_part])  # m' = -a m
+    for dt in (1e-3, 0.01):  # its own period and another
+        np.testing.assert_allclose(controller.update(x, z, out, dt)[monitor_part],
+                                   z[monitor_part] * np.exp(-dt * controller.decay))
 
 
 def test_switches_are_finite_on_a_scalar_loop_with_unknown_sign() -> None:
@@ -120,17 +123,15 @@ def test_a_flip_needs_the_evidence_to_hold_with_hysteresis() -> None:
 def test_gains_are_designed_from_the_period(name: str) -> None:
     arm = load_matrix_robot("ur5")
     fast, slow = design(name, arm, 1e-3), design(name, arm, 4e-3)
-    assert fast.params["k"] == pytest.approx(100.0) and slow.params["k"] == pytest.approx(50.0)  # 2 omega
+    assert fast.params["linear_gain"] == pytest.approx(100.0) and slow.params["linear_gain"] == pytest.approx(50.0)
     assert set(fast.params) == set(fast.reasons)
-    controller = make(name, arm, dt=1e-3)
+    controller = make(name, arm, period=1e-3)
     np.testing.assert_allclose(controller.parameters()["lam"], 25.0)
 
 
-def test_monitoring_smc_has_only_the_designed_form() -> None:
-    with pytest.raises(InvalidParameterError, match="monitoring_smc has only form='designed'"):
-        make("monitoring_smc", load_matrix_robot("three_link"), form="paper")
+def test_monitoring_smc_refuses_a_growth_of_one() -> None:
     with pytest.raises(InvalidParameterError, match="growth: expected a factor greater than 1"):
-        make("monitoring_smc", load_matrix_robot("three_link"), dt=1e-3, growth=1.0)
+        make("monitoring_smc", load_matrix_robot("three_link"), period=1e-3, growth=1.0)
 
 
 # ------------------------------------------------------------------------------ the hybrid contract
@@ -139,8 +140,9 @@ class SampleAndHold(Controller):
 
     name = "sample_and_hold_test"
 
-    def state_layout(self) -> dict[str, int]:
-        return {"t_jump": 1, "q_held": self.nv, "jumps": 1}
+    def __init__(self, robot: pinsmc.RobotModel) -> None:
+        super().__init__(robot)
+        self.layout = StateLayout(t_jump=1, q_held=self.nv, jumps=1)
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         return ControlOutput(-10.0 * (x.q - z[1:1 + self.nv]), np.zeros(z.size), NO_SIGNALS)
@@ -286,13 +288,13 @@ def test_the_outlier_weight_keeps_the_healthy_joint_3_at_the_fault(arms, monkeyp
     """Continuous, friction x2, B = I: the 5 s fault on joint 2 is a step of its y with no increment of any
     regressor. Weighted (Huber), no direction is ever wrong after 1 s; every sample weighing 1 (the gate off),
     the healthy joint 3's gain_hat dips below -threshold and its direction is wrong within 5.0-5.03 s."""
-    from pinsmc.controllers import direction_estimating
+    from pinsmc.controllers import direction_estimator
 
     robot, ref, base = arms["three_link"]
     signs = (1.0, 1.0, 1.0)
 
     def wrong_times(outlier: float) -> np.ndarray:
-        monkeypatch.setattr(direction_estimating, "OUTLIER", outlier)
+        monkeypatch.setattr(direction_estimator, "OUTLIER", outlier)
         result = pinsmc.simulate(_wired(base, signs, 2.0), make("direction_asmc", robot), ref, duration=6.0,
                                  dt=1e-3, mode="continuous")
         after = result.t > 1.0

@@ -200,7 +200,7 @@ def test_paper_nussbaum_asmc_passes_the_zero_of_n_with_an_error_controlled_solve
 def test_a_law_with_discrete_transitions_is_refused_by_the_error_controlled_solvers():
     """A jump (monitoring_smc's switch) acts between fixed RK4 steps; scipy's solvers would silently drop it."""
     robot = pinsmc.load_robot("two_link")
-    ctrl = pinsmc.controllers.make("monitoring_smc", robot, dt=1e-3)
+    ctrl = pinsmc.controllers.make("monitoring_smc", robot, period=1e-3)
     ref = Sinusoid(amplitude=0.1, frequency=0.5, size=2)
     with pytest.raises(InvalidParameterError, match=r"integrator: 'DOP853' cannot apply the discrete transitions"):
         pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.1, mode="continuous", integrator="DOP853")

@@ -151,7 +151,7 @@ class SimulationDivergedError(PinsmcError, ArithmeticError):
 class GainWarning(UserWarning):
     """Gains that a sampled loop cannot realise (sampled-data bound violated, a joint too light for the period).
 
-    Issued before a run by :meth:`pinsmc.controllers.Controller.prepare`; the CLI prints it. Filter it with
+    Issued before a run by :meth:`pinsmc.controllers.Controller.check_period`; the CLI prints it. Filter it with
     ``warnings.simplefilter("error", GainWarning)`` to make such a run fail instead.
     """
 

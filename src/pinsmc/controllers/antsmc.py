@@ -1,4 +1,4 @@
-"""ANTSMC: adaptive nonsingular terminal sliding mode (paper 000, Theorem 1), generic for any n-DOF arm."""
+"""antsmc: the designed nonsingular terminal sliding mode with an adapted switching gain [C] (docs/design.md)."""
 
 from __future__ import annotations
 
@@ -7,156 +7,136 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, ControlOutput, clamp
+from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp
+from pinsmc.controllers.design import ADAPTATION, CEILING, DEFAULT_UNCERTAINTY, DESIGNED, LEAKAGE
 from pinsmc.controllers.registry import register
-from pinsmc.controllers.terminal_sliding import TerminalSlidingMode
+from pinsmc.controllers.state import StateLayout
+from pinsmc.controllers.terminal import TERMINAL_EXPONENTS, TERMINAL_LAYER_PERIOD, TerminalLaw, terminal_gains
 from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model import RobotModel
+from pinsmc.model.workspace import Workspace
 
-ADAPT_ON = ("s", "e")
+BOUND_FACTORS0 = (1.0, 0.1, 0.1)
+"""``(c0, c1, c2)`` at the start: the bound is the designed switching gain at rest, growing with speed [C]."""
 
 
 @register
-class ANTSMC(TerminalSlidingMode):
-    """NTSMC whose uncertainty bound is estimated online (paper 000, Theorem 1, eqs. 10-20).
+class ANTSMC(TerminalLaw):
+    """Nonsingular terminal sliding mode in acceleration space whose switching gain adapts; gains designed.
 
-    ``form="paper"``: the manifold, ``tau0`` and ``A`` of :class:`~pinsmc.controllers.ntsmc.NTSMC`
-    (eqs. 5-7); the fixed bound becomes ``rho_hat`` and three adaptive laws drive its coefficients::
+    The law of :mod:`pinsmc.controllers.terminal` with a per-joint switching gain that follows the speed::
 
-        s       = e + beta^-1 sig^r(e'),  r = p_num / q_den
-        tau     = tau0 + tau1,  tau0 = M0 q_d'' + C0 q' + G0 - (1/r) M0 beta sig^(2-r)(e')
-        A       = r beta^-1 diag(|e'_i|^(r-1)) M0^-1
-        tau1    = -(s^T A)^T / (||s^T A|| + delta)^2 * ||s|| ||A|| rho_hat          (Remark 4)
-        rho_hat = b0_hat + b1_hat ||q|| + b2_hat ||q'||^2
-        b0_hat' = gamma0 ||s|| ||A||,  b1_hat' = gamma1 ||s|| ||A|| ||q||,  b2_hat' = gamma2 ||s|| ||A|| ||q'||^2
+        rho_i = min(switching_gain_i (c0 + c1 ||q'|| + c2 ||q'||^2), ceiling_ratio switching_gain_i)
 
-    from ``V = 1/2 s^T s + sum_i (b_i - b_i_hat)^2 / (2 gamma_i)``: ``V' <= 0`` needs exactly these laws.
-    The estimates never decrease (no dead zone or leakage in the paper).
+    with ``c = bound_factors`` estimated online: while the switching term saturates (``x = max_i |S_i| /
+    manifold_layer_i - 1 > 0``, ``S`` the layer's variable with the integrator) they grow in proportion to
+    their share of the bound, and leak back towards ``bound_factors0``::
 
-    Parameters: the laws and p, q (``p_num``, ``q_den``), beta, b_hat(0), gamma are the paper's [R]; the
-    values 5, 3, beta = 1, b_hat(0) = (0.1, 0.2, 0.3) ("start low", Remark 2) and gamma = (50, 50, 50)
-    are the reconstruction's [C] (eqs. 38-41), as are delta = 1e-5 and the ``chattering_form``. Not in
-    the paper, all off by default [C]: ``adapt_on="e"`` (adapt on ``||e||``: the abstract's "actual
-    tracking error" reading, which does not close the proof), a ``dead_zone`` on ``||s||``, a
-    ``sigma``-modification ``b_hat' = gamma (... - sigma b_hat)``, and an upper clamp ``b_max`` (with
-    ``sigma > 0`` the estimates are also kept >= 0); the projection acts in :meth:`project_state`.
+        c' = adaptation bound_factors0 w clip(x, 0, 1) - leakage (c - bound_factors0),
+        w_k = bound_factors0_k phi_k / (bound_factors0 . phi)
 
-    ``form="designed"`` [C] (docs/design.md): the acceleration-space terminal law with a per-joint bound
-    ``rho_hat_i = min(eta_i (b0 + b1 ||q'|| + b2 ||q'||^2), rho_ceiling eta_i)`` [rad/s^2]; outside the
-    boundary layer (``x = max_i |s_i| / boundary_layer_i - 1 > 0``) the estimates grow in proportion to
-    their share of the bound, and leak back towards ``b_hat0``::
+    so that each factor grows by at most ``adaptation`` initial values per second (``w_k <= 1``).
 
-        b_hat' = gamma b_hat0 w sat(x)^+ - leakage (b_hat - b_hat0),   w_k = b_hat0_k phi_k / (b_hat0 . phi)
+    with ``phi = (1, ||q'||, ||q'||^2)``, projected onto ``[0, bound_factors_max]``. State: ``bound_factors``
+    (3,) and (with ``integral_rate > 0``) ``integral`` [rad]. Logged: ``s`` and ``switching_gain`` (``rho``
+    [rad/s^2] per joint). Gains left at ``designed`` come from :meth:`design`.
 
-    with ``phi = (1, ||q'||, ||q'||^2)``, projected onto ``[0, b_max]``. Parameters: ``p_num``, ``q_den``,
-    ``beta``, ``eta``, ``boundary_layer``, ``k``, ``integral_rate``, ``velocity_layer`` as for the designed NTSMC,
-    ``b_hat0``, ``b_max``, ``gamma`` and
-    ``leakage`` [1/s], ``rho_ceiling``.
-
-    Internal state: ``b_hat`` (3,). Logged signals: ``s`` (``(nv,)``) and ``rho_hat`` ([N m] in the paper
-    form, ``(nv,)`` [rad/s^2] in the designed form).
+    Args:
+        robot: the nominal model.
+        period: the control period [s] the gains are designed for.
+        uncertainty: the matched uncertainty the design covers, a fraction of the model torque [-].
+        p_num, q_den: the terminal exponents, positive odd integers, ``1 < p_num / q_den < 2`` [-].
+        beta: the manifold's gain [rad^(r-1)/s^r].
+        switching_gain: the switching gain the bound factors multiply [rad/s^2].
+        manifold_layer: the width of the switching term's layer on ``s`` [rad].
+        stiffness: the linear feedback on ``S`` [1/s^2].
+        integral_rate: the conditional integrator's rate, 0 for none [1/s].
+        velocity_layer: below it the velocity term is linear [rad/s].
+        bound_factors0: ``(c0, c1, c2)`` at the start and at rest [1, s/rad, s^2/rad^2].
+        bound_factors_max: their ceilings [1, s/rad, s^2/rad^2].
+        adaptation: their growth outside the layer, per factor [1/s].
+        leakage: their pull back towards ``bound_factors0`` [1/s].
+        ceiling_ratio: ``rho_i`` never exceeds this many ``switching_gain_i`` [-].
     """
 
     name = "antsmc"
-    ADAPTIVE_STATES = ("b_hat",)
-    PAPER_DEFAULTS = {"p_num": 5, "q_den": 3, "beta": 1.0, "b_hat0": (0.1, 0.2, 0.3), "gamma": (50.0, 50.0, 50.0),
-                      "delta": 1e-5, "chattering_form": "squared", "adapt_on": "s", "dead_zone": 0.0,
-                      "sigma": 0.0, "b_max": None}
-    DESIGNED = ("p_num", "q_den", "beta", "eta", "boundary_layer", "k", "integral_rate", "velocity_layer", "b_hat0",
-                "b_max", "gamma", "leakage", "rho_ceiling")
+    ADAPTIVE_STATES = ("bound_factors",)
+    GAINS = ("beta", "switching_gain", "manifold_layer", "stiffness", "integral_rate", "velocity_layer",
+             "bound_factors_max")
 
-    def __init__(self, robot: RobotModel, *, form: str = "designed", p_num: object = None, q_den: object = None,
-                 beta: object = None, b_hat0: object = None, gamma: object = None, delta: object = None,
-                 chattering_form: object = None, adapt_on: object = None, dead_zone: object = None,
-                 sigma: object = None, b_max: object = None, eta: object = None, boundary_layer: object = None,
-                 leakage: object = None, rho_ceiling: object = None, integral_rate: object = None,
-                 velocity_layer: object = None, k: object = None) -> None:
-        super().__init__(robot)
-        given = {"p_num": p_num, "q_den": q_den, "beta": beta, "b_hat0": b_hat0, "gamma": gamma, "delta": delta,
-                 "chattering_form": chattering_form, "adapt_on": adapt_on, "dead_zone": dead_zone, "sigma": sigma,
-                 "b_max": b_max, "eta": eta, "boundary_layer": boundary_layer, "leakage": leakage,
-                 "rho_ceiling": rho_ceiling, "integral_rate": integral_rate, "velocity_layer": velocity_layer, "k": k}
-        self.setup_form(form, {key: value for key, value in given.items() if value is not None})
+    def __init__(self, robot: RobotModel, *, period: float = DEFAULT_PERIOD, uncertainty: float = DEFAULT_UNCERTAINTY,
+                 p_num: object = TERMINAL_EXPONENTS[0], q_den: object = TERMINAL_EXPONENTS[1], beta: object = DESIGNED,
+                 switching_gain: object = DESIGNED, manifold_layer: object = DESIGNED, stiffness: object = DESIGNED,
+                 integral_rate: object = DESIGNED, velocity_layer: object = DESIGNED,
+                 bound_factors0: object = BOUND_FACTORS0, bound_factors_max: object = DESIGNED,
+                 adaptation: object = ADAPTATION, leakage: object = LEAKAGE, ceiling_ratio: object = CEILING) -> None:
+        super().__init__(robot, period=period)
+        self.setup(uncertainty, {"p_num": p_num, "q_den": q_den, "beta": beta, "switching_gain": switching_gain,
+                                 "manifold_layer": manifold_layer, "stiffness": stiffness,
+                                 "integral_rate": integral_rate, "velocity_layer": velocity_layer,
+                                 "bound_factors0": bound_factors0, "bound_factors_max": bound_factors_max,
+                                 "adaptation": adaptation, "leakage": leakage, "ceiling_ratio": ceiling_ratio})
 
-    def configure(self, params: dict[str, Any]) -> None:
-        self.configure_manifold(params)
-        self.b_hat0 = check_vector("b_hat0", params["b_hat0"], 3, nonnegative=True)
-        self.gamma = check_vector("gamma", params["gamma"], 3, positive=True)
-        self.b_max = None if params["b_max"] is None else self._check_b_max(params["b_max"])
-        if self.form == "designed":
-            if self.b_max is None:
-                raise InvalidParameterError("b_max: the designed form needs the upper bound of the estimates")
-            self.eta = check_vector("eta", params["eta"], self.nv, positive=True)
-            self.leakage = check_number("leakage", params["leakage"])
-            self.rho_ceiling = check_number("rho_ceiling", params["rho_ceiling"], positive=True)
-            self._lower, self._upper, self._project = np.zeros(3), self.b_max, True
-            self._rho_cap = self.rho_ceiling * self.eta
-            return
-        if params["adapt_on"] not in ADAPT_ON:
-            raise InvalidParameterError(f"adapt_on: expected 's' or 'e', received {params['adapt_on']!r}")
-        self.adapt_on = params["adapt_on"]
-        self.dead_zone = check_number("dead_zone", params["dead_zone"])
-        self.sigma = check_number("sigma", params["sigma"])
-        self._upper = np.full(3, np.inf) if self.b_max is None else self.b_max
-        self._lower = np.zeros(3) if self.sigma > 0 else np.full(3, -np.inf)
-        self._project = self.b_max is not None or self.sigma > 0
+    def configure(self, gains: dict[str, Any]) -> None:
+        self.configure_manifold(gains)
+        self.switching_gain = check_vector("switching_gain", gains["switching_gain"], self.nv, positive=True)
+        self.bound_factors0 = check_vector("bound_factors0", gains["bound_factors0"], 3, nonnegative=True)
+        self.bound_factors_max = check_vector("bound_factors_max", gains["bound_factors_max"], 3, positive=True)
+        if np.any(self.bound_factors_max < self.bound_factors0):
+            raise InvalidParameterError(f"bound_factors_max: expected values >= bound_factors0="
+                                        f"{self.bound_factors0.tolist()}, received {self.bound_factors_max.tolist()}")
+        self.adaptation = check_vector("adaptation", gains["adaptation"], 3, positive=True)
+        self.leakage = check_number("leakage", gains["leakage"])
+        self.ceiling_ratio = check_number("ceiling_ratio", gains["ceiling_ratio"], positive=True)
+        self._rho_cap = self.ceiling_ratio * self.switching_gain
+        self._zero3 = np.zeros(3)
+        self.layout = (StateLayout(bound_factors=3, integral=self.nv) if self._integral
+                       else StateLayout(bound_factors=3))
+        self._parts = self.layout.parts
 
-    def _check_b_max(self, b_max: object) -> np.ndarray:
-        bound = check_vector("b_max", b_max, 3, positive=True)
-        if np.any(bound < self.b_hat0):
-            raise InvalidParameterError(f"b_max: expected values >= b_hat0={self.b_hat0.tolist()}, "
-                                        f"received {bound.tolist()}")
-        return bound
-
-    def state_layout(self) -> dict[str, int]:
-        """The estimates ``(b0_hat, b1_hat, b2_hat)`` (and the designed form's conditional ``integral``)."""
-        self.require_configured()
-        if self.form == "designed" and self._integral_size:
-            return {"b_hat": 3, "integral": self._integral_size}
-        return {"b_hat": 3}
+    def largest_switching_gain(self) -> np.ndarray:
+        return self._rho_cap
 
     def initial_state(self) -> np.ndarray:
-        """``b_hat(0)`` (and a zero integral)."""
-        self.require_configured()
-        return np.concatenate([self.b_hat0, np.zeros(self._integral_size if self.form == "designed" else 0)])
+        return self.layout.pack({"bound_factors": self.bound_factors0})
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        self.require_configured()
-        if self.form == "designed":
-            return self._compute_designed(x, z, log)
-        s, tau0, sta, norm_s, norm_a = self._sliding(x)
-        phi = np.array([1.0, math.sqrt(x.q @ x.q), float(x.v @ x.v)])  # regressor of the bound
-        b_hat = np.minimum(z, self.b_max) if self.b_max is not None else z
-        rho_hat = float(b_hat @ phi)
-        tau = tau0 + self._robust(sta, norm_s, norm_a, rho_hat)
-        norm = norm_s if self.adapt_on == "s" else float(np.linalg.norm(self.tracking_error(x)[0]))
-        signals = {"s": s, "rho_hat": np.array([rho_hat])} if log else NO_SIGNALS
-        return ControlOutput(tau, self._adaptation(z, phi, norm, norm_a), signals)
-
-    def _compute_designed(self, x: ControlInput, z: np.ndarray, log: bool) -> ControlOutput:
-        s, a = self._designed(x)
-        b_hat = z[:3]
+        parts = self._parts
+        s, a = self.manifold(x)
+        factors = z[parts.bound_factors]
         speed = math.sqrt(x.v @ x.v)
         phi = np.array([1.0, speed, speed * speed])
-        rho_hat = np.minimum(self.eta * float(b_hat @ phi), self._rho_cap)
-        tau, sigma_rate = self._designed_torque(x, a, s, rho_hat, z[3:])
-        excess = min(max(float(np.max(np.abs(s) * self._inv_layer)) - 1.0, 0.0), 1.0)
-        weights = self.b_hat0 * phi
+        rho = np.minimum(self.switching_gain * float(factors @ phi), self._rho_cap)
+        derivative = np.empty(z.size)
+        tau, sigma_rate, big_s = self.layer_torque(x, a, s, rho, z[parts.integral] if self._integral else self._empty)
+        excess = min(max(float(np.max(np.abs(big_s) * self._inv_layer)) - 1.0, 0.0), 1.0)  # the switching saturates
+        weights = self.bound_factors0 * phi
         total = float(weights.sum())
-        growth = self.gamma * weights * (excess / total) if total > 0.0 else np.zeros(3)
-        derivative = np.concatenate([growth - self.leakage * (b_hat - self.b_hat0), sigma_rate])
-        return ControlOutput(tau, derivative, {"s": s, "rho_hat": rho_hat} if log else NO_SIGNALS)
-
-    def _adaptation(self, z: np.ndarray, phi: np.ndarray, norm: float, norm_a: float) -> np.ndarray:
-        """``b_hat' = gamma (||s|| ||A|| phi - sigma b_hat)``, with the dead zone and the clamp (paper form)."""
-        rate = 0.0 if norm < self.dead_zone else norm * norm_a
-        derivative = self.gamma * (rate * phi - self.sigma * z) if self.sigma else (self.gamma * rate) * phi
-        if self.b_max is not None:
-            derivative[(z >= self.b_max) & (derivative > 0.0)] = 0.0
-        return derivative
+        # each factor grows by at most `adaptation` initial values per second, in proportion to its share
+        growth = self.adaptation * self.bound_factors0 * weights * (excess / total) if total > 0.0 else self._zero3
+        derivative[parts.bound_factors] = growth - self.leakage * (factors - self.bound_factors0)
+        if self._integral:
+            derivative[parts.integral] = sigma_rate
+        return ControlOutput(tau, derivative, {"s": s, "switching_gain": rho} if log else NO_SIGNALS)
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
-        """Projected onto ``[0 (with sigma, or designed), b_max]`` when an add-on or the design needs it."""
-        if self._project:
-            clamp(z_next[:3], self._lower, self._upper, out=z_next[:3])
+        """The bound factors projected onto ``[0, bound_factors_max]``."""
+        factors = z_next[self._parts.bound_factors]
+        clamp(factors, 0.0, self.bound_factors_max, out=factors)
         return z_next
+
+    @classmethod
+    def design_gains(cls, space: Workspace, period: float, bound: np.ndarray,
+                     bound_reason: str) -> tuple[dict[str, Any], dict[str, str]]:
+        params, reasons = terminal_gains(period, bound, bound_reason)
+        params.update(bound_factors0=list(BOUND_FACTORS0), bound_factors_max=[CEILING * b for b in BOUND_FACTORS0],
+                      adaptation=[ADAPTATION] * 3, leakage=LEAKAGE, ceiling_ratio=CEILING)
+        reasons.update(bound_factors0="rho_i = switching_gain_i (c0 + c1 ||q'|| + c2 ||q'||^2): start at the "
+                                      "designed bound",
+                       bound_factors_max=f"{CEILING:g} x bound_factors0: the estimates stay bounded",
+                       adaptation=f"[1/s]: growth of at most {ADAPTATION:g} initial values per second outside the "
+                                  "layer",
+                       leakage=f"[1/s]: return towards bound_factors0 at rate {LEAKAGE:g} (sigma-modification)",
+                       ceiling_ratio=f"rho_i <= {CEILING:g} switching_gain_i: the layer's natural frequency stays "
+                                     f"below {2 * TERMINAL_LAYER_PERIOD:g} / period")
+        return params, reasons

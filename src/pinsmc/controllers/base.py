@@ -11,10 +11,14 @@ switch, an estimator's update) is a hybrid system, flow plus jump: :meth:`Contro
 at an instant, and both modes apply it before the law is evaluated there (docs/unknown_direction.md,
 "The hybrid formulation"). The controller works on its own nominal :class:`~pinsmc.model.RobotModel`
 only; it never sees the plant.
+
+A controller is complete when built: its gains, its control period and its state layout are fixed by its
+constructor, and nothing that runs it changes them.
 """
 
 from __future__ import annotations
 
+import inspect
 import warnings
 from abc import ABC, abstractmethod
 from collections.abc import Mapping
@@ -23,9 +27,13 @@ from typing import Any, ClassVar, NamedTuple
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.errors import GainWarning, InvalidParameterError
+from pinsmc.controllers.state import EMPTY, StateLayout
+from pinsmc.errors import GainWarning, InvalidParameterError, check_positive
 from pinsmc.model import RobotModel
 from pinsmc.model.mimic import minverse_function
+
+DEFAULT_PERIOD = 1e-3
+"""The library's default control period [s] (1 kHz): of ``make``, ``design``, scenario files and the CLI."""
 
 
 class ControlInput(NamedTuple):
@@ -57,23 +65,32 @@ NO_SIGNALS: Mapping[str, np.ndarray] = {}
 class Controller(ABC):
     """Base of every controller; a subclass writes its control law in :meth:`compute`.
 
-    Subclasses set ``name`` (the registry name), declare their internal states in :meth:`state_layout`
-    (name -> size) with initial values in :meth:`initial_state`, and may override :meth:`update` for a
-    discrete-time adaptation law (then set ``continuous = False`` if it has no continuous form), and
-    :meth:`jump` for discrete transitions of the state.
+    Subclasses set ``name`` (the registry name), call ``super().__init__(robot, period=period)``, fix their
+    gains in ``__init__`` and set ``self.layout`` (a :class:`~pinsmc.controllers.state.StateLayout`) when
+    they have internal state, with initial values from :meth:`initial_state`. They may override
+    :meth:`update` for a discrete-time adaptation law (then set ``continuous = False`` if it has no
+    continuous form), :meth:`jump` for discrete transitions of the state, and :meth:`gain_warnings` for the
+    sampled-data bounds their gains must keep.
+
+    :meth:`parameters` returns the value of every constructor parameter, so
+    ``make(name, robot, **controller.parameters())`` rebuilds the controller.
     """
 
     name: ClassVar[str] = ""
     continuous: ClassVar[bool] = True
+    designed: ClassVar[bool] = False
+    """True for a law whose gains are designed from the robot and the control period (``design``)."""
     ADAPTIVE_STATES: ClassVar[tuple[str, ...]] = ()
     """Names of the internal states that are adaptive estimates (checked for wind-up after a run)."""
+    layout: StateLayout = EMPTY
 
-    def __init__(self, robot: RobotModel) -> None:
+    def __init__(self, robot: RobotModel, *, period: float = DEFAULT_PERIOD) -> None:
         if not isinstance(robot, RobotModel):
             raise InvalidParameterError(f"robot: expected a RobotModel (the nominal model), "
                                         f"received {type(robot).__name__}")
         self.robot = robot
         self.nv = robot.nv
+        self.period = check_positive("period", period)
         self._model = robot.pin_model
         self._data = self._model.createData()  # our own: never shared with the robot or a plant
         self._minverse = minverse_function(self._model)  # pin.computeMinverse, or via CRBA with mimic joints
@@ -94,7 +111,7 @@ class Controller(ABC):
     # ---------------------------------------------------------------------------------- state
     def state_layout(self) -> dict[str, int]:
         """Names and sizes of the internal states, in the order they sit in the state vector."""
-        return {}
+        return dict(self.layout.sizes)
 
     def logged_states(self) -> tuple[str, ...]:
         """The internal states the simulator logs as signals (default: all of :meth:`state_layout`).
@@ -108,16 +125,13 @@ class Controller(ABC):
         return np.zeros(sum(self.state_layout().values()))
 
     def reset(self) -> None:
-        """Restore the internal state to its initial value."""
+        """Restore the internal state of the stateful :meth:`step` to its initial value."""
         self._state = None
 
     def split_state(self, z: np.ndarray) -> dict[str, np.ndarray]:
         """The state vector cut into its named parts (copies), for logging."""
-        parts, start = {}, 0
-        for key, size in self.state_layout().items():
-            parts[key] = z[start:start + size].copy()
-            start += size
-        return parts
+        layout = self.layout if self.layout.sizes == self.state_layout() else StateLayout(**self.state_layout())
+        return layout.split(z)
 
     # ---------------------------------------------------------------------------------- the law
     @abstractmethod
@@ -157,26 +171,24 @@ class Controller(ABC):
         """
         return z_next
 
-    def prepare(self, dt: float) -> None:
-        """Get ready to run with control period ``dt`` [s]: called by :func:`pinsmc.simulate` before a run.
+    # ---------------------------------------------------------------------------------- the period
+    def gain_warnings(self, period: float) -> list[str]:
+        """The sampled-data bounds the gains break when the law runs every ``period`` [s]: one message each."""
+        return []
 
-        Controllers whose gains are designed from the period (see :mod:`pinsmc.tuning`) complete their
-        design here, and controllers check their gains against the sampled-data bounds, warning with
-        :class:`pinsmc.errors.GainWarning`. The default only checks.
+    def check_period(self, period: float, *, sampled: bool = True) -> None:
+        """Warn (:class:`pinsmc.errors.GainWarning`) about running every ``period`` [s]; change nothing.
+
+        A designed law run in sampled mode at a period other than its own gets a warning, not an error: a
+        study of the period's effect runs exactly that on purpose. Every gain bound broken at ``period``
+        gets one warning more.
         """
-        self.warn_about_gains(dt)
-
-    def fix_period(self, dt: float) -> None:
-        """Get ready for period ``dt`` [s] now and keep it (``make(..., dt=...)``); the default is :meth:`prepare`."""
-        self.prepare(dt)
-
-    def warn_about_gains(self, dt: float) -> None:
-        """One :class:`pinsmc.errors.GainWarning` per sampled-data bound the gains break at ``dt`` [s]."""
-        from pinsmc.tuning import check_gains
-
-        form = getattr(self, "form", "paper")  # a law with a single form is its paper's
-        for message in check_gains(self.name, form, self.parameters(), self.robot, dt):
-            warnings.warn(message, GainWarning, stacklevel=4)
+        if self.designed and sampled and not np.isclose(period, self.period, rtol=1e-9, atol=0.0):
+            warnings.warn(f"{self.name}: gains designed for period={self.period:g} s, run every {period:g} s "
+                          f"(make({self.name!r}, robot, period={period:g}) designs them for that period)",
+                          GainWarning, stacklevel=3)
+        for message in self.gain_warnings(period):
+            warnings.warn(message, GainWarning, stacklevel=3)
 
     def step(self, x: ControlInput, dt: float) -> np.ndarray:
         """Stateful use: jump at ``x``, the torque for ``x`` from that state, then advance it by ``dt`` [s]."""
@@ -195,17 +207,13 @@ class Controller(ABC):
         return e, x.v - x.v_ref
 
     def parameters(self) -> dict[str, Any]:
-        """The controller's parameters, JSON-friendly (for logs and result metadata)."""
-        return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in vars(self).items()
-                if not k.startswith("_") and k not in ("robot", "state", "nv")}
+        """Every constructor parameter's value in use (JSON-friendly): ``make(name, robot, **parameters())``."""
+        names = [p for p in inspect.signature(type(self).__init__).parameters if p not in ("self", "robot")]
+        values = {name: getattr(self, name) for name in names}
+        return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in values.items()}
 
     def __repr__(self) -> str:
-        return f"{type(self).__name__}(robot={self.robot.name!r})"
-
-
-FORMS = ("designed", "paper")
-"""``"designed"``: the robot-independent acceleration-space law, gains from :mod:`pinsmc.tuning` (default);
-``"paper"``: the paper's literal torque-level law with the paper's numbers (docs/design.md)."""
+        return f"{type(self).__name__}(robot={self.robot.name!r}, period={self.period:g})"
 
 
 def clamp(x: np.ndarray, lower: float | np.ndarray, upper: float | np.ndarray,
@@ -221,88 +229,3 @@ def sat(x: np.ndarray) -> np.ndarray:
     return clamp(x, -1.0, 1.0)
 
 
-class TwoForms(Controller):
-    """Base of a law with a ``"paper"`` and a ``"designed"`` form (see :data:`FORMS`); not registered.
-
-    A subclass lists the defaults of its paper form in ``PAPER_DEFAULTS`` and the parameters of its designed
-    form in ``DESIGNED``, calls :meth:`setup_form` from ``__init__`` with the parameters the caller gave (the
-    ones not ``None``), and implements :meth:`configure` (validate and store a complete parameter set).
-
-    Designed parameters the caller leaves out come from :func:`pinsmc.tuning.design` for the control period:
-    ``make(name, robot, dt=...)`` designs at once; otherwise the design waits for :meth:`prepare`, which
-    :func:`pinsmc.simulate` calls with its control period (and designs again if a later run uses another
-    period). Given parameters always win. :meth:`parameters` returns exactly the values in use, so
-    ``make(name, robot, **controller.parameters())`` rebuilds the controller.
-    """
-
-    PAPER_DEFAULTS: ClassVar[dict[str, Any]] = {}
-    DESIGNED: ClassVar[tuple[str, ...]] = ()
-
-    def setup_form(self, form: str, given: Mapping[str, Any]) -> None:
-        """Check ``given`` against ``form``; configure now (paper form, or all designed gains given)."""
-        if form not in FORMS:
-            raise InvalidParameterError(f"form: expected one of {list(FORMS)}, received {form!r}")
-        self.form = form
-        accepted = set(self.PAPER_DEFAULTS) if form == "paper" else set(self.DESIGNED)
-        foreign = sorted(set(given) - accepted)
-        if foreign:
-            raise InvalidParameterError(f"{self.name}: parameter(s) {foreign} do not belong to form={form!r}; "
-                                        f"it accepts {sorted(accepted)}")
-        self._given = dict(given)
-        self._params: dict[str, Any] | None = None
-        self.designed_for: float | None = None
-        self._period_fixed = False
-        if form == "paper":
-            self._apply({**self.PAPER_DEFAULTS, **given})
-        elif accepted <= set(given):
-            self._apply(dict(given))
-
-    def _apply(self, params: dict[str, Any]) -> None:
-        self.configure(params)
-        self._params = params
-
-    @abstractmethod
-    def configure(self, params: dict[str, Any]) -> None:
-        """Validate and store a complete parameter set of the current form."""
-
-    @property
-    def configured(self) -> bool:
-        """True once every parameter is known (the designed form may wait for the control period)."""
-        return self._params is not None
-
-    def fix_period(self, dt: float) -> None:
-        """Design the missing gains for period ``dt`` [s] now and keep them (``make(..., dt=...)``)."""
-        self._period_fixed = False
-        self.prepare(dt)
-        self._period_fixed = True
-
-    def prepare(self, dt: float) -> None:
-        """Complete the design for period ``dt`` [s] if gains are missing; warn if the gains break a bound.
-
-        After :meth:`fix_period` the design is kept, and a run at another period warns instead.
-        """
-        missing = self.form == "designed" and not set(self.DESIGNED) <= set(self._given)
-        if missing and self.designed_for != dt and not self._period_fixed:
-            from pinsmc.tuning import design
-
-            self._apply({**design(self.name, self.robot, dt).params, **self._given})
-            self.designed_for = dt
-            self._state = None
-        elif self.designed_for is not None and self.designed_for != dt:
-            warnings.warn(f"{self.name}: gains designed for dt={self.designed_for} s, run at dt={dt} s "
-                          "(give no dt to make() to design for the run's period)", GainWarning, stacklevel=3)
-        self.warn_about_gains(dt)
-
-    def require_configured(self) -> None:
-        """Raise a clear error when the designed gains are still waiting for the control period."""
-        if self._params is None:
-            raise InvalidParameterError(
-                f"{self.name}: the designed gains need the control period; give it with "
-                f"make({self.name!r}, robot, dt=...), call prepare(dt), or run the controller through simulate()")
-
-    def parameters(self) -> dict[str, Any]:
-        """The parameters in use (with ``form``), JSON-friendly; empty until configured."""
-        if self._params is None:
-            return {"form": self.form}
-        values = {"form": self.form, **{key: getattr(self, key, value) for key, value in self._params.items()}}
-        return {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in values.items()}

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
+from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, Controller, ControlOutput
 from pinsmc.controllers.registry import register
 from pinsmc.errors import check_vector
 from pinsmc.model import RobotModel
@@ -20,14 +20,16 @@ class ComputedTorque(Controller):
 
     Args:
         robot: the nominal model.
-        kp: proportional gain per joint [1/s^2], scalar or ``(nv,)``, positive.
-        kd: derivative gain per joint [1/s], scalar or ``(nv,)``, positive.
+        period: the control period [s] the law runs at.
+        kp: proportional gain per joint, scalar or ``(nv,)``, positive [1/s^2].
+        kd: derivative gain per joint, scalar or ``(nv,)``, positive [1/s].
     """
 
     name = "computed_torque"
 
-    def __init__(self, robot: RobotModel, *, kp: object = 100.0, kd: object = 20.0) -> None:
-        super().__init__(robot)
+    def __init__(self, robot: RobotModel, *, period: float = DEFAULT_PERIOD, kp: object = 100.0,
+                 kd: object = 20.0) -> None:
+        super().__init__(robot, period=period)
         self.kp = check_vector("kp", kp, robot.nv, positive=True)
         self.kd = check_vector("kd", kd, robot.nv, positive=True)
         self._empty = np.zeros(0)

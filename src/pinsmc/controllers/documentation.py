@@ -21,7 +21,10 @@ _UNIT = re.compile(r"\[([^\[\]]+)\]")
 
 @dataclass(frozen=True)
 class ParameterDoc:
-    """One keyword parameter: its default (``None`` when required) as text, its unit and its description."""
+    """One keyword parameter: its default as text, its unit and its description.
+
+    The default reads ``designed`` for a designed gain, ``none`` for no value, ``(required)`` when there is none.
+    """
 
     name: str
     default: str
@@ -49,6 +52,8 @@ def parameter_docs(name: str) -> list[ParameterDoc]:
 
 
 def _default_text(value: object) -> str:
+    if value is None:
+        return "none"
     if isinstance(value, tuple):
         value = list(value)
     return repr(value) if isinstance(value, str) else str(value)

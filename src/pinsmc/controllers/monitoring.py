@@ -13,11 +13,20 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from pinsmc.controllers.base import NO_SIGNALS, ControlInput, Controller, ControlOutput
+from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput
+from pinsmc.controllers.design import DEFAULT_UNCERTAINTY, DESIGNED, rounded1
 from pinsmc.controllers.registry import register
-from pinsmc.controllers.unknown_direction import LAW_PARAMETERS, DesignedDirectionLaw, check_signs
+from pinsmc.controllers.state import StateLayout
+from pinsmc.controllers.surfaces import check_signs
+from pinsmc.controllers.unknown_direction import DirectionLaw, direction_law_gains, loop_rate
 from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model import RobotModel
+from pinsmc.model.workspace import Workspace
+
+TOLERANCE = 0.01
+"""[rad]: the tracking error the direction logic treats as normal (monitoring offset ``lam TOLERANCE``) [C]."""
+GROWTH = 2.0
+"""``c_k+1 / c_k`` of the monitoring function [C]."""
 
 
 class MonitorStep(NamedTuple):
@@ -63,7 +72,7 @@ def restart_monitor(step: MonitorStep, abs_s: np.ndarray, decaying: np.ndarray,
 
 
 @register
-class MonitoringSMC(DesignedDirectionLaw):
+class MonitoringSMC(DirectionLaw):
     """Sliding-mode control with unknown control direction: switching by a monitoring function per joint.
 
     ::
@@ -79,104 +88,118 @@ class MonitoringSMC(DesignedDirectionLaw):
     integration step (continuous mode), and acts at the instant that decides it. With a right
     ``d_i`` and ``decay`` below the closed loop's rate, ``|s_i|`` stays below ``phi_k``; with a wrong one
     that joint's loop is unstable and ``|s_i|`` meets the function in finite time; since ``c_k`` grows
-    without bound the number of switches is finite (docs/unknown_direction.md). Only a designed form (the
-    papers have no such law).
-
-    Measured (tests/test_unknown_direction.py, the robot matrix of docs/design.md plus a wiring, 1 kHz, 10 s):
-    the 3-link arm's 8 wirings at friction x1, x1.5, x2 and 12 seeded random wirings each of the UR5 and the
-    Panda: every case completes, max |e| over 6-10 s <= 0.02 rad, ``direction`` = B from 0.1 s on. Continuous
-    mode (RK4 at 1 ms, the 3-link arm's 8 wirings at friction x1, x1.5, x2): max |e| <= 6.5e-4 rad,
-    ``direction`` = B from 0.037 s on.
+    without bound the number of switches is finite (docs/unknown_direction.md). The papers have no such law.
 
     Logged: ``s`` [rad/s], ``direction`` (+1/-1), ``threshold`` (the monitoring function right after the
-    instant's jump) [rad/s] and ``switches`` (the count ``k``).
+    instant's jump) [rad/s] and ``switches`` (the count ``k``). Gains left at ``designed`` come from
+    :meth:`design`.
 
     Args:
         robot: the nominal model.
-        form: ``"designed"`` (the only form).
-        lam, k, integral_gain, eta, boundary_layer, integral_limit: the designed law
-            (:class:`~pinsmc.controllers.unknown_direction.DesignedDirectionLaw`).
-        decay: ``a`` of the monitoring function [1/s], positive, below the closed loop's rate.
-        offset: ``c_0`` [rad/s], positive.
-        growth: ``c_k+1 / c_k``, greater than 1.
-        direction0: the initial estimate of ``sign(B_ii)``, +1 or -1 per joint (default +1).
-
-    Gains left out come from :func:`pinsmc.tuning.design` for the control period.
+        period: the control period [s] the gains are designed for.
+        uncertainty: the matched uncertainty the design covers, a fraction of the model torque [-].
+        lam: the surface's bandwidth [1/s].
+        linear_gain: the linear feedback on ``s`` [1/s].
+        integral_gain: the feedback on ``xi``, the integral of ``s`` [1/s^2].
+        switching_gain: the switching term's gain [rad/s^2].
+        boundary_layer: the width of the switching term's layer on ``s`` [rad/s].
+        integral_limit: the most the integral term may ask for [rad/s^2].
+        decay: ``a`` of the monitoring function, below the closed loop's rate [1/s].
+        offset: ``c_0``, the monitoring function's first offset [rad/s].
+        growth: ``c_k+1 / c_k``, greater than 1 [-].
+        direction0: the initial estimate of ``sign(B_ii)``, +1 or -1 per joint [-].
     """
 
     name = "monitoring_smc"
-    DESIGNED = (*LAW_PARAMETERS, "decay", "offset", "growth", "direction0")
+    GAINS = ("lam", "linear_gain", "integral_gain", "switching_gain", "boundary_layer", "integral_limit", "decay",
+             "offset")
 
-    def __init__(self, robot: RobotModel, *, form: str = "designed", lam: object = None, k: object = None,
-                 integral_gain: object = None, eta: object = None, boundary_layer: object = None,
-                 integral_limit: object = None, decay: object = None, offset: object = None, growth: object = None,
-                 direction0: object = None) -> None:
-        Controller.__init__(self, robot)
-        if form != "designed":
-            raise InvalidParameterError(f"form: monitoring_smc has only form='designed', received {form!r}")
-        given = {"lam": lam, "k": k, "integral_gain": integral_gain, "eta": eta, "boundary_layer": boundary_layer,
-                 "integral_limit": integral_limit, "decay": decay, "offset": offset, "growth": growth,
-                 "direction0": direction0}
-        self.setup_form(form, {key: value for key, value in given.items() if value is not None})
+    def __init__(self, robot: RobotModel, *, period: float = DEFAULT_PERIOD, uncertainty: float = DEFAULT_UNCERTAINTY,
+                 lam: object = DESIGNED, linear_gain: object = DESIGNED, integral_gain: object = DESIGNED,
+                 switching_gain: object = DESIGNED, boundary_layer: object = DESIGNED,
+                 integral_limit: object = DESIGNED, decay: object = DESIGNED, offset: object = DESIGNED,
+                 growth: object = GROWTH, direction0: object = 1.0) -> None:
+        super().__init__(robot, period=period)
+        self.setup(uncertainty, {"lam": lam, "linear_gain": linear_gain, "integral_gain": integral_gain,
+                                 "switching_gain": switching_gain, "boundary_layer": boundary_layer,
+                                 "integral_limit": integral_limit, "decay": decay, "offset": offset,
+                                 "growth": growth, "direction0": direction0})
 
-    def configure(self, params: dict[str, Any]) -> None:
-        self.configure_law(params)
+    def configure(self, gains: dict[str, Any]) -> None:
+        self.configure_law(gains)
         n = self.nv
-        self.decay = check_vector("decay", params["decay"], n, positive=True)
-        self.offset = check_vector("offset", params["offset"], n, positive=True)
-        self.growth = check_number("growth", params["growth"])
+        self.decay = check_vector("decay", gains["decay"], n, positive=True)
+        self.offset = check_vector("offset", gains["offset"], n, positive=True)
+        self.growth = check_number("growth", gains["growth"])
         if not (self.growth > 1.0 and math.isfinite(self.growth)):
-            raise InvalidParameterError(f"growth: expected a factor greater than 1, received {params['growth']!r}")
-        self.direction0 = check_signs("direction0", params.get("direction0", 1.0), n)
-        self._parts = [slice(i * n, (i + 1) * n) for i in range(4)]
-        self._decay_period, self._decay_factor = math.nan, np.ones(n)  # exp(-decay dt) for the last dt
-
-    def state_layout(self) -> dict[str, int]:
-        self.require_configured()
-        n = self.nv
-        return {"xi": n, "held_direction": n, "monitor": n, "switch_count": n}
+            raise InvalidParameterError(f"growth: expected a factor greater than 1, received {gains['growth']!r}")
+        self.direction0 = check_signs("direction0", gains["direction0"], n)
+        self.layout = StateLayout(xi=n, held_direction=n, monitor=n, switch_count=n, started=1)
+        self._parts = self.layout.parts
+        self._decay_factor = np.exp(-self.decay * self.period)  # the exact flow of one period
 
     def initial_state(self) -> np.ndarray:
-        self.require_configured()
-        z = np.zeros(4 * self.nv)
-        z[self._parts[1]] = self.direction0
-        return z  # the decaying term starts at 0: phi_0 = c_0
+        return self.layout.pack({"held_direction": self.direction0})  # the first instant starts the function
+
+    def logged_states(self) -> tuple[str, ...]:
+        """Every state but ``started``, the flag of the first instant."""
+        return ("xi", "held_direction", "monitor", "switch_count")
 
     def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
-        xi, direction, decaying, switches = (z[part] for part in self._parts)
+        parts = self._parts
         abs_s = np.abs(self.surface(x)[2])
+        if not z[parts.started][0]:  # t_0: phi_0(t) = |s(t_0)| exp(-decay (t - t_0)) + c_0
+            started = z.copy()
+            started[parts.monitor], started[parts.started] = abs_s, 1.0
+            return started
+        decaying, switches = z[parts.monitor], z[parts.switch_count]
         step = monitor(abs_s, decaying, switches, self.offset, self.growth)
         if not step.switched.any():
             return z
-        decaying, switches = restart_monitor(step, abs_s, decaying, switches)
-        return np.concatenate([np.where(step.switched, 0.0, xi), np.where(step.switched, -direction, direction),
-                               decaying, switches])
+        jumped = z.copy()
+        jumped[parts.monitor], jumped[parts.switch_count] = restart_monitor(step, abs_s, decaying, switches)
+        jumped[parts.xi] = np.where(step.switched, 0.0, z[parts.xi])
+        direction = z[parts.held_direction]
+        jumped[parts.held_direction] = np.where(step.switched, -direction, direction)
+        return jumped
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        self.require_configured()
-        xi, direction, decaying, switches = (z[part] for part in self._parts)
+        parts = self._parts
+        xi, direction = z[parts.xi], z[parts.held_direction]
         _, de, s = self.surface(x)
         tau = direction * self.command(x, de, s, xi)
-        rate = np.where((np.abs(xi) >= self._xi_max) & (s * xi > 0.0), 0.0, s)
-        n = self.nv
-        derivative = np.concatenate([rate, np.zeros(n), -self.decay * decaying, np.zeros(n)])
+        derivative = np.zeros(z.size)
+        derivative[parts.xi] = self.integral_rate(s, xi)
+        derivative[parts.monitor] = -self.decay * z[parts.monitor]
         signals = NO_SIGNALS
         if log:
             signals = {"s": s, "direction": direction,
-                       "threshold": monitoring_threshold(decaying, switches, self.offset, self.growth),
-                       "switches": switches}
+                       "threshold": monitoring_threshold(z[parts.monitor], z[parts.switch_count], self.offset,
+                                                         self.growth),
+                       "switches": z[parts.switch_count]}
         return ControlOutput(tau, derivative, signals)
 
     def update(self, x: ControlInput, z: np.ndarray, output: ControlOutput, dt: float) -> np.ndarray:
         """One sample of the flow: forward Euler for ``xi``, the exact ``exp(-decay dt)`` for the decaying term."""
         z_next = z + dt * output.state_derivative
-        if dt != self._decay_period:  # the same period every sample of a run: exp once
-            self._decay_period, self._decay_factor = dt, np.exp(-self.decay * dt)
-        part = self._parts[2]
-        z_next[part] = z[part] * self._decay_factor
+        factor = self._decay_factor if dt == self.period else np.exp(-self.decay * dt)
+        part = self._parts.monitor
+        z_next[part] = z[part] * factor
         return z_next
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
-        part = self._parts[0]
+        part = self._parts.xi
         z_next[part] = self.clamp_integral(z_next[part])
         return z_next
+
+    @classmethod
+    def design_gains(cls, space: Workspace, period: float, bound: np.ndarray,
+                     bound_reason: str) -> tuple[dict[str, Any], dict[str, str]]:
+        """The shared law plus ``decay``, ``offset`` and ``growth``."""
+        params, reasons = direction_law_gains(space, period, bound)
+        omega = loop_rate(period)
+        params.update(decay=rounded1(omega / 4), offset=rounded1(0.5 * omega * TOLERANCE), growth=GROWTH)
+        reasons.update(decay="[1/s] = omega / 4: below the loop's rate, so a right direction stays under phi_k",
+                       offset=f"[rad/s] = lam x {TOLERANCE:g} rad: |s| a tracking error of {TOLERANCE:g} rad gives",
+                       growth=f"c_k+1 = {GROWTH:g} c_k: the offsets grow without bound, so switches are finite")
+        return params, reasons

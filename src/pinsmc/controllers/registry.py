@@ -1,4 +1,4 @@
-"""Controllers by name: ``make("computed_torque", robot, kp=100.0)``; also accepts user classes."""
+"""Controllers by name, the one list of laws: ``make("smc", robot, period=2e-3)``; also accepts user classes."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ from pinsmc.errors import InvalidParameterError, UnknownNameError
 
 if TYPE_CHECKING:
     from pinsmc.controllers.base import Controller
+    from pinsmc.controllers.design import Design
     from pinsmc.model import RobotModel
 
 REGISTRY: dict[str, type[Controller]] = {}
@@ -28,20 +29,24 @@ def available() -> list[str]:
     return sorted(REGISTRY)
 
 
+def designable() -> list[str]:
+    """The registered laws whose gains are designed from the robot and the period (``design``)."""
+    return sorted(name for name, cls in REGISTRY.items() if cls.designed)
+
+
 def parameter_names(name: str) -> list[str]:
     """The keyword parameters controller ``name`` accepts."""
     cls = _lookup(name)
     return [p for p in inspect.signature(cls.__init__).parameters if p not in ("self", "robot")]
 
 
-def make(name: str | type[Controller], robot: RobotModel, dt: float | None = None, **params: Any) -> Controller:
-    """Build controller ``name`` (or a Controller class) on the nominal ``robot`` with ``params``.
+def make(name: str | type[Controller], robot: RobotModel, **params: Any) -> Controller:
+    """Build controller ``name`` (or a Controller class) on the nominal ``robot``, complete.
 
-    The sliding-mode laws default to their designed form: the gains not given come from
-    :func:`pinsmc.tuning.design` for the control period ``dt`` [s], at once when ``dt`` is given, else when
-    :func:`pinsmc.simulate` first runs the controller (its control period). Given parameters always win.
-    With ``dt`` the controller is also checked against the sampled-data bounds
-    (:class:`pinsmc.errors.GainWarning`). Unknown parameters are an error naming them and listing those accepted.
+    ``period`` [s] is the control period the controller is built for (default
+    :data:`pinsmc.controllers.base.DEFAULT_PERIOD`); a designed law's gains not given are designed for it
+    (:func:`design`). Given parameters always win. Unknown parameters are an error naming them and listing
+    those accepted.
     """
     cls = name if isinstance(name, type) else _lookup(name)
     accepted = [p for p in inspect.signature(cls.__init__).parameters if p not in ("self", "robot")]
@@ -49,10 +54,23 @@ def make(name: str | type[Controller], robot: RobotModel, dt: float | None = Non
     if unknown:
         raise InvalidParameterError(f"{cls.name or cls.__name__}: unknown parameter(s) {unknown}; "
                                     f"accepted: {accepted}")
-    controller = cls(robot, **params)
-    if dt is not None:
-        controller.fix_period(dt)
-    return controller
+    return cls(robot, **params)
+
+
+def design(name: str, robot: RobotModel, period: float | None = None, *, uncertainty: float | None = None,
+           **options: Any) -> Design:
+    """The designed gains of law ``name`` for ``robot`` run every ``period`` [s], each with its reason.
+
+    ``make(name, robot, period=period, **design(...).params)`` builds the same controller as
+    ``make(name, robot, period=period, uncertainty=uncertainty)``. ``options``: ``samples`` and ``seed`` of
+    the workspace (:func:`pinsmc.model.workspace.workspace`).
+    """
+    from pinsmc.controllers.base import DEFAULT_PERIOD
+
+    if name not in REGISTRY or not REGISTRY[name].designed:
+        raise UnknownNameError("designable controller", name, designable())
+    return REGISTRY[name].design(robot, DEFAULT_PERIOD if period is None else period,  # type: ignore[attr-defined]
+                                 uncertainty=uncertainty, **options)
 
 
 def _lookup(name: str) -> type[Controller]:

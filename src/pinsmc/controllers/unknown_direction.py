@@ -1,17 +1,17 @@
-"""The designed sliding law that the unknown-direction controllers apply through their direction estimate.
+"""The designed sliding law that the unknown-direction controllers apply through their direction estimate [C].
 
 In acceleration space, mapped through the nominal model (docs/unknown_direction.md, "The designed law")::
 
-    e = q (-) q_d,   s = e' + lam e                                        [rad/s]
-    a = q_d'' - lam e' - k s - integral_gain xi - eta sat(s / boundary_layer)   [rad/s^2]
-    xi' = s,   |integral_gain xi| <= integral_limit                        (integral action, bounded) [C]
-    u = M0(q) a + h0(q, q') = rnea(q, q', a)                               [N m]
+    e = q (-) q_d,   s = e' + lam e                                                      [rad/s]
+    a = q_d'' - lam e' - linear_gain s - integral_gain xi - switching_gain sat(s / boundary_layer)  [rad/s^2]
+    xi' = s,   |integral_gain xi| <= integral_limit                  (integral action, bounded)
+    u = M0(q) a + h0(q, q') = rnea(q, q', a)                                              [N m]
     tau = diag(direction) u
 
 ``direction`` is the controller's estimate of ``sign(B_ii)`` (+1 or -1); how it is found is the
 subclass's job. With ``direction = sign(B)`` the closed loop is, per joint,
-``s' = -k s - integral_gain xi - eta sat(s / boundary_layer) + delta`` with ``delta`` the matched
-uncertainty in acceleration units. The gains come from :mod:`pinsmc.tuning` (``pinsmc.tuning.unknown_direction``).
+``s' = -linear_gain s - integral_gain xi - switching_gain sat(s / boundary_layer) + delta`` with ``delta``
+the matched uncertainty in acceleration units.
 """
 
 from __future__ import annotations
@@ -19,39 +19,67 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-import pinocchio as pin
 
-from pinsmc.controllers.base import ControlInput, TwoForms, clamp, sat
-from pinsmc.errors import InvalidParameterError, check_vector
+from pinsmc.controllers.base import ControlInput, clamp, sat
+from pinsmc.controllers.design import CEILING, LINEAR_BOUND, DesignedLaw, bound_messages, rounded, rounded1
+from pinsmc.controllers.sampled_loop import loop_matrix
+from pinsmc.controllers.surfaces import nominal_torque
+from pinsmc.errors import check_vector
+from pinsmc.model.workspace import Workspace
 
-LAW_PARAMETERS = ("lam", "k", "integral_gain", "eta", "boundary_layer", "integral_limit")
+RATE_PERIOD = 0.1
+"""``omega T``: the closed loop's rate ``omega`` [1/s] is at most 0.1 / period (10 samples per time constant)
+[C]."""
+MAX_RATE = 50.0
+"""[1/s]: ``omega`` never exceeds this, whatever the period [C]."""
+SWITCHING_RATIO = 5.0
+"""``omega / switching_gain``: a small switching term; the integral takes the slow uncertainty [C]."""
 
 
-def check_signs(name: str, value: object, size: int) -> np.ndarray:
-    """A per-joint sign vector: +1 or -1, scalar broadcast to ``(size,)``."""
-    signs = check_vector(name, value, size)
-    if not np.all(np.abs(signs) == 1.0):
-        raise InvalidParameterError(f"{name}: expected +1 or -1 per joint, received {signs.tolist()}")
-    return signs
+def loop_rate(period: float) -> float:
+    """The closed loop's rate ``omega`` [1/s] for the control period ``period`` [s]."""
+    return min(RATE_PERIOD / period, MAX_RATE)
 
 
-class DesignedDirectionLaw(TwoForms):
-    """The designed acceleration-space sliding law of the module docstring; not registered.
+def direction_law_gains(space: Workspace, period: float, bound: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
+    """The shared law's gains and their reasons; ``bound``: the stated uncertainty [rad/s^2] per joint.
 
-    Parameters (:meth:`configure_law`): ``lam`` [1/s], ``k`` [1/s], ``integral_gain`` [1/s^2], ``eta``
-    [rad/s^2], ``boundary_layer`` [rad/s], ``integral_limit`` [rad/s^2], each positive (``eta`` and
-    ``integral_gain`` non-negative), scalar or per joint.
+    A joint whose actuator has no effort limit may ask its integral for ``CEILING x bound`` (the ceiling of the
+    first-order laws' adaptive estimates), as no actuator bound applies [C].
     """
+    omega = loop_rate(period)
+    switching = omega / SWITCHING_RATIO
+    limited = np.isfinite(space.effort_limit)
+    reachable = space.inverse_abs_max @ np.where(limited, space.effort_limit, 0.0)
+    reachable = np.where(limited, reachable, CEILING * np.asarray(bound, float))
+    params = {"lam": rounded1(omega / 2), "linear_gain": rounded1(2 * omega),
+              "integral_gain": rounded1(omega * omega), "switching_gain": rounded1(switching),
+              "boundary_layer": rounded1(max(4.0 * switching * period, 0.02)),
+              "integral_limit": rounded(np.where(reachable > 0.0, reachable, 1.0))}
+    reasons = {"lam": f"[1/s] = omega / 2, omega = min({RATE_PERIOD:g} / period, {MAX_RATE:g}) the loop's rate",
+               "linear_gain": "[1/s] = 2 omega: with integral_gain, a double pole of the (s, xi) loop at -omega",
+               "integral_gain": "[1/s^2] = omega^2",
+               "switching_gain": f"[rad/s^2] = omega / {SWITCHING_RATIO:g}: a small switching term; the integral "
+                                 "takes the slow uncertainty",
+               "boundary_layer": "[rad/s] = max(4 switching_gain period, 0.02): the switching term cannot "
+                                 "limit-cycle at the sample rate",
+               "integral_limit": "[rad/s^2] = (max |M^-1| . effort)_i: never ask more than the actuators give "
+                                 f"({CEILING:g} x the uncertainty bound on a joint without an effort limit)"}
+    return params, reasons
 
-    def configure_law(self, params: dict[str, Any]) -> None:
+
+class DirectionLaw(DesignedLaw):
+    """The designed acceleration-space sliding law of the module docstring; not registered."""
+
+    def configure_law(self, gains: dict[str, Any]) -> None:
         """Validate and store the law's gains."""
         n = self.nv
-        self.lam = check_vector("lam", params["lam"], n, positive=True)
-        self.k = check_vector("k", params["k"], n, positive=True)
-        self.integral_gain = check_vector("integral_gain", params["integral_gain"], n, nonnegative=True)
-        self.eta = check_vector("eta", params["eta"], n, nonnegative=True)
-        self.boundary_layer = check_vector("boundary_layer", params["boundary_layer"], n, positive=True)
-        self.integral_limit = check_vector("integral_limit", params["integral_limit"], n, positive=True)
+        self.lam = check_vector("lam", gains["lam"], n, positive=True)
+        self.linear_gain = check_vector("linear_gain", gains["linear_gain"], n, positive=True)
+        self.integral_gain = check_vector("integral_gain", gains["integral_gain"], n, nonnegative=True)
+        self.switching_gain = check_vector("switching_gain", gains["switching_gain"], n, nonnegative=True)
+        self.boundary_layer = check_vector("boundary_layer", gains["boundary_layer"], n, positive=True)
+        self.integral_limit = check_vector("integral_limit", gains["integral_limit"], n, positive=True)
         self._inv_layer = 1.0 / self.boundary_layer
         safe = np.where(self.integral_gain > 0.0, self.integral_gain, 1.0)
         self._xi_max = np.where(self.integral_gain > 0.0, self.integral_limit / safe, np.inf)
@@ -63,9 +91,37 @@ class DesignedDirectionLaw(TwoForms):
 
     def command(self, x: ControlInput, de: np.ndarray, s: np.ndarray, xi: np.ndarray) -> np.ndarray:
         """``u = rnea(q, q', a)`` [N m] with the designed acceleration ``a`` (before the direction)."""
-        a = x.a_ref - self.lam * de - self.k * s - self.integral_gain * xi - self.eta * sat(s * self._inv_layer)
-        return pin.rnea(self._model, self._data, x.q, x.v, a)
+        a = (x.a_ref - self.lam * de - self.linear_gain * s - self.integral_gain * xi
+             - self.switching_gain * sat(s * self._inv_layer))
+        return nominal_torque(self._model, self._data, x, a)
+
+    def integral_rate(self, s: np.ndarray, xi: np.ndarray) -> np.ndarray:
+        """``xi' = s``, stopped where ``xi`` sits at its bound and ``s`` would push it further."""
+        return np.where((np.abs(xi) >= self._xi_max) & (s * xi > 0.0), 0.0, s)
 
     def clamp_integral(self, xi: np.ndarray) -> np.ndarray:
         """``xi`` inside ``|integral_gain xi| <= integral_limit``."""
         return clamp(xi, -self._xi_max, self._xi_max)
+
+    def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0) -> np.ndarray:
+        """Joint ``joint``'s loop inside the layer with the right direction, over one held period.
+
+        With ``g = linear_gain + switching_gain / boundary_layer``: ``a = -lam g e - (lam + g) e' -
+        integral_gain xi``, ``xi' = s = e' + lam e`` (see :mod:`pinsmc.controllers.sampled_loop`).
+        """
+        j = joint
+        lam = float(self.lam[j])
+        g = float(self.linear_gain[j] + self.switching_gain[j] * self._inv_layer[j])
+        feedback = np.array([-lam * g, -(lam + g), -float(self.integral_gain[j])])
+        return loop_matrix(feedback, np.array([lam, 1.0]), period or self.period, scale)
+
+    def layer_poles(self, joint: int = 0) -> np.ndarray:
+        """The continuous poles [1/s] of ``(s, xi)`` inside the layer: ``p^2 + g p + integral_gain = 0``."""
+        g = float(self.linear_gain[joint] + self.switching_gain[joint] * self._inv_layer[joint])
+        return np.sort(np.roots([1.0, g, float(self.integral_gain[joint])]).real)
+
+    def gain_warnings(self, period: float) -> list[str]:
+        """``(linear_gain + switching_gain / boundary_layer) T <= 1`` per joint."""
+        value = (self.linear_gain + self.switching_gain * self._inv_layer) * period
+        return bound_messages(self.name, self.robot, value, LINEAR_BOUND,
+                              "(linear_gain + switching_gain / boundary_layer) period", period)

@@ -122,9 +122,20 @@ class Scenario:
         spec.pop("label", None)
         kind = spec.pop("type")
         nominal = self.nominal_robot(robot)
-        params = {**{k: _signal(v) for k, v in spec.items()}, **overrides}
+        params = {"period": self.control_period(), **{k: _signal(v) for k, v in spec.items()}, **overrides}
         return self._wrap(f"controllers[{index}]", lambda: controller_registry.make(kind, nominal, **params),
                           ("controllers", index))
+
+    def control_period(self) -> float:
+        """The period [s] the controllers run at.
+
+        ``dt_control`` in sampled mode (default ``dt``), the step ``dt`` in continuous mode.
+        """
+        simulation = self.data["simulation"]
+        dt = float(simulation.get("dt", 1e-3))
+        if simulation.get("mode", "sampled") == "continuous":
+            return dt
+        return float(simulation.get("dt_control", dt))
 
     def simulate_kwargs(self, reference: Reference | None = None, robot: RobotModel | None = None
                         ) -> dict[str, Any]:

@@ -105,6 +105,8 @@ class SimulationResult:
     control_rate: ControlRate | None = None
     robot: Any = field(default=None, repr=False, compare=False)
     """The plant's (true) RobotModel in memory; not saved (``metadata["robot_source"]`` rebuilds it)."""
+    controller_state: np.ndarray | None = field(default=None, repr=False, compare=False)
+    """The controller's internal state at the end of the run (the last finite one), in memory; not saved."""
 
     def load_robot(self) -> Any:
         """The plant's robot: the in-memory model, else rebuilt from ``metadata["robot_source"]``."""

@@ -52,7 +52,9 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
 
     Args:
         plant: the true system.
-        controller: acts on its own nominal model; its state is reset first (the run is repeatable).
+        controller: acts on its own nominal model, from its initial state (the run is repeatable); the run
+            never changes it. A designed law run in sampled mode at a period other than its own, or gains that
+            break a sampled-data bound at the run's period, give a :class:`pinsmc.errors.GainWarning`.
         reference: desired joint trajectory (``size`` must equal the plant's nv).
         duration: simulated time [s].
         dt: plant integration step [s]; with an error-controlled ``integrator``, the spacing of the output
@@ -74,8 +76,7 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
     setup = _Setup(plant, controller, reference, duration, dt, dt_control, mode, integrator, log_every, progress)
     setup.tolerances(rtol, atol, max_step)
     q, v = _initial_state(plant, reference, q0, v0)
-    controller.prepare(setup.dt_control)
-    controller.reset()
+    controller.check_period(setup.dt_control, sampled=mode == "sampled")  # warns; never changes the controller
     z = controller.initial_state()
     solver: dict[str, object] = {}
     if mode == "sampled":
@@ -86,9 +87,9 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, *, dura
         log = _run_continuous(setup, q, v, z)
     if progress is not None:
         progress(1.0)
-    controller.state = log.final_controller_state
     result = log.result({**setup.metadata(), **solver}, plant.robot)
     result.robot = plant.robot
+    result.controller_state = log.final_controller_state
     control = result.control_rate
     assert control is not None  # a simulated result keeps the control-rate torque
     result.metadata["findings"] = findings(control.tau_cmd, plant.saturation_limit, result.t, result.signals,

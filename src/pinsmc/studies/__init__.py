@@ -1,7 +1,7 @@
 """The reproduction of the two papers: their cases, claims and report.
 
 The cases are built from the scenario files in ``studies/data``. The library (model, plant, controllers,
-references, simulation, metrics, tuning) knows nothing of the papers; importing this package reads no file.
+references, simulation, metrics) knows nothing of the papers; importing this package reads no file.
 
 * :mod:`pinsmc.studies.paper000`: ANTSMC vs NTSMC (Feng, Yu & Man 2002) on the two-link arm, with actuator
   faults; also Feng's own benchmark.

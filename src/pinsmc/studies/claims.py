@@ -462,7 +462,7 @@ PAPER000 = (
 P1 = {label: Run("paper001", label) for label in ("smc", "asmc", "nussbaum_asmc", "monitoring_smc",
                                                   "direction_asmc")}
 BANDED_ASMC = Run("paper001", "asmc", overrides=(("band_period", 1e-3),))
-"""The ASMC with our sampling-aware band (docs/paper001.md): direction_asmc (paper form) reduces to it with B = I."""
+"""The ASMC with our sampling-aware band (docs/paper001.md): han_direction_asmc reduces to it with B = I."""
 ASMC_30S = Run("paper001", "asmc", duration=30.0)
 MISWIRED = (("paper001_joint1", "actuator 1"), ("paper001_joints12", "actuators 1, 2"),
             ("paper001_all", "all three actuators"))
@@ -534,7 +534,7 @@ PAPER001 = (
                   smallest_final_zeta(NUSSBAUM_VARIABLE), ">", 1.0)), REPRODUCED, source="ours",
           note="the same law at fixed steps of 1e-4 and 5e-5 s diverges at 0.4221 s (claim 001.proposed: 1 kHz "
                "sampled); whether it keeps tracking over 10 s in continuous time is not known (docs/simulation.md)"),
-    Claim("001.reduce_to_banded", "001", "With B = I, direction_asmc (paper form) is the ASMC with the "
+    Claim("001.reduce_to_banded", "001", "With B = I, han_direction_asmc is the ASMC with the "
           "sampling-aware band: its edge over `asmc` comes from the band, not from its direction logic",
           (_check("direction_asmc: max |tau_cmd - banded ASMC's tau_cmd|", (P1["direction_asmc"], BANDED_ASMC),
                   torque_difference(P1["direction_asmc"], BANDED_ASMC), "<=", 1e-9, "N m"),), REPRODUCED,

@@ -215,8 +215,8 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
               f"{metrics.CHATTERING_CUTOFF:g} Hz, on the same threshold.",
               "- `monitoring_smc` and `direction_asmc` are our designs, deviations from paper 001 "
               "([docs/unknown_direction.md](../docs/unknown_direction.md)); `nussbaum_asmc` is the paper's law "
-              "literally; `asmc_banded` is the ASMC with our sampling-aware band, which `direction_asmc` (paper "
-              "form) reduces to with B = I.", ""]
+              "literally; `asmc_banded` is the ASMC with our sampling-aware band, which `han_direction_asmc` "
+              "reduces to with B = I.", ""]
     return "\n".join(lines)
 
 

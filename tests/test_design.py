@@ -1,9 +1,10 @@
-"""pinsmc.tuning: the workspace summary, the design rules, designed defaults, the sampled-data warnings,
-bounded adaptation in both simulation modes, findings after a run, and ``pinsmc tune``."""
+"""The designed laws' design: the workspace summary, the design rules, complete controllers, the sampled-data
+warnings, bounded adaptation in both simulation modes, findings after a run, and ``pinsmc tune``."""
 
 from __future__ import annotations
 
 import math
+import re
 import warnings
 
 import numpy as np
@@ -11,12 +12,19 @@ import pytest
 
 import pinsmc
 from conftest import load
-from pinsmc.controllers import make
+from pinsmc.controllers import design as design_gains
+from pinsmc.controllers import designable, make
+from pinsmc.controllers.first_order import LAYER_GAIN_PERIOD
+from pinsmc.controllers.terminal import TERMINAL_LAYER_PERIOD
 from pinsmc.errors import GainWarning, InvalidParameterError, UnknownNameError
+from pinsmc.model.posture import quiet_posture, sinusoid_amplitudes
+from pinsmc.model.workspace import workspace
 from pinsmc.references import Sinusoid
 from pinsmc.simulation.findings import findings
-from pinsmc.tuning import check_gains, design, quiet_posture, sinusoid_amplitudes, workspace
-from pinsmc.tuning.design import LAYER_GAIN_PERIOD, TERMINAL_LAYER_PERIOD
+
+
+def design(name, robot, period, **options):
+    return design_gains(name, robot, period, **options)
 
 
 def test_workspace_matches_the_two_link_closed_form():
@@ -42,19 +50,21 @@ def test_designed_gains_respect_the_sampled_data_bounds(controller, dt):
     result = design(controller, robot, dt)
     params = result.params
     assert set(result.reasons) >= set(params) and all(result.reasons.values())
-    assert not check_gains(controller, "designed", params, robot, dt)
-    assert len(check_gains(controller, "designed", {**params, "k": 1e6}, robot, dt)) == robot.nv  # it can fail
-    layer = np.asarray(params["boundary_layer"])
-    eta = np.asarray(params.get("eta", params.get("eta_hat0")))
+    assert not make(controller, robot, period=dt, **params).gain_warnings(dt)
+    linear = "linear_gain" if controller in ("smc", "asmc") else "stiffness"
+    assert len(make(controller, robot, period=dt, **{**params, linear: 1e6}).gain_warnings(dt)) == robot.nv
+    eta = np.asarray(params.get("switching_gain", params.get("switching_gain0")))
     if controller in ("smc", "asmc"):
-        np.testing.assert_allclose((params["k"] + eta / layer) * dt, LAYER_GAIN_PERIOD, rtol=1e-3)
+        layer = np.asarray(params["boundary_layer"])
+        np.testing.assert_allclose((params["linear_gain"] + eta / layer) * dt, LAYER_GAIN_PERIOD, rtol=1e-3)
         assert params["lam"] * dt < 0.1 and np.all(layer >= 5 * dt * eta)  # far below Nyquist; phi >= c dt eta
     else:
-        np.testing.assert_allclose(np.sqrt(params["k"] + eta / layer) * dt, TERMINAL_LAYER_PERIOD, rtol=1e-3)
+        layer = np.asarray(params["manifold_layer"])
+        np.testing.assert_allclose(np.sqrt(params["stiffness"] + eta / layer) * dt, TERMINAL_LAYER_PERIOD, rtol=1e-3)
     space = workspace(robot)
     assert np.all(eta <= space.acceleration_authority * (1 + 1e-3))  # the effort limits bound the gains
     if controller == "asmc":
-        assert np.all(np.asarray(params["eta_max"]) <= space.acceleration_authority * (1 + 1e-3))
+        assert np.all(np.asarray(params["switching_gain_max"]) <= space.acceleration_authority * (1 + 1e-3))
 
 
 def test_the_design_follows_the_period_and_the_uncertainty():
@@ -62,14 +72,15 @@ def test_the_design_follows_the_period_and_the_uncertainty():
     fast, slow = design("smc", robot, 5e-4), design("smc", robot, 2e-3)
     assert fast.params["lam"] == pytest.approx(4 * slow.params["lam"], rel=1e-3)
     low, high = design("ntsmc", robot, 1e-3, uncertainty=0.01), design("ntsmc", robot, 1e-3, uncertainty=0.03)
-    assert np.all(np.asarray(high.params["eta"]) >= np.asarray(low.params["eta"]))
-    assert np.asarray(high.params["eta"])[0] == pytest.approx(3 * np.asarray(low.params["eta"])[0], rel=1e-3)
+    assert np.all(np.asarray(high.params["switching_gain"]) >= np.asarray(low.params["switching_gain"]))
+    assert np.asarray(high.params["switching_gain"])[0] == pytest.approx(
+        3 * np.asarray(low.params["switching_gain"])[0], rel=1e-3)
 
 
 def test_design_rejects_what_it_cannot_design():
     with pytest.raises(UnknownNameError, match="computed_torque"):
         design("computed_torque", load("two_link"), 1e-3)
-    with pytest.raises(InvalidParameterError, match=r"^dt: expected a finite positive number, received 0"):
+    with pytest.raises(InvalidParameterError, match=r"^period: expected a finite positive number, received 0"):
         design("smc", load("two_link"), 0.0)
     with pytest.raises(InvalidParameterError, match=r"unknown option\(s\) \['margin'\]"):
         design("smc", load("two_link"), 1e-3, margin=2.0)
@@ -80,53 +91,79 @@ def test_design_snippet_is_a_controllers_table():
 
     result = design("antsmc", load("three_link"), 1e-3)
     table = tomllib.loads(result.to_toml())["controllers"][0]
-    assert table == result.controller_table()
-    assert make("antsmc", load("three_link"), **{k: v for k, v in table.items() if k not in ("label", "type")})
+    assert table == result.controller_table() and table["period"] == 1e-3
+    built = make("antsmc", load("three_link"), **{k: v for k, v in table.items() if k not in ("label", "type")})
+    again = make("antsmc", load("three_link"))
+    assert built.parameters() == again.parameters()
 
 
 def reference_for(robot):
     return Sinusoid(amplitude=sinusoid_amplitudes(robot), frequency=2 * math.pi * 0.25, offset=quiet_posture(robot))
 
 
-def test_make_without_gains_designs_for_the_simulators_period_and_records_them():
+def test_make_returns_a_complete_controller_that_no_run_changes():
+    """Designed for the default period at construction; simulate leaves every parameter as it was."""
     robot = load("three_link")
     ctrl = make("asmc", robot)
-    assert ctrl.parameters() == {"form": "designed"} and not ctrl.configured
-    with pytest.raises(InvalidParameterError, match=r"asmc: the designed gains need the control period"):
-        ctrl.initial_state()
+    before = ctrl.parameters()
+    expected = design("asmc", robot, pinsmc.controllers.DEFAULT_PERIOD).params
+    assert before["period"] == pinsmc.controllers.DEFAULT_PERIOD and before["uncertainty"] == 0.5
+    for key, value in expected.items():  # the designed gains, scalars broadcast per joint
+        np.testing.assert_array_equal(np.broadcast_to(before[key], np.shape(before[key])),
+                                      np.broadcast_to(value, np.shape(before[key])), err_msg=key)
+    assert ctrl.state_layout() == {"switching_gain": 3, "integral": 3}
+    np.testing.assert_array_equal(ctrl.initial_state()[:3], expected["switching_gain0"])
     ref = reference_for(robot)
-    result = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3, dt_control=2e-3)
-    used = result.metadata["controller_parameters"]
-    expected = design("asmc", robot, 2e-3).params
-    assert used["lam"] == pytest.approx([expected["lam"]] * 3) and used["eta_max"] == pytest.approx(expected["eta_max"])
-    rebuilt = make("asmc", robot, **used)  # the metadata rebuilds the run
-    again = pinsmc.simulate(pinsmc.Plant(robot), rebuilt, ref, duration=0.05, dt=1e-3, dt_control=2e-3)
+    result = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3)
+    assert ctrl.parameters() == before and result.metadata["controller_parameters"] == before
+    rebuilt = make("asmc", robot, **result.metadata["controller_parameters"])  # the metadata rebuilds the run
+    again = pinsmc.simulate(pinsmc.Plant(robot), rebuilt, ref, duration=0.05, dt=1e-3)
     np.testing.assert_array_equal(result.tau_cmd, again.tau_cmd)
-    other = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3, dt_control=1e-3)
-    assert other.metadata["controller_parameters"]["lam"] == pytest.approx(2 * np.array(used["lam"]))  # designed again
 
 
-def test_a_period_given_to_make_is_kept_and_another_run_period_warns():
+@pytest.mark.parametrize("name", sorted(pinsmc.controllers.available()))
+def test_every_law_is_complete_when_built_and_unchanged_by_a_run(name):
+    """parameters() and state_layout() before any run; a run (at another period too) changes neither."""
     robot = load("two_link")
-    ctrl = make("smc", robot, dt=1e-3)
+    ctrl = make(name, robot)
+    parameters, layout = ctrl.parameters(), ctrl.state_layout()
+    assert "period" in parameters and None not in [v for k, v in parameters.items() if k != "b_max"]
+    assert sum(layout.values()) == ctrl.initial_state().size
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", GainWarning)
+        for dt_control in (1e-3, 2e-3):
+            pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=0.02, dt=1e-3,
+                            dt_control=dt_control)
+    assert ctrl.parameters() == parameters and ctrl.state_layout() == layout
+    assert make(name, robot, **{k: v for k, v in parameters.items() if name != "open_loop" or k == "period"}
+                ).parameters() == parameters
+
+
+def test_a_designed_law_run_at_another_period_warns_and_keeps_its_gains():
+    robot = load("two_link")
+    ctrl = make("smc", robot, period=1e-3)
     designed = ctrl.parameters()
-    with pytest.warns(GainWarning, match=r"smc: gains designed for dt=0\.001 s, run at dt=0\.002 s"):
+    with pytest.warns(GainWarning, match=r"smc: gains designed for period=0\.001 s, run every 0\.002 s"):
         result = pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=0.02, dt=2e-3)
-    assert result.metadata["controller_parameters"] == designed
+    assert result.metadata["controller_parameters"] == designed == ctrl.parameters()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GainWarning)  # at its own period: no warning
+        pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=0.02, dt=1e-3)
+        pinsmc.simulate(pinsmc.Plant(robot), make("smc", robot, period=2e-3), reference_for(robot), duration=0.02,
+                        dt=1e-3, dt_control=2e-3)
 
 
 def test_given_parameters_win_and_foreign_ones_are_named():
     robot = load("two_link")
-    ctrl = make("smc", robot, dt=1e-3, lam=3.0)
-    k = design("smc", robot, 1e-3).params["k"]
-    assert ctrl.parameters()["lam"] == [3.0, 3.0] and ctrl.parameters()["k"] == [k, k]
-    with pytest.raises(InvalidParameterError,
-                       match=r"asmc: parameter\(s\) \['eps1'\] do not belong to form='designed'"):
+    ctrl = make("smc", robot, period=1e-3, lam=3.0)
+    k = design("smc", robot, 1e-3).params["linear_gain"]
+    assert ctrl.parameters()["lam"] == [3.0, 3.0] and ctrl.parameters()["linear_gain"] == [k, k]
+    with pytest.raises(InvalidParameterError, match=r"asmc: unknown parameter\(s\) \['eps1'\]"):
         make("asmc", robot, eps1=1e-3)
-    with pytest.raises(InvalidParameterError, match=r"ntsmc: parameter\(s\) \['eta'\] do not belong to form='paper'"):
-        make("ntsmc", robot, form="paper", eta=1.0)
-    with pytest.raises(InvalidParameterError, match=r"form: expected one of \['designed', 'paper'\]"):
-        make("antsmc", robot, form="literal")
+    with pytest.raises(InvalidParameterError, match=r"feng_ntsmc: unknown parameter\(s\) \['switching_gain'\]"):
+        make("feng_ntsmc", robot, switching_gain=1.0)
+    with pytest.raises(InvalidParameterError, match=r"antsmc: unknown parameter\(s\) \['form'\]"):
+        make("antsmc", robot, form="paper")
 
 
 TABLE2 = {"lam": 10.0, "k": 3.0}
@@ -134,20 +171,20 @@ TABLE2_ADAPTIVE = {**TABLE2, "eps1": 1e-3, "kappa1": 1e-2, "kappa2": 5e-4}
 
 
 @pytest.mark.parametrize(("kind", "params"), [
-    ("smc", {"form": "paper", **TABLE2, "eta": 15.0}), ("asmc", {"form": "paper", **TABLE2_ADAPTIVE}),
-    ("direction_asmc", {"form": "paper", **TABLE2_ADAPTIVE}), ("nussbaum_asmc", TABLE2_ADAPTIVE)])
-def test_paper_001_gains_on_the_stress_arm_warn_before_the_run(kind, params):
-    """k dt (M^-1)_jj = 3 x 1e-3 x 5110 = 15 on the light wrist: the warning names the joint and the bound.
+    ("han_smc", {**TABLE2, "eta": 15.0}), ("han_asmc", TABLE2_ADAPTIVE),
+    ("han_direction_asmc", TABLE2_ADAPTIVE), ("nussbaum_asmc", TABLE2_ADAPTIVE)])
+def test_han_gains_on_the_stress_arm_warn_before_the_run(kind, params):
+    """k T (M^-1)_jj = 3 x 1e-3 x 5110 = 15 on the light wrist: the warning names the joint and the bound.
 
     Table 2's gains, on four joints (the per-joint diag(2, 1, 1) factors are for the paper's three), for every
-    law built on paper 001's torque-level sliding law."""
+    law built on Han, Tran & Tran's torque-level sliding law."""
     robot = pinsmc.load_robot("stress_arm")
-    message = (r"joint 'wrist_roll' \(index 3\) violates the sampled-data bound k dt \(M\^-1\)_jj <= 1: "
-               r"k = 3 N m s/rad, dt = 0\.001 s, max \(M\^-1\)_jj = 5\d{3}(\.\d+)? 1/\(kg m\^2\) gives 15\.\d")
-    with pytest.warns(GainWarning, match=message) as caught:
-        make(kind, robot, dt=1e-3, **params)
-    assert len(caught) == 1  # only the light wrist
-    ctrl = make(kind, robot, **params)
+    message = (r"joint 'wrist_roll' \(index 3\) violates the sampled-data bound k period \(M\^-1\)_jj <= 1: "
+               r"k = 3 N m s/rad, period = 0\.001 s, max \(M\^-1\)_jj = 5\d{3}(\.\d+)? 1/\(kg m\^2\) gives "
+               r"15\.\d")
+    ctrl = make(kind, robot, period=1e-3, **params)
+    caught = ctrl.gain_warnings(1e-3)
+    assert len(caught) == 1 and re.search(message, caught[0])  # only the light wrist
     computed = []
     law = ctrl.compute
     ctrl.compute = lambda *args, **kwargs: computed.append(1) or law(*args, **kwargs)  # type: ignore[method-assign]
@@ -162,26 +199,29 @@ def test_designed_gains_on_the_stress_arm_do_not_warn():
     robot = pinsmc.load_robot("stress_arm")
     with warnings.catch_warnings():
         warnings.simplefilter("error", GainWarning)
-        for name in ("smc", "asmc", "ntsmc", "antsmc"):
-            make(name, robot, dt=1e-3)
+        for name in designable():
+            ctrl = make(name, robot, period=1e-3)
+            assert ctrl.gain_warnings(1e-3) == []
+            pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=0.01, dt=1e-3)
 
 
 @pytest.mark.parametrize("mode", ["sampled", "continuous"])
 def test_adaptive_estimates_are_projected_in_both_modes(mode):
-    """The projection lives in project_state, which both loops call: eta_hat never passes eta_max.
+    """The projection lives in project_state, which both loops call: the gain never passes its ceiling.
 
-    The thin layer under the ceiling breaks the sampled-data bound, and both make and simulate say so."""
+    The thin layer under the ceiling breaks the sampled-data bound, and the run says so."""
     robot = load("three_link")
     ceiling = 2.0
-    bound = r"\(k \+ eta / boundary_layer\) dt <= 1: 20\.1 at dt = 0\.001 s"  # eta_max / layer = 2e4 /s
-    with pytest.warns(GainWarning, match=bound):
-        ctrl = make("asmc", robot, dt=1e-3, eta_hat0=1.0, eta_max=ceiling, adaptation=500.0, leakage=0.0,
-                    boundary_layer=1e-4)
+    # switching_gain_max / layer = 2e4 /s
+    bound = r"\(linear_gain \+ switching_gain / boundary_layer\) period <= 1: 20\.1 at period = 0\.001 s"
+    ctrl = make("asmc", robot, period=1e-3, switching_gain0=1.0, switching_gain_max=ceiling, adaptation=500.0,
+                leakage=0.0, boundary_layer=1e-4)
+    assert all(re.search(bound, m) for m in ctrl.gain_warnings(1e-3)) and len(ctrl.gain_warnings(1e-3)) == 3
     plant = pinsmc.Plant(robot, [pinsmc.plant.BiasFault(bias=[20.0, 10.0, 5.0])])
     with pytest.warns(GainWarning, match=bound):
         result = pinsmc.simulate(plant, ctrl, reference_for(robot), duration=0.3, dt=1e-3, mode=mode)
-    eta_hat = result.signals["eta_hat"]
-    assert eta_hat.max() == pytest.approx(ceiling) and np.all(eta_hat <= ceiling)
+    gain = result.signals["switching_gain"]
+    assert gain.max() == pytest.approx(ceiling) and np.all(gain <= ceiling)
 
 
 def test_findings_name_saturation_wind_up_and_chattering():
@@ -204,7 +244,7 @@ def test_findings_name_saturation_wind_up_and_chattering():
 def test_findings_read_the_control_rate_torque_whatever_the_log_keeps():
     """A law alternating every sample chatters however sparsely the run is logged (every 2nd row: no reversal)."""
     robot = pinsmc.load_robot("two_link")
-    ctrl = pinsmc.controllers.make("smc", robot, form="paper", boundary_layer=0.0)
+    ctrl = pinsmc.controllers.make("han_smc", robot, boundary_layer=0.0)
     ref = reference_for(robot)
     every = [pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.5, dt=1e-3, log_every=k).metadata["findings"]
              for k in (1, 2, 10)]
@@ -216,7 +256,7 @@ def test_tune_writes_a_scenario_that_pinsmc_runs(tmp_path, monkeypatch, capsys):
     from pinsmc.cli import main
 
     monkeypatch.chdir(tmp_path)
-    assert main(["tune", "ur5", "--controller", "antsmc", "--dt", "1e-3", "--out", "f.toml"]) == 0
+    assert main(["tune", "ur5", "--controller", "antsmc", "--period", "1e-3", "--out", "f.toml"]) == 0
     tuned_text = (tmp_path / "f.toml").read_text()
     assert "\nleakage = 0.2  #" in tuned_text
     (tmp_path / "f.toml").write_text(tuned_text.replace("\nleakage = 0.2  #", "\nleakage = 0.25  #"))  # a user's edit
@@ -253,8 +293,7 @@ amplitude = 0.1
 frequency = 1.0
 size = 4
 [[controllers]]
-type = "smc"
-form = "paper"
+type = "han_smc"
 lam = 10.0
 k = 3.0
 eta = 15.0
@@ -264,13 +303,13 @@ dt = 1e-3
 ''')
     main(["run", str(scenario), "--out", str(tmp_path / "out"), "--no-figures"])
     err = capsys.readouterr().err
-    assert "pinsmc run: warning: smc: joint 'wrist_roll' (index 3) violates the sampled-data bound" in err
+    assert "pinsmc run: warning: han_smc: joint 'wrist_roll' (index 3) violates the sampled-data bound" in err
     assert "Traceback" not in err and "GainWarning" not in err  # one line, not Python's warning format
-    assert "pinsmc: smc: chattering: joint 'elbow'" in err  # a finding of the run, printed after it
+    assert "pinsmc: han_smc: chattering: joint 'elbow'" in err  # a finding of the run, printed after it
 
 
 def test_the_terminal_bound_goes_to_every_terminal_sliding_mode_whatever_its_name(monkeypatch):
-    """check_gains picks the bound by the law's class: a user's NTSMC registered under its own name is terminal."""
+    """The bound is the law's class's: a user's NTSMC registered under its own name is terminal."""
     from pinsmc.controllers.ntsmc import NTSMC
     from pinsmc.controllers.registry import REGISTRY
 
@@ -279,9 +318,11 @@ def test_the_terminal_bound_goes_to_every_terminal_sliding_mode_whatever_its_nam
 
     monkeypatch.setitem(REGISTRY, "my_terminal", MyTerminal)
     robot = load("two_link")
-    params = {"boundary_layer": 1e-3, "eta": 400.0, "k": 0.0}  # sqrt(4e5) dt = 0.63 > 0.5; first order: 400 > 1
-    terminal = check_gains("my_terminal", "designed", params, robot, 1e-3)
-    assert len(terminal) == 2 and all("sqrt(k + eta / boundary_layer) dt <= 0.5: 0.632" in m for m in terminal)
-    first_order = check_gains("smc", "designed", params, robot, 1e-3)
-    assert len(first_order) == 2 and all("violates the sampled-data bound (k + eta / boundary_layer) dt <= 1: 400"
-                                         in m for m in first_order)
+    # sqrt(4e5) T = 0.63 > 0.5 (terminal); first order: 400 T = 0.4 + 1e-9 ... > 1 only with T = 1e-2
+    terminal = make("my_terminal", robot, manifold_layer=1e-3, switching_gain=400.0, stiffness=0.0).gain_warnings(1e-3)
+    assert len(terminal) == 2 and all("sqrt(stiffness + switching_gain / manifold_layer) period <= 0.5: 0.632" in m
+                                      for m in terminal)
+    first_order = make("smc", robot, boundary_layer=1e-3, switching_gain=400.0, linear_gain=1e-9).gain_warnings(1e-3)
+    assert len(first_order) == 2 and all(
+        "violates the sampled-data bound (linear_gain + switching_gain / boundary_layer) period <= 1: 400" in m
+        for m in first_order)

@@ -1,0 +1,72 @@
+"""A designed law's linearised loop under the zero-order hold, and its gain margin (docs/design.md).
+
+Inside the boundary layer each designed law is linear in the error, joint by joint. With the plant's
+acceleration a multiple ``kappa`` of the commanded one (``e'' = kappa a``: a uniform model error scales the
+whole acceleration, feedback terms included), the hold of period ``T`` and the law's own integrators
+advanced by forward Euler (as the sampled simulation does), one period maps ``x = (e, e', integral)`` by a
+matrix ``F(kappa)``. The loop is stable while the spectral radius of ``F`` is below 1; its gain margin is
+the largest ``kappa`` up to which it stays so (``kappa = 1``: the nominal model).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+
+from pinsmc.errors import InvalidParameterError
+
+
+def hold_matrices(period: float) -> tuple[np.ndarray, np.ndarray]:
+    """The double integrator ``e'' = a`` over one period ``T`` of a held ``a``: ``x+ = A x + B a``, ``x = (e, e')``."""
+    return np.array([[1.0, period], [0.0, 1.0]]), np.array([0.5 * period * period, period])
+
+
+def loop_matrix(feedback: np.ndarray, integral: np.ndarray | None, period: float, scale: float) -> np.ndarray:
+    """``F`` of the loop ``a = feedback . (e, e', z)`` with ``z+ = z + T integral . (e, e')`` (if any).
+
+    Args:
+        feedback: the law's gains on ``(e, e')`` and, with an integrator, on its state ``z`` [1/s^2, 1/s, ...].
+        integral: what the integrator integrates, as a row over ``(e, e')``, or None for none.
+        period: the hold's period ``T`` [s].
+        scale: ``kappa``, the plant's acceleration per commanded one [-].
+    """
+    a_matrix, b_vector = hold_matrices(period)
+    size = 2 if integral is None else 3
+    matrix = np.zeros((size, size))
+    matrix[:2, :2] = a_matrix
+    matrix[:2, :] += scale * np.outer(b_vector, feedback)
+    if integral is not None:
+        matrix[2, :2] = period * np.asarray(integral, float)
+        matrix[2, 2] = 1.0
+    return matrix
+
+
+def spectral_radius(matrix: np.ndarray) -> float:
+    """The largest eigenvalue modulus of ``matrix``."""
+    return float(np.max(np.abs(np.linalg.eigvals(matrix))))
+
+
+def gain_margin(loop: Callable[[float], np.ndarray], *, largest: float = 1e3, tolerance: float = 1e-9) -> float:
+    """The largest ``kappa >= 1`` up to which ``loop(kappa)`` is stable (spectral radius below 1).
+
+    Scans ``kappa`` geometrically from 1 to ``largest`` for the first unstable value, then bisects to a
+    relative ``tolerance``; ``inf`` when the loop is stable up to ``largest``.
+    """
+    if spectral_radius(loop(1.0)) >= 1.0:
+        raise InvalidParameterError("loop: unstable at kappa = 1 (the nominal model); it has no gain margin")
+    stable, grid = 1.0, np.geomspace(1.0, largest, 400)[1:]
+    for kappa in grid:
+        if spectral_radius(loop(float(kappa))) >= 1.0:
+            unstable = float(kappa)
+            break
+        stable = float(kappa)
+    else:
+        return float("inf")
+    while unstable - stable > tolerance * stable:
+        middle = 0.5 * (stable + unstable)
+        if spectral_radius(loop(middle)) < 1.0:
+            stable = middle
+        else:
+            unstable = middle
+    return stable
