@@ -3,6 +3,7 @@ pages print (gain margins of the sampled loop, poles, adaptation rates) are the 
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 
 import numpy as np
@@ -140,3 +141,13 @@ def test_the_terminal_velocity_layer_is_the_documented_secant():
     text = (DOCS / "design.md").read_text()
     assert "(beta / r) v_c^(1-r)" in text and "secant" in text
     assert "with the slope it has at `v_c`" not in text
+
+
+def test_antsmc_states_the_layer_frequency_its_ceiling_allows():
+    """The ceiling's reason gives the largest layer frequency x period; the law at its ceiling has it."""
+    robot = load("ur5")
+    design = pinsmc.controllers.design("antsmc", robot, 1e-3)
+    stated = float(re.search(r"= ([0-9.]+) / period", design.reasons["ceiling_ratio"]).group(1))
+    law = make("antsmc", robot, period=1e-3)
+    actual = np.sqrt(law.stiffness + law.ceiling_ratio * law.switching_gain / law.manifold_layer) * law.period
+    np.testing.assert_allclose(actual, stated, rtol=0.01)

@@ -138,5 +138,6 @@ class ANTSMC(TerminalLaw):
                                   "layer",
                        leakage=f"[1/s]: return towards bound_factors0 at rate {LEAKAGE:g} (sigma-modification)",
                        ceiling_ratio=f"rho_i <= {CEILING:g} switching_gain_i: the layer's natural frequency stays "
-                                     f"below {2 * TERMINAL_LAYER_PERIOD:g} / period")
+                                     f"below {math.sqrt(0.5 + 0.5 * CEILING):.3g} omega = "
+                                     f"{math.sqrt(0.5 + 0.5 * CEILING) * TERMINAL_LAYER_PERIOD:.3g} / period")
         return params, reasons
