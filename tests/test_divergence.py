@@ -49,3 +49,40 @@ def test_diverged_result_round_trips(diverged, tmp_path):
     loaded = pinsmc.SimulationResult.load(diverged.save(tmp_path / "d.npz"))
     assert loaded.status == "diverged" and loaded.diverged_at == diverged.diverged_at
     np.testing.assert_array_equal(loaded.last_finite_state[0], diverged.last_finite_state[0])
+
+
+class LargeSums(pinsmc.controllers.Controller):
+    """A PD law whose internal sum grows to 1e10 and beyond (unit-free bookkeeping), or turns NaN at 0.1 s."""
+
+    name = "large_sums_test"
+
+    def __init__(self, robot, nan_at: float | None = None) -> None:
+        super().__init__(robot)
+        self.layout = pinsmc.controllers.StateLayout(sums=1)
+        self.nan_at = nan_at
+
+    def initial_state(self) -> np.ndarray:
+        return np.array([1e10])
+
+    def compute(self, x, z, log=False):
+        e, de = self.tracking_error(x)
+        tau = self.robot.inverse_dynamics(x.q, x.v, x.a_ref - 100.0 * e - 20.0 * de)
+        rate = np.array([np.nan if self.nan_at is not None and x.t >= self.nan_at else 1e12])
+        return pinsmc.controllers.ControlOutput(tau, rate, {})
+
+
+@pytest.mark.parametrize("mode", ["sampled", "continuous"])
+def test_large_controller_sums_on_a_bounded_arm_complete(mode):
+    """Each quantity in its own unit: the arm stays bounded while the law's sum passes 1e10 (to 1e11): completed."""
+    robot = pinsmc.load_robot("two_link")
+    reference = pinsmc.references.Sinusoid(amplitude=0.2, frequency=1.0, size=2)
+    result = pinsmc.simulate(pinsmc.Plant(robot), LargeSums(robot), reference, duration=0.1, dt=1e-3, mode=mode)
+    assert result.status == "completed"
+    assert result.controller_state[0] > 1e11 and np.abs(result.v).max() < 10.0
+
+
+def test_a_controller_state_that_is_not_finite_is_a_divergence():
+    robot = pinsmc.load_robot("two_link")
+    reference = pinsmc.references.Sinusoid(amplitude=0.2, frequency=1.0, size=2)
+    result = pinsmc.simulate(pinsmc.Plant(robot), LargeSums(robot, nan_at=0.05), reference, duration=0.1, dt=1e-3)
+    assert result.status == "diverged" and 0.05 <= result.diverged_at <= 0.052
