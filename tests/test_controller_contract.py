@@ -102,7 +102,7 @@ def test_list_controllers_prints_a_default_and_a_unit_for_every_parameter(capsys
 @pytest.mark.parametrize("name", CONTROLLERS)
 def test_contract(name, robot_name):
     robot = load(robot_name)
-    ctrl = make(name, robot, period=1e-3)  # the period completes a designed form's gains
+    ctrl = make(name, robot, period=1e-3)  # a designed law designs its gains for the period
     taus, signals = run_steps(ctrl, robot, seed=1)
     assert taus.shape == (6, robot.nv) and np.all(np.isfinite(taus))
     for logged in signals:
