@@ -15,17 +15,14 @@ A payload (point mass or rigid body) is added on a chosen frame. Rotor inertia (
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
 
 from pinsmc.errors import InvalidParameterError, ShapeError, UnknownNameError, check_positive
-
-if TYPE_CHECKING:
-    from pinsmc.model.robot_model import RobotModel
 
 
 @dataclass(frozen=True)
@@ -69,7 +66,7 @@ class BodyChange:
 
 @dataclass(frozen=True)
 class PerturbationRecord:
-    """Exactly what :func:`perturb` changed, with the arguments that produced it."""
+    """Exactly what :func:`perturb_inertias` changed, with the arguments that produced it."""
 
     bodies: tuple[BodyChange, ...]
     payload: Payload | None
@@ -94,14 +91,17 @@ class PerturbationRecord:
         }
 
 
-def perturb(robot: RobotModel, *, mass_scale: float | Mapping[str, float] = 1.0,
-            inertia_scale: float | Mapping[str, float] = 1.0, com_offset: Any = None,
-            payload: Payload | None = None, mass_spread: float = 0.0, inertia_spread: float = 0.0,
-            com_spread: float = 0.0, seed: int | None = None) -> RobotModel:
-    """Return a copy of ``robot`` with perturbed inertias; its ``perturbation`` records the changes.
+def perturb_inertias(model: pin.Model, bodies: Sequence[str], frame_id: Callable[[str], int], *,
+                     mass_scale: float | Mapping[str, float] = 1.0,
+                     inertia_scale: float | Mapping[str, float] = 1.0, com_offset: Any = None,
+                     payload: Payload | None = None, mass_spread: float = 0.0, inertia_spread: float = 0.0,
+                     com_spread: float = 0.0, seed: int | None = None) -> tuple[pin.Model, PerturbationRecord]:
+    """A copy of the Pinocchio ``model`` with perturbed inertias, and the record of the changes.
 
     Args:
-        robot: the nominal model.
+        model: the nominal model's Pinocchio model (not changed).
+        bodies: the body names, by carrying joint, in joint order (``RobotModel.body_joint_names``).
+        frame_id: the index of a frame by name, raising UnknownNameError (``RobotModel.frame_id``).
         mass_scale: factor on every body's mass (a number), or ``{body: factor}``.
         inertia_scale: extra factor on rotational inertias, a number or ``{body: factor}``.
         com_offset: centre-of-mass offset [m], a 3-vector for every body or ``{body: 3-vector}``.
@@ -110,7 +110,6 @@ def perturb(robot: RobotModel, *, mass_scale: float | Mapping[str, float] = 1.0,
         com_spread: half-width of a uniform random centre-of-mass offset per axis [m].
         seed: seed of the random part (required when any spread is non-zero).
     """
-    bodies = robot.body_joint_names
     if any(s != 0.0 for s in (mass_spread, inertia_spread, com_spread)) and seed is None:
         raise InvalidParameterError("seed: random perturbations (a non-zero spread) need a seed, received None")
     for name, spread in (("mass_spread", mass_spread), ("inertia_spread", inertia_spread)):
@@ -118,11 +117,11 @@ def perturb(robot: RobotModel, *, mass_scale: float | Mapping[str, float] = 1.0,
             raise InvalidParameterError(f"{name}: expected a value in [0, 1), received {spread!r}")
     if not (np.isfinite(com_spread) and com_spread >= 0):
         raise InvalidParameterError(f"com_spread: expected a non-negative length [m], received {com_spread!r}")
-    mass_factor = _per_body("mass_scale", mass_scale, robot, positive=True)
-    inertia_factor = _per_body("inertia_scale", inertia_scale, robot, positive=True)
-    offsets = _per_body_vector("com_offset", com_offset, robot)
+    mass_factor = _per_body("mass_scale", mass_scale, model, bodies, positive=True)
+    inertia_factor = _per_body("inertia_scale", inertia_scale, model, bodies, positive=True)
+    offsets = _per_body_vector("com_offset", com_offset, model, bodies)
     rng = np.random.default_rng(seed)
-    model = robot.pin_model.copy()
+    model = model.copy()
     changes = []
     for i, body in enumerate(bodies, 1):
         old = pin.Inertia(model.inertias[i])  # a copy: the element itself is overwritten below
@@ -136,41 +135,39 @@ def perturb(robot: RobotModel, *, mass_scale: float | Mapping[str, float] = 1.0,
         changes.append(BodyChange(body, float(old.mass), float(new.mass), old.lever.copy(), new.lever.copy(),
                                   old.inertia.copy(), new.inertia.copy()))
     if payload is not None:
-        frame_id = robot.frame_id(payload.frame)
-        frame = model.frames[frame_id]
+        frame = model.frames[frame_id(payload.frame)]
         rotational = np.zeros((3, 3)) if payload.inertia is None else np.asarray(payload.inertia, float)
         local = pin.Inertia(float(payload.mass), np.asarray(payload.com, float), rotational)
         model.inertias[frame.parentJoint] = model.inertias[frame.parentJoint] + frame.placement.act(local)
     record = PerturbationRecord(tuple(changes), payload, seed, {
         "mass_scale": mass_scale, "inertia_scale": inertia_scale, "com_offset": com_offset,
         "mass_spread": mass_spread, "inertia_spread": inertia_spread, "com_spread": com_spread})
-    return robot.with_pin_model(model, record)
+    return model, record
 
 
-def _body_index(robot: RobotModel, name: str, argument: str) -> int:
-    if name in robot.body_joint_names:
-        return robot.body_joint_names.index(name)
-    model = robot.pin_model
+def _body_index(model: pin.Model, bodies: Sequence[str], name: str, argument: str) -> int:
+    if name in bodies:
+        return list(bodies).index(name)
     if model.existBodyName(name):
         return int(model.frames[model.getBodyId(name)].parentJoint) - 1
-    raise UnknownNameError("body", name, robot.body_joint_names, hint=f"{argument}: name a joint or a link")
+    raise UnknownNameError("body", name, bodies, hint=f"{argument}: name a joint or a link")
 
 
-def _per_body(argument: str, value: float | Mapping[str, float], robot: RobotModel,
+def _per_body(argument: str, value: float | Mapping[str, float], model: pin.Model, bodies: Sequence[str],
               positive: bool) -> np.ndarray:
-    factors = np.ones(len(robot.body_joint_names))
+    factors = np.ones(len(bodies))
     items = value.items() if isinstance(value, Mapping) else [(None, value)]
     for body, factor in items:
         number = check_positive(f"{argument}[{body}]" if body else argument, factor) if positive else factor
         if body is None:
             factors[:] = number
         else:
-            factors[_body_index(robot, body, argument)] = number
+            factors[_body_index(model, bodies, body, argument)] = number
     return factors
 
 
-def _per_body_vector(argument: str, value: Any, robot: RobotModel) -> np.ndarray:
-    offsets = np.zeros((len(robot.body_joint_names), 3))
+def _per_body_vector(argument: str, value: Any, model: pin.Model, bodies: Sequence[str]) -> np.ndarray:
+    offsets = np.zeros((len(bodies), 3))
     if value is None:
         return offsets
     items = value.items() if isinstance(value, Mapping) else [(None, value)]
@@ -181,5 +178,5 @@ def _per_body_vector(argument: str, value: Any, robot: RobotModel) -> np.ndarray
         if body is None:
             offsets[:] = array
         else:
-            offsets[_body_index(robot, body, argument)] = array
+            offsets[_body_index(model, bodies, body, argument)] = array
     return offsets

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 import pinocchio as pin
@@ -18,9 +18,7 @@ import pinocchio as pin
 from pinsmc.errors import ShapeError, SingularMassMatrixError, UnknownNameError, URDFStructureError
 from pinsmc.model.limits import given_or_infinite, position_limits
 from pinsmc.model.mimic import MimicRelation, aba_function, mimic_relations, potential_energy, symmetric_mass_matrix
-
-if TYPE_CHECKING:
-    from pinsmc.model.perturbation import Payload, PerturbationRecord
+from pinsmc.model.perturbation import Payload, PerturbationRecord, perturb_inertias
 
 
 @dataclass(frozen=True)
@@ -281,14 +279,14 @@ class RobotModel:
                   seed: int | None = None) -> RobotModel:
         """A new model with perturbed inertial parameters: the "true" robot of a robustness study.
 
-        See :func:`pinsmc.model.perturbation.perturb` for the meaning of each argument; the returned
+        See :func:`pinsmc.model.perturbation.perturb_inertias` for the meaning of each argument; the returned
         model's ``perturbation`` attribute records exactly what changed.
         """
-        from pinsmc.model.perturbation import perturb
-
-        return perturb(self, mass_scale=mass_scale, inertia_scale=inertia_scale, com_offset=com_offset,
-                       payload=payload, mass_spread=mass_spread, inertia_spread=inertia_spread,
-                       com_spread=com_spread, seed=seed)
+        model, record = perturb_inertias(
+            self._model, self.body_joint_names, self.frame_id, mass_scale=mass_scale, inertia_scale=inertia_scale,
+            com_offset=com_offset, payload=payload, mass_spread=mass_spread, inertia_spread=inertia_spread,
+            com_spread=com_spread, seed=seed)
+        return self.with_pin_model(model, record)
 
     def with_pin_model(self, model: pin.Model, perturbation: PerturbationRecord | None) -> RobotModel:
         """A sibling RobotModel on another Pinocchio model (same name, source and friction defaults)."""
