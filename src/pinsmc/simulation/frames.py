@@ -1,6 +1,7 @@
-"""A result as a pandas DataFrame or an xarray Dataset (``pip install pinsmc[data]``; imported on call only).
+"""A result's columns as a pandas DataFrame or an xarray Dataset (``pip install pinsmc[data]``; imported on call only).
 
-Both views hold the same columns, per velocity coordinate (one per joint, ``nv`` of them):
+:meth:`SimulationResult.to_pandas` and :meth:`~SimulationResult.to_xarray` give their columns here. Both views hold
+the same columns, per velocity coordinate (one per joint, ``nv`` of them):
 
 * ``q``, ``q_ref``: joint angles [rad] (prismatic joints [m]) from :meth:`SimulationResult.joint_angles`;
   a continuous joint is one unwrapped angle, not the ``(cos, sin)`` pair of the configuration.
@@ -19,65 +20,37 @@ xarray: one DataArray per quantity, dims ``("time", "joint")`` (a signal with an
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 
-from pinsmc.simulation.result import UNITS
-
-if TYPE_CHECKING:
-    from pinsmc.simulation.result import SimulationResult
-
+Columns = Mapping[str, tuple[np.ndarray, Sequence[str], str]]
+"""Quantity -> ``(values (N, k), component names, unit)``, in the order of the views."""
 QUANTITIES = ("q", "q_ref", "v", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied", "tau_joint")
 SIGNAL_UNIT = "see the controller's docstring"
 
 
-def columns(result: SimulationResult) -> dict[str, tuple[np.ndarray, list[str], str]]:
-    """Every quantity as ``(values (N, k), component names, unit)``, in the order of the views."""
-    joints = joint_names(result)
-    angles = {"q": result.joint_angles("q"), "q_ref": result.joint_angles("q_ref")}
-    table = {name: (angles.get(name, getattr(result, name)), joints, UNITS[name]) for name in QUANTITIES}
-    for name, values in result.signals.items():
-        values = np.asarray(values, dtype=float).reshape(result.t.size, -1)
-        labels = joints if values.shape[1] == len(joints) else [str(i) for i in range(values.shape[1])]
-        table[f"signal/{name}" if name in table else name] = (values, labels, SIGNAL_UNIT)
-    return table
-
-
-def joint_names(result: SimulationResult) -> list[str]:
-    """The joint of each velocity coordinate (``metadata["joint_names"]``, else ``"1", "2", ...``)."""
-    names = list(result.metadata.get("joint_names") or [])
-    nv = result.v.shape[1]
-    return names if len(names) == nv else [str(i + 1) for i in range(nv)]
-
-
-def _attrs(result: SimulationResult) -> dict[str, Any]:
-    meta = result.metadata
-    return {"status": result.status, "diverged_at": result.diverged_at, "robot": meta.get("robot"),
-            "controller": meta.get("controller_label", meta.get("controller")), "scenario": meta.get("scenario")}
-
-
-def to_pandas(result: SimulationResult) -> Any:
-    """The result as a ``pandas.DataFrame`` (see the module docstring for the layout)."""
+def to_pandas(t: np.ndarray, columns: Columns, attrs: Mapping[str, Any]) -> Any:
+    """The columns at times ``t`` [s] as a ``pandas.DataFrame`` (see the module docstring for the layout)."""
     import pandas as pd
 
-    table = columns(result)
-    blocks = [values for values, _, _ in table.values()]
-    index = pd.MultiIndex.from_tuples([(name, label) for name, (_, labels, _) in table.items() for label in labels],
+    blocks = [values for values, _, _ in columns.values()]
+    index = pd.MultiIndex.from_tuples([(name, label) for name, (_, labels, _) in columns.items() for label in labels],
                                       names=["quantity", "joint"])
-    frame = pd.DataFrame(np.hstack(blocks), index=pd.Index(result.t, name="t"), columns=index)
-    frame.attrs = {"units": {"t": "s", **{name: unit for name, (_, _, unit) in table.items()}}, **_attrs(result)}
+    frame = pd.DataFrame(np.hstack(blocks), index=pd.Index(t, name="t"), columns=index)
+    frame.attrs = {"units": {"t": "s", **{name: unit for name, (_, _, unit) in columns.items()}}, **attrs}
     return frame
 
 
-def to_xarray(result: SimulationResult) -> Any:
-    """The result as an ``xarray.Dataset`` (see the module docstring for the layout)."""
+def to_xarray(t: np.ndarray, columns: Columns, joints: Sequence[str], attrs: Mapping[str, Any]) -> Any:
+    """The columns at times ``t`` [s] as an ``xarray.Dataset`` (see the module docstring for the layout)."""
     import xarray as xr
 
-    joints = joint_names(result)
+    joints = list(joints)
     variables = {}
-    for name, (values, labels, unit) in columns(result).items():
-        dim = "joint" if labels == joints else f"{name.replace('/', '_')}_component"
-        variables[name] = xr.DataArray(values, dims=("time", dim), coords={dim: labels}, attrs={"units": unit})
-    attrs = {k: v for k, v in _attrs(result).items() if v is not None}
-    return xr.Dataset(variables, coords={"time": ("time", result.t, {"units": "s"}), "joint": joints}, attrs=attrs)
+    for name, (values, labels, unit) in columns.items():
+        dim = "joint" if list(labels) == joints else f"{name.replace('/', '_')}_component"
+        variables[name] = xr.DataArray(values, dims=("time", dim), coords={dim: list(labels)}, attrs={"units": unit})
+    kept = {k: v for k, v in attrs.items() if v is not None}
+    return xr.Dataset(variables, coords={"time": ("time", t, {"units": "s"}), "joint": joints}, attrs=kept)

@@ -12,6 +12,7 @@ import numpy as np
 
 from pinsmc.errors import InvalidParameterError
 from pinsmc.io import atomic_write
+from pinsmc.simulation import frames
 from pinsmc.simulation.result_file import ARRAYS as _ARRAYS
 from pinsmc.simulation.result_file import read_result_file
 
@@ -179,15 +180,33 @@ class SimulationResult:
         Positions are joint angles per velocity coordinate (:meth:`joint_angles`). Layout:
         :mod:`pinsmc.simulation.frames`. Needs ``pip install pinsmc[data]``.
         """
-        from pinsmc.simulation.frames import to_pandas
-
-        return to_pandas(self)
+        return frames.to_pandas(self.t, self._columns(), self._attrs())
 
     def to_xarray(self) -> Any:
         """An ``xarray.Dataset``: one DataArray per quantity, dims ``(time, joint)``, ``attrs["units"]``."""
-        from pinsmc.simulation.frames import to_xarray
+        return frames.to_xarray(self.t, self._columns(), self._joint_names(), self._attrs())
 
-        return to_xarray(self)
+    def _columns(self) -> frames.Columns:
+        """Every quantity of the views (:mod:`pinsmc.simulation.frames`), then every controller signal."""
+        joints = self._joint_names()
+        angles = {"q": self.joint_angles("q"), "q_ref": self.joint_angles("q_ref")}
+        table = {name: (angles.get(name, getattr(self, name)), joints, UNITS[name]) for name in frames.QUANTITIES}
+        for name, values in self.signals.items():
+            values = np.asarray(values, dtype=float).reshape(self.t.size, -1)
+            labels = joints if values.shape[1] == len(joints) else [str(i) for i in range(values.shape[1])]
+            table[f"signal/{name}" if name in table else name] = (values, labels, frames.SIGNAL_UNIT)
+        return table
+
+    def _joint_names(self) -> list[str]:
+        """The joint of each velocity coordinate (``metadata["joint_names"]``, else ``"1", "2", ...``)."""
+        names = list(self.metadata.get("joint_names") or [])
+        nv = self.v.shape[1]
+        return names if len(names) == nv else [str(i + 1) for i in range(nv)]
+
+    def _attrs(self) -> dict[str, Any]:
+        meta = self.metadata
+        return {"status": self.status, "diverged_at": self.diverged_at, "robot": meta.get("robot"),
+                "controller": meta.get("controller_label", meta.get("controller")), "scenario": meta.get("scenario")}
 
     def window(self, start: float = -np.inf, end: float = np.inf) -> np.ndarray:
         """Boolean mask of the samples with ``start <= t <= end`` [s]."""
