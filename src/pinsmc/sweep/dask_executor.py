@@ -20,8 +20,8 @@ from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 from pinsmc.errors import InvalidParameterError, require
-from pinsmc.sweep.executors import OnDone, cpu_count
-from pinsmc.sweep.sample import run_sample
+from pinsmc.lifeline import cpu_count
+from pinsmc.sweep.sample import OnDone, run_sample
 from pinsmc.sweep.schema import SweepError
 
 if TYPE_CHECKING:

@@ -43,6 +43,7 @@ from pinsmc.errors import PinsmcError
 from pinsmc.scenarios import Scenario, ScenarioError, load_scenario, validate_scenario_data
 from pinsmc.scenarios.schema import Locator, find_file, parse_toml, read_text, shipped_names
 from pinsmc.sweep import schema
+from pinsmc.sweep.columns import METRICS, RESERVED
 from pinsmc.sweep.parameters import Parameter, draw_sample, grid_size
 from pinsmc.sweep.schema import SweepError
 from pinsmc.sweep.targets import assign, flatten
@@ -210,8 +211,6 @@ def _parameter(item: Mapping[str, Any], index: int, path: Path | None, locator: 
 
 
 def _check_names(parameters: tuple[Parameter, ...], path: Path | None, locator: Locator) -> None:
-    from pinsmc.sweep.rows import METRICS, RESERVED
-
     seen: dict[str, int] = {}
     targets: dict[str, int] = {}
     for index, parameter in enumerate(parameters):

@@ -15,21 +15,20 @@ from __future__ import annotations
 import logging
 import os
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from concurrent.futures import FIRST_COMPLETED, Future, ProcessPoolExecutor, wait
 from concurrent.futures.process import BrokenProcessPool
-from typing import TYPE_CHECKING, Any, Protocol
+from typing import TYPE_CHECKING, Protocol
 
 from pinsmc.errors import InvalidParameterError
 from pinsmc.lifeline import cpu_count, stop_pool, worker_pool
-from pinsmc.sweep.sample import run_sample
+from pinsmc.sweep.sample import OnDone, run_sample
 from pinsmc.sweep.schema import SweepError
 
 if TYPE_CHECKING:
     from pinsmc.sweep.description import Sweep
 
 log = logging.getLogger("pinsmc.sweep")
-OnDone = Callable[[int, dict[str, Any]], None]
 EXECUTORS = ("local", "dask-local", "serial")
 
 

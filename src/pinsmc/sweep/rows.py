@@ -21,16 +21,11 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from pinsmc.errors import require
-from pinsmc.metrics import UNITS as METRIC_UNITS
-from pinsmc.metrics import WINDOW_METRICS
+from pinsmc.sweep.columns import METRICS
 from pinsmc.sweep.schema import SweepError
 
 if TYPE_CHECKING:
     from pinsmc.sweep.description import Sweep
-
-METRICS = tuple(WINDOW_METRICS)
-RESERVED = ("sample", "controller", "status", "success", "message", "diverged_at", "max_abs_error")
-UNITS = {"diverged_at": "s", "max_abs_error": "rad", **{name: METRIC_UNITS[name] for name in METRICS}}
 
 
 def record_rows(sweep: Sweep, record: Mapping[str, Any], joint_names: Sequence[str]) -> list[dict[str, Any]]:

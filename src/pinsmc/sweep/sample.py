@@ -8,6 +8,7 @@ row; a blow-up is the simulator's ``"diverged"``. The record is JSON-friendly (p
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 from pinsmc import metrics
@@ -15,6 +16,9 @@ from pinsmc.simulation import SimulationResult, simulate
 
 if TYPE_CHECKING:
     from pinsmc.sweep.description import Sweep
+
+OnDone = Callable[[int, dict[str, Any]], None]
+"""``on_done(index, record)``: what an executor calls with each sample's record (:func:`run_sample`)."""
 
 def run_sample(sweep: Sweep, index: int) -> dict[str, Any]:
     """The record of sample ``index``: its parameter values and one row per chosen controller."""

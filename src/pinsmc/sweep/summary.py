@@ -12,7 +12,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from pinsmc.sweep.rows import METRICS, UNITS
+from pinsmc.sweep.columns import METRICS, UNITS
 
 if TYPE_CHECKING:
     from pinsmc.sweep.description import Sweep
