@@ -13,6 +13,7 @@ import numpy as np
 
 from pinsmc.errors import InvalidParameterError, UnknownNameError, check_number, check_positive
 from pinsmc.model import RobotModel
+from pinsmc.tuning.constants import CEILING
 from pinsmc.tuning.unknown_direction import design_direction, design_monitoring
 from pinsmc.tuning.workspace import Workspace, workspace
 
@@ -31,8 +32,6 @@ ACCELERATION_FLOOR = 1.0
 """[rad/s^2]: the same for a joint without an effort limit, directly as an acceleration [C]."""
 AUTHORITY_SHARE = 1.0
 """The switching gain is at most this share of what the joint's actuator can accelerate it [C]."""
-CEILING = 4.0
-"""Adaptive estimates stay within ``[0, CEILING x their designed value]`` (and the effort bound) [C]."""
 ADAPTATION = 2.0
 """[1/s]: an estimate grows at most by this many designed values per second [C]."""
 LEAKAGE = 0.2

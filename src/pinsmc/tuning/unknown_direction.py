@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc.tuning.constants import CEILING
 from pinsmc.tuning.workspace import Workspace
 
 RATE_PERIOD = 0.1
@@ -38,10 +39,8 @@ def designed_law(space: Workspace, period: float, bound: np.ndarray) -> tuple[di
     """The shared acceleration-space law's gains and their reasons; ``bound``: the stated uncertainty [rad/s^2].
 
     A joint whose actuator has no effort limit may ask its integral for ``CEILING x bound`` (the ceiling of the
-    first-order laws' adaptive estimates, :data:`pinsmc.tuning.design.CEILING`), as no actuator bound applies [C].
+    first-order laws' adaptive estimates, :data:`pinsmc.tuning.constants.CEILING`), as no actuator bound applies [C].
     """
-    from pinsmc.tuning.design import CEILING  # design imports this module
-
     omega = min(RATE_PERIOD / period, MAX_RATE)
     eta = omega / 5.0
     limited = np.isfinite(space.effort_limit)
