@@ -67,7 +67,7 @@ def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.R
     robot = robot or load_matrix_robot(robot_name)
     ref = reference(robot)
     ctrl = pinsmc.controllers.make(controller, robot)
-    result = pinsmc.simulate(plant(robot, ref), ctrl, ref, duration=DURATION, dt=dt, dt_control=dt)
+    result = pinsmc.simulate(plant(robot, ref), ctrl, ref, duration=DURATION, dt=dt, period=dt)
     if result.status != "completed":
         return Outcome(result.status, np.full(robot.nv, np.inf), np.ones(robot.nv), {}, result)
     growth = {}

@@ -21,7 +21,7 @@ kp = 100.0
 [simulation]
 duration = 0.05
 dt = 1e-3
-dt_control = 2e-3
+period = 2e-3
 log_every = 3
 """
 
@@ -43,10 +43,10 @@ def test_the_estimate_counts_the_rows_and_grid_points_a_run_has():
 def test_a_huge_run_is_refused_by_simulate_before_anything_is_allocated():
     scenario = parse_scenario(SMALL)
     robot = scenario.robot()
-    with pytest.raises(InvalidParameterError, match=r"duration: 1e\+09 s at dt_control = 0.002 s is 5e\+11 steps; "
+    with pytest.raises(InvalidParameterError, match=r"duration: 1e\+09 s at period = 0.002 s is 5e\+11 steps; "
                        r"the run would need about .* GiB of memory, over the limit of 2 GiB"):
         simulate(scenario.plant(robot), scenario.controller("computed_torque", robot), scenario.reference(),
-                 duration=1e9, dt=1e-3, dt_control=2e-3)
+                 duration=1e9, dt=1e-3, period=2e-3)
 
 
 def test_the_advice_names_log_every_only_when_it_helps():

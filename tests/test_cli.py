@@ -113,7 +113,7 @@ kd = 1e3
 [simulation]
 duration = 2.0
 dt = 1e-3
-dt_control = 2e-2
+period = 2e-2
 [initial]
 offset = [0.1, 0.0]
 """

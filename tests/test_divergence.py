@@ -18,7 +18,7 @@ def diverged():
     # A stiff PD sampled far too slowly: the discrete loop is unstable and the state grows geometrically.
     ctrl = pinsmc.controllers.make("computed_torque", robot, kp=1e5, kd=1e3)
     reference = Sinusoid(amplitude=0.5, frequency=1.0, size=2)
-    return pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference, duration=5.0, dt=1e-3, dt_control=2e-2,
+    return pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference, duration=5.0, dt=1e-3, period=2e-2,
                            q0=[0.1, 0.0])
 
 

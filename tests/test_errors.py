@@ -161,8 +161,8 @@ def test_simulation_settings_are_checked():
     robot = load("two_link")
     plant, ctrl = pinsmc.Plant(robot), pinsmc.controllers.make("computed_torque", robot)
     ref = pinsmc.references.Sinusoid(0.1, size=2)
-    with pytest.raises(InvalidParameterError, match=r"dt_control: expected a whole multiple of dt=0.001"):
-        pinsmc.simulate(plant, ctrl, ref, duration=1.0, dt=1e-3, dt_control=1.5e-3)
+    with pytest.raises(InvalidParameterError, match=r"period: expected a whole multiple of dt=0.001"):
+        pinsmc.simulate(plant, ctrl, ref, duration=1.0, dt=1e-3, period=1.5e-3)
     with pytest.raises(InvalidParameterError, match="mode: expected 'sampled' or 'continuous', received 'ode'"):
         pinsmc.simulate(plant, ctrl, ref, duration=1.0, mode="ode")
     with pytest.raises(ShapeError, match=r"reference: size 3 does not match the plant's nv=2"):

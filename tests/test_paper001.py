@@ -328,7 +328,8 @@ def test_direction_estimator_never_flips_a_healthy_joint_with_more_friction(fric
         case = P.paper001_case("direction_asmc", wiring)
         effects = [Friction(viscous=friction_scale * e.viscous, coulomb=friction_scale * e.coulomb)
                    if isinstance(e, Friction) else e for e in case.plant.effects]
-        result = pinsmc.simulate(Plant(case.plant.robot, effects), case.controller, case.reference, **case.settings)
+        result = pinsmc.simulate(Plant(case.plant.robot, effects), case.controller, case.reference, case.settings,
+                                 **case.initial)
         truth = np.array(P.WIRING_CASES[wiring])
         estimate = result.signals["direction"]
         assert np.all(estimate[:, truth > 0] == 1.0)  # no healthy joint ever flips

@@ -47,8 +47,8 @@ def write(tmp_path, text, name="case.toml"):
 @pytest.mark.parametrize("edit, message", [
     # unknown key: named, with the file, its line and the keys allowed
     (("dt = 1e-3", "dt = 1e-3\nstep = 2"),
-     r"case\.toml, line 25: unknown key 'simulation\.step'; allowed keys in \[simulation\]: dt, dt_control, "
-     r"duration, integrator, log_every, mode"),
+     r"case\.toml, line 25: unknown key 'simulation\.step'; allowed keys in \[simulation\]: atol, dt, "
+     r"duration, integrator, log_every, max_step, mode, period, rtol"),
     # wrong type
     (("duration = 0.5", 'duration = "long"'),
      r"case\.toml, line 23: key 'simulation\.duration' must be a number, received 'long' \(string\)"),

@@ -38,8 +38,8 @@ def test_continuous_mode_converges_to_the_sampled_mode_as_the_period_shrinks():
     ctrl = IntegralAction(robot)
     continuous = pinsmc.simulate(plant, ctrl, ref, duration=2.0, dt=1e-4, mode="continuous", q0=[0.1, 0.0])
     gaps = []
-    for dt_control in (4e-3, 1e-3):
-        sampled = pinsmc.simulate(plant, ctrl, ref, duration=2.0, dt=1e-4, dt_control=dt_control, q0=[0.1, 0.0])
+    for period in (4e-3, 1e-3):
+        sampled = pinsmc.simulate(plant, ctrl, ref, duration=2.0, dt=1e-4, period=period, q0=[0.1, 0.0])
         on_grid = np.isin(np.round(continuous.t, 9), np.round(sampled.t, 9))
         gaps.append(np.abs(continuous.q[on_grid] - sampled.q).max())
     assert gaps[1] < gaps[0] / 2.5  # zero-order hold error shrinks with the period (first order)
@@ -54,9 +54,9 @@ def test_zero_order_hold_keeps_the_command_between_samples():
         return np.array([1.0, -1.0]) * ((t * 1000) % 2 < 1)
 
     switching = pinsmc.controllers.make("open_loop", robot, torque=switching_torque)
-    held = pinsmc.simulate(pinsmc.Plant(robot), switching, ref, duration=0.1, dt=1e-3, dt_control=1e-2)
+    held = pinsmc.simulate(pinsmc.Plant(robot), switching, ref, duration=0.1, dt=1e-3, period=1e-2)
     constant = pinsmc.simulate(pinsmc.Plant(robot), pinsmc.controllers.make("open_loop", robot, torque=[1.0, -1.0]),
-                               ref, duration=0.1, dt=1e-3, dt_control=1e-2)
+                               ref, duration=0.1, dt=1e-3, period=1e-2)
     np.testing.assert_array_equal(held.tau_cmd, constant.tau_cmd)  # every sample lands on t*1000 even
     np.testing.assert_allclose(held.q, constant.q, atol=1e-14)
     assert held.t.size == 11
@@ -77,7 +77,7 @@ def test_runs_are_repeatable_and_reset_the_controller():
 
 def test_sampled_state_update_is_forward_euler_at_the_samples():
     robot, plant, ref = _case()
-    result = pinsmc.simulate(plant, IntegralAction(robot), ref, duration=0.2, dt=1e-3, dt_control=1e-2,
+    result = pinsmc.simulate(plant, IntegralAction(robot), ref, duration=0.2, dt=1e-3, period=1e-2,
                              q0=[0.2, 0.0])
     integral, error = result.signals["integral"], result.signals["e"]
     np.testing.assert_allclose(np.diff(integral, axis=0), -1e-2 * error[:-1], atol=1e-15)

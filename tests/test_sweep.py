@@ -234,7 +234,7 @@ kd = 10.0
 [simulation]
 duration = 1.0
 dt = 1e-3
-dt_control = 2e-2
+period = 2e-2
 [initial]
 offset = [0.1, 0.0]
 """, "base.toml")

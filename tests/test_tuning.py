@@ -95,14 +95,14 @@ def test_make_without_gains_designs_for_the_simulators_period_and_records_them()
     with pytest.raises(InvalidParameterError, match=r"asmc: the designed gains need the control period"):
         ctrl.initial_state()
     ref = reference_for(robot)
-    result = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3, dt_control=2e-3)
+    result = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3, period=2e-3)
     used = result.metadata["controller_parameters"]
     expected = design("asmc", robot, 2e-3).params
     assert used["lam"] == pytest.approx([expected["lam"]] * 3) and used["eta_max"] == pytest.approx(expected["eta_max"])
     rebuilt = make("asmc", robot, **used)  # the metadata rebuilds the run
-    again = pinsmc.simulate(pinsmc.Plant(robot), rebuilt, ref, duration=0.05, dt=1e-3, dt_control=2e-3)
+    again = pinsmc.simulate(pinsmc.Plant(robot), rebuilt, ref, duration=0.05, dt=1e-3, period=2e-3)
     np.testing.assert_array_equal(result.tau_cmd, again.tau_cmd)
-    other = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3, dt_control=1e-3)
+    other = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3, period=1e-3)
     assert other.metadata["controller_parameters"]["lam"] == pytest.approx(2 * np.array(used["lam"]))  # designed again
 
 

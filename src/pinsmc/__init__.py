@@ -1,7 +1,7 @@
 """pinsmc: robust (sliding-mode) control of URDF robot arms on Pinocchio.
 
 Layers, imported only downward: model -> plant and controllers -> simulation -> metrics -> the faces
-(plots, CLI, viewers), which load matplotlib and meshcat lazily.
+(plots, CLI, viewers), which load matplotlib and meshcat lazily (docs/architecture.md).
 """
 
 from pinsmc import controllers, errors, metrics, references
@@ -18,7 +18,7 @@ from pinsmc.plant import (
     Wiring,
 )
 from pinsmc.signals import Sine
-from pinsmc.simulation import SimulationResult, simulate
+from pinsmc.simulation import RunSettings, SimulationResult, simulate
 
 __version__ = "0.1.0"
 
@@ -31,6 +31,7 @@ __all__ = [
     "PinsmcError",
     "Plant",
     "RobotModel",
+    "RunSettings",
     "Saturation",
     "Sine",
     "SimulationResult",

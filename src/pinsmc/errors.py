@@ -21,6 +21,24 @@ class InvalidParameterError(PinsmcError, ValueError):
     """A parameter has a value outside what it accepts (non-positive gain, bad option, ...)."""
 
 
+class SettingsError(InvalidParameterError):
+    """A run setting (a field of :class:`pinsmc.simulation.settings.RunSettings`) is invalid.
+
+    ``key`` names the field, ``reason`` says what was received and expected; the message is ``"<key>: <reason>"``.
+    """
+
+    def __init__(self, reason: str, *, key: str | None = None) -> None:
+        self.key, self.reason = key, reason
+        super().__init__(f"{key}: {reason}" if key else reason)
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        return _settings_error, (type(self), self.reason, self.key)
+
+
+def _settings_error(cls: type[SettingsError], reason: str, key: str | None) -> SettingsError:
+    return cls(reason, key=key)
+
+
 class ShapeError(InvalidParameterError):
     """An array argument has the wrong shape."""
 

@@ -69,7 +69,7 @@ def scenario_text(source: str, lock: list[str], robot, result) -> str:
         "effects": [{"type": "saturation"}],
         "reference": {"type": "sinusoid", "amplitude": [float(a) for a in sinusoid_amplitudes(robot)],
                       "frequency": TEST_FREQUENCY, "offset": [float(x) for x in quiet_posture(robot)]},
-        "simulation": {"duration": 10.0, "dt": result.dt, "dt_control": result.dt},
+        "simulation": {"duration": 10.0, "dt": result.dt, "period": result.dt},
         "metrics": {"window": [2.0, 10.0]},
     }
     text = tomli_w.dumps(tables) + "\n" + result.to_toml()

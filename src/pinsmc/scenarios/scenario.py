@@ -18,9 +18,9 @@
     label = "antsmc"
     type = "antsmc"
     gamma = [50.0, 50.0, 50.0]
-    [simulation]
+    [simulation]                         # the fields of pinsmc.RunSettings
     duration = 20.0                      # [s]
-    dt = 5e-4                            # [s]
+    dt = 5e-4                            # plant step [s]
     [initial]
     offset = [0.5, -0.5]                 # q(0) = q_d(0) + offset [rad]; or q0 = [...]; v0 = [...] [rad/s]
 
@@ -43,7 +43,7 @@ import numpy as np
 
 from pinsmc import controllers as controller_registry
 from pinsmc.controllers.base import Controller
-from pinsmc.errors import PinsmcError, UnknownNameError
+from pinsmc.errors import PinsmcError, SettingsError, UnknownNameError
 from pinsmc.model import Payload, RobotModel, load_robot
 from pinsmc.model.side_file import looks_like_side_file
 from pinsmc.plant import EFFECTS, Effect, Plant
@@ -52,8 +52,8 @@ from pinsmc.references.base import Reference
 from pinsmc.scenarios import schema
 from pinsmc.scenarios.schema import Locator, ScenarioError, check_table
 from pinsmc.signals import Sine
-from pinsmc.simulation import INTEGRATORS, SimulationResult, simulate
-from pinsmc.simulation.budget import check_run_size
+from pinsmc.simulation import RunSettings, SimulationResult, simulate
+from pinsmc.simulation.settings import setting_of
 
 _SINE_KEYS = {"offset", "amplitude", "frequency", "phase"}
 SHIPPED = ("pinsmc.scenarios.data", "pinsmc.studies.data")
@@ -126,13 +126,19 @@ class Scenario:
         return self._wrap(f"controllers[{index}]", lambda: controller_registry.make(kind, nominal, **params),
                           ("controllers", index))
 
+    def settings(self) -> RunSettings:
+        """The run settings: the ``[simulation]`` table (checked when the file was loaded)."""
+        return RunSettings(**self.data["simulation"])
+
     def simulate_kwargs(self, reference: Reference | None = None, robot: RobotModel | None = None
                         ) -> dict[str, Any]:
-        """Keyword arguments of :func:`pinsmc.simulate`: the ``[simulation]`` and ``[initial]`` tables.
+        """Keyword arguments of :func:`pinsmc.simulate`: ``settings`` (``[simulation]``) and ``q0``, ``v0``.
 
-        ``reference`` and ``robot`` are built from the file when not given.
+        ``reference`` and ``robot`` are built from the file when not given; the run's memory on the robot is
+        checked here.
         """
-        kwargs: dict[str, Any] = dict(self.data["simulation"])
+        settings = self.settings()
+        kwargs: dict[str, Any] = {"settings": settings}
         initial = self.data.get("initial", {})
         robot = robot or self.robot()
         reference = reference or self.reference()
@@ -150,14 +156,10 @@ class Scenario:
             kwargs["q0"] = robot.configuration_from_coordinates(start + np.asarray(initial["offset"], float))
         if "v0" in initial:
             kwargs["v0"] = np.asarray(initial["v0"], dtype=float)
-        dt = float(kwargs.get("dt", 1e-3))
-        mode = kwargs.get("mode", "sampled")
         try:
-            check_run_size(float(kwargs["duration"]), dt, float(kwargs.get("dt_control", dt)), mode,
-                           int(kwargs.get("log_every", 1)), robot.nq, robot.nv)
-        except PinsmcError as exc:
-            reason = str(exc).removeprefix("duration: ")
-            raise self._error("simulation.duration", f"key 'simulation.duration': {reason}",
+            settings.check_size(robot.nq, robot.nv)
+        except SettingsError as exc:
+            raise self._error("simulation.duration", f"key 'simulation.duration': {exc.reason}",
                               ("simulation", "duration")) from exc
         return kwargs
 
@@ -384,7 +386,7 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
     if duplicates:
         raise ScenarioError(f"controller labels must be unique; repeated: {duplicates} (give each a 'label')",
                             file=file, key="controllers.label")
-    duration = _check_timing(data["simulation"], file, locator)
+    duration = _check_settings(data["simulation"], file, locator).duration
     if "metrics" in data:
         _check_metrics(data["metrics"], duration, file, locator)
     for key in ("q0", "offset", "v0"):
@@ -400,45 +402,17 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
                                 key=f"effects[{index}].start", line=locator.line("effects", "start", index))
 
 
-def _check_timing(simulation: Mapping[str, Any], file: Path | None, locator: Locator) -> float:
-    """Positive finite times, ``dt_control`` a whole multiple of ``dt``, ``duration`` of whole periods."""
-    def fail(key: str, message: str) -> ScenarioError:
-        return ScenarioError(f"key 'simulation.{key}' {message}", file=file, key=f"simulation.{key}",
-                             line=locator.line("simulation", key))
-
-    times = {}
-    for key, default in (("duration", None), ("dt", 1e-3), ("dt_control", None)):
-        value = simulation.get(key, default)
-        if value is None:
-            continue
-        if not (math.isfinite(value) and value > 0):
-            raise fail(key, f"must be a positive finite time [s], received {value}")
-        times[key] = float(value)
-    log_every = simulation.get("log_every", 1)
-    if log_every < 1:
-        raise fail("log_every", f"must be a whole number >= 1, received {log_every}")
-    mode = simulation.get("mode", "sampled")
-    if mode not in ("sampled", "continuous"):
-        raise fail("mode", f"must be 'sampled' or 'continuous', received {mode!r}")
-    integrator = simulation.get("integrator", "rk4")
-    if integrator not in INTEGRATORS:
-        raise fail("integrator", f"must be one of {', '.join(sorted(INTEGRATORS))}, received {integrator!r}")
-    duration, dt = times["duration"], times["dt"]
-    continuous = simulation.get("mode") == "continuous"
-    period = dt if continuous else times.get("dt_control", dt)
-    substeps = period / dt
-    if not math.isfinite(duration / dt):
-        raise fail("dt", f"= {dt:g} s makes duration / dt overflow; choose a step of a reasonable size")
-    if round(substeps) < 1 or abs(substeps - round(substeps)) > 1e-9 * substeps:
-        raise fail("dt_control", f"must be a whole multiple of dt = {dt:g} s, received {period:g} s "
-                   f"({substeps:.6g} steps)")
-    periods = duration / period
-    if round(periods) < 1 or abs(periods - round(periods)) > 1e-6:
-        name = "dt" if continuous or "dt_control" not in times else "dt_control"
-        raise fail("duration", f"= {duration:g} s is not a whole number of {name} = {period:g} s periods "
-                   f"({periods:.6g}): the run would end at {round(periods) * period:g} s. Choose a duration that "
-                   f"is a multiple of {name}, or a {name} that divides it")
-    return duration
+def _check_settings(simulation: Mapping[str, Any], file: Path | None, locator: Locator) -> RunSettings:
+    """The ``[simulation]`` table as RunSettings; an invalid value raises ScenarioError naming its key."""
+    try:
+        return RunSettings(**simulation)
+    except PinsmcError as exc:
+        key = setting_of(exc)
+        if key is None:
+            raise
+        reason = exc.reason if isinstance(exc, SettingsError) else str(exc)
+        raise ScenarioError(f"key 'simulation.{key}': {reason}", file=file, key=f"simulation.{key}",
+                            line=locator.line("simulation", key)) from exc
 
 
 def _check_metrics(metrics: Mapping[str, Any], duration: float, file: Path | None, locator: Locator) -> None:

@@ -6,8 +6,11 @@ required key raises :class:`ScenarioError` naming the key, the file and (where i
 
 from __future__ import annotations
 
+import dataclasses
 import os
 import re
+import types
+import typing
 from collections.abc import Mapping
 from dataclasses import dataclass
 from importlib import resources
@@ -15,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from pinsmc.errors import PinsmcError, UnknownNameError
+from pinsmc.simulation.settings import RunSettings
 
 NUMBER = "number"
 INTEGER = "integer"
@@ -53,10 +57,27 @@ PERTURBATION = {
 }
 PAYLOAD = {"mass": Field((NUMBER,), True), "frame": Field((STRING,), True), "com": Field((NUMBERS,)),
            "inertia": Field(("list of lists",))}
-SIMULATION = {
-    "duration": Field((NUMBER,), True), "dt": Field((NUMBER,)), "dt_control": Field((NUMBER,)),
-    "mode": Field((STRING,)), "integrator": Field((STRING,)), "log_every": Field((INTEGER,)),
-}
+
+
+def _kinds(annotation: Any) -> tuple[str, ...]:
+    """The schema kinds of a settings field's type (``float | None`` -> number: an absent key is None)."""
+    origin = typing.get_origin(annotation)
+    if origin is typing.Literal:
+        return (STRING,)
+    if origin in (typing.Union, types.UnionType):
+        return tuple(k for arg in typing.get_args(annotation) if arg is not type(None) for k in _kinds(arg))
+    return {bool: (BOOLEAN,), int: (INTEGER,), float: (NUMBER,), str: (STRING,)}[annotation]
+
+
+def _settings_table() -> dict[str, Field]:
+    """The ``[simulation]`` table: a key per field of RunSettings, of its type, required when it has no default."""
+    hints = typing.get_type_hints(RunSettings)
+    return {f.name: Field(_kinds(hints[f.name]), f.default is dataclasses.MISSING)
+            for f in dataclasses.fields(RunSettings)}
+
+
+SIMULATION = _settings_table()
+"""The keys of ``[simulation]``: the fields of :class:`pinsmc.simulation.settings.RunSettings`, checked there."""
 INITIAL = {"q0": Field((NUMBERS,)), "offset": Field((NUMBERS,)), "v0": Field((NUMBERS,))}
 METRICS = {"window": Field((NUMBERS,)), "settling_tolerance": Field((NUMBER,))}
 

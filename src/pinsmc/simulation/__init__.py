@@ -6,7 +6,8 @@ Contract: :func:`simulate` never returns non-finite arrays; a blow-up ends the r
 
 from pinsmc.simulation.integrators import INTEGRATORS
 from pinsmc.simulation.result import ControlRate, SimulationResult
+from pinsmc.simulation.settings import RunSettings
 from pinsmc.simulation.simulator import simulate
 from pinsmc.simulation.variable_step import METHODS as VARIABLE_STEP_METHODS
 
-__all__ = ["INTEGRATORS", "VARIABLE_STEP_METHODS", "ControlRate", "SimulationResult", "simulate"]
+__all__ = ["INTEGRATORS", "VARIABLE_STEP_METHODS", "ControlRate", "RunSettings", "SimulationResult", "simulate"]

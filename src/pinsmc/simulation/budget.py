@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import SettingsError
 
 MAX_RUN_BYTES = 2 << 30
 """Largest estimated memory of one run [bytes] (2 GiB)."""
@@ -33,25 +33,25 @@ class RunSize:
         return self.grid_bytes + self.log_bytes
 
 
-def run_size(duration: float, dt: float, dt_control: float, mode: str, log_every: int, nq: int, nv: int) -> RunSize:
-    """Estimate the memory of a run of ``duration`` [s] at steps ``dt`` and ``dt_control`` [s] (no allocation)."""
-    grid = duration / dt_control + 1 if mode == "sampled" else 2 * duration / dt + 1
-    rows = (duration / dt_control if mode == "sampled" else duration / dt) / log_every + 1
-    control = duration / dt_control + 1 if mode == "sampled" else duration / dt + 1
+def run_size(duration: float, dt: float, period: float, mode: str, log_every: int, nq: int, nv: int) -> RunSize:
+    """Estimate the memory of a run of ``duration`` [s] at plant step ``dt`` and control period ``period`` [s]."""
+    grid = duration / period + 1 if mode == "sampled" else 2 * duration / dt + 1
+    rows = (duration / period if mode == "sampled" else duration / dt) / log_every + 1
+    control = duration / period + 1 if mode == "sampled" else duration / dt + 1
     grid_bytes = _FLOAT * (grid * (1 + 3 * nv) + control * 2 * nv) * 2  # times, reference, control-rate torques
     log_bytes = _FLOAT * rows * (1 + 3 * nv + nq + (7 + _SIGNALS_PER_JOINT) * nv) * 2  # log, then the result
     return RunSize(int(min(grid, 2**62)), int(min(rows, 2**62)), int(min(grid_bytes, 2**62)),
                    int(min(log_bytes, 2**62)))
 
 
-def check_run_size(duration: float, dt: float, dt_control: float, mode: str, log_every: int, nq: int,
+def check_run_size(duration: float, dt: float, period: float, mode: str, log_every: int, nq: int,
                    nv: int, limit: int = MAX_RUN_BYTES) -> RunSize:
-    """Raise InvalidParameterError naming duration, dt and log_every when the run would need over ``limit``."""
-    size = run_size(duration, dt, dt_control, mode, log_every, nq, nv)
+    """Raise SettingsError (key ``duration``, naming dt or period and log_every) when the run needs over ``limit``."""
+    size = run_size(duration, dt, period, mode, log_every, nq, nv)
     if size.total_bytes <= limit:
         return size
-    period = dt_control if mode == "sampled" else dt
-    which = "dt_control" if mode == "sampled" and dt_control != dt else "dt"
+    which = "period" if mode == "sampled" and period != dt else "dt"
+    period = period if mode == "sampled" else dt
     advice = f"shorten the duration or lengthen {which} (the control and logging rate)"
     if size.grid_bytes <= limit / 2:
         needed = log_every * size.log_bytes / (limit - size.grid_bytes)
@@ -59,9 +59,9 @@ def check_run_size(duration: float, dt: float, dt_control: float, mode: str, log
     else:
         advice += ("; log_every does not help here: the reference is held at every "
                    f"{'control sample' if mode == 'sampled' else 'half step'}")
-    raise InvalidParameterError(
-        f"duration: {duration:g} s at {which} = {period:g} s is {size.grid_points - 1:.3g} steps; the run would need "
-        f"about {_gib(size.total_bytes)} of memory, over the limit of {_gib(limit)}: {advice}")
+    raise SettingsError(
+        f"{duration:g} s at {which} = {period:g} s is {size.grid_points - 1:.3g} steps; the run would need "
+        f"about {_gib(size.total_bytes)} of memory, over the limit of {_gib(limit)}: {advice}", key="duration")
 
 
 def _gib(count: int) -> str:

@@ -33,7 +33,7 @@ class Log:
     """Rows of q, v, torques and signals; the grids of t and the reference are given up front.
 
     Besides the (possibly decimated) rows, :meth:`feed` keeps the commanded and applied torque at every
-    control sample (``control_rows`` of them, period ``dt_control``): the full-rate torque the chattering
+    control sample (``control_rows`` of them, one every control period): the full-rate torque the chattering
     metrics need, independent of ``log_every``. When every control sample is logged (``times`` has
     ``control_rows`` entries) the rows' torques are those arrays, written once by :meth:`feed`.
     """
@@ -136,7 +136,7 @@ class Log:
         cut["error_dot"] = cut["v"] - v_ref
         last = (cut["q"][-1].copy(), cut["v"][-1].copy()) if self.status == "diverged" and n else None
         m = self.control_count
-        control = ControlRate(float(metadata["dt_control"]), self.control_tau_cmd[:m].copy(),
+        control = ControlRate(float(metadata["period"]), self.control_tau_cmd[:m].copy(),
                               self.control_tau_applied[:m].copy())
         return SimulationResult(status=self.status, message=self.message,  # type: ignore[arg-type]
                                 signals={k: v[:n].copy() for k, v in {**self.states, **self.signals}.items()},

@@ -25,36 +25,23 @@ import pinocchio as pin
 from scipy import integrate, optimize
 
 from pinsmc.controllers.base import ControlInput
-from pinsmc.errors import InvalidParameterError, check_positive
 from pinsmc.simulation.log import DIVERGENCE_LIMIT, Log, finite
+from pinsmc.simulation.settings import ERROR_CONTROLLED
 
 if TYPE_CHECKING:
-    from pinsmc.simulation.simulator import _Setup
+    from pinsmc.simulation.closed_loop import ClosedLoop
 
-METHODS = {"RK45": integrate.RK45, "DOP853": integrate.DOP853, "LSODA": integrate.LSODA, "Radau": integrate.Radau}
+METHODS = {name: getattr(integrate, name) for name in ERROR_CONTROLLED}
 """scipy's error-controlled solvers accepted by ``simulate(mode="continuous", integrator=...)``."""
 CHART_LIMIT = 1.0
 """Largest ``|delta|`` [rad] of the local chart before it is re-anchored (well inside the chart's pi)."""
-DEFAULT_RTOL = 1e-6
-DEFAULT_ATOL = 1e-8
 _RADAU_NODES = 3  # Radau IIA of order 5: every attempt evaluates the right-hand side at three collocation times
-
-
-def check_tolerances(rtol: float, atol: float, max_step: float | None, dt: float) -> tuple[float, float, float]:
-    """Validated ``(rtol, atol, max_step)``; ``max_step`` defaults to ``dt`` (the log grid's spacing) [s]."""
-    rtol = check_positive("rtol", rtol)
-    atol = check_positive("atol", atol)
-    if max_step is None:
-        return rtol, atol, dt
-    if not (isinstance(max_step, int | float) and max_step > 0):
-        raise InvalidParameterError(f"max_step: expected a positive number of seconds or inf, received {max_step!r}")
-    return rtol, atol, float(max_step)
 
 
 class _Chart:
     """``q = base (+) delta`` and the tangent-space velocity ``delta' = dIntegrate_dv(base, delta)^-1 v``."""
 
-    def __init__(self, setup: _Setup, q0: np.ndarray) -> None:
+    def __init__(self, setup: ClosedLoop, q0: np.ndarray) -> None:
         robot = setup.plant.robot
         self.base = q0.copy()
         self.euclidean = not robot.has_continuous_joints
@@ -75,14 +62,14 @@ class _Chart:
         return not self._identity and float(np.max(np.abs(delta), initial=0.0)) > CHART_LIMIT
 
 
-def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> tuple[Log, dict[str, Any]]:
-    """Integrate the closed loop with ``s.integrator_name``; the log and the solver's statistics."""
+def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> tuple[Log, dict[str, Any]]:
+    """Integrate the closed loop with ``s.settings.integrator``; the log and the solver's statistics."""
     plant, controller, reference, robot = s.plant, s.controller, s.reference, s.plant.robot
     accel, actuator, joint = plant.acceleration, plant.actuator_torque, plant.joint_torque
     compute = controller.compute
     nv = plant.nv
-    times = np.arange(s.samples + 1) * s.dt
-    every = s.log_every
+    times = np.arange(s.settings.samples + 1) * s.settings.dt
+    every = s.settings.log_every
     q_ref, v_ref, a_ref = s.reference_grid(times)
     environment = plant.has_environment_effects
     log = Log(controller, times[::every], (q_ref[::every], v_ref[::every], a_ref[::every]), plant.nq, nv,
@@ -115,7 +102,7 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
             log.record(q_, v_, z_, out, applied, joint(t, q_, v_, applied) if environment else None)
         return True
 
-    method = METHODS[s.integrator_name]
+    method = METHODS[s.settings.integrator]
     stats = {"accepted_steps": 0, "rejected_steps": 0, "restarts": 0, "smallest_step": math.inf,
              "largest_step": 0.0}
     breakpoints = _breakpoints(plant, times[-1])
@@ -139,7 +126,7 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
                 if solver.status == "failed":
                     nfev += solver.nfev
                     log.diverged(solver.t, controller, last_z)
-                    log.message = (f"diverged: {s.integrator_name} stopped at t = {solver.t:.6g} s ({message}); "
+                    log.message = (f"diverged: {s.settings.integrator} stopped at t = {solver.t:.6g} s ({message}); "
                                    f"last finite sample at {log.last_time()}")
                     return log, _statistics(s, stats, nfev)
                 h = solver.t - t_old
@@ -160,7 +147,7 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
                                 _statistics(s, stats, nfev)
                         last_z = points[2 * nv:, i]
                         if s.progress is not None and k % s.progress_stride == 0:
-                            s.progress(k / s.samples)
+                            s.progress(k / s.settings.samples)
                     next_k = stop
                 if crossing is not None:
                     nfev += solver.nfev
@@ -177,10 +164,12 @@ def run_variable_step(s: _Setup, q: np.ndarray, v: np.ndarray, z: np.ndarray) ->
     return log.completed(y[2 * nv:]), _statistics(s, stats, nfev)
 
 
-def _start(method: Any, rhs: Any, t0: float, y: np.ndarray, t_bound: float, s: _Setup,
+def _start(method: Any, rhs: Any, t0: float, y: np.ndarray, t_bound: float, s: ClosedLoop,
            first_step: float | None) -> Any:
-    step = None if first_step is None else min(first_step, s.max_step, t_bound - t0)
-    return method(rhs, t0, y, t_bound, rtol=s.rtol, atol=s.atol, max_step=s.max_step, first_step=step or None)
+    settings = s.settings
+    step = None if first_step is None else min(first_step, settings.solver_max_step, t_bound - t0)
+    return method(rhs, t0, y, t_bound, rtol=settings.rtol, atol=settings.atol, max_step=settings.solver_max_step,
+                  first_step=step or None)
 
 
 def _anchor(chart: _Chart, y: np.ndarray, nv: int) -> np.ndarray:
@@ -237,10 +226,12 @@ def _breakpoints(plant: Any, end: float) -> list[float]:
     return [*sorted(inside), float(end)]
 
 
-def _statistics(s: _Setup, stats: dict[str, Any], nfev: int) -> dict[str, Any]:
-    counted = ("exact: evaluations per attempt = the method's stage count" if s.integrator_name in ("RK45", "DOP853")
+def _statistics(s: ClosedLoop, stats: dict[str, Any], nfev: int) -> dict[str, Any]:
+    settings = s.settings
+    counted = ("exact: evaluations per attempt = the method's stage count" if settings.integrator in ("RK45", "DOP853")
                else "distinct trial times of the right-hand side per step")
-    return {"rtol": s.rtol, "atol": s.atol, "max_step": s.max_step, "rhs_evaluations": int(nfev),
+    return {"rtol": settings.rtol, "atol": settings.atol, "max_step": settings.solver_max_step,
+            "rhs_evaluations": int(nfev),
             "accepted_steps": stats["accepted_steps"], "rejected_steps": stats["rejected_steps"],
             "rejected_steps_counted_by": counted, "solver_restarts": stats["restarts"],
             "smallest_step": float(stats["smallest_step"]) if stats["accepted_steps"] else None,

@@ -2,15 +2,17 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Any
+
+import numpy as np
 
 from pinsmc.controllers.base import Controller
 from pinsmc.plant import Effect, Plant
 from pinsmc.references.base import Reference
 from pinsmc.scenarios import Scenario, load_scenario
-from pinsmc.simulation import SimulationResult, simulate
+from pinsmc.simulation import RunSettings, SimulationResult, simulate
 
 
 @dataclass(frozen=True)
@@ -21,21 +23,24 @@ class Case:
     plant: Plant
     controller: Controller
     reference: Reference
-    settings: dict[str, Any] = field(default_factory=dict)
+    settings: RunSettings
+    initial: Mapping[str, np.ndarray] = field(default_factory=dict)
+    """``q0`` and ``v0`` of :func:`pinsmc.simulate`, when the scenario gives them."""
 
     @property
     def dt(self) -> float:
         """Plant integration step [s]."""
-        return float(self.settings["dt"])
+        return self.settings.dt
 
     @property
     def duration(self) -> float:
         """Simulated time [s]."""
-        return float(self.settings["duration"])
+        return self.settings.duration
 
     def run(self, **overrides: Any) -> SimulationResult:
-        """Simulate (``overrides`` replace keyword arguments of :func:`pinsmc.simulate`)."""
-        result = simulate(self.plant, self.controller, self.reference, **{**self.settings, **overrides})
+        """Simulate (``overrides`` replace keyword arguments of :func:`pinsmc.simulate`: settings, q0, v0)."""
+        result = simulate(self.plant, self.controller, self.reference, self.settings,
+                          **{**self.initial, **overrides})
         result.metadata["case"] = self.name
         return result
 
@@ -65,7 +70,8 @@ def make_case(scenario: str | Scenario, label: str, *, extra_effects: Sequence[E
         label: the controller label.
         extra_effects: effects added to the scenario's plant.
         mode: ``"sampled"`` or ``"continuous"`` (default: the scenario's).
-        dt: plant step [s] (default: the scenario's); the sampling period stays the scenario's.
+        dt: plant step [s] (default: the scenario's); the control period stays the scenario's ``period``
+            (``dt`` itself when the scenario gives none).
         duration: simulated time [s] (default: the scenario's).
         controller_overrides: parameters replacing the scenario's for this controller.
     """
@@ -75,14 +81,9 @@ def make_case(scenario: str | Scenario, label: str, *, extra_effects: Sequence[E
     plant = scenario.plant(robot)
     if extra_effects:
         plant = Plant(plant.robot, [*plant.effects, *extra_effects])
-    settings = scenario.simulate_kwargs(reference, robot)
-    if mode is not None:
-        settings["mode"] = mode
-    if dt is not None:
-        settings["dt"] = dt
-        if settings.get("mode") == "continuous":
-            settings.pop("dt_control", None)
-    if duration is not None:
-        settings["duration"] = duration
+    initial = scenario.simulate_kwargs(reference, robot)
+    settings: RunSettings = initial.pop("settings")
+    settings = settings.replace(**{name: value for name, value in (("mode", mode), ("dt", dt), ("duration", duration))
+                                   if value is not None})
     controller = scenario.controller(label, robot, **controller_overrides)
-    return Case(f"{scenario.name}/{label}", plant, controller, reference, settings)
+    return Case(f"{scenario.name}/{label}", plant, controller, reference, settings, initial)

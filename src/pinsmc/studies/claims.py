@@ -53,26 +53,25 @@ class Run:
     without: tuple[str, ...] = ()
 
     def case(self) -> Case:
-        """The :class:`~pinsmc.studies.case.Case` that simulates this run."""
+        """The :class:`~pinsmc.studies.case.Case` that simulates this run (continuous runs logged every ms at most)."""
         scenario = load_scenario(self.scenario)
         if self.without:
             scenario = scenario.replace(effects=[dict(e) for e in scenario.data.get("effects", [])
                                                  if e["type"] not in self.without])
-        dt, mode = None, self.mode
         if self.mode == CONTINUOUS:
             dt = CONTINUOUS_DT[self.scenario.split("_")[0]]
+            solver: dict[str, Any] = {"mode": CONTINUOUS, "dt": dt, "log_every": max(1, round(1e-3 / dt))}
         elif self.mode == VARIABLE_STEP:
-            dt, mode = 1e-3, CONTINUOUS  # the output grid
-        return make_case(scenario, self.label, mode=mode, dt=dt, duration=self.duration, **dict(self.overrides))
+            solver = {"mode": CONTINUOUS, "dt": 1e-3, **VARIABLE_STEP_SOLVER}  # dt: the output grid
+        else:
+            solver = {}
+        if solver:
+            scenario = scenario.replace(simulation={**scenario.data["simulation"], **solver})
+        return make_case(scenario, self.label, duration=self.duration, **dict(self.overrides))
 
     def simulate(self, progress: Callable[[float], None] | None = None) -> SimulationResult:
-        """Simulate (continuous runs are logged every millisecond at most); ``progress`` as in :func:`simulate`."""
-        case = self.case()
-        if self.mode == VARIABLE_STEP:
-            result = case.run(progress=progress, **VARIABLE_STEP_SOLVER)
-        else:
-            every = max(1, round(1e-3 / case.dt)) if self.mode == CONTINUOUS else 1
-            result = case.run(log_every=every, progress=progress)
+        """Simulate; ``progress`` as in :func:`simulate`."""
+        result = self.case().run(progress=progress)
         result.metadata["scenario"], result.metadata["controller_label"] = self.scenario, self.label
         return result
 

@@ -44,7 +44,7 @@ def _controller_table(name: str) -> dict[str, tuple[str, dict[str, Any]]]:
 
 _LAZY: dict[str, Callable[[], Any]] = {
     "WIRING_CASES": lambda: {case: wiring_of(load_scenario(name)) for case, name in SCENARIOS.items()},
-    "SAMPLING_PERIOD": lambda: float(load_scenario("paper001").data["simulation"]["dt_control"]),
+    "SAMPLING_PERIOD": lambda: float(load_scenario("paper001").data["simulation"]["period"]),
     "UR5_MISWIRED": lambda: wiring_of(load_scenario(UR5_SCENARIO)),
     "CONTROLLERS": lambda: _controller_table("paper001"),
     "UR5_CONTROLLERS": lambda: _controller_table(UR5_SCENARIO),
