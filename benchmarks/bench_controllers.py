@@ -4,7 +4,7 @@ Each controller is built by ``pinsmc.controllers.make(name, robot)`` with its de
 the robot and the control period where the controller supports it), on the plant of ``bench_step``
 (masses x 1.2, saturation), sampled at 1 ms with RK4, 2 s of a 0.2 rad sinusoid. Runs are interleaved
 with the computed-torque run, medians of repeats; a run that did not complete, or that spent more
-than 5 % of it saturated, is marked (its cost is not the cost of tracking). Target (issue 12):
+than 5 % of it saturated, is marked (its cost is not the cost of tracking). Target:
 every sliding-mode step <= 1.3x computed torque's.
 """
 

@@ -2,7 +2,7 @@
 
 Measured side by side in one run, interleaved, median of repeats:
 
-* **pinsmc**: ``pinsmc.simulate`` (sampled, dt_control = dt, RK4, saturation at the URDF limits);
+* **pinsmc**: ``pinsmc.simulate`` (sampled, period = dt, RK4, saturation at the URDF limits);
 * **MuJoCo + Python CT** (optional peer, the ``bench`` extra): the same URDF compiled by MuJoCo, a
   Python computed-torque law on ``mj_fullM`` and ``qfrc_bias``, RK4 at 1 ms (see ``mujoco_peer.py``);
   skipped with a note when ``mujoco`` is not installed;
@@ -37,7 +37,7 @@ ROBOTS = {
     "panda": {"lock_joints": ["panda_finger_joint1", "panda_finger_joint2"]},
 }
 TARGETS = {"two_link": ("bare", 3.5), "ur5": ("mujoco", 1.0), "panda": ("mujoco", 1.0)}
-"""Issue 12's targets: pinsmc / bare <= 3.5 on two_link; pinsmc / MuJoCo <= 1.0 (and / bare <= 2.0)."""
+"""The ratios the column ``target`` holds each robot to: pinsmc / bare <= 3.5 on two_link; pinsmc / MuJoCo <= 1.0."""
 STEPS = 2000
 REPEATS = 9
 DT = 1e-3
@@ -56,7 +56,7 @@ def case(name: str, mass_scale: float = 1.2):
 
 
 def time_pinsmc(plant, ctrl, ref, steps: int = STEPS) -> float:
-    """Seconds per closed-loop step of pinsmc.simulate (sampled, dt_control = dt, RK4)."""
+    """Seconds per closed-loop step of pinsmc.simulate (sampled, period = dt, RK4)."""
     start = time.perf_counter()
     pinsmc.simulate(plant, ctrl, ref, duration=steps * DT, dt=DT)
     return (time.perf_counter() - start) / (steps + 1)

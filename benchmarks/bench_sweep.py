@@ -3,7 +3,7 @@
 Each sample is a 2 s version of paper000_faults (dt = 0.5 ms, faults from 1 s) with two controllers
 (ntsmc2, antsmc), about half a second of work. The worker pools are started and warmed up first (process
 start-up and imports are printed separately, not counted); the two configurations alternate, best of
-``REPEATS``, so both see the same machine load. Target on a 2-core machine (issue 12): ratio >= 1.8.
+``REPEATS``, so both see the same machine load. The printed target, on a 2-core machine: ratio >= 1.8.
 """
 
 from __future__ import annotations

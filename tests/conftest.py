@@ -18,7 +18,7 @@ _CACHE: dict[str, pinsmc.RobotModel] = {}
 
 
 def load(name: str) -> pinsmc.RobotModel:
-    """Load (once per session) one of the test robots; the Panda with its fingers locked."""
+    """Load (once per test process) one of the test robots; the Panda with its fingers locked."""
     if name not in _CACHE:
         _CACHE[name] = pinsmc.load_robot(name, lock_joints=PANDA_FINGERS if name == "panda" else ())
     return _CACHE[name]

@@ -183,7 +183,7 @@ def shell(command):
 
 
 def test_list_through_a_shell_pipe():
-    """Results are on stdout: grep in a real pipe finds them (issue 14, done means 1)."""
+    """Results are on stdout: grep in a real pipe finds them."""
     listed = shell("{pinsmc} list | grep paper000")
     assert listed.returncode == 0 and "  paper000_faults" in listed.stdout.splitlines()
     silent = shell("{pinsmc} list robots 2>/dev/null | grep -c DOF")
@@ -192,7 +192,7 @@ def test_list_through_a_shell_pipe():
 
 @pytest.mark.parametrize("urdf", CONTINUOUS_ARMS, ids=lambda p: p.stem)
 def test_inspect_through_a_shell_pipe(urdf):
-    """``pinsmc inspect ARM | grep continuous`` prints the continuous joint's line (issue 14, done means 1)."""
+    """``pinsmc inspect ARM | grep continuous`` prints the continuous joint's line."""
     inspected = shell(f"{{pinsmc}} inspect {shlex.quote(str(urdf))} | grep continuous")
     assert inspected.returncode == 0
     joint = next(j.get("name") for j in ET.parse(urdf).getroot().iter("joint") if j.get("type") == "continuous")

@@ -1,4 +1,4 @@
-"""One contract over every registered controller, on every test robot (issue 3)."""
+"""One contract over every registered controller, on every test robot."""
 
 from __future__ import annotations
 

@@ -4,8 +4,7 @@ Every run is simulated at most once per module (the ``run`` fixture). The paper'
 tests/test_claims.py (pinsmc.studies.claims), whose tracking threshold ``TRACKS`` the assertions here share.
 The measured values (pinocchio 4.1, numpy 2.4, RK4 plant, zero-order hold at 1 kHz unless said otherwise)
 are recorded next to each assertion; the assertions pin what was observed, so a change of behaviour fails a
-test. Sections follow the brief: 5 (B = I), 6 (miswired actuators), 7 (the sign of the torque a miswired
-actuator receives).
+test. Sections below: 5. B = I; 6. miswired actuators; 7. the sign of the torque a miswired actuator receives.
 """
 
 from __future__ import annotations

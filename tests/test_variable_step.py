@@ -166,12 +166,12 @@ def test_bad_settings_are_refused():
 def test_antsmc_dop853_agrees_with_fixed_step_rk4_over_the_first_second():
     """Paper 000's ANTSMC, continuous, 0-1 s: DOP853 (rtol 1e-8) against fixed-step RK4 at 1e-5 s.
 
-    Measured once over 0-20 s (loaded machine: DOP853 764 s wall, 231 666 accepted and 28 253 rejected steps,
-    3.18e6 right-hand sides, smallest step 1.3e-8 s; RK4 at 1e-5 s 1151 s): the two agree to 1.8e-8 rad until
+    Over 0-20 s (``benchmarks/solver_agreement.py --duration 20 --rk4 1e-5 5e-6``; DOP853 takes 231 666 accepted
+    and 28 253 rejected steps, 3.18e6 right-hand sides, smallest step 1.3e-8 s) the two agree to 1.8e-8 rad until
     7.85 s, then RK4 at 1e-5 s departs (a burst of its b_hat in the stiff boundary layer of the squared
     chattering form, delta = 1e-5: the step is past RK4's stability limit there) and the gap reaches 0.105 rad at
-    8.37 s, while RK4 at 5e-6 s agrees with DOP853 to 1.6e-8 rad over 0-8.2 s. The 0-20 s comparison costs
-    about an hour, too long for the suite; this test keeps the first second, where both are accurate.
+    8.37 s, while RK4 at 5e-6 s agrees with DOP853 to 1.6e-8 rad over 0-8.2 s. The 0-20 s comparison takes
+    tens of minutes per solver, too long for the suite; this test keeps the first second, where both are accurate.
     """
     case = paper000_case("antsmc", mode="continuous")
     adaptive = case.run(dt=1e-3, duration=1.0, integrator="DOP853", rtol=1e-8, atol=1e-10)

@@ -74,20 +74,20 @@ def _handshake(address: str, timeout: float) -> None:
     """Open a Dask comm to ``address`` and close it; TimeoutError after ``timeout`` [s].
 
     ``distributed.Client`` waits without bound for a peer that accepts TCP but never answers the Dask
-    handshake; this probe runs on its own event loop in a thread (so it also works under a running loop,
+    handshake; this check runs on its own event loop in a thread (so it also works under a running loop,
     e.g. in a notebook) and is cancelled at the timeout.
     """
     from distributed.comm import connect
 
     outcome: list[BaseException | None] = []
 
-    async def probe() -> None:
+    async def shake() -> None:
         comm = await asyncio.wait_for(connect(address, timeout=timeout), timeout)
         await comm.close()
 
     def run() -> None:
         try:
-            asyncio.run(probe())
+            asyncio.run(shake())
             outcome.append(None)
         except BaseException as exc:  # handed to the calling thread
             outcome.append(exc)

@@ -142,7 +142,7 @@ _DEFAULT_SERVER: LiveServer | None = None
 
 
 def default_server() -> LiveServer:
-    """The session's shared :class:`LiveServer`, started on first use."""
+    """The shared :class:`LiveServer` of this process, started on first use."""
     global _DEFAULT_SERVER
     if _DEFAULT_SERVER is None or not _DEFAULT_SERVER.alive():
         _DEFAULT_SERVER = LiveServer()
