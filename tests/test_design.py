@@ -131,9 +131,8 @@ def test_every_law_is_complete_when_built_and_unchanged_by_a_run(name):
     assert sum(layout.values()) == ctrl.initial_state().size
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", GainWarning)
-        for dt_control in (1e-3, 2e-3):
-            pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=0.02, dt=1e-3,
-                            dt_control=dt_control)
+        for period in (1e-3, 2e-3):
+            pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=0.02, dt=1e-3, period=period)
     assert ctrl.parameters() == parameters and ctrl.state_layout() == layout
     assert make(name, robot, **{k: v for k, v in parameters.items() if name != "open_loop" or k == "period"}
                 ).parameters() == parameters
@@ -150,7 +149,7 @@ def test_a_designed_law_run_at_another_period_warns_and_keeps_its_gains():
         warnings.simplefilter("error", GainWarning)  # at its own period: no warning
         pinsmc.simulate(pinsmc.Plant(robot), ctrl, reference_for(robot), duration=0.02, dt=1e-3)
         pinsmc.simulate(pinsmc.Plant(robot), make("smc", robot, period=2e-3), reference_for(robot), duration=0.02,
-                        dt=1e-3, dt_control=2e-3)
+                        dt=1e-3, period=2e-3)
 
 
 def test_given_parameters_win_and_foreign_ones_are_named():

@@ -4,8 +4,7 @@ Every run is simulated at most once per module (the ``run`` fixture). The paper'
 tests/test_claims.py (pinsmc.studies.claims), whose tracking threshold ``TRACKS`` the assertions here share.
 The measured values (pinocchio 4.1, numpy 2.4, RK4 plant, zero-order hold at 1 kHz unless said otherwise)
 are recorded next to each assertion; the assertions pin what was observed, so a change of behaviour fails a
-test. Sections follow the brief: 5 (B = I), 6 (miswired actuators), 7 (the sign of the torque a miswired
-actuator receives).
+test. Sections below: 5. B = I; 6. miswired actuators; 7. the sign of the torque a miswired actuator receives.
 """
 
 from __future__ import annotations
@@ -327,7 +326,8 @@ def test_direction_estimator_never_flips_a_healthy_joint_with_more_friction(fric
         case = P.paper001_case("direction_asmc", wiring)
         effects = [Friction(viscous=friction_scale * e.viscous, coulomb=friction_scale * e.coulomb)
                    if isinstance(e, Friction) else e for e in case.plant.effects]
-        result = pinsmc.simulate(Plant(case.plant.robot, effects), case.controller, case.reference, **case.settings)
+        result = pinsmc.simulate(Plant(case.plant.robot, effects), case.controller, case.reference, case.settings,
+                                 **case.initial)
         truth = np.array(P.WIRING_CASES[wiring])
         estimate = result.signals["direction"]
         assert np.all(estimate[:, truth > 0] == 1.0)  # no healthy joint ever flips

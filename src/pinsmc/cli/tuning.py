@@ -71,7 +71,7 @@ def scenario_text(source: str, lock: list[str], robot, result) -> str:
         "effects": [{"type": "saturation"}],
         "reference": {"type": "sinusoid", "amplitude": [float(a) for a in sinusoid_amplitudes(robot)],
                       "frequency": TEST_FREQUENCY, "offset": [float(x) for x in quiet_posture(robot)]},
-        "simulation": {"duration": 10.0, "dt": result.period, "dt_control": result.period},
+        "simulation": {"duration": 10.0, "dt": result.period, "period": result.period},
         "metrics": {"window": [2.0, 10.0]},
     }
     text = tomli_w.dumps(tables) + "\n" + result.to_toml()
