@@ -14,7 +14,6 @@ are then 0-d arrays, which numpy multiplies into an ``(nv,)`` array at the cost 
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Protocol
 
 import numpy as np
 
@@ -23,13 +22,8 @@ from pinsmc.errors import UnknownNameError
 Acceleration = Callable[[float, np.ndarray, np.ndarray], np.ndarray]
 Advance = Callable[[np.ndarray, np.ndarray], np.ndarray]
 """``advance(q, dq)``: the configuration reached from q by the tangent increment dq."""
-
-
-class Step(Protocol):
-    """``step(accel, advance, t, q, v) -> (q, v)`` one step later; ``a1``: ``accel(t, q, v)`` when already known."""
-
-    def __call__(self, accel: Acceleration, advance: Advance, t: float, q: np.ndarray, v: np.ndarray,
-                 a1: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]: ...
+Step = Callable[[Acceleration, Advance, float, np.ndarray, np.ndarray], tuple[np.ndarray, np.ndarray]]
+"""``step(accel, advance, t, q, v) -> (q, v)`` one step later."""
 
 
 def rk4(h: float) -> Step:
@@ -38,19 +32,13 @@ def rk4(h: float) -> Step:
     Written for a second-order system: with ``v2 = v + h/2 a1``, ``v3 = v + h/2 a2``, ``v4 = v + h a3``
     the position update ``h/6 (v + 2 v2 + 2 v3 + v4)`` equals ``h v + h^2/6 (a1 + a2 + a3)``, which
     needs fewer array operations (the same numbers up to rounding).
-
-    A first-order state ``z' = f(t, q, v, z)`` rides along as extra velocity components: ``v = (v, z)``,
-    ``accel`` returns ``(q'', z')`` and ``advance`` reads the first ``nv`` of its increment (continuous mode,
-    where the controller's state is integrated with the plant); its update is then RK4's ``h/6 (f1 + 2 f2 + 2 f3
-    + f4)``.
     """
     half_h = 0.5 * h
     half, full, sixth, squared_sixth = np.array(half_h), np.array(h), np.array(h / 6.0), np.array(h * h / 6.0)
 
-    def rk4_step(accel: Acceleration, advance: Advance, t: float, q: np.ndarray, v: np.ndarray,
-                 a1: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        if a1 is None:
-            a1 = accel(t, q, v)
+    def rk4_step(accel: Acceleration, advance: Advance, t: float, q: np.ndarray,
+                 v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        a1 = accel(t, q, v)
         v2 = v + half * a1
         a2 = accel(t + half_h, advance(q, half * v), v2)
         v3 = v + half * a2
@@ -67,9 +55,9 @@ def semi_implicit_euler(h: float) -> Step:
     """Symplectic (semi-implicit) Euler of step ``h`` [s]: ``v+ = v + h a(q, v)``, ``q+ = q (+) h v+``."""
     full = np.array(h)
 
-    def semi_implicit_euler_step(accel: Acceleration, advance: Advance, t: float, q: np.ndarray, v: np.ndarray,
-                                 a1: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
-        v_next = v + full * (accel(t, q, v) if a1 is None else a1)
+    def semi_implicit_euler_step(accel: Acceleration, advance: Advance, t: float, q: np.ndarray,
+                                 v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        v_next = v + full * accel(t, q, v)
         return advance(q, full * v_next), v_next
 
     return semi_implicit_euler_step

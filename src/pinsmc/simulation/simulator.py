@@ -6,9 +6,8 @@ Two modes (:class:`~pinsmc.simulation.settings.RunSettings` describes a run):
   (zero-order hold) and its internal state advanced by :meth:`Controller.update`; the plant is integrated
   between samples with ``period / dt`` sub-steps of the chosen integrator.
 * ``"continuous"`` (a Simulink model with continuous blocks, a MATLAB ODE script): the controller and its
-  internal state are evaluated inside every RK4 stage and integrated together with the plant (the same RK4,
-  :func:`pinsmc.simulation.integrators.rk4`, the state riding along with the velocity); with ``integrator`` one
-  of scipy's error-controlled solvers (``"RK45"``, ``"DOP853"``, ``"LSODA"``, ``"Radau"``: MATLAB's ode45 and
+  internal state are evaluated inside every RK4 stage and integrated together with the plant; with ``integrator``
+  one of scipy's error-controlled solvers (``"RK45"``, ``"DOP853"``, ``"LSODA"``, ``"Radau"``: MATLAB's ode45 and
   its kin) the step is chosen by ``rtol``/``atol`` instead (:mod:`pinsmc.simulation.variable_step`).
 
 In both modes :meth:`Controller.jump` (a hybrid law's discrete transitions) is applied at every sample or
@@ -159,39 +158,30 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
 
 
 def _run_continuous(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
-    """Fixed-step RK4 of ``(q, v, z)``: the controller's state rides along with the velocity (``w = (v, z)``)."""
     plant, controller, advance, settings = s.plant, s.controller, s.advance, s.settings
     accel, torques, response = plant.acceleration, plant.torques, plant.response
     compute, project, jump = controller.compute, controller.project_state, controller.jump
     jumps = overrides(controller, "jump")
-    h, steps, nv, step = settings.dt, settings.samples, plant.nv, s.step
+    h, steps = settings.dt, settings.samples
     half_times = np.arange(2 * steps + 1) * (0.5 * h)  # t_k and t_k + h/2
     q_ref, v_ref, a_ref = s.reference_grid(half_times)
-    grid = half_times.tolist()
     every = settings.log_every
     environment = plant.has_environment_effects
     log = Log(controller, half_times[::2][::every],
               (q_ref[::2][::every], v_ref[::2][::every], a_ref[::2][::every]), plant.nq, plant.nv, environment,
               steps + 1)
-    middle, concatenate = 0.0, np.concatenate  # the current step's t_k + h/2, as the RK4 step computes it
-    j = 0
 
-    def derivative(t_: float, q_: np.ndarray, w_: np.ndarray) -> np.ndarray:
-        """``(q'', z')`` at a stage of step k: its midpoint (grid point 2k + 1) or its end (2k + 2)."""
-        i = j + 1 if t_ == middle else j + 2
-        t_i, v_ = grid[i], w_[:nv]
-        out = compute(ControlInput(t_i, q_, v_, q_ref[i], v_ref[i], a_ref[i]), w_[nv:], False)
-        return concatenate((accel(t_i, q_, v_, out.tau), out.state_derivative))
+    def derivative(j: int, q_: np.ndarray, v_: np.ndarray, z_: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        t_ = float(half_times[j])
+        out = compute(ControlInput(t_, q_, v_, q_ref[j], v_ref[j], a_ref[j]), z_, False)
+        return accel(t_, q_, v_, out.tau), out.state_derivative
 
-    def advance_w(q_: np.ndarray, dw: np.ndarray) -> np.ndarray:
-        return advance(q_, dw[:nv])
-
-    half_h = 0.5 * h
+    half, full, sixth, two = np.array(0.5 * h), np.array(h), np.array(h / 6.0), np.array(2.0)  # see integrators
     with np.errstate(all="ignore"):
         for k in range(steps + 1):
             j = 2 * k
             logging = k % every == 0
-            t = grid[j]
+            t = float(half_times[j])
             x = ControlInput(t, q, v, q_ref[j], v_ref[j], a_ref[j])
             if jumps:  # at the previous step's end
                 z = jump(x, z, h)
@@ -206,8 +196,14 @@ def _run_continuous(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) 
                 break
             if s.progress is not None and k % s.progress_stride == 0:
                 s.progress(k / steps)
-            middle = t + half_h
-            first = concatenate((response(q, v, tau_joint), out.state_derivative))
-            q, w = step(derivative, advance_w, t, q, concatenate((v, z)), first)
-            v, z = w[:nv], project(w[nv:], z)
+            a1, dz1 = response(q, v, tau_joint), out.state_derivative
+            v2, z2 = v + half * a1, z + half * dz1
+            a2, dz2 = derivative(j + 1, advance(q, half * v), v2, z2)
+            v3, z3 = v + half * a2, z + half * dz2
+            a3, dz3 = derivative(j + 1, advance(q, half * v2), v3, z3)
+            v4, z4 = v + full * a3, z + full * dz3
+            a4, dz4 = derivative(j + 2, advance(q, full * v3), v4, z4)
+            q = advance(q, sixth * (v + two * (v2 + v3) + v4))
+            v = v + sixth * (a1 + two * (a2 + a3) + a4)
+            z = project(z + sixth * (dz1 + two * (dz2 + dz3) + dz4), z)
     return log.completed(z)
