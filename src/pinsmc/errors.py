@@ -7,10 +7,29 @@ exception a caller would naturally catch (``ValueError``, ``FileNotFoundError``,
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sized
 from typing import Any
 
 import numpy as np
+
+MAX_ECHO = 200
+"""Most characters of a value an error message echoes; a longer value shows its start and its size."""
+
+
+def echo(value: object, limit: int = MAX_ECHO) -> str:
+    """``repr(value)`` as an error message shows it: whole, or its first ``limit`` characters and its size.
+
+    Every refusal that echoes a value it received goes through here, so that a message stays one readable line
+    however large the value (a 100 000-number array, a URDF text taken for a file name).
+    """
+    try:
+        text = repr(value.tolist() if isinstance(value, np.ndarray) else value)
+    except RecursionError:
+        return f"<a {type(value).__name__} nested too deeply to show>"
+    if len(text) <= limit:
+        return text
+    size = f"{len(value)} items, " if isinstance(value, Sized) and not isinstance(value, str | bytes) else ""
+    return f"{text[:limit]}... ({size}{len(text)} characters)"
 
 
 class PinsmcError(Exception):
@@ -52,7 +71,7 @@ class UnknownNameError(PinsmcError, KeyError):
         self.kind = kind
         self.name = name
         self.known = sorted(known)
-        message = f"unknown {kind} {name!r}; known {kind}s: {', '.join(self.known) or '(none)'}"
+        message = f"unknown {kind} {echo(name)}; known {kind}s: {', '.join(self.known) or '(none)'}"
         if hint:
             message += f". {hint}"
         super().__init__(message)
@@ -106,17 +125,17 @@ def check_vector(name: str, value: object, size: int, *, positive: bool = False,
         array = np.asarray(value, dtype=float)
     except (TypeError, ValueError) as exc:
         raise InvalidParameterError(f"{name}: expected a number or an array of {size} numbers, "
-                                    f"received {value!r}") from exc
+                                    f"received {echo(value)}") from exc
     if array.ndim == 0:
         array = np.full(size, float(array))
     if array.shape != (size,):
         raise ShapeError(f"{name}: expected shape ({size},) or a scalar, received shape {array.shape}")
     if not np.all(np.isfinite(array)):
-        raise InvalidParameterError(f"{name}: expected finite values, received {array.tolist()}")
+        raise InvalidParameterError(f"{name}: expected finite values, received {echo(array)}")
     if positive and not np.all(array > 0):
-        raise InvalidParameterError(f"{name}: expected positive values, received {array.tolist()}")
+        raise InvalidParameterError(f"{name}: expected positive values, received {echo(array)}")
     if nonnegative and not np.all(array >= 0):
-        raise InvalidParameterError(f"{name}: expected non-negative values, received {array.tolist()}")
+        raise InvalidParameterError(f"{name}: expected non-negative values, received {echo(array)}")
     return array.copy()
 
 
@@ -129,9 +148,9 @@ def check_number(name: str, value: object, *, positive: bool = False) -> float:
     try:
         number = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError) as exc:
-        raise InvalidParameterError(f"{name}: expected a {kind} number, received {value!r}") from exc
+        raise InvalidParameterError(f"{name}: expected a {kind} number, received {echo(value)}") from exc
     if not np.isfinite(number) or number < 0 or (positive and number == 0):
-        raise InvalidParameterError(f"{name}: expected a finite {kind} number, received {value!r}")
+        raise InvalidParameterError(f"{name}: expected a finite {kind} number, received {echo(value)}")
     return number
 
 

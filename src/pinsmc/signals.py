@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError, ShapeError
+from pinsmc.errors import InvalidParameterError, ShapeError, echo
 
 
 @dataclass(frozen=True)
@@ -37,7 +37,7 @@ class Sine:
                                  f"received shape {array.shape}")
             if not np.all(np.isfinite(array)):
                 raise InvalidParameterError(f"{name}.{field_name}: expected finite values, "
-                                            f"received {array.tolist()}")
+                                            f"received {echo(array)}")
             fields[field_name] = array
         return Sine(**fields)
 

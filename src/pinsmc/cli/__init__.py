@@ -2,13 +2,17 @@
 
 Results (tables, lists, the paths written) go to stdout; progress bars, notes, warnings and errors to stderr.
 Exit codes: 0 success, 1 a diverged or failed simulation, 2 bad input (a one-line message, no traceback),
-130 interrupted (Ctrl-C, anywhere). An ``--out`` that cannot be a folder (it or a parent is a file) is
-refused before anything runs or is written.
+130 interrupted (Ctrl-C, anywhere), 141 the reader of stdout left (``pinsmc list | head -1``: nothing more is
+printed, as cat and git stop). An ``--out`` that cannot be a folder (it or a parent is a file) is refused
+before anything runs or is written. A closed stdin, stdout or stderr reads or writes ``/dev/null`` instead;
+text the terminal's encoding cannot show (a non-ASCII joint name under an ASCII locale) is printed escaped.
 """
 
 from __future__ import annotations
 
 import argparse
+import codecs
+import io
 import logging
 import os
 import sys
@@ -20,6 +24,10 @@ from pinsmc.cli import interrupts
 from pinsmc.errors import GainWarning, PinsmcError
 
 EXIT_OK, EXIT_FAILED, EXIT_BAD_INPUT, EXIT_INTERRUPTED = 0, 1, 2, 130
+EXIT_READER_GONE = 128 + 13
+"""The reader of stdout left (``| head -1``): 128 + SIGPIPE, what a shell reports for cat and git."""
+MAX_MESSAGE = 4000
+"""Longest error line printed [characters]; the values in a message are already cut (:func:`pinsmc.errors.echo`)."""
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -63,6 +71,10 @@ def main(argv: Sequence[str] | None = None) -> int:
         _close_progress_bars()
         print(f"pinsmc {args.command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        if not reader_gone():
+            raise  # a pipe of pinsmc's own (a worker's), not stdout: a real failure
+        return EXIT_READER_GONE
     except (PinsmcError, OSError) as exc:  # bad input, or a file the user named that cannot be read or written
         print(f"pinsmc {args.command}: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
@@ -70,14 +82,72 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 def _close_progress_bars() -> None:
     """On a terminal, erase the progress bar an interruption left on the line, so that the message starts it."""
-    if sys.stderr.isatty():
+    if sys.stderr is not None and sys.stderr.isatty():
         sys.stderr.write("\r\x1b[K")
 
 
 def one_line(exc: BaseException) -> str:
-    """The exception's message on one line (line breaks and runs of blanks become one space)."""
+    """The exception's message on one line (line breaks and blank runs become one space), cut at MAX_MESSAGE."""
     text = str(exc.args[0]) if isinstance(exc, KeyError) and exc.args else str(exc)
-    return " ".join(text.split()) or type(exc).__name__
+    line = " ".join(text.split()) or type(exc).__name__
+    return line if len(line) <= MAX_MESSAGE else f"{line[:MAX_MESSAGE]}... ({len(line)} characters)"
+
+
+def usable_streams() -> None:
+    r"""Make the standard streams safe to use: a closed one becomes ``/dev/null``, output never fails to encode.
+
+    A file descriptor 0, 1 or 2 that is not open gets ``/dev/null``, so that no file pinsmc opens later takes
+    its number (and receives what is printed). stdout and stderr print what their encoding lacks as an escape
+    (``\xe9``) instead of raising ``UnicodeEncodeError``, and the bytes of a file name that is not UTF-8 as they
+    are (:func:`_escape`).
+    """
+    for fd, name in ((0, "stdin"), (1, "stdout"), (2, "stderr")):
+        try:
+            os.fstat(fd)
+        except OSError:
+            null = os.open(os.devnull, os.O_RDWR)
+            if null != fd:
+                os.dup2(null, fd)
+                os.close(null)
+            setattr(sys, name, open(fd, "r" if fd == 0 else "w", buffering=1, encoding="utf-8",  # noqa: SIM115
+                                    closefd=False))
+    codecs.register_error(_ESCAPE, _escape)
+    for stream in (sys.stdout, sys.stderr):
+        if isinstance(stream, io.TextIOWrapper):
+            stream.reconfigure(errors=_ESCAPE)
+
+
+_ESCAPE = "pinsmc.escape"
+
+
+def _escape(error: UnicodeError) -> tuple[str | bytes, int]:
+    """Encoding error handler: a file name's undecodable byte (a lone surrogate) as that byte, else an escape."""
+    if not isinstance(error, UnicodeEncodeError):
+        raise error
+    char = error.object[error.start]
+    if 0xDC80 <= ord(char) <= 0xDCFF:  # how Python decodes a byte that is not UTF-8 (surrogateescape)
+        return bytes([ord(char) - 0xDC00]), error.start + 1
+    return char.encode("ascii", "backslashreplace").decode("ascii"), error.start + 1
+
+
+def reader_gone() -> bool:
+    """Whether stdout is a pipe or socket whose reader has left; if so, point stdout at ``/dev/null``.
+
+    Python's final flush then writes nowhere instead of printing "Exception ignored ... BrokenPipeError".
+    """
+    import select
+
+    try:
+        poller = select.poll()
+        poller.register(sys.stdout.fileno(), 0)
+        gone = any(events & (select.POLLERR | select.POLLHUP) for _, events in poller.poll(0))
+    except (AttributeError, OSError, ValueError):  # no poll (Windows), or stdout is not a file
+        gone = True
+    if gone:
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, sys.stdout.fileno())
+        os.close(null)
+    return gone
 
 
 def check_output_folder(out: Path) -> None:
@@ -107,12 +177,14 @@ def _print_warning(command: str, default):  # type: ignore[no-untyped-def]
 
 def run() -> None:
     """Console-script entry point."""
+    usable_streams()
     try:
         code = main()
         sys.stdout.flush()
     except KeyboardInterrupt:  # between main's handlers (e.g. while importing): still no traceback
         code = EXIT_INTERRUPTED
     except BrokenPipeError:  # the reader left (``pinsmc list | head``): stop quietly, as cat does
-        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
-        code = EXIT_FAILED
+        if not reader_gone():
+            raise
+        code = EXIT_READER_GONE
     sys.exit(code)

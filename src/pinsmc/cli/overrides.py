@@ -14,7 +14,7 @@ import tomllib
 from collections.abc import Sequence
 from typing import Any
 
-from pinsmc.errors import InvalidParameterError, PinsmcError
+from pinsmc.errors import InvalidParameterError, PinsmcError, echo
 
 SWEEP_KEYS = ("name", "description", "scenario", "samples", "seed", "controllers", "tolerance", "fixed",
               "parameters")
@@ -26,14 +26,14 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     key, equals, raw = text.partition("=")
     key = key.strip()
     if not equals or not key:
-        raise InvalidParameterError(f"--set: expected KEY=VALUE (e.g. simulation.duration=2.0), received {text!r}")
+        raise InvalidParameterError(f"--set: expected KEY=VALUE (e.g. simulation.duration=2.0), received {echo(text)}")
     raw = raw.strip()
     try:
         return key, tomllib.loads(f"value = {raw}")["value"]
     except tomllib.TOMLDecodeError as exc:
         if raw and raw.replace("_", "").replace("-", "").isalnum():
             return key, raw  # a bare word: a string
-        raise InvalidParameterError(f"--set {key}: value {raw!r} is not a TOML value (a number, true/false, "
+        raise InvalidParameterError(f"--set {key}: value {echo(raw)} is not a TOML value (a number, true/false, "
                                     f"\"text\", [list] or {{table}}): {exc}") from exc
 
 

@@ -20,6 +20,7 @@ from pinsmc.errors import (
     UnknownNameError,
     URDFParseError,
     URDFStructureError,
+    echo,
 )
 from pinsmc.model.mimic import mimic_relations
 from pinsmc.model.reduction import joint_position, reduce_model, set_joint_position
@@ -323,7 +324,7 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
             raise InvalidParameterError(f"lock_joints: joint {joint!r} has {index.nv} degrees of freedom; only "
                                         "one-degree-of-freedom joints (revolute, continuous, prismatic) can be locked")
         if not np.isfinite(float(value)):
-            raise InvalidParameterError(f"lock_joints: position of {joint!r} must be finite, received {value!r}")
+            raise InvalidParameterError(f"lock_joints: position of {joint!r} must be finite, received {echo(value)}")
     locked = {joint: float(value) for joint, value in requested.items() if joint not in followers}
     for relation in followers.values():
         if relation.mimicked in locked:
@@ -331,7 +332,7 @@ def _locked_positions(model: pin.Model, lock_joints: Mapping[str, float] | Seque
             given = requested.get(relation.joint, follows)
             if not np.isfinite(float(given)) or abs(float(given) - follows) > 1e-9 * max(1.0, abs(follows)):
                 raise InvalidParameterError(f"lock_joints: joint {relation.joint!r} mimics ({relation}), so it is "
-                                            f"locked at {follows:g}; received {given!r}")
+                                            f"locked at {follows:g}; received {echo(given)}")
             locked[relation.joint] = follows
         elif relation.joint in lock_joints:
             raise InvalidParameterError(f"lock_joints: joint {relation.joint!r} mimics {relation.mimicked!r} "

@@ -28,7 +28,7 @@ import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from pinsmc.errors import InvalidParameterError, URDFParseError
+from pinsmc.errors import InvalidParameterError, URDFParseError, echo
 
 _TOP_KEYS = {"description", "gravity", "armature", "friction"}
 _FRICTION_KEYS = {"viscous", "coulomb"}
@@ -86,14 +86,14 @@ def read_side_file(path: Path) -> SideFile:
     _reject_unknown(content, _TOP_KEYS, path, "")
     friction = content.get("friction", {})
     if not isinstance(friction, dict):
-        raise URDFParseError(f"side file {path}: key 'friction' must be a table, received {friction!r}")
+        raise URDFParseError(f"side file {path}: key 'friction' must be a table, received {echo(friction)}")
     _reject_unknown(friction, _FRICTION_KEYS, path, "friction.")
     gravity = content.get("gravity")
     if gravity is not None:
         if not (isinstance(gravity, list) and len(gravity) == 3
                 and all(isinstance(g, int | float) for g in gravity)):
             raise URDFParseError(f"side file {path}: key 'gravity' must be 3 numbers [m/s^2], "
-                                 f"received {gravity!r}")
+                                 f"received {echo(gravity)}")
         gravity = tuple(float(g) for g in gravity)
     description = content.get("description", "")
     if not isinstance(description, str):
@@ -122,6 +122,6 @@ def _joint_table(table: object, path: Path, key: str) -> dict[str, float]:
     for joint, value in table.items():
         if isinstance(value, bool) or not isinstance(value, int | float) or value < 0:
             raise InvalidParameterError(f"side file {path}: '{key}.{joint}' must be a non-negative number, "
-                                        f"received {value!r}")
+                                        f"received {echo(value)}")
         values[joint] = float(value)
     return values

@@ -20,7 +20,7 @@ from typing import Any
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.errors import URDFParseError, URDFPhysicsError, URDFStructureError
+from pinsmc.errors import URDFParseError, URDFPhysicsError, URDFStructureError, echo
 from pinsmc.model.limits import position_limits
 from pinsmc.model.mimic import symmetric_mass_matrix
 
@@ -189,7 +189,7 @@ def _numbers(element: ET.Element, key: str, count: int, where: str, origin: str,
     except ValueError:
         values = []
     if len(values) != count or not all(math.isfinite(v) for v in values):
-        raise URDFParseError(f"URDF {origin}: {where} {key}={text!r}, expected {expected}")
+        raise URDFParseError(f"URDF {origin}: {where} {key}={echo(text)}, expected {expected}")
     return values
 
 

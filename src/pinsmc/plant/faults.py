@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import InvalidParameterError, echo
 from pinsmc.plant.effect import Effect, Stage, per_joint
 from pinsmc.signals import as_signal
 
@@ -33,7 +33,7 @@ class LossOfEffectiveness(Effect):
         phi = per_joint(robot, "LossOfEffectiveness.effectiveness", self.effectiveness, 1.0)
         if not np.all((phi >= 0.0) & (phi <= 1.0)):
             raise InvalidParameterError(f"LossOfEffectiveness.effectiveness: expected values in [0, 1], "
-                                        f"received {phi.tolist()}")
+                                        f"received {echo(phi)}")
         self.effectiveness = phi
 
     def apply(self, t, q, v, tau):
@@ -95,7 +95,7 @@ class StuckActuator(Effect):
             self._index = int(self.joint)
         else:
             raise InvalidParameterError(f"StuckActuator.joint: expected a joint name or an index in "
-                                        f"[0, {robot.nv}), received {self.joint!r}")
+                                        f"[0, {robot.nv}), received {echo(self.joint)}")
 
     def apply(self, t, q, v, tau):
         out = tau.copy()

@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import InvalidParameterError, echo
 from pinsmc.plant.effect import Effect, Stage, per_joint
 
 
@@ -41,7 +41,7 @@ class Friction(Effect):
         for name, value in (("viscous", self.viscous), ("coulomb", self.coulomb)):
             if not np.all(value >= 0):
                 raise InvalidParameterError(f"Friction.{name}: expected non-negative coefficients, "
-                                            f"received {value.tolist()}")
+                                            f"received {echo(value)}")
 
     def torque(self, v: np.ndarray) -> np.ndarray:
         """The friction torque ``F(q')`` [N m] at joint velocity ``v`` [rad/s]."""

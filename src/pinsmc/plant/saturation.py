@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import InvalidParameterError, echo
 from pinsmc.plant.effect import Effect, Stage, per_joint
 
 
@@ -30,7 +30,7 @@ class Saturation(Effect):
                                                                          self.limit, math.inf)
         if not np.all(limit > 0):
             raise InvalidParameterError(f"Saturation.limit: expected positive limits [N m], "
-                                        f"received {limit.tolist()}")
+                                        f"received {echo(limit)}")
         self.limit = limit
         self._lower = -limit
 

@@ -7,7 +7,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import InvalidParameterError, echo
 from pinsmc.plant.effect import Effect, Stage, per_joint
 
 
@@ -32,7 +32,7 @@ class Wiring(Effect):
         signs = per_joint(robot, "Wiring.signs", self.signs, 1.0)
         if not np.all(signs != 0) or not np.all(np.isfinite(signs)):
             raise InvalidParameterError(f"Wiring.signs: expected non-zero finite gains (+1 or -1), "
-                                        f"received {signs.tolist()}")
+                                        f"received {echo(signs)}")
         self.signs = signs
 
     @classmethod

@@ -43,7 +43,7 @@ import numpy as np
 
 from pinsmc import controllers as controller_registry
 from pinsmc.controllers.base import Controller
-from pinsmc.errors import PinsmcError, UnknownNameError
+from pinsmc.errors import PinsmcError, UnknownNameError, echo
 from pinsmc.model import Payload, RobotModel, load_robot
 from pinsmc.model.side_file import looks_like_side_file
 from pinsmc.plant import EFFECTS, Effect, Plant
@@ -142,7 +142,7 @@ class Scenario:
         for key, size, what in (("q0", robot.nq, "nq"), ("offset", robot.nv, "nv"), ("v0", robot.nv, "nv")):
             if key in initial and len(initial[key]) != size:
                 raise self._error(f"initial.{key}", f"key 'initial.{key}' must hold {size} numbers (the robot's "
-                                  f"{what}), received {len(initial[key])}: {initial[key]}", ("initial", key))
+                                  f"{what}), received {len(initial[key])}: {echo(initial[key])}", ("initial", key))
         if "q0" in initial:
             kwargs["q0"] = np.asarray(initial["q0"], dtype=float)
         elif "offset" in initial:
@@ -325,7 +325,7 @@ def _extend(data: dict[str, Any], path: Path | None, locator: Locator, chain: tu
     base_name = data["extends"]
     line = locator.line("", "extends")
     if not isinstance(base_name, str):
-        raise ScenarioError(f"key 'extends' must be a string, received {base_name!r}", file=path, key="extends",
+        raise ScenarioError(f"key 'extends' must be a string, received {echo(base_name)}", file=path, key="extends",
                             line=line)
     here = path.resolve() if path is not None else None
     chain = (*chain, here) if here is not None else chain
@@ -382,7 +382,7 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
     labels = [c.get("label", c.get("type")) for c in data["controllers"]]
     duplicates = sorted({lb for lb in labels if labels.count(lb) > 1})
     if duplicates:
-        raise ScenarioError(f"controller labels must be unique; repeated: {duplicates} (give each a 'label')",
+        raise ScenarioError(f"controller labels must be unique; repeated: {echo(duplicates)} (give each a 'label')",
                             file=file, key="controllers.label")
     duration = _check_timing(data["simulation"], file, locator)
     if "metrics" in data:
@@ -390,7 +390,7 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
     for key in ("q0", "offset", "v0"):
         values = data.get("initial", {}).get(key, [])
         if not all(math.isfinite(v) for v in values):
-            raise ScenarioError(f"key 'initial.{key}' must hold finite numbers, received {values}", file=file,
+            raise ScenarioError(f"key 'initial.{key}' must hold finite numbers, received {echo(values)}", file=file,
                                 key=f"initial.{key}", line=locator.line("initial", key))
     for index, effect in enumerate(data.get("effects", [])):
         start = effect.get("start", 0.0)
@@ -419,10 +419,10 @@ def _check_timing(simulation: Mapping[str, Any], file: Path | None, locator: Loc
         raise fail("log_every", f"must be a whole number >= 1, received {log_every}")
     mode = simulation.get("mode", "sampled")
     if mode not in ("sampled", "continuous"):
-        raise fail("mode", f"must be 'sampled' or 'continuous', received {mode!r}")
+        raise fail("mode", f"must be 'sampled' or 'continuous', received {echo(mode)}")
     integrator = simulation.get("integrator", "rk4")
     if integrator not in INTEGRATORS:
-        raise fail("integrator", f"must be one of {', '.join(sorted(INTEGRATORS))}, received {integrator!r}")
+        raise fail("integrator", f"must be one of {', '.join(sorted(INTEGRATORS))}, received {echo(integrator)}")
     duration, dt = times["duration"], times["dt"]
     continuous = simulation.get("mode") == "continuous"
     period = dt if continuous else times.get("dt_control", dt)
@@ -448,7 +448,7 @@ def _check_metrics(metrics: Mapping[str, Any], duration: float, file: Path | Non
         if len(window) != 2 or not all(math.isfinite(v) for v in window) or \
                 not 0 <= window[0] < window[1] <= duration * (1 + 1e-9):
             raise ScenarioError(f"key 'metrics.window' must be [start, end] [s] with 0 <= start < end <= "
-                                f"duration = {duration:g} s, received {window}", file=file, key="metrics.window",
+                                f"duration = {duration:g} s, received {echo(window)}", file=file, key="metrics.window",
                                 line=locator.line("metrics", "window"))
     tolerance = metrics.get("settling_tolerance", 1.0)
     if not (math.isfinite(tolerance) and tolerance > 0):
@@ -474,18 +474,18 @@ def _check_typed(table: str, items: list[Mapping[str, Any]], registry: Mapping[s
                                 file=file, key=f"{where}.type", line=line)
         kind = item["type"]
         if not isinstance(kind, str) or kind not in registry:
-            raise ScenarioError(f"key '{where}.type': unknown {table.rstrip('s')} type {kind!r}; known types: "
+            raise ScenarioError(f"key '{where}.type': unknown {table.rstrip('s')} type {echo(kind)}; known types: "
                                 f"{', '.join(sorted(registry))}", file=file, key=f"{where}.type",
                                 line=locator.line(table, "type", index))
         accepted = _parameters(registry[kind])
         extra = {"label"} if table == "controllers" else set()
         if "label" in extra and not isinstance(item.get("label", ""), str):
-            raise ScenarioError(f"key '{where}.label' must be a string, received {item['label']!r}", file=file,
+            raise ScenarioError(f"key '{where}.label' must be a string, received {echo(item['label'])}", file=file,
                                 key=f"{where}.label", line=locator.line(table, "label", index))
         for key in item:
             if key != "type" and key not in accepted and key not in extra:
-                raise ScenarioError(f"unknown key '{where}.{key}' for {table.rstrip('s')} type {kind!r}; allowed "
-                                    f"keys: {', '.join(sorted({'type', *accepted, *extra}))}", file=file,
+                raise ScenarioError(f"unknown key {echo(f'{where}.{key}')} for {table.rstrip('s')} type {kind!r}; "
+                                    f"allowed keys: {', '.join(sorted({'type', *accepted, *extra}))}", file=file,
                                     key=f"{where}.{key}", line=locator.line(table, key, index))
 
 

@@ -14,7 +14,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from pinsmc.errors import PinsmcError, UnknownNameError
+from pinsmc.errors import PinsmcError, UnknownNameError, echo
 
 NUMBER = "number"
 INTEGER = "integer"
@@ -248,11 +248,11 @@ def check_table(table: Mapping[str, Any], spec: Mapping[str, Field], *, path: st
     names = ", ".join(sorted(allowed if allowed is not None else spec))
     for key, value in table.items():
         if key not in spec or (allowed is not None and key not in allowed):
-            raise error(f"unknown key '{path}{key}'; allowed keys in {_where(path)}: {names}", file=file,
+            raise error(f"unknown key {echo(path + key)}; allowed keys in {_where(path)}: {names}", file=file,
                         key=path + key, line=locator.line(table_name, key, index))
         if not accepts(spec[key], value):
             raise error(f"key '{path}{key}' must be a {' or a '.join(spec[key].kinds)}, received "
-                        f"{value!r} ({kind_of(value)})", file=file, key=path + key,
+                        f"{echo(value)} ({kind_of(value)})", file=file, key=path + key,
                         line=locator.line(table_name, key, index))
     for key, field in spec.items():
         if field.required and key not in table:

@@ -21,7 +21,7 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import InvalidParameterError, echo
 
 MAX_GRID_POINTS = 1_000_000
 """Most points of one grid parameter."""
@@ -104,33 +104,34 @@ class Parameter:
     def _check_uniform(self) -> None:
         low, high = self._numbers("low"), self._numbers("high")
         if np.any(low > high):
-            raise InvalidParameterError(f"parameter {self.name!r}: low {self.options['low']} exceeds high "
-                                        f"{self.options['high']}")
+            raise InvalidParameterError(f"parameter {self.name!r}: low {echo(self.options['low'])} exceeds high "
+                                        f"{echo(self.options['high'])}")
 
     def _check_normal(self) -> None:
         self._numbers("mean")
         if np.any(self._numbers("std") < 0):
-            raise InvalidParameterError(f"parameter {self.name!r}: std must be >= 0, received {self.options['std']}")
+            raise InvalidParameterError(f"parameter {self.name!r}: std must be >= 0, received "
+                                        f"{echo(self.options['std'])}")
         clip = self.options.get("clip")
         if clip is not None and (len(clip) != 2 or clip[0] > clip[1]):
-            raise InvalidParameterError(f"parameter {self.name!r}: clip must be [low, high], received {clip}")
+            raise InvalidParameterError(f"parameter {self.name!r}: clip must be [low, high], received {echo(clip)}")
 
     def _check_integer(self) -> None:
         low, high = self.options["low"], self.options["high"]
         if not all(isinstance(v, int) and not isinstance(v, bool) for v in (low, high)) or low > high:
             raise InvalidParameterError(f"parameter {self.name!r}: integer needs whole numbers low <= high, "
-                                        f"received {low!r}, {high!r}")
+                                        f"received {echo(low)}, {echo(high)}")
 
     def _check_choice(self) -> None:
         values = self.options["values"]
         if not isinstance(values, list) or not values:
             raise InvalidParameterError(f"parameter {self.name!r}: values must be a non-empty list, "
-                                        f"received {values!r}")
+                                        f"received {echo(values)}")
         weights = self.options.get("weights")
         if weights is not None and (len(weights) != len(values) or not all(math.isfinite(w) for w in weights)
                                     or min(weights) < 0 or math.fsum(weights) <= 0):
             raise InvalidParameterError(f"parameter {self.name!r}: weights must be {len(values)} finite non-negative "
-                                        f"numbers with a positive sum, received {weights!r}")
+                                        f"numbers with a positive sum, received {echo(weights)}")
 
     def _check_grid(self) -> None:
         o = self.options
@@ -152,7 +153,7 @@ class Parameter:
     def _numbers(self, key: str) -> np.ndarray:
         value = np.asarray(self.options[key], dtype=float)
         if not np.all(np.isfinite(value)):
-            raise InvalidParameterError(f"parameter {self.name!r}: {key} must be finite, received {value.tolist()}")
+            raise InvalidParameterError(f"parameter {self.name!r}: {key} must be finite, received {echo(value)}")
         return value
 
 

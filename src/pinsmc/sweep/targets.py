@@ -20,7 +20,7 @@ import re
 from collections.abc import MutableMapping
 from typing import Any
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import InvalidParameterError, echo
 
 _SEGMENT = re.compile(r"^([A-Za-z0-9_\-]+)((?:\[\d+\])*)$")
 _INDEX = re.compile(r"\[(\d+)\]")
@@ -32,7 +32,7 @@ def parse_target(target: str) -> list[str | int]:
     for segment in target.split("."):
         match = _SEGMENT.match(segment)
         if not match:
-            raise InvalidParameterError(f"target {target!r}: malformed segment {segment!r} (expected "
+            raise InvalidParameterError(f"target {echo(target)}: malformed segment {echo(segment)} (expected "
                                         "key or key[index], joined by dots)")
         tokens.append(match.group(1))
         tokens.extend(int(i) for i in _INDEX.findall(match.group(2)))
@@ -53,7 +53,7 @@ def assign(data: MutableMapping[str, Any], target: str, value: Any) -> None:
     if isinstance(last, int):
         _check_index(node, last, target)
     elif not isinstance(node, MutableMapping):
-        raise InvalidParameterError(f"target {target!r}: {last!r} is set inside a {type(node).__name__}, "
+        raise InvalidParameterError(f"target {echo(target)}: {last!r} is set inside a {type(node).__name__}, "
                                     "not a table")
     node[last] = copy.deepcopy(value)
 
@@ -63,20 +63,20 @@ def _step(node: Any, token: str | int, target: str) -> Any:
         _check_index(node, token, target)
         return node[token]
     if not isinstance(node, MutableMapping):
-        raise InvalidParameterError(f"target {target!r}: key {token!r} is looked up in a {type(node).__name__}, "
+        raise InvalidParameterError(f"target {echo(target)}: key {token!r} is looked up in a {type(node).__name__}, "
                                     "not a table")
     child = node.setdefault(token, {})
     if not isinstance(child, MutableMapping | list):
-        raise InvalidParameterError(f"target {target!r}: {token!r} holds {child!r}, not a table or a list")
+        raise InvalidParameterError(f"target {echo(target)}: {token!r} holds {child!r}, not a table or a list")
     return child
 
 
 def _check_index(node: Any, index: int, target: str) -> None:
     if not isinstance(node, list):
-        raise InvalidParameterError(f"target {target!r}: index [{index}] into a {type(node).__name__}, "
+        raise InvalidParameterError(f"target {echo(target)}: index [{index}] into a {type(node).__name__}, "
                                     "not a list")
     if index >= len(node):
-        raise InvalidParameterError(f"target {target!r}: index [{index}] out of range (the list has "
+        raise InvalidParameterError(f"target {echo(target)}: index [{index}] out of range (the list has "
                                     f"{len(node)} items)")
 
 
@@ -85,7 +85,7 @@ def _effect(data: MutableMapping[str, Any], kind: str, target: str) -> MutableMa
     matches = [e for e in effects if e.get("type") == kind]
     if len(matches) > 1:
         indices = [i for i, e in enumerate(effects) if e.get("type") == kind]
-        raise InvalidParameterError(f"target {target!r}: the scenario has {len(matches)} effects of type "
+        raise InvalidParameterError(f"target {echo(target)}: the scenario has {len(matches)} effects of type "
                                     f"{kind!r} (effects{indices}); name one as effects[i]")
     if matches:
         return matches[0]
@@ -99,7 +99,7 @@ def _controller(data: MutableMapping[str, Any], label: str, target: str) -> Muta
         if spec.get("label", spec.get("type")) == label:
             return spec
     known = ", ".join(str(c.get("label", c.get("type"))) for c in controllers)
-    raise InvalidParameterError(f"target {target!r}: no controller labelled {label!r}; labels: {known}")
+    raise InvalidParameterError(f"target {echo(target)}: no controller labelled {label!r}; labels: {known}")
 
 
 def flatten(table: MutableMapping[str, Any] | Any, prefix: str = "") -> dict[str, Any]:
