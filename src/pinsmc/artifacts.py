@@ -11,7 +11,9 @@ Layout written by :func:`write_scenario_results` under ``out``::
     meshcat.js                          meshcat's viewer script, shared by every page under ``out``
     <scenario>/metrics.json             the per-controller metrics together
 
-Every file is written atomically.
+Every file is written atomically. A scenario name or controller label that is not one plain file name (an
+absolute path, ``..``, a separator, a control character) is refused before anything is written
+(:func:`pinsmc.io.confined`): nothing lands outside ``out``.
 """
 
 from __future__ import annotations
@@ -24,7 +26,7 @@ from typing import Any
 import numpy as np
 
 from pinsmc import metrics
-from pinsmc.io import atomic_write
+from pinsmc.io import atomic_write, confined
 from pinsmc.scenarios import Scenario
 from pinsmc.simulation.result import SimulationResult
 
@@ -80,9 +82,10 @@ def write_scenario_results(scenario: Scenario, results: Mapping[str, SimulationR
     scenario a ``comparison.html`` of all of them; the pages share ``out/meshcat.js``. Returns the metrics
     by label.
     """
-    folder = out / scenario.name
+    folder = confined(out, scenario.name, "scenario name")
+    runs = {label: confined(folder, label, "controller label") for label in results}  # all checked before writing
     window = scenario.metrics_window
-    table = {label: write_run(result, folder / label, window, figures) for label, result in results.items()}
+    table = {label: write_run(result, runs[label], window, figures) for label, result in results.items()}
     write_json(folder / "metrics.json", table)
     if figures:
         write_comparison_figures(results, folder)
@@ -90,7 +93,7 @@ def write_scenario_results(scenario: Scenario, results: Mapping[str, SimulationR
         from pinsmc.viz import VIEWER_SCRIPT, export_comparison_html, export_html
 
         for label, result in results.items():
-            export_html(result, folder / label / "playback.html", fps=html_fps, viewer_script=out / VIEWER_SCRIPT)
+            export_html(result, runs[label] / "playback.html", fps=html_fps, viewer_script=out / VIEWER_SCRIPT)
         # The side-by-side page leaves out the reference ghosts (each run keeps its green reference trace):
         # they would add half again to the page, and every run's own page has them.
         export_comparison_html(results, folder / "comparison.html", fps=html_fps, ghost=False,

@@ -1,10 +1,13 @@
-"""Atomic file writes: a reader never sees a half-written result.
+"""Atomic file writes (a reader never sees a half-written result) and names confined to an output folder.
 
 A write goes to ``.<name>.<pid>.<random>.tmp`` next to the target, then replaces the target in one rename.
 A write killed midway (SIGKILL, power loss) leaves its temporary file behind; the next write of the same
 target removes those whose writing process no longer exists. The process umask is read once, at import
 (from ``/proc/self/status`` on Linux, without changing it), never set around a write: changing it is
 process-wide and would race with other threads creating files.
+
+Every name that becomes part of an output path (a scenario's or sweep's ``name``, a controller ``label``)
+goes through :func:`confined`: it must be one plain file name, so that the path stays inside its folder.
 """
 
 from __future__ import annotations
@@ -12,10 +15,59 @@ from __future__ import annotations
 import contextlib
 import glob
 import os
+import sys
 import tempfile
 from collections.abc import Callable, Iterator
 from pathlib import Path
 from typing import IO
+
+from pinsmc.errors import InvalidParameterError, echo
+
+MAX_NAME_BYTES = 255
+"""Longest file name [bytes, in the file system's encoding] (Linux, macOS and Windows all stop at 255)."""
+
+
+def file_name_problem(name: object) -> str | None:
+    r"""Why ``name`` cannot be one file or folder name inside an output folder; None when it can.
+
+    Refused: a non-string, the empty name, ``.`` and ``..``, a path separator (``/`` or ``\``: an absolute
+    path, ``../x``), a NUL or other control character, a name the file system's encoding cannot write, or
+    one longer than :data:`MAX_NAME_BYTES`.
+    """
+    if not isinstance(name, str):
+        return f"it is a {type(name).__name__}, not a string"
+    if name in ("", ".", ".."):
+        return "it is empty" if not name else "it names a folder, not a file in it"
+    for char in name:
+        if char in "/\\":
+            return f"it holds the path separator {char!r}"
+        if ord(char) < 0x20 or 0x7F <= ord(char) < 0xA0:
+            return f"it holds the control character {char!r}"
+    try:
+        size = len(os.fsencode(name))
+    except UnicodeEncodeError:
+        return f"the file system's encoding ({sys.getfilesystemencoding()}) cannot write it"
+    if size > MAX_NAME_BYTES:
+        return f"it is {size} bytes long, over the {MAX_NAME_BYTES} bytes of a file name"
+    return None
+
+
+def check_file_name(what: str, name: object) -> str:
+    """Return ``name`` if it can be one file or folder name, else raise InvalidParameterError naming ``what``."""
+    problem = file_name_problem(name)
+    if problem is not None:
+        raise InvalidParameterError(f"{what} {echo(name)} cannot name a file or folder of the output: {problem}; "
+                                    "give a plain name (letters, digits, '_', '-', '.', spaces)")
+    return name  # type: ignore[return-value]
+
+
+def confined(folder: str | os.PathLike[str], name: object, what: str) -> Path:
+    """``folder / name``, with ``name`` (``what`` it is, for the message) checked by :func:`check_file_name`.
+
+    The one place where a name from a file or an argument becomes part of an output path: a name that would
+    leave ``folder`` (absolute, ``..``, a separator) is refused, never escaped.
+    """
+    return Path(folder) / check_file_name(what, name)
 
 
 def _read_umask() -> int:

@@ -71,11 +71,9 @@ def main(argv: Sequence[str] | None = None) -> int:
         _close_progress_bars()
         print(f"pinsmc {args.command}: interrupted", file=sys.stderr)
         return EXIT_INTERRUPTED
-    except BrokenPipeError:
-        if not reader_gone():
-            raise  # a pipe of pinsmc's own (a worker's), not stdout: a real failure
-        return EXIT_READER_GONE
     except (PinsmcError, OSError) as exc:  # bad input, or a file the user named that cannot be read or written
+        if isinstance(exc, BrokenPipeError) and reader_gone():  # not a pipe of pinsmc's own (a worker's)
+            return EXIT_READER_GONE
         print(f"pinsmc {args.command}: error: {one_line(exc)}", file=sys.stderr)
         return EXIT_BAD_INPUT
 
@@ -131,22 +129,26 @@ def _escape(error: UnicodeError) -> tuple[str | bytes, int]:
 
 
 def reader_gone() -> bool:
-    """Whether stdout is a pipe or socket whose reader has left; if so, point stdout at ``/dev/null``.
+    """Whether the reader of stdout (or stderr) has left its pipe; each such stream then points at ``/dev/null``.
 
     Python's final flush then writes nowhere instead of printing "Exception ignored ... BrokenPipeError".
     """
     import select
 
-    try:
-        poller = select.poll()
-        poller.register(sys.stdout.fileno(), 0)
-        gone = any(events & (select.POLLERR | select.POLLHUP) for _, events in poller.poll(0))
-    except (AttributeError, OSError, ValueError):  # no poll (Windows), or stdout is not a file
-        gone = True
-    if gone:
-        null = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(null, sys.stdout.fileno())
-        os.close(null)
+    gone = False
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            fd = stream.fileno()
+            poller = select.poll()
+            poller.register(fd, 0)
+            closed = any(events & (select.POLLERR | select.POLLHUP) for _, events in poller.poll(0))
+        except (AttributeError, OSError, ValueError):  # no poll (Windows), or not a file: nothing to tell
+            continue
+        if closed:
+            null = os.open(os.devnull, os.O_WRONLY)
+            os.dup2(null, fd)
+            os.close(null)
+            gone = True
     return gone
 
 

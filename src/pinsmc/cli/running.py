@@ -31,7 +31,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     compare = sub.add_parser("compare", help="several scenarios (or controllers) side by side",
                              description="Run each SCENARIO (or only the given controller labels) and print one "
                              "metrics table with a row per (scenario, controller); write the results and a "
-                             "comparison figure of the tracking errors under --out.")
+                             "comparison figure of the tracking errors under --out, each scenario in the folder of "
+                             "its name (two scenarios of the same name are refused before any run).")
     compare.add_argument("scenarios", nargs="+", metavar="SCENARIO", help="scenario files or shipped names")
     compare.add_argument("--controllers", nargs="*", metavar="LABEL", help="only these controller labels")
     compare.add_argument("--out", type=Path, default=Path("out/compare"), help="output folder (default: out/compare)")
@@ -79,11 +80,18 @@ def report_findings(results: dict) -> None:
 def compare_command(args: argparse.Namespace) -> int:
     """Run several scenarios and print one table."""
     from pinsmc.artifacts import write_scenario_results
+    from pinsmc.errors import InvalidParameterError
     from pinsmc.plotting import plot_comparison, save_figure
     from pinsmc.scenarios import load_scenario
 
+    named: dict[str, str] = {}
     for source in args.scenarios:  # every file is checked before the first run
-        load_scenario(source)
+        name = load_scenario(source).name
+        if name in named:  # their results would share out/<name>/: the second would overwrite the first
+            raise InvalidParameterError(
+                f"scenarios {named[name]!r} and {source!r} are both named {name!r}, and each scenario's "
+                f"results go to {str(args.out / name)!r}; give one of them another 'name' in its file")
+        named[name] = source
     rows, everything = {}, {}
     for source in args.scenarios:
         scenario, results = simulate_scenario(source, args.controllers, not args.quiet)

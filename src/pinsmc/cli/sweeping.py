@@ -7,6 +7,7 @@ import logging
 from pathlib import Path
 
 from pinsmc.cli.output import say
+from pinsmc.io import confined
 
 EXIT_INTERRUPTED = 130  # = pinsmc.cli.EXIT_INTERRUPTED
 
@@ -52,7 +53,7 @@ def sweep_command(args: argparse.Namespace) -> int:
     sweep = sweep_with(args.sweep, args.assignments)
     if args.samples is not None:
         sweep = sweep.with_samples(args.samples)
-    out = args.out or Path("out") / "sweeps" / sweep.name
+    out = args.out or confined(Path("out") / "sweeps", sweep.name, "sweep name")
     if not args.quiet:
         logging.getLogger("pinsmc.sweep").setLevel(logging.INFO)
     try:

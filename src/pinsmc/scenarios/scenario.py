@@ -44,6 +44,7 @@ import numpy as np
 from pinsmc import controllers as controller_registry
 from pinsmc.controllers.base import Controller
 from pinsmc.errors import PinsmcError, UnknownNameError, echo
+from pinsmc.io import file_name_problem
 from pinsmc.model import Payload, RobotModel, load_robot
 from pinsmc.model.side_file import looks_like_side_file
 from pinsmc.plant import EFFECTS, Effect, Plant
@@ -67,6 +68,12 @@ class Scenario:
     name: str
     data: Mapping[str, Any]
     path: Path | None = None
+
+    def __post_init__(self) -> None:
+        problem = file_name_problem(self.name)  # the name is the folder of the scenario's results
+        if problem is not None:
+            raise ScenarioError(f"the scenario's name {echo(self.name)} cannot name its output folder: {problem}; "
+                                "give the scenario a plain 'name'", file=self.path, key="name")
 
     # ------------------------------------------------------------------------------------ building
     @property
@@ -361,6 +368,8 @@ def _extend(data: dict[str, Any], path: Path | None, locator: Locator, chain: tu
 def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> None:
     check = _checker(file, locator)
     check(data, schema.TOP, "", "")
+    if data.get("name"):
+        _check_file_name("name", data["name"], "the scenario's name", file, locator.line("", "name"))
     robot = data["robot"]
     check(robot, schema.ROBOT, "robot.", "robot")
     for which in ("nominal", "true"):
@@ -398,6 +407,14 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
             raise ScenarioError(f"key 'effects[{index}].start' ({effect['type']} onset) must be a time in "
                                 f"[0, duration={duration}) s, received {start}", file=file,
                                 key=f"effects[{index}].start", line=locator.line("effects", "start", index))
+
+
+def _check_file_name(key: str, name: object, what: str, file: Path | None, line: int | None) -> None:
+    """A name that becomes an output folder must be one plain file name (:func:`pinsmc.io.file_name_problem`)."""
+    problem = file_name_problem(name)
+    if problem is not None:
+        raise ScenarioError(f"key '{key}' = {echo(name)} cannot be {what} (it names an output folder): {problem}; "
+                            "give a plain name (letters, digits, '_', '-', '.', spaces)", file=file, key=key, line=line)
 
 
 def _check_timing(simulation: Mapping[str, Any], file: Path | None, locator: Locator) -> float:
@@ -482,6 +499,9 @@ def _check_typed(table: str, items: list[Mapping[str, Any]], registry: Mapping[s
         if "label" in extra and not isinstance(item.get("label", ""), str):
             raise ScenarioError(f"key '{where}.label' must be a string, received {echo(item['label'])}", file=file,
                                 key=f"{where}.label", line=locator.line(table, "label", index))
+        if "label" in extra and "label" in item:
+            _check_file_name(f"{where}.label", item["label"], "a controller label", file,
+                             locator.line(table, "label", index))
         for key in item:
             if key != "type" and key not in accepted and key not in extra:
                 raise ScenarioError(f"unknown key {echo(f'{where}.{key}')} for {table.rstrip('s')} type {kind!r}; "

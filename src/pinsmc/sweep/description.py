@@ -39,7 +39,8 @@ from functools import cached_property
 from pathlib import Path
 from typing import Any
 
-from pinsmc.errors import PinsmcError
+from pinsmc.errors import PinsmcError, echo
+from pinsmc.io import file_name_problem
 from pinsmc.scenarios import Scenario, ScenarioError, load_scenario, validate_scenario_data
 from pinsmc.scenarios.schema import Locator, find_file, parse_toml, read_text, shipped_names
 from pinsmc.sweep import schema
@@ -162,6 +163,10 @@ def parse_sweep(text: str, path: Path | None = None) -> Sweep:
         _guard(lambda t=target, v=value: assign(scenario_data, t, v), f"fixed.{target}", path, locator, "fixed", 0,
                key)
     name = data.get("name") or (path.stem if path else "sweep")
+    problem = file_name_problem(name)  # the default output folder is out/sweeps/<name>
+    if problem is not None:
+        raise SweepError(f"the sweep's name {echo(name)} cannot name its output folder: {problem}; give the sweep a "
+                         "plain 'name'", file=path, key="name", line=locator.line("", "name"))
     sweep = Sweep(name, data, base, scenario_data, parameters, controllers, data["samples"], data["seed"],
                   float(data["tolerance"]), path)
     _check_probe(sweep, path, locator)
