@@ -123,10 +123,22 @@ def atomic_write(path: str | os.PathLike[str], writer: Callable[[IO], object], b
 def remove_stale_temporaries(target: str | os.PathLike[str]) -> list[Path]:
     """Remove the temporary files of interrupted writes of ``target`` whose writer process is gone."""
     target = Path(target)
+    return _remove_stale(target.parent.glob(f".{glob.escape(target.name)}.*.tmp"))
+
+
+def remove_stale_temporaries_in(folder: str | os.PathLike[str]) -> list[Path]:
+    """Remove the temporary files of interrupted writes in ``folder`` whose writer process is gone.
+
+    A temporary file of a process that is still running (another sweep writing the same folder) is left alone.
+    """
+    return _remove_stale(Path(folder).glob(".*.tmp"))
+
+
+def _remove_stale(candidates: Iterator[Path]) -> list[Path]:
     removed = []
-    for leftover in target.parent.glob(f".{glob.escape(target.name)}.*.tmp"):
-        pid = leftover.name[len(target.name) + 2:].split(".", 1)[0]
-        if pid.isdigit() and not _alive(int(pid)):
+    for leftover in candidates:
+        parts = leftover.name[:-len(".tmp")].rsplit(".", 2)  # .NAME . PID . RANDOM (mkstemp's has no dot)
+        if len(parts) == 3 and parts[1].isdigit() and not _alive(int(parts[1])) and leftover.is_file():
             with contextlib.suppress(FileNotFoundError):
                 leftover.unlink()
                 removed.append(leftover)

@@ -15,6 +15,7 @@ from collections.abc import Sequence
 from typing import Any
 
 from pinsmc.errors import InvalidParameterError, PinsmcError, echo
+from pinsmc.scenarios.schema import MAX_DEPTH
 
 SWEEP_KEYS = ("name", "description", "scenario", "samples", "seed", "controllers", "tolerance", "fixed",
               "parameters")
@@ -27,6 +28,10 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     key = key.strip()
     if not equals or not key:
         raise InvalidParameterError(f"--set: expected KEY=VALUE (e.g. simulation.duration=2.0), received {echo(text)}")
+    depth = key.count(".") + key.count("[") + 1
+    if depth > MAX_DEPTH:
+        raise InvalidParameterError(f"--set {echo(key)}: the key is {depth} levels deep; a scenario's tables and "
+                                    f"arrays nest at most {MAX_DEPTH} levels")
     raw = raw.strip()
     try:
         return key, tomllib.loads(f"value = {raw}")["value"]
@@ -72,11 +77,12 @@ def sweep_with(source: str, assignments: Sequence[str]) -> Any:
         return load_sweep(source)
     import tomli_w
 
-    from pinsmc.scenarios.schema import find_file
+    from pinsmc.scenarios.schema import find_file, parse_toml, read_text
     from pinsmc.sweep.description import SHIPPED, parse_sweep
+    from pinsmc.sweep.schema import SweepError
 
     path = find_file(source, SHIPPED, "sweep")
-    data = tomllib.loads(path.read_text(encoding="utf-8"))
+    data = parse_toml(read_text(path, SweepError), path, SweepError)
     from pinsmc.sweep.targets import flatten
 
     for text in assignments:

@@ -32,6 +32,8 @@ ROBOTS_DIR = Path(__file__).resolve().parent.parent / "robots"
 """The arms shipped with pinsmc (``two_link``, ``three_link``): the repository's ``robots/`` folder."""
 
 _FLOATING_JOINTS = ("JointModelFreeFlyer", "JointModelPlanar")
+BOM = "\ufeff"
+"""A byte-order mark: dropped from the start of a URDF string, as from a file."""
 
 
 def shipped_robot_names() -> list[str]:
@@ -46,15 +48,16 @@ def example_robot_data_names() -> list[str]:
     return sorted(name for name, loader in ROBOTS.items() if loader.urdf_filename)
 
 
-def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, float] | Sequence[str] = (),
+def load_robot(source: str | bytes | os.PathLike[str], *, lock_joints: Mapping[str, float] | Sequence[str] = (),
                package_dirs: Iterable[str | os.PathLike[str]] = (),
                side_file: str | os.PathLike[str] | bool = True, fix_base: bool = False,
                name: str | None = None, allow_unphysical_inertia: bool = False) -> RobotModel:
     """Load a fixed-base robot.
 
     Args:
-        source: a URDF path, a URDF XML string, the name of a shipped arm (``"two_link"``,
-            ``"three_link"``) or of an example-robot-data robot (``"panda"``, ``"ur5"``, ...).
+        source: a URDF path, a URDF XML string or its UTF-8 bytes (a byte-order mark is dropped), the name of a
+            shipped arm (``"two_link"``, ``"three_link"``) or of an example-robot-data robot (``"panda"``,
+            ``"ur5"``, ...). A xacro file (``arm.urdf.xacro``) is refused: expand it first.
         lock_joints: joints to weld, as ``{name: position [rad or m]}`` (a continuous joint's angle), or a
             list of names locked at the robot's reference posture (its SRDF default, else zero). The result is
             a reduced model.
@@ -78,10 +81,10 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
         raise FloatingBaseError(
             f"robot {str(source)!r} has a floating base; pinsmc simulates fixed-base arms. Pass "
             "fix_base=True to weld its base to the world at the origin.")
-    origin = _origin(source, urdf_path)
+    origin = _origin(xml, urdf_path)
     checked = check_urdf(xml, origin, check_inertia=not allow_unphysical_inertia)
     model = _build_model(xml, origin, checked.mimics)
-    model = _fix_base(model, fix_base, str(source))
+    model = _fix_base(model, fix_base, origin)
     references = _reference_configurations(model, srdf)
     sides = _side_file(side_file, urdf_path)
     _apply_side_file(model, sides)
@@ -102,31 +105,39 @@ def load_robot(source: str | os.PathLike[str], *, lock_joints: Mapping[str, floa
 
 
 # --------------------------------------------------------------------------------------- sources
-def _origin(source: str | os.PathLike[str], urdf_path: Path | None) -> str:
+def _origin(xml: str, urdf_path: Path | None) -> str:
     """How messages name the URDF: its path, else the start of the XML string."""
     if urdf_path is not None:
         return str(urdf_path)
-    text = " ".join(str(source).split())
+    text = " ".join(xml.split())
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def _is_name(source: str | os.PathLike[str]) -> bool:
-    text = str(source)
-    return not isinstance(source, os.PathLike) and "<" not in text and "/" not in text \
-        and not text.endswith((".urdf", ".xml"))
+_FILE_SUFFIXES = (".urdf", ".xml", ".xacro")
 
 
-def _resolve_source(source: str | os.PathLike[str]) -> tuple[Path | None, str, list[Path], Path | None,
-                                                             bool]:
+def _is_name(source: str | bytes | os.PathLike[str]) -> bool:
+    if isinstance(source, os.PathLike | bytes | bytearray):
+        return False
+    return "<" not in source and "/" not in source and not source.endswith(_FILE_SUFFIXES)
+
+
+def _resolve_source(source: str | bytes | os.PathLike[str]) -> tuple[Path | None, str, list[Path], Path | None,
+                                                                     bool]:
     """Return (urdf path or None, xml text, package dirs, srdf path or None, floating-base loader)."""
+    if isinstance(source, bytes | bytearray):  # a URDF's bytes, as read from a file
+        return None, decode(bytes(source), "given as bytes"), [], None, False
     text = str(source)
-    if not isinstance(source, os.PathLike) and text.lstrip().startswith("<"):
-        return None, text, [], None, False
+    if not isinstance(source, os.PathLike) and text.removeprefix(BOM).lstrip().startswith("<"):
+        return None, text.removeprefix(BOM), [], None, False
     if _is_name(source):
         return _resolve_name(text)
     path = Path(text).expanduser()
     if not path.is_file():
-        raise RobotFileNotFoundError(f"source: URDF file {str(path)!r} does not exist")
+        raise RobotFileNotFoundError(f"source: URDF file {echo(str(path))} does not exist")
+    if path.name.endswith(".xacro"):
+        raise URDFParseError(f"source: {echo(str(path))} is a xacro file (macros that generate a URDF), not a URDF; "
+                             "expand it first (ROS's 'xacro robot.urdf.xacro > robot.urdf') and load the result")
     return path.resolve(), _read(path), [path.resolve().parent], None, False
 
 
@@ -154,7 +165,7 @@ def _read(path: Path) -> str:
     try:
         data = path.read_bytes()
     except OSError as exc:
-        raise RobotFileNotFoundError(f"source: URDF file {str(path)!r} cannot be read ({exc.strerror})") from exc
+        raise RobotFileNotFoundError(f"source: URDF file {echo(str(path))} cannot be read ({exc.strerror})") from exc
     return decode(data, str(path))
 
 

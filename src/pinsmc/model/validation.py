@@ -28,6 +28,9 @@ JOINT_TYPES = ("revolute", "continuous", "prismatic", "fixed", "floating", "plan
 _MOVING_1DOF = ("revolute", "continuous", "prismatic")
 _LIMITED = ("revolute", "prismatic")
 _XML_DECLARATION = re.compile(r"^\s*<\?xml[^>]*\?>")
+_XACRO_EXPRESSION = re.compile(r"\$\{[^}]*\}|\$\((?:arg|find|env|optenv|eval|dirname)\b[^)]*\)")
+"""A xacro ``${...}`` expression or ``$(arg ...)`` substitution in an attribute."""
+XACRO_NAMESPACE = "http://www.ros.org/wiki/xacro"
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _TOLERANCE = 1e-6  # relative, for the inertia eigenvalue and triangle checks
 _ABSOLUTE_INERTIA = 1e-12  # [kg m^2]: moments below this are numerical noise (e.g. -2e-35 in a rotated tensor)
@@ -77,12 +80,37 @@ def _parse_xml(xml: str, origin: str) -> ET.Element:
     try:
         root = ET.fromstring(xml)
     except ET.ParseError as exc:
+        line, column = exc.position
+        text = xml.splitlines()[line - 1][column:] if 0 < line <= xml.count("\n") + 1 else ""
+        if "unbound prefix" in str(exc) and re.match(r"<\s*xacro:", text):  # <xacro:...> without the namespace
+            raise _unexpanded(origin, f"the element {text.split()[0].rstrip('>/')[:60]}> at line {line}") from exc
         raise URDFParseError(f"URDF {origin}: malformed XML ({exc})") from exc
+    _check_expanded(root, origin)
     if root.tag != "robot":
         raise URDFParseError(f"URDF {origin}: root element is <{root.tag}>, expected <robot>")
     if not root.get("name"):
         raise URDFStructureError(f"URDF {origin}: <robot> has no name; expected <robot name=\"...\">")
     return root
+
+
+def _check_expanded(root: ET.Element, origin: str) -> None:
+    """Refuse a xacro file: urdfdom would skip its macros silently, so the parts they add would be missing.
+
+    A xacro element (in the xacro namespace, under any prefix) or a ``${...}``/``$(arg ...)`` in an attribute is
+    refused; comments are not looked at, and the namespace declaration alone (kept by xacro's output) is harmless.
+    """
+    for element in root.iter():
+        if str(element.tag).startswith(f"{{{XACRO_NAMESPACE}}}"):
+            raise _unexpanded(origin, f"the element <xacro:{element.tag.split('}')[1]}>")
+        for key, value in element.attrib.items():
+            expression = _XACRO_EXPRESSION.search(value)
+            if expression is not None:
+                raise _unexpanded(origin, f"<{element.tag} {key}=...> holds {echo(expression.group(0))}")
+
+
+def _unexpanded(origin: str, what: str) -> URDFParseError:
+    return URDFParseError(f"URDF {origin}: unexpanded xacro ({what}): this is a xacro file, not a URDF; expand it "
+                          "first (ROS's 'xacro robot.urdf.xacro > robot.urdf') and load the result")
 
 
 def _check_numbers(root: ET.Element, origin: str) -> None:

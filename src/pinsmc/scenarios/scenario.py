@@ -220,7 +220,7 @@ class Scenario:
 
     # ------------------------------------------------------------------------------------ helpers
     def _resolve(self, source: str) -> str:
-        if self.path is not None and (source.endswith((".urdf", ".xml")) or "/" in source):
+        if self.path is not None and (source.endswith((".urdf", ".xml", ".xacro")) or "/" in source):
             candidate = Path(source).expanduser()
             if not candidate.is_absolute():
                 return str((self.path.parent / candidate).resolve())
@@ -296,6 +296,7 @@ def validate_scenario_data(data: Mapping[str, Any], name: str, path: Path | None
 
     ``path`` anchors relative URDF paths and names the file in messages (no line numbers: there is no text).
     """
+    schema.check_depth(data, path, Locator(""))  # before any recursion over it
     plain = _plain(data)
     _validate(plain, path, Locator(""))
     return Scenario(name, plain, path)

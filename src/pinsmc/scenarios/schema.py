@@ -132,7 +132,7 @@ class Locator:
         self.headers: dict[tuple[str, int], int] = {}
         table, index = "", 0
         counts: dict[str, int] = {}
-        for number, line in enumerate(text.splitlines(), 1):
+        for number, line in enumerate(text.removeprefix(BOM).splitlines(), 1):
             header = self._HEADER.match(line)
             if header:
                 table = _dotted(header.group(2))
@@ -186,8 +186,12 @@ MAX_DEPTH = 16
 """Deepest nesting of tables and arrays accepted in a scenario or sweep file."""
 
 
+BOM = "\ufeff"
+"""The byte-order mark some editors put at the start of a UTF-8 file; dropped, as TOML does not allow it."""
+
+
 def read_text(path: Path, error: type[ScenarioError] = ScenarioError) -> str:
-    """The UTF-8 text of a scenario or sweep file; raise ``error`` on a huge, binary or undecodable file."""
+    """The UTF-8 text of a scenario or sweep file, a byte-order mark dropped; ``error`` if huge, binary, not UTF-8."""
     try:
         size = path.stat().st_size
         if size > MAX_FILE_BYTES:
@@ -205,7 +209,7 @@ def read_text(path: Path, error: type[ScenarioError] = ScenarioError) -> str:
     if "\x00" in text:
         line = text[:text.index("\x00")].count("\n") + 1
         raise error("not a text file: it contains NUL bytes", file=path, line=line)
-    return text
+    return text.removeprefix(BOM)
 
 
 def parse_toml(text: str, path: Path | None, error: type[ScenarioError] = ScenarioError) -> dict[str, Any]:
@@ -213,18 +217,24 @@ def parse_toml(text: str, path: Path | None, error: type[ScenarioError] = Scenar
     import tomllib
 
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix(BOM))
     except tomllib.TOMLDecodeError as exc:
         raise error(f"invalid TOML: {exc}", file=path) from exc
     except RecursionError as exc:
         raise error(f"invalid TOML: arrays or inline tables nested too deeply (at most {MAX_DEPTH} levels)",
                     file=path) from exc
+    check_depth(data, path, Locator(text), error)
+    return data
+
+
+def check_depth(data: Mapping[str, Any], path: Path | None, locator: Locator,
+                error: type[ScenarioError] = ScenarioError) -> None:
+    """Raise ``error`` naming the first key nested deeper than :data:`MAX_DEPTH` (a file's, or built by a program)."""
     deepest = _deepest(data)
     if deepest is not None:
         key, depth = deepest
-        raise error(f"key '{key}': tables and arrays nested {depth} levels deep; at most {MAX_DEPTH} are accepted",
-                    file=path, key=key, line=Locator(text).line("", key))
-    return data
+        raise error(f"key {echo(key)}: tables and arrays nested {depth} levels deep; at most {MAX_DEPTH} are "
+                    "accepted", file=path, key=key, line=locator.line("", key))
 
 
 def _deepest(data: Mapping[str, Any]) -> tuple[str, int] | None:

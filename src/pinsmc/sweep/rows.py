@@ -20,7 +20,7 @@ import json
 from collections.abc import Iterable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
-from pinsmc.errors import require
+from pinsmc.errors import echo, require
 from pinsmc.metrics import UNITS as METRIC_UNITS
 from pinsmc.metrics import WINDOW_METRICS
 from pinsmc.sweep.schema import SweepError
@@ -31,6 +31,51 @@ if TYPE_CHECKING:
 METRICS = tuple(WINDOW_METRICS)
 RESERVED = ("sample", "controller", "status", "success", "message", "diverged_at", "max_abs_error")
 UNITS = {"diverged_at": "s", "max_abs_error": "rad", **{name: METRIC_UNITS[name] for name in METRICS}}
+
+
+STATUSES = ("completed", "diverged", "failed")
+
+
+def record_problem(sweep: Sweep, record: Any, index: int, joints: int) -> str | None:
+    """What makes ``record`` not the complete record of sample ``index`` of ``sweep``; None when it is one.
+
+    A record (see :func:`pinsmc.sweep.sample.run_sample`) is a JSON object with this sweep's hash, the sample's
+    index, a value for every parameter and one row per controller: a known status, a message, ``diverged_at``
+    (null or a time) and ``metrics`` (null, or every window metric as ``joints`` numbers or nulls).
+    """
+    if not isinstance(record, dict):
+        return f"it holds a JSON {type(record).__name__ if record is not None else 'null'}, not an object"
+    if record.get("hash") != sweep.hash:
+        return "it belongs to another sweep description (another hash)"
+    if record.get("sample") != index:
+        return f"its 'sample' is {echo(record.get('sample'))}, not {index}"
+    parameters = record.get("parameters")
+    if not isinstance(parameters, dict) or any(p.name not in parameters for p in sweep.parameters):
+        return "its 'parameters' do not give every parameter's value"
+    rows = record.get("rows")
+    if not isinstance(rows, list) or not all(isinstance(row, dict) for row in rows):
+        return "its 'rows' are not a list of objects"
+    by_label = {row.get("controller"): row for row in rows}
+    for label in sweep.controllers:
+        row = by_label.get(label)
+        if row is None:
+            return f"it has no row for controller {label!r}"
+        if row.get("status") not in STATUSES or not isinstance(row.get("message"), str):
+            return f"the row of {label!r} has no valid 'status' and 'message'"
+        if row.get("diverged_at") is not None and not _number(row["diverged_at"]):
+            return f"the row of {label!r} has a 'diverged_at' that is not a time"
+        values = row.get("metrics", ...)
+        if values is ...:
+            return f"the row of {label!r} has no 'metrics'"
+        if values is not None and not (isinstance(values, dict) and all(
+                isinstance(values.get(name), list) and len(values[name]) == joints
+                and all(v is None or _number(v) for v in values[name]) for name in METRICS)):
+            return f"the row of {label!r} does not hold every metric for {joints} joints"
+    return None
+
+
+def _number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool)
 
 
 def record_rows(sweep: Sweep, record: Mapping[str, Any], joint_names: Sequence[str]) -> list[dict[str, Any]]:

@@ -101,7 +101,7 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, executor: str | Exec
 def consolidate(sweep: Sweep, store: SweepStore, joint_names: list[str], *, figures: bool = True,
                 ran: int = 0) -> SweepOutcome:
     """Build ``rows.parquet``, ``summary.json`` and the figures from the sample files."""
-    table = rows_table(sweep, store.records(sweep.total), joint_names)
+    table = rows_table(sweep, store.records(sweep, joint_names), joint_names)
     store.write_rows(table)
     columns = table.to_pydict()
     summary = summarize(columns, sweep, joint_names)
