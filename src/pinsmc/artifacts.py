@@ -47,7 +47,7 @@ def run_metrics(result: SimulationResult, window: tuple[float, float] | None = N
                                                                                         result.metadata.get("controller")),
         "controller_type": result.metadata.get("controller"), "status": result.status, "message": result.message,
         "diverged_at": result.diverged_at, "window_s": [start, end], "settling_tolerance_rad": settling_tolerance,
-        "joint_names": result.metadata.get("joint_names"), "units": metrics.UNITS, "metrics": values,
+        "joint_names": result.dof_names, "units": metrics.UNITS, "metrics": values,
     }
 
 

@@ -8,7 +8,7 @@ compared with :meth:`difference` and advanced with :meth:`integrate`, never subt
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -41,6 +41,26 @@ class FrictionDefaults:
 
     viscous: np.ndarray  # [N m s/rad] per velocity coordinate
     coulomb: np.ndarray  # [N m] per velocity coordinate
+
+
+DOF_AXES = {3: ("x", "y", "theta"), 6: ("x", "y", "z", "rx", "ry", "rz")}
+"""The velocity coordinates of a joint of several degrees of freedom, by their count: a planar joint's
+``(vx, vy, wz)``, a floating joint's ``(v, omega)`` (Pinocchio's order)."""
+
+
+def dof_names(joints: Iterable[tuple[str, int]]) -> list[str]:
+    """One label per velocity coordinate, from each joint's ``(name, nv)``.
+
+    The joint's name for a joint of one degree of freedom; ``name:x``, ``name:y``, ``name:theta`` for a planar
+    one (see :data:`DOF_AXES`).
+    """
+    labels: list[str] = []
+    for name, nv in joints:
+        if nv == 1:
+            labels.append(name)
+        else:
+            labels.extend(f"{name}:{axis}" for axis in DOF_AXES.get(nv, tuple(str(i + 1) for i in range(nv))))
+    return labels
 
 
 class RobotModel:
@@ -91,6 +111,16 @@ class RobotModel:
     def joint_names(self) -> list[str]:
         """Names of the independent joints (the degrees of freedom), in the order of the velocity vector."""
         return list(self._joint_names)
+
+    @property
+    def dof_names(self) -> list[str]:
+        """One label per velocity coordinate (``nv`` of them): :func:`dof_names` of the joints.
+
+        Equal to :attr:`joint_names` unless a joint has several degrees of freedom: a planar joint ``glide``
+        gives ``glide:x``, ``glide:y``, ``glide:theta``.
+        """
+        model = self._model
+        return dof_names((name, int(model.joints[model.getJointId(name)].nv)) for name in self._joint_names)
 
     @property
     def body_joint_names(self) -> list[str]:

@@ -96,8 +96,10 @@ def _write_png(figure: Any, stream: Any, dpi: int, crop: str | None) -> None:
 
 
 def joint_names(result: SimulationResult) -> list[str]:
-    """Joint names from the metadata (``joint i`` when absent)."""
-    return list(result.metadata.get("joint_names", [f"joint {i + 1}" for i in range(result.v.shape[1])]))
+    """The label of each velocity coordinate (:attr:`SimulationResult.dof_names`; ``joint i`` when unknown)."""
+    names = result.dof_names
+    return names if result.robot is not None or result.metadata.get("joint_names") else \
+        [f"joint {i + 1}" for i in range(result.v.shape[1])]
 
 
 def joint_angles(result: SimulationResult, which: str = "q") -> np.ndarray:

@@ -26,6 +26,8 @@ def findings(tau_cmd: np.ndarray, limit: np.ndarray, t: np.ndarray, signals: dic
     messages: list[str] = []
     if tau_cmd.shape[0] < 4:
         return messages
+    if len(joint_names) != tau_cmd.shape[1]:  # a joint of several degrees of freedom: name the coordinates
+        joint_names = [str(i + 1) for i in range(tau_cmd.shape[1])]
     share = (np.abs(tau_cmd) >= limit).mean(axis=0)
     for j in np.flatnonzero(share > SATURATED_SHARE):
         messages.append(f"saturated: joint {joint_names[int(j)]!r} at its torque limit {limit[j]:g} N m for "

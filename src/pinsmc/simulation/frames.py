@@ -45,10 +45,8 @@ def columns(result: SimulationResult) -> dict[str, tuple[np.ndarray, list[str], 
 
 
 def joint_names(result: SimulationResult) -> list[str]:
-    """The joint of each velocity coordinate (``metadata["joint_names"]``, else ``"1", "2", ...``)."""
-    names = list(result.metadata.get("joint_names") or [])
-    nv = result.v.shape[1]
-    return names if len(names) == nv else [str(i + 1) for i in range(nv)]
+    """The label of each velocity coordinate (:attr:`SimulationResult.dof_names`)."""
+    return result.dof_names
 
 
 def _attrs(result: SimulationResult) -> dict[str, Any]:

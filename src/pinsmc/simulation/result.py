@@ -121,6 +121,25 @@ class SimulationResult:
         return self.robot
 
     @property
+    def dof_names(self) -> list[str]:
+        """One label per velocity coordinate (the columns of ``v``, ``error``, the torques, the metrics).
+
+        A joint's name, or ``name:x``, ``name:y``, ``name:theta`` for each coordinate of a planar joint
+        (:func:`pinsmc.model.robot_model.dof_names`); ``"1", "2", ...`` when the metadata do not say.
+        """
+        from pinsmc.model.robot_model import dof_names
+
+        nv = self.v.shape[1]
+        if self.robot is not None and self.robot.nv == nv:
+            return list(self.robot.dof_names)
+        names = [str(n) for n in self.metadata.get("joint_names") or []]
+        if len(names) == nv:
+            return names
+        layout = self.metadata.get("joint_layout") or []
+        labels = dof_names((str(j.get("name")), int(j.get("nv", 1))) for j in layout if isinstance(j, dict))
+        return labels if len(labels) == nv else [str(i + 1) for i in range(nv)]
+
+    @property
     def success(self) -> bool:
         """True when the run completed."""
         return self.status == "completed"

@@ -65,7 +65,7 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, executor: str | Exec
     runner = executor if executor is not None and not isinstance(executor, str) else \
         make_executor(executor, workers, scheduler)  # bad executor arguments fail before anything is written
     store = SweepStore(out)
-    joint_names = sweep.base.robot().joint_names
+    joint_names = sweep.base.robot().dof_names  # one per metric column (a planar joint gives three)
     done = store.open(sweep, joint_names)
     missing = [i for i in range(sweep.total) if i not in done]
     ran = 0
