@@ -22,7 +22,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import pinocchio as pin
 
-from pinsmc.errors import InvalidParameterError, ShapeError, UnknownNameError, check_positive
+from pinsmc.errors import InvalidParameterError, ShapeError, UnknownNameError, check_positive, echo
 
 if TYPE_CHECKING:
     from pinsmc.model.robot_model import RobotModel
@@ -46,12 +46,18 @@ class Payload:
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.mass) and self.mass > 0):
-            raise InvalidParameterError(f"payload.mass: expected a positive mass [kg], received {self.mass!r}")
+            raise InvalidParameterError(f"payload.mass: expected a positive finite mass [kg], received "
+                                        f"{echo(self.mass)}")
         if np.shape(self.com) != (3,):
             raise ShapeError(f"payload.com: expected 3 coordinates [m], received shape {np.shape(self.com)}")
+        if not np.all(np.isfinite(np.asarray(self.com, dtype=float))):
+            raise InvalidParameterError(f"payload.com: expected 3 finite coordinates [m], received {echo(self.com)}")
         if self.inertia is not None and np.shape(self.inertia) != (3, 3):
             raise ShapeError(f"payload.inertia: expected a 3x3 matrix [kg m^2], "
                              f"received shape {np.shape(self.inertia)}")
+        if self.inertia is not None and not np.all(np.isfinite(np.asarray(self.inertia, dtype=float))):
+            raise InvalidParameterError(f"payload.inertia: expected finite values [kg m^2], received "
+                                        f"{echo(self.inertia)}")
 
 
 @dataclass(frozen=True)
@@ -178,6 +184,9 @@ def _per_body_vector(argument: str, value: Any, robot: RobotModel) -> np.ndarray
         array = np.asarray(vector, dtype=float)
         if array.shape != (3,):
             raise ShapeError(f"{argument}: expected 3 coordinates [m] per body, received shape {array.shape}")
+        if not np.all(np.isfinite(array)):
+            raise InvalidParameterError(f"{argument}{f'[{body}]' if body else ''}: expected 3 finite coordinates [m], "
+                                        f"received {echo(vector)}")
         if body is None:
             offsets[:] = array
         else:

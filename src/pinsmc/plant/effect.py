@@ -23,7 +23,7 @@ from typing import TYPE_CHECKING, Self
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError, ShapeError
+from pinsmc.errors import InvalidParameterError, ShapeError, echo
 
 if TYPE_CHECKING:
     from pinsmc.model import RobotModel
@@ -102,17 +102,23 @@ class Effect(ABC):
         return {"type": type(self).__name__, **params}
 
 
-def per_joint(robot: RobotModel, name: str, value: object, default: float) -> np.ndarray:
-    """Resolve a per-joint parameter: a scalar, an ``(nv,)`` array, or ``{joint name: value}``."""
+def per_joint(robot: RobotModel, name: str, value: object, default: float, infinite: bool = False) -> np.ndarray:
+    """Resolve a per-joint parameter: a scalar, an ``(nv,)`` array, or ``{joint name: value}``.
+
+    NaN is refused, and so is an infinite value unless ``infinite`` (a limit that does not clip).
+    """
     if isinstance(value, Mapping):
         array = np.full(robot.nv, float(default))
         for joint, item in value.items():
             array[robot.joint_index(joint)] = float(item)
-        return array
-    array = np.asarray(value, dtype=float)
-    if array.ndim == 0:
-        return np.full(robot.nv, float(array))
-    if array.shape != (robot.nv,):
-        raise ShapeError(f"{name}: expected a scalar, shape ({robot.nv},) or {{joint: value}} for robot "
-                         f"{robot.name!r}, received shape {array.shape}")
-    return array.copy()
+    else:
+        array = np.array(value, dtype=float)
+        if array.ndim == 0:
+            array = np.full(robot.nv, float(array))
+        if array.shape != (robot.nv,):
+            raise ShapeError(f"{name}: expected a scalar, shape ({robot.nv},) or {{joint: value}} for robot "
+                             f"{robot.name!r}, received shape {array.shape}")
+    if np.any(np.isnan(array)) or (not infinite and not np.all(np.isfinite(array))):
+        raise InvalidParameterError(f"{name}: expected {'numbers' if infinite else 'finite numbers'}, received "
+                                    f"{echo(value)}")
+    return array

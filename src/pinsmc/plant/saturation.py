@@ -27,7 +27,7 @@ class Saturation(Effect):
 
     def _bind(self, robot) -> None:
         limit = robot.effort_limit if self.limit is None else per_joint(robot, "Saturation.limit",
-                                                                         self.limit, math.inf)
+                                                                         self.limit, math.inf, infinite=True)
         if not np.all(limit > 0):
             raise InvalidParameterError(f"Saturation.limit: expected positive limits [N m], "
                                         f"received {echo(limit)}")

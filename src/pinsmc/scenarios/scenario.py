@@ -230,8 +230,9 @@ class Scenario:
         spec = dict(self.data["robot"].get(which, {}))
         if not spec:
             return robot
-        if "payload" in spec:
-            spec["payload"] = Payload(**spec["payload"])
+        if "payload" in spec:  # checked like the rest, so that an error names the file and the line
+            spec["payload"] = self._wrap(f"robot.{which}.payload", lambda: Payload(**spec["payload"]),
+                                         ("robot." + which, 0))
         return self._wrap(f"robot.{which}", lambda: robot.perturbed(**spec), ("robot." + which, 0))
 
     def _error(self, key: str, message: str, where: tuple[str, str | None]) -> ScenarioError:
@@ -395,6 +396,7 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
         raise ScenarioError(f"controller labels must be unique; repeated: {echo(duplicates)} (give each a 'label')",
                             file=file, key="controllers.label")
     duration = _check_timing(data["simulation"], file, locator)
+    _check_log_every(data["simulation"], duration, file, locator)
     if "metrics" in data:
         _check_metrics(data["metrics"], duration, file, locator)
     for key in ("q0", "offset", "v0"):
@@ -408,6 +410,65 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
             raise ScenarioError(f"key 'effects[{index}].start' ({effect['type']} onset) must be a time in "
                                 f"[0, duration={duration}) s, received {start}", file=file,
                                 key=f"effects[{index}].start", line=locator.line("effects", "start", index))
+    _check_finite(data, file, locator)
+
+
+_INFINITE_OK = ("end", "limit")
+"""Keys of an effect that may be infinite: an effect that never ends, a saturation limit that does not clip."""
+
+
+def _check_finite(data: Mapping[str, Any], file: Path | None, locator: Locator) -> None:
+    """Every physical input (``[robot]``, ``[reference]``, ``[[effects]]``) must be finite; NaN is refused anywhere.
+
+    Refused with the key and its line before anything is built: a NaN centre-of-mass offset or an infinite
+    friction coefficient would otherwise run, and fail (or not) far from its cause. A controller's parameters
+    are its own to judge, except NaN.
+    """
+    tables: list[tuple[str, str, int, Mapping[str, Any]]] = [
+        (name, name, 0, data[name]) for name in ("robot", "reference", "initial", "metrics", "simulation")
+        if isinstance(data.get(name), Mapping)]
+    for name in ("effects", "controllers"):
+        tables += [(f"{name}[{i}]", name, i, item) for i, item in enumerate(data.get(name, []))]
+    for where, table, index, values in tables:
+        stack: list[tuple[str, Any]] = list(reversed(values.items()))
+        while stack:
+            key, value = stack.pop()
+            if isinstance(value, Mapping):
+                stack.extend(reversed([(f"{key}.{k}", v) for k, v in value.items()]))
+                continue
+            numbers = _numbers_in(value)
+            infinite_ok = table == "controllers" or (table == "effects" and key in _INFINITE_OK)
+            if any(math.isnan(x) or (math.isinf(x) and not infinite_ok) for x in numbers):
+                what = "numbers" if infinite_ok else "finite numbers"
+                raise ScenarioError(f"key '{where}.{key}' must hold {what}, received {echo(value)}", file=file,
+                                    key=f"{where}.{key}", line=locator.line(table, key, index))
+
+
+def _numbers_in(value: Any) -> list[float]:
+    """The floats in a value (a number, or lists of them, nested); other kinds give none."""
+    found, stack = [], [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, float):
+            found.append(item)
+        elif isinstance(item, list):
+            stack.extend(item)
+    return found
+
+
+def _check_log_every(simulation: Mapping[str, Any], duration: float, file: Path | None, locator: Locator) -> None:
+    """``log_every`` must leave more than the initial sample in the log (at most one log row per control sample)."""
+    log_every = simulation.get("log_every", 1)
+    continuous = simulation.get("mode") == "continuous"
+    dt = float(simulation.get("dt", 1e-3))
+    period = dt if continuous else float(simulation.get("dt_control", dt))
+    samples = round(duration / period)
+    if log_every > samples:
+        name = "step" if continuous else "control sample"
+        raise ScenarioError(f"key 'simulation.log_every' = {log_every} would log only the initial sample of a run of "
+                            f"{samples} {name}s (duration / {'dt' if continuous else 'dt_control'}); give at most "
+                            f"{samples}", file=file, key="simulation.log_every",
+                            line=locator.line("simulation", "log_every"))
 
 
 def _check_file_name(key: str, name: object, what: str, file: Path | None, line: int | None) -> None:

@@ -46,7 +46,16 @@ def run_size(duration: float, dt: float, dt_control: float, mode: str, log_every
 
 def check_run_size(duration: float, dt: float, dt_control: float, mode: str, log_every: int, nq: int,
                    nv: int, limit: int = MAX_RUN_BYTES) -> RunSize:
-    """Raise InvalidParameterError naming duration, dt and log_every when the run would need over ``limit``."""
+    """Raise InvalidParameterError naming duration, dt and log_every when the run would need over ``limit``.
+
+    Also refuses a ``log_every`` larger than the run's control samples (steps in continuous mode): its log would
+    hold the initial sample only, and every metric would be measured on that one row.
+    """
+    samples = round(duration / (dt_control if mode == "sampled" else dt))
+    if log_every > samples:
+        raise InvalidParameterError(f"log_every: {log_every} would log only the initial sample of a run of {samples} "
+                                    f"{'control samples' if mode == 'sampled' else 'steps'}; expected at most "
+                                    f"{samples}")
     size = run_size(duration, dt, dt_control, mode, log_every, nq, nv)
     if size.total_bytes <= limit:
         return size

@@ -1,11 +1,12 @@
 """Reading a result file (``.npz``) defensively: every damage or inconsistency is a ResultFileError.
 
 Before any array is loaded, the archive's table of contents and each member's NumPy header are read and
-checked: the members a result needs are present, their declared dtype is numeric (no pickles), and the
+checked: the members a result needs are present, their declared dtype is numeric (no pickles), the
 declared size matches the member's size in the archive (so a forged header cannot make us allocate what
-the file does not hold). Then the JSON header is parsed, a format-2 file's arrays are rebuilt from its
-``arrays`` table (:mod:`pinsmc.simulation.storage`), and the arrays' shapes are checked against each other
-(one length N, one nq, one nv).
+the file does not hold), and the archive's declared sizes fit in :data:`MAX_LOADED_BYTES`. Then the JSON
+header is parsed, a format-2 file's arrays are rebuilt from its ``arrays`` table
+(:mod:`pinsmc.simulation.storage`), and the arrays' shapes are checked against each other (one length N, one
+nq, one nv).
 """
 
 from __future__ import annotations
@@ -21,11 +22,14 @@ from typing import Any
 import numpy as np
 
 from pinsmc.errors import ResultFileError
+from pinsmc.simulation.budget import MAX_RUN_BYTES
 
 ARRAYS = ("t", "q", "v", "q_ref", "v_ref", "a_ref", "error", "error_dot", "tau_cmd", "tau_applied", "tau_joint")
 _CONFIGURATIONS = ("q", "q_ref")
-MAX_UNPACKED_BYTES = 8 << 30
-"""Largest total size of the arrays of one result file [bytes] (a guard against forged archives)."""
+MAX_LOADED_BYTES = MAX_RUN_BYTES
+"""Largest memory the arrays of one result file may take once loaded (float64) [bytes]: what no run pinsmc
+simulates can exceed (:data:`pinsmc.simulation.budget.MAX_RUN_BYTES`); a larger declaration is a forged or
+foreign archive, refused before any array is read."""
 
 
 def read_result_file(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -47,6 +51,8 @@ def read_result_file(path: str | os.PathLike[str]) -> dict[str, Any]:
         raise fail(f"is not a pinsmc result (.npz) or is damaged/truncated ({exc})") from exc
     except (OSError, EOFError, zlib.error) as exc:
         raise fail(f"is damaged or truncated ({type(exc).__name__}: {exc})") from exc
+    except MemoryError as exc:  # within the limit above, but more than this process may allocate
+        raise fail("needs more memory than this process can allocate") from exc
     header = _header(loaded.pop("header"), fail)
     if "arrays" in header:
         loaded = _decoded(loaded, header, fail)
@@ -88,8 +94,10 @@ def _members(archive: zipfile.ZipFile, fail: Any) -> dict[str, zipfile.ZipInfo]:
     if ("last_finite_q" in members) != ("last_finite_v" in members):
         raise fail("holds only one of last_finite_q and last_finite_v")
     total = sum(info.file_size for info in members.values())
-    if total > MAX_UNPACKED_BYTES:
-        raise fail(f"its arrays unpack to {total} bytes, over the limit of {MAX_UNPACKED_BYTES}")
+    loaded = 2 * total  # the float32 arrays (and their packed bytes) become float64
+    if loaded > MAX_LOADED_BYTES:
+        raise fail(f"its arrays declare {total} bytes, about {loaded / 2**30:.3g} GiB once loaded, over the "
+                   f"{MAX_LOADED_BYTES / 2**30:.3g} GiB a pinsmc result can hold: a forged or foreign archive")
     return members
 
 
