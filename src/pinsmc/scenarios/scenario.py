@@ -430,7 +430,7 @@ def _check_finite(data: Mapping[str, Any], file: Path | None, locator: Locator) 
     for name in ("effects", "controllers"):
         tables += [(f"{name}[{i}]", name, i, item) for i, item in enumerate(data.get(name, []))]
     for where, table, index, values in tables:
-        stack: list[tuple[str, Any]] = list(reversed(values.items()))
+        stack: list[tuple[str, Any]] = list(reversed(list(values.items())))
         while stack:
             key, value = stack.pop()
             if isinstance(value, Mapping):
