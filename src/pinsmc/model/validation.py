@@ -81,7 +81,8 @@ def _parse_xml(xml: str, origin: str) -> ET.Element:
         root = ET.fromstring(xml)
     except ET.ParseError as exc:
         line, column = exc.position
-        text = xml.splitlines()[line - 1][column:] if 0 < line <= xml.count("\n") + 1 else ""
+        lines = xml.splitlines()
+        text = lines[line - 1][column:] if 0 < line <= len(lines) else ""
         if "unbound prefix" in str(exc) and re.match(r"<\s*xacro:", text):  # <xacro:...> without the namespace
             raise _unexpanded(origin, f"the element {text.split()[0].rstrip('>/')[:60]}> at line {line}") from exc
         raise URDFParseError(f"URDF {origin}: malformed XML ({exc})") from exc
