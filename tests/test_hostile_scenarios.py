@@ -57,6 +57,7 @@ def test_a_hostile_file_is_refused_naming_file_key_and_line(case):
     if "key" in case:
         assert exc.key == case["key"], message
     assert Path(str(exc.file)).name in message and Path(str(exc.file)).suffix == ".toml"
+    assert len(message) < 2000, len(message)  # a long value is shown by its start (errors.echo)
 
 
 def test_a_scenario_file_over_a_mebibyte_is_not_read(tmp_path):

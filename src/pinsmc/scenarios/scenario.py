@@ -439,7 +439,7 @@ def _check_finite(data: Mapping[str, Any], file: Path | None, locator: Locator) 
             numbers = _numbers_in(value)
             infinite_ok = table == "controllers" or (table == "effects" and key in _INFINITE_OK)
             if any(math.isnan(x) or (math.isinf(x) and not infinite_ok) for x in numbers):
-                what = "numbers" if infinite_ok else "finite numbers"
+                what = "numbers, not NaN" if infinite_ok else "finite numbers (no NaN or inf)"
                 raise ScenarioError(f"key '{where}.{key}' must hold {what}, received {echo(value)}", file=file,
                                     key=f"{where}.{key}", line=locator.line(table, key, index))
 
