@@ -20,7 +20,7 @@ CASES = tomllib.loads((CORPUS / "cases.toml").read_text())["case"]
 
 def test_the_corpus_is_large_and_every_file_is_listed():
     assert len([c for c in CASES if c["error"] != "ok"]) >= 40
-    assert sorted(c["file"] for c in CASES) == sorted(p.name for p in CORPUS.glob("*.urdf"))
+    assert sorted(c["file"] for c in CASES) == sorted(p.name for p in CORPUS.glob("*.urdf*"))
 
 
 def assert_valid_model(robot: pinsmc.RobotModel) -> None:
@@ -40,6 +40,10 @@ def test_hostile_urdf(case):
         robot = pinsmc.load_robot(path)
         assert_valid_model(robot)
         assert case["fragment"] in " ".join(str(m) for m in robot.mimic_joints)
+        assert robot.dof_names == case.get("dof_names", robot.joint_names) and len(robot.dof_names) == robot.nv
+        for given in (path.read_text(encoding="utf-8"), path.read_bytes()):  # the text, or its bytes (BOM kept)
+            again = pinsmc.load_robot(given)
+            assert (again.nq, again.nv, again.dof_names) == (robot.nq, robot.nv, robot.dof_names)
         return
     cls = getattr(errors, case["error"])
     with pytest.raises(cls) as caught:

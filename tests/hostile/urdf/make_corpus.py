@@ -32,8 +32,8 @@ def edit(text: str, *pairs: tuple[str, str], count: int = 1) -> str:
     return text
 
 
-def cases() -> list[tuple[str, str | bytes, str, str]]:
-    """(file name, content, expected error class or "ok", message fragment)."""
+def cases() -> list[tuple]:
+    """(file name, content, expected error class or "ok", message fragment[, the robot's dof_names])."""
     mass1 = '<mass value="0.5"/>'
     return [
         # --- numbers urdfdom reads leniently
@@ -199,6 +199,31 @@ def cases() -> list[tuple[str, str | bytes, str, str]]:
         ("ok_fixed_joint_mimic", edit(TWO, ('<origin xyz="0.8 0 0"/>\n  </joint>',
                                             '<origin xyz="0.8 0 0"/><mimic joint="elbow"/>\n  </joint>')), "ok", ""),
         ("ok_utf8_names_and_bom", "\ufeff" + TWO.replace('"shoulder"', '"épaule"'), "ok", ""),
+        # --- joints of several degrees of freedom in the middle of the chain: one label per coordinate
+        ("ok_floating_mid_chain", edit(THREE, ('<joint name="joint2" type="revolute">',
+                                               '<joint name="joint2" type="floating">')), "ok", "",
+         ["joint1", "joint2:x", "joint2:y", "joint2:z", "joint2:rx", "joint2:ry", "joint2:rz", "joint3"]),
+        ("ok_planar_mid_chain", edit(THREE, ('<joint name="joint2" type="revolute">',
+                                             '<joint name="joint2" type="planar">')), "ok", "",
+         ["joint1", "joint2:x", "joint2:y", "joint2:theta", "joint3"]),
+        # --- xacro: a file still to expand is refused by name (urdfdom would skip its macros silently)
+        ("xacro_macro_call", edit(TWO, ('<robot name="two_link">',
+                                        '<robot name="two_link" xmlns:xacro="http://www.ros.org/wiki/xacro">'),
+                                  ('<link name="tool"/>', '<link name="tool"/>\n  <xacro:gripper parent="tool"/>')),
+         "URDFParseError", "unexpanded xacro (the element <xacro:gripper>): this is a xacro file, not a URDF"),
+        ("xacro_without_namespace", edit(TWO, ('<link name="tool"/>',
+                                               '<link name="tool"/>\n  <xacro:include filename="gripper.xacro"/>')),
+         "URDFParseError", "unexpanded xacro (the element <xacro:include> at line"),
+        ("xacro_expression", edit(TWO, (mass1, '<mass value="${link_mass}"/>')), "URDFParseError",
+         "unexpanded xacro (<mass value=...> holds '${link_mass}')"),
+        ("ok_xacro_namespace_only", edit(TWO, ('<robot name="two_link">',
+                                               '<robot name="two_link" xmlns:xacro="http://www.ros.org/wiki/xacro">')),
+         "ok", ""),
+        ("arm.urdf.xacro", edit(TWO, ('<robot name="two_link">',
+                                      '<robot name="two_link" xmlns:xacro="http://www.ros.org/wiki/xacro">\n'
+                                      '  <xacro:property name="link_mass" value="0.5"/>'),
+                                (mass1, '<mass value="${link_mass}"/>')), "URDFParseError",
+         "arm.urdf.xacro' is a xacro file (macros that generate a URDF), not a URDF; expand it first"),
     ]
 
 
@@ -209,11 +234,15 @@ def toml_string(text: str) -> str:
 def main() -> None:
     lines = ["# The hostile URDF corpus: file, the error class pinsmc raises (\"ok\": it loads) and a message",
              "# fragment. Regenerate with: python tests/hostile/urdf/make_corpus.py", ""]
-    for name, content, error, fragment in cases():
+    for name, content, error, fragment, *dof_names in cases():
         data = content if isinstance(content, bytes) else content.encode("utf-8")
-        (HERE / f"{name}.urdf").write_bytes(data)
-        lines += ["[[case]]", f"file = {toml_string(name + '.urdf')}", f"error = {toml_string(error)}",
-                  f"fragment = {toml_string(fragment)}", ""]
+        file = name if "." in name else f"{name}.urdf"
+        (HERE / file).write_bytes(data)
+        lines += ["[[case]]", f"file = {toml_string(file)}", f"error = {toml_string(error)}",
+                  f"fragment = {toml_string(fragment)}"]
+        if dof_names:
+            lines.append(f"dof_names = [{', '.join(toml_string(n) for n in dof_names[0])}]")
+        lines.append("")
     (HERE / "cases.toml").write_text("\n".join(lines))
 
 
