@@ -28,11 +28,21 @@ def test_the_corpus_is_large_enough():
     assert len(CASES) >= 20 and len({c["name"] for c in CASES}) == len(CASES)
 
 
+DEEP_KEY = ".".join(["a"] * 5000)
+
+
+def _state(path: Path) -> tuple[bool, int]:
+    return path.exists(), path.stat().st_mtime_ns if path.exists() else 0
+
+
 @pytest.mark.parametrize("case", CASES, ids=[c["name"] for c in CASES])
-def test_a_misuse_exits_with_one_line_and_writes_nothing(case, tmp_path, capsys):
+def test_a_misuse_exits_with_one_line_and_writes_nothing(case, tmp_path, capsys, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # a default output folder (out/...) would land here
     before = sorted(p.name for p in (HOSTILE / "cli").iterdir())
-    args = [a.format(tmp=tmp_path, hostile=HOSTILE) for a in case["args"]]
+    absent = {Path(p): _state(Path(p)) for p in case.get("absent", [])}  # outside the test's folder too
+    args = [a.format(tmp=tmp_path, hostile=HOSTILE, deep_key=DEEP_KEY) for a in case["args"]]
     assert main(args) == case["exit"]
+    assert {path: _state(path) for path in absent} == absent, "written outside the output folder"
     captured = capsys.readouterr()
     lines = captured.err.strip().splitlines()
     assert lines and case["fragment"] in lines[-1], captured.err
