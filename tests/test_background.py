@@ -7,6 +7,7 @@ import os
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -16,9 +17,21 @@ from pinsmc.studies.background import Background
 from pinsmc.studies.claims import Run
 from pinsmc.studies.report import _simulate_detached
 
+BOUND = 300.0
+"""[s] a wait in these tests ends on an event (a file, a known failure); this bounds only a hung pool."""
 
-def _pid_after(seconds: float) -> int:
-    time.sleep(seconds)
+
+def _wait_for(condition) -> None:
+    deadline = time.monotonic() + BOUND
+    while not condition() and time.monotonic() < deadline:
+        time.sleep(0.01)
+
+
+def _start_and_meet(folder: str, key: int) -> int:
+    """Mark job ``key`` as started in this process, then wait until some job has started in another process."""
+    mine = f".{os.getpid()}"
+    (Path(folder) / f"{key}{mine}").touch()
+    _wait_for(lambda: any(not p.name.endswith(mine) for p in Path(folder).iterdir()))
     return os.getpid()
 
 
@@ -26,15 +39,16 @@ def _fail() -> None:
     raise UnknownNameError("controller", "smcc", ["smc", "asmc"])
 
 
-def test_workers_take_jobs_from_the_front_and_this_process_from_the_back():
-    jobs = {i: functools.partial(_pid_after, 0.5) for i in range(10)}  # 5 s of work
+def test_workers_take_jobs_from_the_front_and_this_process_from_the_back(tmp_path):
+    """Each job waits until a job has started in the other process: the worker and this process both run some,
+    however slowly the worker starts, and the two ends of the list meet."""
+    jobs = {i: functools.partial(_start_and_meet, str(tmp_path), i) for i in range(10)}
     done = []
-    with Background(jobs, workers=1) as background:
-        time.sleep(1.0)  # the foreground work; the first job went to the worker when the pool was made
+    with Background(jobs, workers=1) as background:  # job 0 went to the worker when the pool was made
         values = background.values(on_done=done.append)
     assert list(values) == list(range(10)) and sorted(done) == list(range(10))
     here = [key for key, pid in values.items() if pid == os.getpid()]
-    assert here == sorted(background.ran_here) and 0 < len(here) < 10  # the worker cannot do all 10 in 1 s
+    assert here == sorted(background.ran_here) and 0 < len(here) < 10
     assert here == list(range(10 - len(here), 10))  # taken from the back, no job queued behind another
     assert background.values() is values  # asked again: the same values, nothing run twice
 
@@ -50,10 +64,17 @@ def test_a_job_error_comes_back_whole_and_stops_the_rest():
     with pytest.raises(UnknownNameError, match="unknown controller 'smcc'; known controllers: asmc, smc"), \
             Background({"x": _fail}, workers=1) as background:
         background.values()
-    jobs = {"x": _fail, **{i: functools.partial(_pid_after, 1.0) for i in range(6)}}
+    started: dict[str, Background] = {}
+
+    def until_the_failure_is_known() -> int:  # a job here that ends once the worker's error is known here
+        _wait_for(lambda: started["background"]._failed is not None)
+        return os.getpid()
+
+    jobs = {"x": _fail, **{i: until_the_failure_is_known for i in range(6)}}
     with pytest.raises(UnknownNameError), Background(jobs, workers=1) as background:
-        background.values()  # runs slow jobs here only until the worker's failure is known
-    assert len(background.ran_here) < 6
+        started["background"] = background
+        background.values()  # raises as soon as the worker's failure is known: no job here after it
+    assert background.ran_here in ([], [5])  # at most the one job that was running when it became known
     with pytest.raises(InvalidParameterError, match="workers: expected a whole number >= 0, received -1"):
         Background({}, workers=-1)
 

@@ -372,18 +372,44 @@ def test_a_killed_dask_worker_loses_and_duplicates_no_sample(sweep_file, referen
     assert outcome.rows.equals(reference[0])
 
 
+GATE = """
+import os, time
+import pinsmc.sweep.executors as _executors
+import pinsmc.sweep.sample as _sample
+
+_run_sample = _sample.run_sample
+
+
+def run_sample(sweep, index):
+    \"\"\"The sweep's own run_sample, except that samples from the 8th on wait for the gate file.\"\"\"
+    while index >= 8 and not os.path.exists(os.environ["PINSMC_TEST_GATE"]):
+        time.sleep(0.01)
+    return _run_sample(sweep, index)
+
+
+run_sample.__module__ = _run_sample.__module__  # pickled by reference: the same name in every process
+_sample.run_sample = _executors.run_sample = run_sample
+"""
+"""A ``sitecustomize`` (imported by the client and its spawned workers at start-up) that holds every sample from
+the 8th on until a gate file exists: the killed client has exactly 8 samples, however fast the machine is."""
+
+
 def test_a_killed_client_resumes_with_only_the_missing_samples(sweep_file, reference, tmp_path):
     out = tmp_path / "out"
     command = [sys.executable, "-m", "pinsmc.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "2"]
+    (tmp_path / "gate").mkdir()
+    (tmp_path / "gate" / "sitecustomize.py").write_text(GATE)
+    gated = {**os.environ, "PINSMC_TEST_GATE": str(tmp_path / "gate" / "open"),
+             "PYTHONPATH": os.pathsep.join(filter(None, [str(tmp_path / "gate"), os.environ.get("PYTHONPATH")]))}
     with open(tmp_path / "first.log", "w") as log:
-        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, start_new_session=True, env=gated)
         deadline = time.monotonic() + 600  # a bound for a hung run only: the wait ends on the 8th sample
         while process.poll() is None and len(sample_stats(out)) < 8 and time.monotonic() < deadline:
             time.sleep(0.01)
         os.killpg(process.pid, signal.SIGKILL)  # the client and its worker processes, like a lost terminal
         process.wait()
     before = sample_stats(out)
-    assert 8 <= len(before) < 40, (tmp_path / "first.log").read_text()
+    assert len(before) == 8, (tmp_path / "first.log").read_text()  # the later ones wait for the gate
     assert not (out / "rows.parquet").exists()
     second = subprocess.run(command, capture_output=True, text=True, timeout=600)
     assert second.returncode == 0, second.stderr
@@ -422,3 +448,51 @@ def test_cli_exit_codes_and_table(sweep_file, tmp_path, capsys):
     out = capsys.readouterr().out
     assert code == 0 and "failure rate" in out and "ran 4 of 4 samples" in out  # results on stdout
     assert cli_main(["sweep", str(sweep_file), "--executor", "serial", "--scheduler", "tcp://127.0.0.1:1"]) == 2
+
+
+def _sweep_into(sweep_file: str, out: str, role: int, stagger: bool) -> str:
+    """Run the sweep into ``out`` once the other runner is ready; ``stagger``: runner 1 starts (and resumes) the
+    moment runner 0 has a sample's temporary file in ``samples/`` (a write under way), or has finished."""
+    folder = Path(out)
+    sweep = load_sweep(sweep_file)
+    (folder.parent / f"{folder.name}.ready.{role}").touch()
+    deadline = time.monotonic() + 300  # a bound for a hung pool only: each wait ends on a file
+    other = folder.parent / f"{folder.name}.ready.{1 - role}"
+    while not other.exists() and time.monotonic() < deadline:
+        time.sleep(0.001)
+    while stagger and role == 1 and time.monotonic() < deadline:
+        if any((folder / "samples").glob(".*.tmp")) or (folder / "rows.parquet").exists():
+            break
+        time.sleep(0.0002)
+    try:
+        outcome = run_sweep(sweep, folder, executor="serial", progress=False, figures=False)
+    except SweepError as exc:
+        return f"refused: {exc}"
+    return f"ran {outcome.ran}"
+
+
+def test_two_sweeps_writing_one_folder_at_once_complete_and_every_sample_loads(tmp_path):
+    """Twenty times, two processes run one sweep into one fresh folder at once (every other time the second
+    starts, and resumes, the moment the first is writing a sample): both complete, no sample is lost or damaged,
+    and no temporary file is left. (A resume that removed the other's temporary file failed the other's write;
+    tests/hostile/stores holds that cause without a race: a live writer's temporary file is kept.)"""
+    from pinsmc.lifeline import stop_pool, worker_pool
+    from pinsmc.sweep.rows import record_problem
+
+    tiny = SWEEP.replace("samples = 40", "samples = 2").replace("duration = 1.0", "duration = 0.4")
+    sweep_file = write(tmp_path, tiny.replace("window = [0.5, 1.0]", "window = [0.3, 0.4]"))
+    sweep = load_sweep(sweep_file)
+    pool = worker_pool(2)
+    try:
+        for repetition in range(20):
+            out = tmp_path / f"out{repetition}"
+            runs = [pool.submit(_sweep_into, str(sweep_file), str(out), role, repetition % 2 == 1) for role in (0, 1)]
+            outcomes = [run.result(timeout=600) for run in runs]
+            assert all(o.startswith("ran ") for o in outcomes), outcomes
+            check_complete(read_rows(out), 2, ["ntsmc2", "antsmc"])
+            for index in range(2):
+                record = json.loads((out / "samples" / f"{index:06d}.json").read_bytes())
+                assert record_problem(sweep, record, index, 2) is None
+            assert not list((out / "samples").glob(".*.tmp")) and not list(out.glob(".*.tmp"))
+    finally:
+        stop_pool(pool)
