@@ -4,7 +4,9 @@ from __future__ import annotations
 
 import pytest
 
+import pinsmc
 from pinsmc.errors import InvalidParameterError
+from pinsmc.references import Sinusoid
 from pinsmc.scenarios import parse_scenario
 from pinsmc.simulation import simulate
 from pinsmc.simulation.budget import MAX_RUN_BYTES, check_run_size, run_size
@@ -55,3 +57,18 @@ def test_the_advice_names_log_every_only_when_it_helps():
     with pytest.raises(InvalidParameterError, match="log_every does not help here"):
         check_run_size(1e7, 1e-3, 1e-3, "sampled", 1, 2, 2)
     assert check_run_size(20.0, 5e-4, 5e-4, "sampled", 1, 7, 7).total_bytes < MAX_RUN_BYTES
+
+
+def test_a_log_of_only_the_initial_sample_is_refused():
+    """log_every beyond the run's control samples would leave one row: every metric measured on the start."""
+    robot = pinsmc.load_robot("two_link")
+    run = dict(duration=0.1, dt=1e-3)
+    with pytest.raises(InvalidParameterError, match="log_every: 101 would log only the initial sample of a run of "
+                       "100 control samples; expected at most 100"):
+        pinsmc.simulate(pinsmc.Plant(robot), pinsmc.controllers.make("computed_torque", robot),
+                        Sinusoid(amplitude=[0.1, 0.1]), log_every=101, **run)
+    with pytest.raises(InvalidParameterError, match="of 100 steps"):
+        check_run_size(0.1, 1e-3, 1e-3, "continuous", 2**63, 2, 2)
+    result = pinsmc.simulate(pinsmc.Plant(robot), pinsmc.controllers.make("computed_torque", robot),
+                             Sinusoid(amplitude=[0.1, 0.1]), log_every=100, **run)
+    assert result.t.tolist() == [0.0, 0.1]  # the start and the end

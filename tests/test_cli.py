@@ -262,3 +262,63 @@ def test_help_lists_options(command, capsys):
     for option in expected:
         assert option in text, f"{option} missing from 'pinsmc {command} --help'"
     assert build_parser().prog == "pinsmc"
+
+
+PLANAR_MID_CHAIN = """
+name = "planar"
+[robot]
+source = "{urdf}"
+[reference]
+type = "sinusoid"
+amplitude = [0.1, 0.02, 0.02, 0.1, 0.1]
+[[controllers]]
+type = "computed_torque"
+kp = 100.0
+[simulation]
+duration = 0.2
+dt = 1e-3
+"""
+
+
+def test_a_joint_of_several_dof_mid_chain_labels_every_coordinate(tmp_path, capsys):
+    """A planar joint in the middle of the arm: metrics.json, the table, the figures and a sweep's columns name
+    each of its coordinates (joint2:x, joint2:y, joint2:theta), never 3 names for 5 columns."""
+    urdf = Path(__file__).parent / "hostile" / "urdf" / "ok_planar_mid_chain.urdf"
+    labels = ["joint1", "joint2:x", "joint2:y", "joint2:theta", "joint3"]
+    scenario = tmp_path / "planar.toml"
+    scenario.write_text(PLANAR_MID_CHAIN.format(urdf=urdf))
+    assert main(["run", str(scenario), "--out", str(tmp_path / "out"), "--no-figures"]) == 0
+    table = capsys.readouterr().out.splitlines()
+    assert [line.split()[1] for line in table[1:6]] == labels
+    written = json.loads((tmp_path / "out" / "planar" / "computed_torque" / "metrics.json").read_text())
+    assert written["joint_names"] == labels and all(len(v) == 5 for v in written["metrics"].values()
+                                                    if isinstance(v, list))
+    result = SimulationResult.load(tmp_path / "out" / "planar" / "computed_torque" / "result.npz")
+    assert result.dof_names == labels  # from the file's joint layout (no robot in memory)
+    sweep = tmp_path / "sweep.toml"
+    sweep.write_text(f'scenario = "{scenario}"\nsamples = 1\nseed = 1\ntolerance = 1.0\n')
+    assert main(["sweep", str(sweep), "--out", str(tmp_path / "sweep"), "--executor", "serial", "--no-figures"]) == 0
+    from pinsmc.sweep import read_rows
+
+    assert [c for c in read_rows(tmp_path / "sweep").column_names if c.startswith("rms_error.")] == \
+        [f"rms_error.{label}" for label in labels]
+
+
+def test_a_broken_pipe_that_is_not_stdout_is_an_error_and_a_long_message_is_cut(monkeypatch, capsys):
+    from pinsmc.cli import MAX_MESSAGE, inspecting
+    from pinsmc.errors import InvalidParameterError
+
+    def broken(args):
+        raise BrokenPipeError(32, "Broken pipe")  # a worker's pipe, say: stdout is still there
+
+    monkeypatch.setattr(inspecting, "list_command", broken)
+    assert main(["list"]) == 2
+    assert capsys.readouterr().err.strip() == "pinsmc list: error: [Errno 32] Broken pipe"
+
+    def verbose(args):
+        raise InvalidParameterError("x" * 100_000)
+
+    monkeypatch.setattr(inspecting, "list_command", verbose)
+    assert main(["list"]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.endswith("... (100000 characters)") and len(err) < MAX_MESSAGE + 100

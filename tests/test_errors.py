@@ -18,6 +18,7 @@ from pinsmc.errors import (
     UnknownNameError,
     URDFParseError,
     URDFPhysicsError,
+    check_vector,
 )
 from pinsmc.model import ModelSource
 from pinsmc.scenarios import ScenarioError, load_scenario
@@ -214,3 +215,40 @@ def test_file_errors_survive_pickling_with_their_message(cls):
     copy = pickle.loads(pickle.dumps(error))
     assert type(copy) is type(error) and str(copy) == str(error) == "x.toml, line 3: bad value"
     assert (copy.file, copy.key, copy.line, copy.reason) == ("x.toml", "reference.amplitude", 3, "bad value")
+
+
+def test_a_long_value_is_echoed_by_its_start_and_its_size():
+    from pinsmc.errors import MAX_ECHO, echo
+
+    assert echo([1.5, 2.0]) == "[1.5, 2.0]" and echo("arm") == "'arm'"
+    long = echo([0.25] * 100_000)
+    assert long.startswith("[0.25, 0.25") and long.endswith("... (100000 items, 600000 characters)")
+    assert len(long) < MAX_ECHO + 50
+    assert echo("x" * 10_000).endswith("... (10002 characters)")
+    nested: list = []
+    for _ in range(100_000):
+        nested = [nested]
+    assert echo(nested) == "<a list nested too deeply to show>"
+    with pytest.raises(InvalidParameterError) as caught:
+        check_vector("offset", np.full(100_000, np.nan), 100_000)
+    assert len(str(caught.value)) < 400 and "(100000 items" in str(caught.value)
+
+
+def test_non_finite_physical_inputs_are_refused_by_name():
+    from pinsmc.model import Payload
+    from pinsmc.plant import Friction, Saturation
+
+    robot = load("two_link")
+    with pytest.raises(InvalidParameterError, match=r"Friction.coulomb: expected finite numbers, received \[0.5, inf\]"):
+        Friction(coulomb=[0.5, np.inf]).bind(robot)
+    with pytest.raises(InvalidParameterError, match="Friction.viscous: expected finite numbers, received nan"):
+        Friction(viscous=np.nan).bind(robot)
+    assert np.isinf(Saturation(limit={"elbow": 10.0}).bind(robot).limit[0])  # an infinite limit clips nothing
+    with pytest.raises(InvalidParameterError, match="Saturation.limit: expected numbers"):
+        Saturation(limit=[np.nan, 1.0]).bind(robot)
+    with pytest.raises(InvalidParameterError, match=r"payload.com: expected 3 finite coordinates \[m\]"):
+        Payload(1.0, "link2", com=(0.0, np.nan, 0.0))
+    with pytest.raises(InvalidParameterError, match="payload.mass: expected a positive finite mass"):
+        Payload(np.nan, "link2")
+    with pytest.raises(InvalidParameterError, match=r"com_offset\[link1\]: expected 3 finite coordinates"):
+        robot.perturbed(com_offset={"link1": [np.nan, 0.0, 0.0]})

@@ -63,3 +63,17 @@ def test_a_saved_result_loads_back_and_a_missing_file_is_named(tmp_path):
     assert back.status == result.status and back.signals.keys() == result.signals.keys()
     with pytest.raises(ResultFileError, match=r"result file '.*nowhere\.npz': does not exist"):
         SimulationResult.load(tmp_path / "nowhere.npz")
+
+
+def test_a_file_this_process_cannot_hold_is_refused_not_a_memory_error(tmp_path, monkeypatch):
+    """Within the declared-size limit but over what the process may allocate (a memory cap): a ResultFileError."""
+    from pinsmc.simulation import result_file
+
+    path = parse_scenario(SMALL).run()["computed_torque"].save(tmp_path / "result.npz")
+
+    def no_memory(*args, **kwargs):
+        raise MemoryError
+
+    monkeypatch.setattr(result_file.np, "frombuffer", no_memory)
+    with pytest.raises(ResultFileError, match="needs more memory than this process can allocate"):
+        SimulationResult.load(path)

@@ -77,3 +77,10 @@ def test_a_damaged_sweep_folder(case, finished, dead_pid, tmp_path):
         assert (out / render(name)).read_bytes() == before[render(name)]
     for name in case.get("removed", []):
         assert not (out / render(name)).exists()
+
+
+def test_the_rows_of_an_unfinished_sweep_are_named_missing(tmp_path):
+    from pinsmc.sweep import read_rows
+
+    with pytest.raises(SweepError, match=r"rows.parquet does not exist: the sweep in .* has not finished"):
+        read_rows(tmp_path)

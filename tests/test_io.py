@@ -80,3 +80,19 @@ def test_a_resumed_sweep_removes_the_temporaries_of_a_killed_run(tmp_path):
     store = SweepStore(tmp_path / "out")
     assert store.open(sweep, sweep.base.robot().joint_names) == set()
     assert not leftover.exists() and (tmp_path / "out" / "sweep.json").is_file()
+
+
+@pytest.mark.parametrize("name", ["../x", "/tmp/abs", "a/b", "a\\b", "..", ".", "", "a\x00b", "tab\there", "x" * 256,
+                                  "\u00e9" * 128, 5, None])
+def test_a_name_that_would_leave_its_folder_is_refused(name, tmp_path):
+    from pinsmc.errors import InvalidParameterError
+
+    with pytest.raises(InvalidParameterError, match="controller label .* cannot name a file or folder of the output"):
+        io.confined(tmp_path, name, "controller label")
+    assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize("name", ["antsmc", "ntsmc 1", "smc (miswired)", "a..b", ".hidden", "\u00e9paule", "x" * 255])
+def test_a_plain_name_stays_inside_its_folder(name, tmp_path):
+    path = io.confined(tmp_path, name, "scenario name")
+    assert path.parent == tmp_path and path.name == name
