@@ -498,10 +498,10 @@ def _check_timing(simulation: Mapping[str, Any], file: Path | None, locator: Loc
         raise fail("log_every", f"must be a whole number >= 1, received {log_every}")
     mode = simulation.get("mode", "sampled")
     if mode not in ("sampled", "continuous"):
-        raise fail("mode", f"must be 'sampled' or 'continuous', received {echo(mode)}")
+        raise fail("mode", f"must be 'sampled' or 'continuous', received {mode!r}")
     integrator = simulation.get("integrator", "rk4")
     if integrator not in INTEGRATORS:
-        raise fail("integrator", f"must be one of {', '.join(sorted(INTEGRATORS))}, received {echo(integrator)}")
+        raise fail("integrator", f"must be one of {', '.join(sorted(INTEGRATORS))}, received {integrator!r}")
     duration, dt = times["duration"], times["dt"]
     continuous = simulation.get("mode") == "continuous"
     period = dt if continuous else times.get("dt_control", dt)
