@@ -248,7 +248,7 @@ def test_non_finite_physical_inputs_are_refused_by_name():
         Saturation(limit=[np.nan, 1.0]).bind(robot)
     with pytest.raises(InvalidParameterError, match=r"payload.com: expected 3 finite coordinates \[m\]"):
         Payload(1.0, "link2", com=(0.0, np.nan, 0.0))
-    with pytest.raises(InvalidParameterError, match="payload.mass: expected a positive finite mass"):
+    with pytest.raises(InvalidParameterError, match="payload.mass: expected a positive mass \\[kg\\], received nan"):
         Payload(np.nan, "link2")
     with pytest.raises(InvalidParameterError, match=r"com_offset\[link1\]: expected 3 finite coordinates"):
         robot.perturbed(com_offset={"link1": [np.nan, 0.0, 0.0]})

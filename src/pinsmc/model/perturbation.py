@@ -46,8 +46,7 @@ class Payload:
 
     def __post_init__(self) -> None:
         if not (np.isfinite(self.mass) and self.mass > 0):
-            raise InvalidParameterError(f"payload.mass: expected a positive finite mass [kg], received "
-                                        f"{echo(self.mass)}")
+            raise InvalidParameterError(f"payload.mass: expected a positive mass [kg], received {echo(self.mass)}")
         if np.shape(self.com) != (3,):
             raise ShapeError(f"payload.com: expected 3 coordinates [m], received shape {np.shape(self.com)}")
         if not np.all(np.isfinite(np.asarray(self.com, dtype=float))):
