@@ -14,7 +14,8 @@ import tomllib
 from collections.abc import Sequence
 from typing import Any
 
-from pinsmc.errors import InvalidParameterError, PinsmcError
+from pinsmc.errors import InvalidParameterError, PinsmcError, echo
+from pinsmc.scenarios.schema import MAX_DEPTH
 
 SWEEP_KEYS = ("name", "description", "scenario", "samples", "seed", "controllers", "tolerance", "fixed",
               "parameters")
@@ -26,14 +27,18 @@ def parse_assignment(text: str) -> tuple[str, Any]:
     key, equals, raw = text.partition("=")
     key = key.strip()
     if not equals or not key:
-        raise InvalidParameterError(f"--set: expected KEY=VALUE (e.g. simulation.duration=2.0), received {text!r}")
+        raise InvalidParameterError(f"--set: expected KEY=VALUE (e.g. simulation.duration=2.0), received {echo(text)}")
+    depth = key.count(".") + key.count("[") + 1
+    if depth > MAX_DEPTH:
+        raise InvalidParameterError(f"--set {echo(key)}: the key is {depth} levels deep; a scenario's tables and "
+                                    f"arrays nest at most {MAX_DEPTH} levels")
     raw = raw.strip()
     try:
         return key, tomllib.loads(f"value = {raw}")["value"]
     except tomllib.TOMLDecodeError as exc:
         if raw and raw.replace("_", "").replace("-", "").isalnum():
             return key, raw  # a bare word: a string
-        raise InvalidParameterError(f"--set {key}: value {raw!r} is not a TOML value (a number, true/false, "
+        raise InvalidParameterError(f"--set {key}: value {echo(raw)} is not a TOML value (a number, true/false, "
                                     f"\"text\", [list] or {{table}}): {exc}") from exc
 
 
@@ -72,11 +77,12 @@ def sweep_with(source: str, assignments: Sequence[str]) -> Any:
         return load_sweep(source)
     import tomli_w
 
-    from pinsmc.scenarios.schema import find_file
+    from pinsmc.scenarios.schema import find_file, parse_toml, read_text
     from pinsmc.sweep.description import SHIPPED, parse_sweep
+    from pinsmc.sweep.schema import SweepError
 
     path = find_file(source, SHIPPED, "sweep")
-    data = tomllib.loads(path.read_text(encoding="utf-8"))
+    data = parse_toml(read_text(path, SweepError), path, SweepError)
     from pinsmc.sweep.targets import flatten
 
     for text in assignments:

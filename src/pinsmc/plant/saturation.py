@@ -6,7 +6,7 @@ import math
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError
+from pinsmc.errors import InvalidParameterError, echo
 from pinsmc.plant.effect import Effect, Stage, per_joint
 
 
@@ -27,10 +27,10 @@ class Saturation(Effect):
 
     def _bind(self, robot) -> None:
         limit = robot.effort_limit if self.limit is None else per_joint(robot, "Saturation.limit",
-                                                                         self.limit, math.inf)
+                                                                         self.limit, math.inf, infinite=True)
         if not np.all(limit > 0):
             raise InvalidParameterError(f"Saturation.limit: expected positive limits [N m], "
-                                        f"received {limit.tolist()}")
+                                        f"received {echo(limit)}")
         self.limit = limit
         self._lower = -limit
 

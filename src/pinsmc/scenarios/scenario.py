@@ -43,7 +43,8 @@ import numpy as np
 
 from pinsmc import controllers as controller_registry
 from pinsmc.controllers.base import Controller
-from pinsmc.errors import PinsmcError, SettingsError, UnknownNameError
+from pinsmc.errors import PinsmcError, SettingsError, UnknownNameError, echo
+from pinsmc.io import file_name_problem
 from pinsmc.model import Payload, RobotModel, load_robot
 from pinsmc.model.side_file import looks_like_side_file
 from pinsmc.plant import EFFECTS, Effect, Plant
@@ -67,6 +68,12 @@ class Scenario:
     name: str
     data: Mapping[str, Any]
     path: Path | None = None
+
+    def __post_init__(self) -> None:
+        problem = file_name_problem(self.name)  # the name is the folder of the scenario's results
+        if problem is not None:
+            raise ScenarioError(f"the scenario's name {echo(self.name)} cannot name its output folder: {problem}; "
+                                "give the scenario a plain 'name'", file=self.path, key="name")
 
     # ------------------------------------------------------------------------------------ building
     @property
@@ -148,7 +155,7 @@ class Scenario:
         for key, size, what in (("q0", robot.nq, "nq"), ("offset", robot.nv, "nv"), ("v0", robot.nv, "nv")):
             if key in initial and len(initial[key]) != size:
                 raise self._error(f"initial.{key}", f"key 'initial.{key}' must hold {size} numbers (the robot's "
-                                  f"{what}), received {len(initial[key])}: {initial[key]}", ("initial", key))
+                                  f"{what}), received {len(initial[key])}: {echo(initial[key])}", ("initial", key))
         if "q0" in initial:
             kwargs["q0"] = np.asarray(initial["q0"], dtype=float)
         elif "offset" in initial:
@@ -215,7 +222,7 @@ class Scenario:
 
     # ------------------------------------------------------------------------------------ helpers
     def _resolve(self, source: str) -> str:
-        if self.path is not None and (source.endswith((".urdf", ".xml")) or "/" in source):
+        if self.path is not None and (source.endswith((".urdf", ".xml", ".xacro")) or "/" in source):
             candidate = Path(source).expanduser()
             if not candidate.is_absolute():
                 return str((self.path.parent / candidate).resolve())
@@ -225,8 +232,9 @@ class Scenario:
         spec = dict(self.data["robot"].get(which, {}))
         if not spec:
             return robot
-        if "payload" in spec:
-            spec["payload"] = Payload(**spec["payload"])
+        if "payload" in spec:  # checked like the rest, so that an error names the file and the line
+            spec["payload"] = self._wrap(f"robot.{which}.payload", lambda: Payload(**spec["payload"]),
+                                         ("robot." + which, 0))
         return self._wrap(f"robot.{which}", lambda: robot.perturbed(**spec), ("robot." + which, 0))
 
     def _error(self, key: str, message: str, where: tuple[str, str | None]) -> ScenarioError:
@@ -291,6 +299,7 @@ def validate_scenario_data(data: Mapping[str, Any], name: str, path: Path | None
 
     ``path`` anchors relative URDF paths and names the file in messages (no line numbers: there is no text).
     """
+    schema.check_depth(data, path, Locator(""))  # before any recursion over it
     plain = _plain(data)
     _validate(plain, path, Locator(""))
     return Scenario(name, plain, path)
@@ -327,7 +336,7 @@ def _extend(data: dict[str, Any], path: Path | None, locator: Locator, chain: tu
     base_name = data["extends"]
     line = locator.line("", "extends")
     if not isinstance(base_name, str):
-        raise ScenarioError(f"key 'extends' must be a string, received {base_name!r}", file=path, key="extends",
+        raise ScenarioError(f"key 'extends' must be a string, received {echo(base_name)}", file=path, key="extends",
                             line=line)
     here = path.resolve() if path is not None else None
     chain = (*chain, here) if here is not None else chain
@@ -363,6 +372,8 @@ def _extend(data: dict[str, Any], path: Path | None, locator: Locator, chain: tu
 def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> None:
     check = _checker(file, locator)
     check(data, schema.TOP, "", "")
+    if data.get("name"):
+        _check_file_name("name", data["name"], "the scenario's name", file, locator.line("", "name"))
     robot = data["robot"]
     check(robot, schema.ROBOT, "robot.", "robot")
     for which in ("nominal", "true"):
@@ -384,15 +395,17 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
     labels = [c.get("label", c.get("type")) for c in data["controllers"]]
     duplicates = sorted({lb for lb in labels if labels.count(lb) > 1})
     if duplicates:
-        raise ScenarioError(f"controller labels must be unique; repeated: {duplicates} (give each a 'label')",
+        raise ScenarioError(f"controller labels must be unique; repeated: {echo(duplicates)} (give each a 'label')",
                             file=file, key="controllers.label")
-    duration = _check_settings(data["simulation"], file, locator).duration
+    settings = _check_settings(data["simulation"], file, locator)
+    duration = settings.duration
+    _check_log_every(settings, file, locator)
     if "metrics" in data:
         _check_metrics(data["metrics"], duration, file, locator)
     for key in ("q0", "offset", "v0"):
         values = data.get("initial", {}).get(key, [])
         if not all(math.isfinite(v) for v in values):
-            raise ScenarioError(f"key 'initial.{key}' must hold finite numbers, received {values}", file=file,
+            raise ScenarioError(f"key 'initial.{key}' must hold finite numbers, received {echo(values)}", file=file,
                                 key=f"initial.{key}", line=locator.line("initial", key))
     for index, effect in enumerate(data.get("effects", [])):
         start = effect.get("start", 0.0)
@@ -400,6 +413,70 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
             raise ScenarioError(f"key 'effects[{index}].start' ({effect['type']} onset) must be a time in "
                                 f"[0, duration={duration}) s, received {start}", file=file,
                                 key=f"effects[{index}].start", line=locator.line("effects", "start", index))
+    _check_finite(data, file, locator)
+
+
+_INFINITE_OK = ("end", "limit")
+"""Keys of an effect that may be infinite: an effect that never ends, a saturation limit that does not clip."""
+
+
+def _check_finite(data: Mapping[str, Any], file: Path | None, locator: Locator) -> None:
+    """Every physical input (``[robot]``, ``[reference]``, ``[[effects]]``) must be finite; NaN is refused anywhere.
+
+    Refused with the key and its line before anything is built: a NaN centre-of-mass offset or an infinite
+    friction coefficient would otherwise run, and fail (or not) far from its cause. A controller's parameters
+    are its own to judge, except NaN.
+    """
+    tables: list[tuple[str, str, int, Mapping[str, Any]]] = [
+        (name, name, 0, data[name]) for name in ("robot", "reference", "initial", "metrics", "simulation")
+        if isinstance(data.get(name), Mapping)]
+    for name in ("effects", "controllers"):
+        tables += [(f"{name}[{i}]", name, i, item) for i, item in enumerate(data.get(name, []))]
+    for where, table, index, values in tables:
+        stack: list[tuple[str, Any]] = list(reversed(list(values.items())))
+        while stack:
+            key, value = stack.pop()
+            if isinstance(value, Mapping):
+                stack.extend(reversed([(f"{key}.{k}", v) for k, v in value.items()]))
+                continue
+            numbers = _numbers_in(value)
+            infinite_ok = table == "controllers" or (table == "effects" and key in _INFINITE_OK)
+            if any(math.isnan(x) or (math.isinf(x) and not infinite_ok) for x in numbers):
+                what = "numbers, not NaN" if infinite_ok else "finite numbers (no NaN or inf)"
+                raise ScenarioError(f"key '{where}.{key}' must hold {what}, received {echo(value)}", file=file,
+                                    key=f"{where}.{key}", line=locator.line(table, key, index))
+
+
+def _numbers_in(value: Any) -> list[float]:
+    """The floats in a value (a number, or lists of them, nested); other kinds give none."""
+    found, stack = [], [value]
+    while stack:
+        item = stack.pop()
+        if isinstance(item, float):
+            found.append(item)
+        elif isinstance(item, list):
+            stack.extend(item)
+    return found
+
+
+def _check_log_every(settings: RunSettings, file: Path | None, locator: Locator) -> None:
+    """``log_every`` must leave more than the initial sample in the log (at most one log row per control sample)."""
+    samples = settings.samples
+    if settings.log_every > samples:
+        continuous = settings.mode == "continuous"
+        name = "step" if continuous else "control sample"
+        raise ScenarioError(f"key 'simulation.log_every' = {settings.log_every} would log only the initial sample of "
+                            f"a run of {samples} {name}s (duration / {'dt' if continuous else 'period'}); give at "
+                            f"most {samples}", file=file, key="simulation.log_every",
+                            line=locator.line("simulation", "log_every"))
+
+
+def _check_file_name(key: str, name: object, what: str, file: Path | None, line: int | None) -> None:
+    """A name that becomes an output folder must be one plain file name (:func:`pinsmc.io.file_name_problem`)."""
+    problem = file_name_problem(name)
+    if problem is not None:
+        raise ScenarioError(f"key '{key}' = {echo(name)} cannot be {what} (it names an output folder): {problem}; "
+                            "give a plain name (letters, digits, '_', '-', '.', spaces)", file=file, key=key, line=line)
 
 
 def _check_settings(simulation: Mapping[str, Any], file: Path | None, locator: Locator) -> RunSettings:
@@ -422,7 +499,7 @@ def _check_metrics(metrics: Mapping[str, Any], duration: float, file: Path | Non
         if len(window) != 2 or not all(math.isfinite(v) for v in window) or \
                 not 0 <= window[0] < window[1] <= duration * (1 + 1e-9):
             raise ScenarioError(f"key 'metrics.window' must be [start, end] [s] with 0 <= start < end <= "
-                                f"duration = {duration:g} s, received {window}", file=file, key="metrics.window",
+                                f"duration = {duration:g} s, received {echo(window)}", file=file, key="metrics.window",
                                 line=locator.line("metrics", "window"))
     tolerance = metrics.get("settling_tolerance", 1.0)
     if not (math.isfinite(tolerance) and tolerance > 0):
@@ -448,18 +525,21 @@ def _check_typed(table: str, items: list[Mapping[str, Any]], registry: Mapping[s
                                 file=file, key=f"{where}.type", line=line)
         kind = item["type"]
         if not isinstance(kind, str) or kind not in registry:
-            raise ScenarioError(f"key '{where}.type': unknown {table.rstrip('s')} type {kind!r}; known types: "
+            raise ScenarioError(f"key '{where}.type': unknown {table.rstrip('s')} type {echo(kind)}; known types: "
                                 f"{', '.join(sorted(registry))}", file=file, key=f"{where}.type",
                                 line=locator.line(table, "type", index))
         accepted = _parameters(registry[kind])
         extra = {"label"} if table == "controllers" else set()
         if "label" in extra and not isinstance(item.get("label", ""), str):
-            raise ScenarioError(f"key '{where}.label' must be a string, received {item['label']!r}", file=file,
+            raise ScenarioError(f"key '{where}.label' must be a string, received {echo(item['label'])}", file=file,
                                 key=f"{where}.label", line=locator.line(table, "label", index))
+        if "label" in extra and "label" in item:
+            _check_file_name(f"{where}.label", item["label"], "a controller label", file,
+                             locator.line(table, "label", index))
         for key in item:
             if key != "type" and key not in accepted and key not in extra:
-                raise ScenarioError(f"unknown key '{where}.{key}' for {table.rstrip('s')} type {kind!r}; allowed "
-                                    f"keys: {', '.join(sorted({'type', *accepted, *extra}))}", file=file,
+                raise ScenarioError(f"unknown key {echo(f'{where}.{key}')} for {table.rstrip('s')} type {kind!r}; "
+                                    f"allowed keys: {', '.join(sorted({'type', *accepted, *extra}))}", file=file,
                                     key=f"{where}.{key}", line=locator.line(table, key, index))
 
 

@@ -17,7 +17,7 @@ from importlib import resources
 from pathlib import Path
 from typing import Any
 
-from pinsmc.errors import PinsmcError, UnknownNameError
+from pinsmc.errors import PinsmcError, UnknownNameError, echo
 from pinsmc.simulation.settings import RunSettings
 
 NUMBER = "number"
@@ -153,7 +153,7 @@ class Locator:
         self.headers: dict[tuple[str, int], int] = {}
         table, index = "", 0
         counts: dict[str, int] = {}
-        for number, line in enumerate(text.splitlines(), 1):
+        for number, line in enumerate(text.removeprefix(BOM).splitlines(), 1):
             header = self._HEADER.match(line)
             if header:
                 table = _dotted(header.group(2))
@@ -207,8 +207,12 @@ MAX_DEPTH = 16
 """Deepest nesting of tables and arrays accepted in a scenario or sweep file."""
 
 
+BOM = "\ufeff"
+"""The byte-order mark some editors put at the start of a UTF-8 file; dropped, as TOML does not allow it."""
+
+
 def read_text(path: Path, error: type[ScenarioError] = ScenarioError) -> str:
-    """The UTF-8 text of a scenario or sweep file; raise ``error`` on a huge, binary or undecodable file."""
+    """The UTF-8 text of a scenario or sweep file, a byte-order mark dropped; ``error`` if huge, binary, not UTF-8."""
     try:
         size = path.stat().st_size
         if size > MAX_FILE_BYTES:
@@ -226,7 +230,7 @@ def read_text(path: Path, error: type[ScenarioError] = ScenarioError) -> str:
     if "\x00" in text:
         line = text[:text.index("\x00")].count("\n") + 1
         raise error("not a text file: it contains NUL bytes", file=path, line=line)
-    return text
+    return text.removeprefix(BOM)
 
 
 def parse_toml(text: str, path: Path | None, error: type[ScenarioError] = ScenarioError) -> dict[str, Any]:
@@ -234,18 +238,24 @@ def parse_toml(text: str, path: Path | None, error: type[ScenarioError] = Scenar
     import tomllib
 
     try:
-        data = tomllib.loads(text)
+        data = tomllib.loads(text.removeprefix(BOM))
     except tomllib.TOMLDecodeError as exc:
         raise error(f"invalid TOML: {exc}", file=path) from exc
     except RecursionError as exc:
         raise error(f"invalid TOML: arrays or inline tables nested too deeply (at most {MAX_DEPTH} levels)",
                     file=path) from exc
+    check_depth(data, path, Locator(text), error)
+    return data
+
+
+def check_depth(data: Mapping[str, Any], path: Path | None, locator: Locator,
+                error: type[ScenarioError] = ScenarioError) -> None:
+    """Raise ``error`` naming the first key nested deeper than :data:`MAX_DEPTH` (a file's, or built by a program)."""
     deepest = _deepest(data)
     if deepest is not None:
         key, depth = deepest
-        raise error(f"key '{key}': tables and arrays nested {depth} levels deep; at most {MAX_DEPTH} are accepted",
-                    file=path, key=key, line=Locator(text).line("", key))
-    return data
+        raise error(f"key {echo(key)}: tables and arrays nested {depth} levels deep; at most {MAX_DEPTH} are "
+                    "accepted", file=path, key=key, line=locator.line("", key))
 
 
 def _deepest(data: Mapping[str, Any]) -> tuple[str, int] | None:
@@ -269,11 +279,11 @@ def check_table(table: Mapping[str, Any], spec: Mapping[str, Field], *, path: st
     names = ", ".join(sorted(allowed if allowed is not None else spec))
     for key, value in table.items():
         if key not in spec or (allowed is not None and key not in allowed):
-            raise error(f"unknown key '{path}{key}'; allowed keys in {_where(path)}: {names}", file=file,
+            raise error(f"unknown key {echo(path + key)}; allowed keys in {_where(path)}: {names}", file=file,
                         key=path + key, line=locator.line(table_name, key, index))
         if not accepts(spec[key], value):
             raise error(f"key '{path}{key}' must be a {' or a '.join(spec[key].kinds)}, received "
-                        f"{value!r} ({kind_of(value)})", file=file, key=path + key,
+                        f"{echo(value)} ({kind_of(value)})", file=file, key=path + key,
                         line=locator.line(table_name, key, index))
     for key, field in spec.items():
         if field.required and key not in table:

@@ -46,7 +46,16 @@ def run_size(duration: float, dt: float, period: float, mode: str, log_every: in
 
 def check_run_size(duration: float, dt: float, period: float, mode: str, log_every: int, nq: int,
                    nv: int, limit: int = MAX_RUN_BYTES) -> RunSize:
-    """Raise SettingsError (key ``duration``, naming dt or period and log_every) when the run needs over ``limit``."""
+    """Raise SettingsError (key ``duration``, naming dt or period and log_every) when the run needs over ``limit``.
+
+    Also refuses (key ``log_every``) a ``log_every`` larger than the run's control samples (steps in continuous
+    mode): its log would hold the initial sample only, and every metric would be measured on that one row.
+    """
+    samples = round(duration / (period if mode == "sampled" else dt))
+    if log_every > samples:
+        raise SettingsError(f"{log_every} would log only the initial sample of a run of {samples} "
+                            f"{'control samples' if mode == 'sampled' else 'steps'}; expected at most {samples}",
+                            key="log_every")
     size = run_size(duration, dt, period, mode, log_every, nq, nv)
     if size.total_bytes <= limit:
         return size
