@@ -31,6 +31,11 @@ _XML_DECLARATION = re.compile(r"^\s*<\?xml[^>]*\?>")
 _INERTIA_KEYS = ("ixx", "ixy", "ixz", "iyy", "iyz", "izz")
 _TOLERANCE = 1e-6  # relative, for the inertia eigenvalue and triangle checks
 _ABSOLUTE_INERTIA = 1e-12  # [kg m^2]: moments below this are numerical noise (e.g. -2e-35 in a rotated tensor)
+MAX_LINK_MASS = 1e5
+"""[kg]: the heaviest plausible link (100 t); a larger mass is a unit error or a placeholder, and its products
+overflow double precision long before any motion is computed [C]."""
+MAX_LINK_INERTIA = 1e6
+"""[kg m^2]: the largest plausible entry of a link's inertia tensor (100 t spread over about 3 m) [C]."""
 
 
 @dataclass(frozen=True)
@@ -102,12 +107,21 @@ def _check_numbers(root: ET.Element, origin: str) -> None:
             if value < 0:
                 raise URDFPhysicsError(f"URDF {origin}: {where} has mass {mass.get('value')} kg, expected a "
                                        "non-negative mass")
+            if value > MAX_LINK_MASS:
+                raise URDFPhysicsError(f"URDF {origin}: {where} has mass {mass.get('value')} kg, outside the "
+                                       f"plausible range [0, {MAX_LINK_MASS:g}] kg of a robot link; expected a "
+                                       "mass in kilograms")
             inertia = inertial.find("inertia")
             if inertia is None:
                 raise URDFStructureError(f"URDF {origin}: {where} has <inertial> without <inertia>; expected "
                                          "<inertia ixx=... ixy=... ixz=... iyy=... iyz=... izz=.../> [kg m^2]")
             for key in _INERTIA_KEYS:
-                _numbers(inertia, key, 1, f"{where} <inertia>", origin)
+                moment = _numbers(inertia, key, 1, f"{where} <inertia>", origin)[0]
+                if abs(moment) > MAX_LINK_INERTIA:
+                    raise URDFPhysicsError(f"URDF {origin}: {where} <inertia> {key}={inertia.get(key)} kg m^2, "
+                                           f"outside the plausible range [-{MAX_LINK_INERTIA:g}, "
+                                           f"{MAX_LINK_INERTIA:g}] kg m^2 of a robot link; expected an inertia "
+                                           "in kg m^2")
         for kind in ("visual", "collision"):
             for element in link.findall(kind):
                 _origin_numbers(element, f"{where} <{kind}>", origin)

@@ -17,7 +17,7 @@
   </joint>
   <link name="link1">
     <inertial>
-      <origin xyz="1e200 0 0"/><mass value="1e300"/>
+      <origin xyz="1e200 0 0"/><mass value="0.5"/>
       <inertia ixx="0" ixy="0" ixz="0" iyy="0" iyz="0" izz="0"/>
     </inertial>
     <visual><origin xyz="0.5 0 0" rpy="0 1.5707963 0"/><geometry><cylinder radius="0.025" length="1.0"/></geometry><material name="steel"/></visual>

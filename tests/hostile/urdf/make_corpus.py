@@ -97,9 +97,13 @@ def cases() -> list[tuple[str, str | bytes, str, str]]:
          "URDFPhysicsError", "velocity='-1', expected a non-negative velocity limit"),
         ("negative_damping", edit(TWO, (SHOULDER_LIMIT, SHOULDER_LIMIT + '<dynamics damping="-1"/>')),
          "URDFPhysicsError", "joint 'shoulder' <dynamics> damping='-1', expected a non-negative damping"),
-        ("huge_values", edit(TWO, (mass1, '<mass value="1e300"/>'), ('<origin xyz="1.0 0 0"/><mass',
-                                                                     '<origin xyz="1e200 0 0"/><mass')),
+        ("huge_values", edit(TWO, ('<origin xyz="1.0 0 0"/><mass', '<origin xyz="1e200 0 0"/><mass')),
          "URDFPhysicsError", "the mass matrix is not finite"),
+        ("huge_mass", edit(TWO, (mass1, '<mass value="1e308"/>')), "URDFPhysicsError",
+         "link 'link1' has mass 1e308 kg, outside the plausible range [0, 100000] kg of a robot link"),
+        ("huge_inertia", edit(TWO, ('<mass value="1.5"/>\n      <inertia ixx="0"', '<mass value="1.5"/>\n      '
+                                                                                  '<inertia ixx="1e308"')),
+         "URDFPhysicsError", "link 'link2' <inertia> ixx=1e308 kg m^2, outside the plausible range"),
         # --- structure
         ("missing_limit", edit(TWO, (SHOULDER_LIMIT, '')), "URDFStructureError",
          "joint 'shoulder' is revolute but has no <limit>"),
