@@ -5,6 +5,10 @@ The key is a dotted path as in a sweep's targets (:mod:`pinsmc.sweep.targets`): 
 value (``2.5``, ``[1, 2]``, ``true``, ``"text"``, ``{ mass = 0.1, frame = "tool" }``); a bare word that is
 not TOML (``boundary_layer``) is taken as a string. The changed scenario is validated as a file is: an
 error names the key.
+
+A run shortened by ``--set simulation.duration`` (without ``--set metrics.window``) keeps the metrics window
+the file gave for the longer run, its end clipped to the new duration (a note on stderr says so); a window that
+starts at or after the new end, or a fault onset past it, is an error naming the key to change.
 """
 
 from __future__ import annotations
@@ -14,6 +18,7 @@ import tomllib
 from collections.abc import Sequence
 from typing import Any
 
+from pinsmc.cli.output import note
 from pinsmc.errors import InvalidParameterError, PinsmcError
 
 SWEEP_KEYS = ("name", "description", "scenario", "samples", "seed", "controllers", "tolerance", "fixed",
@@ -56,8 +61,20 @@ def scenario_with(scenario: Any, assignments: Sequence[str]) -> Any:
     if not assignments:
         return scenario
     from pinsmc.scenarios import validate_scenario_data
+    from pinsmc.scenarios.scenario import fit_inherited_window
 
-    return validate_scenario_data(apply(dict(scenario.data), assignments), scenario.name, scenario.path)
+    data = apply(dict(scenario.data), assignments)
+    if shortens_the_run(assignments):
+        data, message = fit_inherited_window(data, "--set simulation.duration", scenario.path)
+        if message:
+            note(message)
+    return validate_scenario_data(data, scenario.name, scenario.path)
+
+
+def shortens_the_run(assignments: Sequence[str]) -> bool:
+    """True when the assignments set ``simulation.duration`` but not ``metrics.window``."""
+    keys = [parse_assignment(text)[0] for text in assignments]
+    return "simulation.duration" in keys and not any(k.startswith("metrics.window") for k in keys)
 
 
 def sweep_with(source: str, assignments: Sequence[str]) -> Any:
@@ -85,4 +102,14 @@ def sweep_with(source: str, assignments: Sequence[str]) -> Any:
             data = apply(data, [text])
         else:  # one flat table of target paths, so that this value is the one [fixed] ends with
             data["fixed"] = {**flatten(data.get("fixed", {})), key: value}
+    fixed = data.get("fixed", {})
+    if shortens_the_run(assignments) and "metrics.window" in fixed:  # the sweep file's window, for a longer run
+        from pinsmc.scenarios.scenario import fit_inherited_window
+
+        fitted, message = fit_inherited_window({"metrics": {"window": fixed["metrics.window"]},
+                                                "simulation": {"duration": fixed["simulation.duration"]}},
+                                               "--set simulation.duration", path)
+        if message:
+            note(message)
+            data["fixed"] = {**fixed, "metrics.window": fitted["metrics"]["window"]}
     return parse_sweep(tomli_w.dumps(data), path)

@@ -31,6 +31,7 @@ A table with only the keys ``offset``, ``amplitude``, ``frequency``, ``phase`` i
 from __future__ import annotations
 
 import inspect
+import logging
 import math
 import os
 from collections.abc import Callable, Mapping
@@ -56,6 +57,7 @@ from pinsmc.simulation import INTEGRATORS, SimulationResult, simulate
 from pinsmc.simulation.budget import check_run_size
 
 _SINE_KEYS = {"offset", "amplitude", "frequency", "phase"}
+log = logging.getLogger("pinsmc.scenarios")
 SHIPPED = ("pinsmc.scenarios.data", "pinsmc.studies.data")
 """Packages whose TOML files are shipped scenarios: the library's examples, then the papers' studies."""
 
@@ -355,7 +357,45 @@ def _extend(data: dict[str, Any], path: Path | None, locator: Locator, chain: tu
             merged[key] = value
     if base.path is not None and "/" in str(merged["robot"]["source"]):
         merged["robot"] = {**merged["robot"], "source": base._resolve(merged["robot"]["source"])}
+    if _sets(data, "simulation", "duration") and not _sets(data, "metrics", "window"):
+        merged, note = fit_inherited_window(merged, f"simulation.duration of {path.name if path else 'this file'}",
+                                            path, locator.line("simulation", "duration"))
+        if note:
+            log.info(note)
     return merged
+
+
+def _sets(data: Mapping[str, Any], table: str, key: str) -> bool:
+    return isinstance(data.get(table), Mapping) and key in data[table]
+
+
+def fit_inherited_window(data: Mapping[str, Any], cause: str, file: Path | None = None, line: int | None = None
+                         ) -> tuple[dict[str, Any], str | None]:
+    """Fit a metrics window that was written for a longer run to the run's (shortened) duration.
+
+    ``cause`` names what shortened the run (``"--set simulation.duration"``), for the messages. Returns a copy
+    of ``data`` and a note: a window ending after the duration ends at the duration instead (the note says so);
+    a window starting at or after the end of the run is refused, naming ``metrics.window``. Data whose window
+    or duration is not a number yet is returned unchanged, for the validation to report.
+    """
+    metrics: Mapping[str, Any] = data.get("metrics") or {}
+    simulation: Mapping[str, Any] = data.get("simulation") or {}
+    window: Any = metrics.get("window") if isinstance(metrics, Mapping) else None
+    duration: Any = simulation.get("duration") if isinstance(simulation, Mapping) else None
+    numbers = isinstance(window, list) and len(window) == 2 and all(_is_number(v) for v in window)
+    if not (numbers and _is_number(duration) and duration > 0) or window[1] <= duration * (1 + 1e-9):
+        return dict(data), None
+    if window[0] >= duration:
+        raise ScenarioError(f"key 'metrics.window' = {window} starts at or after the end of the run, shortened to "
+                            f"{duration:g} s by {cause}; give a window inside [0, {duration:g}] s as well (e.g. "
+                            f"metrics.window = [0, {duration:g}])", file=file, key="metrics.window", line=line)
+    fitted = {**data, "metrics": {**metrics, "window": [window[0], duration]}}
+    return fitted, (f"note: metrics.window {window} ends after the run, shortened to {duration:g} s by {cause}: "
+                    f"clipped to [{window[0]:g}, {duration:g}] s")
+
+
+def _is_number(value: Any) -> bool:
+    return isinstance(value, int | float) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> None:
@@ -396,7 +436,8 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
         start = effect.get("start", 0.0)
         if isinstance(start, int | float) and not 0.0 <= start < duration:
             raise ScenarioError(f"key 'effects[{index}].start' ({effect['type']} onset) must be a time in "
-                                f"[0, duration={duration}) s, received {start}", file=file,
+                                f"[0, duration={duration:g}) s, received {start}; move the onset (effects[{index}]"
+                                ".start) inside the run, or lengthen simulation.duration", file=file,
                                 key=f"effects[{index}].start", line=locator.line("effects", "start", index))
 
 

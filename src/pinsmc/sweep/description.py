@@ -30,6 +30,7 @@ import copy
 import dataclasses
 import hashlib
 import json
+import logging
 import math
 import os
 import re
@@ -41,6 +42,7 @@ from typing import Any
 
 from pinsmc.errors import PinsmcError
 from pinsmc.scenarios import Scenario, ScenarioError, load_scenario, validate_scenario_data
+from pinsmc.scenarios.scenario import fit_inherited_window
 from pinsmc.scenarios.schema import Locator, find_file, parse_toml, read_text, shipped_names
 from pinsmc.sweep import schema
 from pinsmc.sweep.parameters import Parameter, draw_sample, grid_size
@@ -161,6 +163,11 @@ def parse_sweep(text: str, path: Path | None = None) -> Sweep:
         key = target if locator.line("fixed", target) != locator.line("fixed") else target.split(".")[0]
         _guard(lambda t=target, v=value: assign(scenario_data, t, v), f"fixed.{target}", path, locator, "fixed", 0,
                key)
+    if "simulation.duration" in fixed and not any(t.startswith("metrics.window") for t in fixed):
+        scenario_data, note = fit_inherited_window(scenario_data, "[fixed] simulation.duration", path,
+                                                   locator.line("fixed", "simulation.duration"))
+        if note:
+            logging.getLogger("pinsmc.sweep").info(note)
     name = data.get("name") or (path.stem if path else "sweep")
     sweep = Sweep(name, data, base, scenario_data, parameters, controllers, data["samples"], data["seed"],
                   float(data["tolerance"]), path)
@@ -269,17 +276,49 @@ def _check_probe(sweep: Sweep, path: Path | None, locator: Locator) -> None:
         raise
     except (PinsmcError, TypeError, ValueError, KeyError) as exc:
         key = getattr(exc, "key", None) or ""
+        keys = (key, _by_type(key, sweep.sample_data(values)))
         table, index, line_key, best = "", 0, None, 0
         for target in flatten(sweep.data.get("fixed", {})):  # the entry of [fixed] or [[parameters]] closest to key
-            if _shared(target, key) > best:
-                table, index, line_key, best = "fixed", 0, target, _shared(target, key)
+            if max(_shared(target, k) for k in keys) > best:
+                table, index, line_key, best = "fixed", 0, target, max(_shared(target, k) for k in keys)
         for i, parameter in enumerate(sweep.parameters):
-            score = max(_shared(t, key) for t in parameter.targets)
+            score = max(_shared(t, k) for t in parameter.targets for k in keys)
             if score >= best and score:
                 table, index, line_key, best = "parameters", i, "target", score
         raise _sweep_error(exc, key or "parameters", path, locator.line(table, line_key, index),
                            "the base scenario with [fixed] and every parameter at its probe value (midpoint, mean, "
                            "first value) is invalid: ") from exc
+    _check_extremes(sweep, values, path, locator)
+
+
+def _check_extremes(sweep: Sweep, probes: Mapping[str, Any], path: Path | None, locator: Locator) -> None:
+    """Each end of each parameter's range (the others at their probes) must give a valid scenario file.
+
+    Caught before any sample runs: a range that leaves the run (a fault onset past a shortened duration) would
+    otherwise fail every sample drawn beyond it.
+    """
+    for index, parameter in enumerate(sweep.parameters):
+        for key, value in parameter.extremes():
+            try:
+                sweep.scenario({**probes, parameter.name: value})
+            except (PinsmcError, TypeError, ValueError, KeyError) as exc:
+                where = f"parameters[{index}].{key}"
+                bound = {"low": f"down to its low = {parameter.options.get('low')}",
+                         "high": f"up to its high = {parameter.options.get('high')}"}.get(key, f"at {value} (clip)")
+                raise _sweep_error(exc, where, path, locator.line("parameters", key, index),
+                                   f"key {where!r}: parameter {parameter.name!r} draws values {bound}, where the "
+                                   "scenario is invalid: ") from exc
+
+
+def _by_type(key: str, data: Mapping[str, Any]) -> str:
+    """``effects[1].start`` -> ``effects.loss_of_effectiveness.start``: a scenario key as a target names it."""
+    match = re.match(r"^(effects|controllers)\[(\d+)\](\..*)?$", key)
+    items = data.get(match.group(1), []) if match else []
+    if not match or int(match.group(2)) >= len(items):
+        return key
+    item = items[int(match.group(2))]
+    name = item.get("type") if match.group(1) == "effects" else item.get("label", item.get("type"))
+    return f"{match.group(1)}.{name}{match.group(3) or ''}"
 
 
 def _shared(target: str, key: str) -> int:

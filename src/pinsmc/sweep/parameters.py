@@ -94,6 +94,24 @@ class Parameter:
             return int(o["low"])
         return (self.grid_values if self.is_grid else list(o["values"]))[0]
 
+    def extremes(self) -> list[tuple[str, Any]]:
+        """The ends of a numeric range, each with the key that sets it: the lowest and highest value a draw takes.
+
+        ``uniform``: ``low`` and the largest number below ``high`` (``high`` itself is never drawn); ``integer``
+        and a ``grid`` of ``low, high, num``: ``low`` and ``high``; ``normal``: its ``clip`` bounds (none
+        without). Choices and grids of listed values have no range: empty.
+        """
+        o = self.options
+        if self.distribution == "uniform":
+            low, high = np.asarray(o["low"], float), np.asarray(o["high"], float)
+            return [("low", _plain(low)), ("high", _plain(np.where(high > low, np.nextafter(high, low), low)))]
+        if self.distribution == "integer" or (self.is_grid and "values" not in o):
+            return [("low", o["low"]), ("high", o["high"])]
+        if self.distribution == "normal" and "clip" in o:
+            shape = np.broadcast_shapes(np.shape(o["mean"]), np.shape(o["std"]))
+            return [("clip", _plain(np.full(shape, float(bound)))) for bound in o["clip"]]
+        return []
+
     def columns(self, value: Any) -> dict[str, Any]:
         """The row columns of ``value``: one per component for a vector-valued uniform or normal draw."""
         if self.distribution in ("uniform", "normal") and isinstance(value, list):
