@@ -3,8 +3,8 @@
 ``say`` prints a result (a table, a list, where files were written) on stdout: ``pinsmc list | grep x`` and
 ``pinsmc run s > table.txt`` see exactly that. ``note`` prints a diagnostic on stderr, silenced by
 ``--quiet`` like the progress bars. Tables are drawn by rich: aligned at any column count, with a ruled
-header on a terminal and plain, space-separated columns (no colour, no box, never wrapped) in a pipe or a
-file.
+header on a terminal (no cell ever cut: a table wider than the terminal comes in parts of whole columns) and
+plain, space-separated columns (no colour, no box, never wrapped) in a pipe or a file.
 """
 
 from __future__ import annotations
@@ -36,28 +36,117 @@ def note(text: str) -> None:
 
 
 def table(headers: Sequence[str], rows: Sequence[Sequence[Any]], right: Sequence[bool] | None = None,
-          title: str | None = None) -> None:
-    """Print ``rows`` under ``headers`` on stdout, aligned; ``right[i]`` right-aligns column ``i`` (numbers)."""
-    from rich import box
+          title: str | None = None, *, keys: int = 1, wrap: Sequence[bool] | None = None,
+          console: Any = None) -> None:
+    """Print ``rows`` under ``headers`` on stdout, aligned; ``right[i]`` right-aligns column ``i`` (numbers).
+
+    On a terminal no cell is ever cut: a column is as wide as its widest cell (``wrap[i]``: a column of prose,
+    which wraps at its blanks instead), a header too wide for its column wraps between words (a unit such as
+    ``[N m]`` stays whole), and a table wider than the terminal is printed in parts of whole columns, each
+    repeating the first ``keys`` columns (what names the row). ``console`` (a :class:`rich.console.Console`)
+    draws it instead of stdout's.
+    """
     from rich.console import Console
+
+    cells = [[str(cell) for cell in row] for row in rows]
+    if console is None and not sys.stdout.isatty():
+        buffer = io.StringIO()
+        plain = Console(file=buffer, no_color=True, highlight=False, width=100_000)
+        plain.print(_grid(list(headers), cells, right, title, None, range(len(headers))))
+        for line in buffer.getvalue().splitlines():
+            say(line.rstrip())
+        return
+    console = console or Console(file=sys.stdout, force_terminal=True, highlight=False)
+    for part, (columns, widths) in enumerate(_parts(console.width, list(headers), cells, wrap, keys)):
+        if part:
+            console.print()
+        console.print(_grid(list(headers), cells, right, title if not part else None, widths, columns))
+
+
+_GAP = 3
+"""Characters between two columns of a terminal table (padding, rule, padding)."""
+
+
+def _grid(headers: list[str], cells: list[list[str]], right: Sequence[bool] | None, title: str | None,
+          widths: Mapping[int, int] | None, columns: Sequence[int]) -> Any:
+    """The rich table of ``columns``: ruled, bold, of the given ``widths`` on a terminal; else plain columns."""
+    from rich import box
     from rich.table import Table
     from rich.text import Text
 
-    terminal = sys.stdout.isatty()
-    buffer = io.StringIO()
-    console = Console(file=sys.stdout if terminal else buffer, force_terminal=terminal, no_color=not terminal,
-                      highlight=False, width=None if terminal else 100_000)
+    terminal = widths is not None
     grid = Table(box=box.SIMPLE_HEAD if terminal else None, title=title, title_justify="left",
                  header_style="bold" if terminal else "", show_edge=False, pad_edge=False,
                  padding=(0, 1) if terminal else (0, 2, 0, 0))
+    for i in columns:
+        header = "\n".join(_wrapped(headers[i], widths[i])) if widths is not None else headers[i]
+        grid.add_column(Text(header), justify="right" if right and right[i] else "left", no_wrap=not terminal,
+                        overflow="fold", width=widths[i] if widths is not None else None)
+    for row in cells:
+        grid.add_row(*(Text(row[i]) for i in columns))  # Text: "[rad]" is not markup
+    return grid
+
+
+def _tokens(text: str) -> list[str]:
+    """Words of a header, a bracketed unit (``[N m]``) kept as one, the first with the header's indentation."""
+    import re
+
+    return re.findall(r"^\s*(?:\[[^\]]*\]|\S+)|\[[^\]]*\]|\S+", text)
+
+
+def _wrapped(text: str, width: int) -> list[str]:
+    """``text`` in lines of at most ``width`` cells, broken between its tokens only."""
+    from rich.cells import cell_len
+
+    lines: list[str] = []
+    for token in _tokens(text):
+        if lines and cell_len(lines[-1]) + 1 + cell_len(token) <= width:
+            lines[-1] += " " + token
+        else:
+            lines.append(token)
+    return lines or [""]
+
+
+def _parts(space: int, headers: list[str], cells: list[list[str]], wrap: Sequence[bool] | None, keys: int
+           ) -> list[tuple[list[int], dict[int, int]]]:
+    """Groups of columns (each with the first ``keys``) that fit ``space`` cells, and their widths.
+
+    A column's least width holds its widest cell (a prose column: its longest word) and its header's longest
+    token; it gets its whole header's width when the group has room for every header on one line.
+    """
+    from rich.cells import cell_len
+
+    def longest(texts: list[str]) -> int:
+        return max((cell_len(t) for t in texts), default=0)
+
+    least, natural = {}, {}
     for i, header in enumerate(headers):
-        grid.add_column(Text(header), justify="right" if right and right[i] else "left", no_wrap=not terminal)
-    for row in rows:
-        grid.add_row(*(Text(str(cell)) for cell in row))  # Text: "[rad]" is not markup
-    console.print(grid)
-    if not terminal:
-        for line in buffer.getvalue().splitlines():
-            say(line.rstrip())
+        column = [row[i] for row in cells]
+        body = longest([w for c in column for w in c.split()]) if wrap and wrap[i] else longest(column)
+        least[i] = max(body, longest(_tokens(header)), 1)
+        natural[i] = max(longest(column), cell_len(header), 1)
+
+    def total(columns: list[int], widths: Mapping[int, int]) -> int:
+        return sum(widths[i] for i in columns) + _GAP * (len(columns) - 1)
+
+    keys = min(keys, len(headers))
+    lead = list(range(keys))
+    groups: list[list[int]] = []
+    for i in range(keys, len(headers)):
+        if groups and total([*groups[-1], i], least) <= space:
+            groups[-1].append(i)
+        else:
+            groups.append([*lead, i])
+    groups = groups or [lead]
+    parts = []
+    for columns in groups:
+        roomy = total(columns, natural) <= space
+        widths = {i: natural[i] if roomy else least[i] for i in columns}
+        for i in columns:  # prose takes what room is left
+            if wrap and wrap[i] and not roomy:
+                widths[i] = max(least[i], min(natural[i], space - total(columns, widths) + widths[i]))
+        parts.append((columns, widths))
+    return parts
 
 
 METRIC_COLUMNS = (("rms_error", "RMS e [rad]", ".3e"), ("max_error", "max |e| [rad]", ".3e"),
@@ -73,13 +162,14 @@ def status_text(row: Mapping[str, Any]) -> str:
     return f"diverged at {at:.4g} s" if row.get("status") == "diverged" and at is not None else str(row["status"])
 
 
-def metrics_table(rows: Mapping[str, Mapping[str, Any]], joint_names: Mapping[str, Sequence[str]] | None = None
-                  ) -> None:
+def metrics_table(rows: Mapping[str, Mapping[str, Any]], joint_names: Mapping[str, Sequence[str]] | None = None,
+                  console: Any = None) -> None:
     """Print one line per run and joint: status (with the divergence time) and the window metrics.
 
     ``rows[label]`` holds ``status``, ``diverged_at`` and ``metrics`` (per-joint lists, see
     :func:`pinsmc.artifacts.run_metrics`); ``joint_names[label]`` names the joints (default 1, 2, ...).
-    A run that diverged before the metrics window has no metrics: one line with its status.
+    A run that diverged before the metrics window has no metrics: one line with its status. ``console``: as
+    for :func:`table`.
     """
     headers = ["run", "joint", *(title for _, title, _ in METRIC_COLUMNS), "status"]
     lines = []
@@ -96,7 +186,7 @@ def metrics_table(rows: Mapping[str, Mapping[str, Any]], joint_names: Mapping[st
                 value = values.get(key)
                 cells.append("-" if not isinstance(value, list) or value[j] is None else format(value[j], fmt))
             lines.append([label, names[j], *cells, status_text(row)])
-    table(headers, lines, right=[False, False, *(True for _ in METRIC_COLUMNS), False])
+    table(headers, lines, right=[False, False, *(True for _ in METRIC_COLUMNS), False], keys=2, console=console)
 
 
 def progress_bar(description: str) -> Callable[[float], None]:
