@@ -141,7 +141,8 @@ def test_headline_counts_each_outcome_separately_for_the_papers_and_for_ours():
     assert C.headline(verdicts) == (
         "**The papers' claims: 1 reproduced, 1 partly reproduced, 2 not reproduced (of 4). "
         "Our extensions: 1 reproduced, 0 partly reproduced, 0 not reproduced (of 1). "
-        "4 of 5 outcomes are the ones the tests pin.**")
+        "4 of 5 verdicts are the expected ones (the test suite checks each claim's verdict; a different "
+        "one means a result changed).**")
 
 
 def test_a_check_compares_with_its_threshold_and_nan_never_holds():

@@ -1,4 +1,4 @@
-"""The main job: the report runs both papers, and its claims' outcomes are the ones the tests pin."""
+"""The main job: the report runs both papers, and its claims' verdicts are the expected ones."""
 
 from __future__ import annotations
 
@@ -54,7 +54,8 @@ def headline_of(rows: list[dict]) -> str:
         chosen = [r for r in rows if r["source"] == source]
         counts = ", ".join(f"{sum(r['outcome'] == o for r in chosen)} {o}" for o in OUTCOMES)
         parts.append(f"{title}: {counts} (of {len(chosen)}).")
-    parts.append(f"{sum(r['as_expected'] for r in rows)} of {len(rows)} outcomes are the ones the tests pin.")
+    parts.append(f"{sum(r['as_expected'] for r in rows)} of {len(rows)} verdicts are the expected ones (the test suite "
+                 "checks each claim's verdict; a different one means a result changed).")
     return "**" + " ".join(parts) + "**"
 
 
@@ -138,7 +139,8 @@ def test_make_run_writes_at_most_40_mb_and_prints_the_report_path(report):
     assert lines[-1] == f"wrote {out / 'report.md'}"
     # the report's headline, plain: reproduced / partly / not reproduced counted apart
     assert re.fullmatch(r"The papers' claims: \d+ reproduced, \d+ partly reproduced, \d+ not reproduced \(of \d+\)\. "
-                        r"Our extensions: .* \d+ of \d+ outcomes are the ones the tests pin\.", lines[-2]), lines[-2]
+                        r"Our extensions: .* \d+ of \d+ verdicts are the expected ones \(the test suite checks each "
+                        r"claim's verdict; a different one means a result changed\)\.", lines[-2]), lines[-2]
     assert sizes[".npz"] <= 0.5 * MAKE_RUN_BUDGET, sizes  # the logs: float32, each array once
     assert sum(sizes.values()) <= MAKE_RUN_BUDGET, sizes
 
@@ -149,3 +151,28 @@ def test_claims_cover_both_papers_and_name_their_runs():
     assert {run.scenario for run in needed_runs()} <= scenarios
     assert [r.label for r in needed_runs() if r.scenario == "paper000" and r.mode == "sampled"
             and not r.overrides][:3] == ["ntsmc1", "ntsmc2", "antsmc"]
+
+
+def test_the_printed_claims_set_ours_apart_and_mark_an_unexpected_verdict(tmp_path, monkeypatch, capsys):
+    """The summary on stdout: the papers' claims, then ours under their own title, a verdict that is not the
+    expected one says so in its cell, and no column or headline the reader cannot decode."""
+    from pinsmc.studies import report as report_module
+    from pinsmc.studies.claims import REPRODUCED, Check, Claim, Verdict
+    from pinsmc.studies.report import ReportOutcome
+
+    def verdict(key: str, source: str, held: bool) -> Verdict:
+        check = Check("a number", (), lambda runs: 0.0, "<=", 1.0)
+        claim = Claim(key, "001", f"claim {key}", (check,), REPRODUCED, source=source)
+        return Verdict(claim, (0.0,), (held,), (None,))
+
+    verdicts = (verdict("p1", "paper", True), verdict("p2", "paper", False), verdict("o1", "ours", True))
+    monkeypatch.setattr(report_module, "write_report",
+                        lambda out, html, progress: ReportOutcome(out / "report.md", verdicts, {}))
+    assert main(["-q", "report", "--out", str(tmp_path)]) == 1  # a verdict is not the expected one
+    lines = capsys.readouterr().out.splitlines()
+    assert lines[0] == "The papers' claims:" and lines[1].split() == ["paper", "verdict", "claim"]
+    ours = lines.index("Our extensions (claims of ours, not the papers'):")
+    assert [line.split("  ")[-1].strip() for line in lines[2:4]] == ["claim p1", "claim p2"]
+    assert "not reproduced, expected reproduced" in lines[3] and lines[ours + 2].endswith("claim o1")
+    assert not any("as tested" in line or "tests pin" in line for line in lines)
+    assert "2 of 3 verdicts are the expected ones" in lines[-2] and lines[-1] == f"wrote {tmp_path / 'report.md'}"

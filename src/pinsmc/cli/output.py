@@ -40,34 +40,38 @@ def table(headers: Sequence[str], rows: Sequence[Sequence[Any]], right: Sequence
           console: Any = None) -> None:
     """Print ``rows`` under ``headers`` on stdout, aligned; ``right[i]`` right-aligns column ``i`` (numbers).
 
-    On a terminal no cell is ever cut: a column is as wide as its widest cell (``wrap[i]``: a column of prose,
-    which wraps at its blanks instead), a header too wide for its column wraps between words (a unit such as
-    ``[N m]`` stays whole), and a table wider than the terminal is printed in parts of whole columns, each
-    repeating the first ``keys`` columns (what names the row). ``console`` (a :class:`rich.console.Console`)
+    ``title`` is a line of its own above the table. On a terminal no cell is ever cut: a column is as wide as
+    its widest cell (``wrap[i]``: a column of prose, which wraps at its blanks instead), a header too wide for
+    its column wraps between words (a unit such as ``[N m]`` stays whole), and a table wider than the terminal
+    is printed in parts of whole columns, each repeating the first ``keys`` columns (what names the row).
+    ``console`` (a :class:`rich.console.Console`)
     draws it instead of stdout's.
     """
     from rich.console import Console
+    from rich.text import Text
 
     cells = [[str(cell) for cell in row] for row in rows]
     if console is None and not sys.stdout.isatty():
         buffer = io.StringIO()
         plain = Console(file=buffer, no_color=True, highlight=False, width=100_000)
-        plain.print(_grid(list(headers), cells, right, title, None, range(len(headers))))
-        for line in buffer.getvalue().splitlines():
+        plain.print(_grid(list(headers), cells, right, None, range(len(headers))))
+        for line in ([title] if title else []) + buffer.getvalue().splitlines():
             say(line.rstrip())
         return
     console = console or Console(file=sys.stdout, force_terminal=True, highlight=False)
+    if title:
+        console.print(Text(title), soft_wrap=True)
     for part, (columns, widths) in enumerate(_parts(console.width, list(headers), cells, wrap, keys)):
         if part:
             console.print()
-        console.print(_grid(list(headers), cells, right, title if not part else None, widths, columns))
+        console.print(_grid(list(headers), cells, right, widths, columns))
 
 
 _GAP = 3
 """Characters between two columns of a terminal table (padding, rule, padding)."""
 
 
-def _grid(headers: list[str], cells: list[list[str]], right: Sequence[bool] | None, title: str | None,
+def _grid(headers: list[str], cells: list[list[str]], right: Sequence[bool] | None,
           widths: Mapping[int, int] | None, columns: Sequence[int]) -> Any:
     """The rich table of ``columns``: ruled, bold, of the given ``widths`` on a terminal; else plain columns."""
     from rich import box
@@ -75,7 +79,7 @@ def _grid(headers: list[str], cells: list[list[str]], right: Sequence[bool] | No
     from rich.text import Text
 
     terminal = widths is not None
-    grid = Table(box=box.SIMPLE_HEAD if terminal else None, title=title, title_justify="left",
+    grid = Table(box=box.SIMPLE_HEAD if terminal else None,
                  header_style="bold" if terminal else "", show_edge=False, pad_edge=False,
                  padding=(0, 1) if terminal else (0, 2, 0, 0))
     for i in columns:

@@ -5,8 +5,12 @@ from __future__ import annotations
 import argparse
 from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from pinsmc.cli.output import note, progress_bars, say, table
+
+if TYPE_CHECKING:
+    from pinsmc.studies.claims import Verdict
 
 
 def add_commands(sub: argparse._SubParsersAction) -> None:
@@ -23,17 +27,30 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 
 
 def report_command(args: argparse.Namespace) -> int:
-    """Write the report, print the claims summary and where it is; 1 if a claim that the tests hold failed."""
+    """Write the report, print the claims tables and where the report is; 1 if a verdict is not the expected one."""
     from pinsmc.studies.claims import headline
     from pinsmc.studies.report import write_report
 
     outcome = write_report(args.out, html=args.html, progress=None if args.quiet else _announced(progress_bars))
-    rows = [[v.claim.paper, v.outcome, "yes" if v.as_expected else "NO", v.claim.statement]
-            for v in outcome.verdicts]
-    table(["paper", "verdict", "as tested", "claim"], rows)
+    for source, title in SOURCES.items():
+        rows = [[v.claim.paper, verdict_text(v), v.claim.statement] for v in outcome.verdicts
+                if v.claim.source == source]
+        if rows:
+            table(["paper", "verdict", "claim"], rows, title=title, wrap=[False, False, True])
     say(headline(outcome.verdicts).strip("*"))  # markdown bold in the report, plain here
     say(f"wrote {outcome.path}")
     return 0 if outcome.all_claims_hold else 1
+
+
+SOURCES = {"paper": "The papers' claims:", "ours": "Our extensions (claims of ours, not the papers'):"}
+"""Claim source -> the title of its table."""
+
+
+def verdict_text(verdict: Verdict) -> str:
+    """The outcome, and the expected one after it when they differ (``not reproduced, expected reproduced``)."""
+    if verdict.as_expected:
+        return verdict.outcome
+    return f"{verdict.outcome}, expected {verdict.claim.expected}"
 
 
 def _announced(bars: Callable[[str], Callable[[str], Callable[[float], None]]]

@@ -7,7 +7,7 @@ check holds, *partly reproduced* when some do, *not reproduced* when none does. 
 simulation mode of the paper's setting (both papers give a fixed step or a sampling time: ``"sampled"``);
 where the other mode (``"continuous"``) gives a different outcome the check also measures it, for the
 report to show (docs/simulation.md). The chattering checks take a measure from :data:`CHATTER_MEASURES`
-(one check per measure). ``expected`` is the outcome the test suite pins.
+(one check per measure). ``expected`` is the verdict the test suite checks the claim against.
 """
 
 from __future__ import annotations
@@ -164,7 +164,7 @@ class Verdict:
 
     @property
     def as_expected(self) -> bool:
-        """True when the outcome is the one the tests pin."""
+        """True when the outcome is the expected verdict (:attr:`Claim.expected`, which the test suite checks)."""
         return self.outcome == self.claim.expected
 
 
@@ -571,7 +571,7 @@ def simulate_runs(runs: Iterable[Run], known: Mapping[Run, SimulationResult] | N
 
 
 def headline(verdicts: Iterable[Verdict]) -> str:
-    """The report's first line: the outcome counts of the papers' claims, then of ours, then the tests' agreement."""
+    """The report's first line: the outcome counts of the papers' claims, then of ours, then how many are expected."""
     verdicts = list(verdicts)
     parts = []
     for source, title in (("paper", "The papers' claims"), ("ours", "Our extensions")):
@@ -579,7 +579,8 @@ def headline(verdicts: Iterable[Verdict]) -> str:
         counts = ", ".join(f"{sum(v.outcome == o for v in chosen)} {o}" for o in OUTCOMES)
         parts.append(f"{title}: {counts} (of {len(chosen)}).")
     agree = sum(v.as_expected for v in verdicts)
-    parts.append(f"{agree} of {len(verdicts)} outcomes are the ones the tests pin.")
+    parts.append(f"{agree} of {len(verdicts)} verdicts are the expected ones (the test suite checks each claim's "
+                 "verdict; a different one means a result changed).")
     return "**" + " ".join(parts) + "**"
 
 

@@ -65,7 +65,7 @@ class ReportOutcome:
 
     @property
     def all_claims_hold(self) -> bool:
-        """True when every outcome is the one the tests pin."""
+        """True when every verdict is the expected one (the one the test suite checks)."""
         return all(v.as_expected for v in self.verdicts)
 
 
