@@ -420,5 +420,5 @@ def test_cli_exit_codes_and_table(sweep_file, tmp_path, capsys):
     code = cli_main(["sweep", str(sweep_file), "--samples", "4", "--executor", "serial", "--out", str(tmp_path / "o"),
                      "--no-figures"])
     out = capsys.readouterr().out
-    assert code == 0 and "failure rate" in out and "ran 4 of 4 samples" in out  # results on stdout
+    assert code == 0 and "failure_rate" in out and "ran 4 of 4 samples" in out  # results on stdout
     assert cli_main(["sweep", str(sweep_file), "--executor", "serial", "--scheduler", "tcp://127.0.0.1:1"]) == 2

@@ -29,6 +29,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="pinsmc", description="Robust control of URDF robot arms: controllers on a nominal model against "
         "a perturbed, faulty plant (friction, actuator faults, miswired actuators, saturation).")
+    from pinsmc import __version__
+
+    parser.add_argument("--version", action="version", version=f"pinsmc {__version__}",
+                        help="print the version of pinsmc and exit")
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="no progress bars or notes on stderr (results still print on stdout)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")

@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import argparse
+from collections.abc import Mapping
+from typing import Any
 
 from pinsmc.cli.output import say, table
 
@@ -14,7 +16,8 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
                              "the registered controllers with their parameters (default, unit), the robots "
                              "(shipped arms and example-robot-data, grouped: fixed-base arms usable as they are, "
                              "arms with a gripper, branched robots, quadrupeds, humanoids, other floating bases), "
-                             "the plant effects and the reference trajectories. Printed on stdout (pipe it to grep).")
+                             "the plant effects and the reference trajectories, each with the keys of its scenario "
+                             "table (key = default when optional). Printed on stdout (pipe it to grep).")
     listing.add_argument("what", nargs="?", default="all",
                          choices=["all", "scenarios", "controllers", "robots", "effects", "references"],
                          help="which list (default: all)")
@@ -44,8 +47,8 @@ def list_command(args: argparse.Namespace) -> int:
         "scenarios": lambda: _items(shipped_scenarios()),
         "controllers": _controllers,
         "robots": _robots,
-        "effects": lambda: _items(sorted(EFFECTS)),
-        "references": lambda: _items(sorted(REFERENCES)),
+        "effects": lambda: _with_keys(EFFECTS),
+        "references": lambda: _with_keys(REFERENCES),
     }
     first = True
     for name, show in sections.items():
@@ -61,6 +64,23 @@ def list_command(args: argparse.Namespace) -> int:
 def _items(names: list[str]) -> None:
     for name in names:
         say(f"  {name}")
+
+
+def _with_keys(registry: Mapping[str, Any]) -> None:
+    """Each name with the keys its scenario table takes (from the signature): ``name: key, key = default``."""
+    import inspect
+
+    for name in sorted(registry):
+        factory = registry[name]
+        target = factory.__init__ if isinstance(factory, type) else factory  # type: ignore[misc]
+        keys = [p.name if p.default is p.empty else f"{p.name} = {_default(p.default)}"
+                for p in inspect.signature(target).parameters.values()
+                if p.name not in ("self", "robot") and p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)]
+        say(f"  {name}: {', '.join(keys)}")
+
+
+def _default(value: object) -> str:
+    return repr(value) if isinstance(value, str) else "none" if value is None else str(value)
 
 
 def _controllers() -> None:
@@ -100,7 +120,9 @@ def inspect_command(args: argparse.Namespace) -> int:
     robot = load_robot(args.robot, lock_joints=args.lock, package_dirs=args.package_dir,
                        allow_unphysical_inertia=args.allow_unphysical_inertia)
     summary = summarize(robot)
-    say(f"robot {summary.name}: {summary.nv} DOF (nq = {summary.nq}), total mass {summary.total_mass:.4g} kg, "
+    base = f" (the moving links; the fixed base, {summary.fixed_mass:.4g} kg welded to the world, is left out)" \
+        if summary.fixed_mass > 0 else ""
+    say(f"robot {summary.name}: {summary.nv} DOF (nq = {summary.nq}), total mass {summary.total_mass:.4g} kg{base}, "
         f"gravity {list(summary.gravity)} m/s^2")
     rows = []
     for j in summary.joints:

@@ -6,7 +6,7 @@ import argparse
 import logging
 from pathlib import Path
 
-from pinsmc.cli.output import say
+from pinsmc.cli.output import say, table
 
 EXIT_INTERRUPTED = 130  # = pinsmc.cli.EXIT_INTERRUPTED
 
@@ -47,7 +47,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 def sweep_command(args: argparse.Namespace) -> int:
     """Run (or resume) the sweep, print the success rates; 130 when interrupted (the samples done are kept)."""
     from pinsmc.cli.overrides import sweep_with
-    from pinsmc.sweep import rates_table, run_sweep
+    from pinsmc.sweep import rates_rows, run_sweep
 
     sweep = sweep_with(args.sweep, args.assignments)
     if args.samples is not None:
@@ -66,7 +66,9 @@ def sweep_command(args: argparse.Namespace) -> int:
             "interrupted: %d of %d samples saved under %s; rerun the same command to resume", done, sweep.total,
             out / "samples")
         return EXIT_INTERRUPTED
-    say(rates_table(outcome.summary))
+    headers, rows, legend = rates_rows(outcome.summary)
+    table(headers, rows, right=[False, *([True] * (len(headers) - 1))])
+    say(legend)
     say(f"ran {outcome.ran} of {sweep.total} samples; wrote {out / 'rows.parquet'}, {out / 'summary.json'}"
         + (f" and {len(outcome.figures)} figures" if outcome.figures else ""))
     return 0

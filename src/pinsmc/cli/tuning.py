@@ -22,7 +22,10 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
                           "designed [[controllers]] table. Another scenario reuses it with extends = \"FILE\" and "
                           "replaces what it needs (effects, reference, ...).")
     tune.add_argument("robot", help="URDF path, shipped arm or example-robot-data name")
-    tune.add_argument("--controller", required=True, help="smc, asmc, ntsmc or antsmc")
+    from pinsmc.tuning.design import DESIGNABLE
+
+    tune.add_argument("--controller", required=True, metavar="LAW",
+                      help=f"the law to design: {', '.join(DESIGNABLE)}")
     tune.add_argument("--dt", type=float, required=True, help="control period [s]")
     tune.add_argument("--uncertainty", type=float, default=None,
                       help="matched uncertainty as a fraction of the model torque (default: 0.5)")

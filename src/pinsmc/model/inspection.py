@@ -43,6 +43,8 @@ class RobotSummary:
     warnings: list[str] = field(default_factory=list)
     mimics: list[str] = field(default_factory=list)
     """The mimic relations, e.g. ``"finger2 = 1 * finger1 + 0"`` [rad or m]."""
+    fixed_mass: float = 0.0
+    """Mass welded to the world [kg]: the fixed base and the links fixed to it, left out of ``total_mass``."""
 
 
 def summarize(robot: RobotModel) -> RobotSummary:
@@ -72,7 +74,7 @@ def summarize(robot: RobotModel) -> RobotSummary:
     warnings += _coaxial_warnings(model)
     g = robot.gravity_vector
     return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass, (float(g[0]), float(g[1]), float(g[2])),
-                        joints, warnings, [str(r) for r in robot.mimic_joints])
+                        joints, warnings, [str(r) for r in robot.mimic_joints], float(model.inertias[0].mass))
 
 
 def joint_kind(shortname: str) -> str:

@@ -13,7 +13,7 @@ from pinsmc.sweep.parameters import Parameter
 from pinsmc.sweep.runner import SweepOutcome, consolidate, run_sweep
 from pinsmc.sweep.schema import SweepError
 from pinsmc.sweep.store import SweepStore, read_rows
-from pinsmc.sweep.summary import rates_table
+from pinsmc.sweep.summary import rates_rows, rates_table
 
 __all__ = ["Parameter", "Sweep", "SweepError", "SweepOutcome", "SweepStore", "consolidate", "load_sweep",
-           "parse_sweep", "rates_table", "read_rows", "run_sweep", "shipped_sweeps"]
+           "parse_sweep", "rates_rows", "rates_table", "read_rows", "run_sweep", "shipped_sweeps"]

@@ -9,6 +9,8 @@ from __future__ import annotations
 
 import logging
 import os
+import sys
+import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass
 from pathlib import Path
@@ -54,7 +56,8 @@ def run_sweep(sweep: Sweep, out: str | os.PathLike[str], *, executor: str | Exec
             ``"serial"`` (this process), or an executor object (left open, e.g. a warmed-up pool).
         workers: worker processes (default: every core).
         scheduler: address of an existing Dask scheduler (``tcp://HOST:PORT``): run there.
-        progress: show a progress bar over samples (tqdm).
+        progress: show the progress over samples: a tqdm bar when stderr is a terminal, else a log line
+            (``pinsmc.sweep``, INFO) at each tenth of the sweep.
         figures: write the PNG figures.
         on_sample: called with ``(index, record)`` after each sample is saved.
 
@@ -115,8 +118,38 @@ def consolidate(sweep: Sweep, store: SweepStore, joint_names: list[str], *, figu
 
 
 def _progress_bar(total: int, initial: int, enabled: bool) -> Any:
+    """A tqdm bar on a terminal; elsewhere (stderr to a file or a pipe) plain lines now and then, never a bar."""
     if not enabled:
         return None
+    if not sys.stderr.isatty():
+        return ProgressLines(total, initial)
     from tqdm import tqdm
 
     return tqdm(total=total, initial=initial, desc="samples", unit="sample", dynamic_ncols=True)
+
+
+class ProgressLines:
+    """Progress as log lines (``samples: 8 of 64 done (12 %), 41 s``).
+
+    A line at each tenth of the sweep, and at least every :data:`LINE_INTERVAL` seconds while samples finish.
+    """
+
+    LINE_INTERVAL = 60.0
+    """[s]: the longest silence between two lines while samples keep finishing."""
+
+    def __init__(self, total: int, initial: int) -> None:
+        self.total, self.done, self.start = total, initial, time.monotonic()
+        self.shown, self.last = initial, self.start
+
+    def update(self, count: int = 1) -> None:
+        """``count`` more samples are done."""
+        self.done += count
+        now = time.monotonic()
+        step = max(1, -(-self.total // 10))  # a tenth, rounded up
+        if self.done // step > self.shown // step or now - self.last >= self.LINE_INTERVAL or self.done == self.total:
+            self.shown, self.last = self.done, now
+            log.info("samples: %d of %d done (%.0f %%), %.0f s", self.done, self.total, 100 * self.done / self.total,
+                     now - self.start)
+
+    def close(self) -> None:
+        """Nothing to erase: every line stays."""

@@ -1,4 +1,4 @@
-"""The summary of a sweep: per controller, outcome counts, the success rate and metric quantiles.
+"""The summary of a sweep: per controller, outcome counts, the success and failure rates, metric quantiles.
 
 Success: the run completed and ``max_abs_error`` (max over joints of max ``|e|`` in the metrics window)
 is below the sweep's ``tolerance``. Quantiles are over the completed runs only (a diverged run's metrics
@@ -38,6 +38,7 @@ def summarize(columns: Mapping[str, Sequence[Any]], sweep: Sweep, joint_names: S
         per_controller[label] = {
             "samples": len(rows), "completed": status.count("completed"), "diverged": status.count("diverged"),
             "failed": status.count("failed"), "successes": successes,
+            "inaccurate": status.count("completed") - successes,
             "success_rate": successes / len(rows) if rows else None,
             "failure_rate": 1.0 - successes / len(rows) if rows else None,
             "quantiles": quantiles,
@@ -61,18 +62,39 @@ def _quantiles(values: Sequence[Any], rows: Any) -> dict[str, float | None]:
     return {f"q{round(100 * q):02d}": float(v) for q, v in zip(QUANTILES, levels, strict=True)}
 
 
-def rates_table(summary: Mapping[str, Any]) -> str:
-    """A fixed-width table: per controller, counts, success rate and the median / 95 % max ``|e|``."""
-    header = (f"{'controller':<16}{'samples':>8}{'completed':>10}{'diverged':>9}{'failed':>7}{'success':>9}"
-              f"{'failure rate':>13}{'median max|e|':>15}{'p95 max|e|':>12}")
-    lines = [header, "-" * len(header)]
+RATE_HEADERS = ("controller", "samples", "succeeded", "inaccurate", "diverged", "failed", "failure_rate",
+                "median_max|e|", "p95_max|e|")
+"""Columns of the rates table, one word each (``awk``, ``cut`` and a data frame read them as they are)."""
+
+
+def rates_rows(summary: Mapping[str, Any]) -> tuple[tuple[str, ...], list[list[str]], str]:
+    """The rates table as headers, rows (text cells) and the legend saying what each column counts.
+
+    Every run is counted once: succeeded + inaccurate + diverged + failed = samples, and the failure rate is
+    the share of the samples that did not succeed.
+    """
+    rows = []
     for label, c in summary["controllers"].items():
         q = c["quantiles"]["max_abs_error"]
-        median = "n/a" if q["q50"] is None else f"{q['q50']:.3g}"
-        p95 = "n/a" if q["q95"] is None else f"{q['q95']:.3g}"
         rate = "n/a" if c["failure_rate"] is None else f"{100 * c['failure_rate']:.1f} %"
-        lines.append(f"{label:<16}{c['samples']:>8}{c['completed']:>10}{c['diverged']:>9}{c['failed']:>7}"
-                     f"{c['successes']:>9}{rate:>13}{median:>15}{p95:>12}")
-    lines.append(f"(success: completed and max |e| < {summary['tolerance_rad']} rad over the metrics window; "
-                 "errors in rad)")
-    return "\n".join(lines)
+        inaccurate = c["completed"] - c["successes"]
+        rows.append([label, str(c["samples"]), str(c["successes"]), str(inaccurate), str(c["diverged"]),
+                     str(c["failed"]), rate, *("n/a" if q[k] is None else f"{q[k]:.3g}" for k in ("q50", "q95"))])
+    tolerance = summary["tolerance_rad"]
+    legend = (f"(each run is counted once: succeeded = completed with max |e| < {tolerance} rad over the metrics "
+              f"window, inaccurate = completed with max |e| >= {tolerance} rad, diverged, failed = its sample could "
+              "not be built or simulated; failure_rate = (inaccurate + diverged + failed) / samples; median and p95 "
+              "of max |e| [rad] over the completed runs)")
+    return RATE_HEADERS, rows, legend
+
+
+def rates_table(summary: Mapping[str, Any]) -> str:
+    """The rates table as plain text: per controller, how its runs ended, the failure rate and max ``|e|``.
+
+    Aligned columns under one-word headers, no rule, then the legend (see :func:`rates_rows`).
+    """
+    headers, rows, legend = rates_rows(summary)
+    widths = [max(len(r[i]) for r in [list(headers), *rows]) for i in range(len(headers))]
+    lines = ["  ".join(cell.ljust(w) if i == 0 else cell.rjust(w) for i, (cell, w) in
+                       enumerate(zip(row, widths, strict=True))).rstrip() for row in [list(headers), *rows]]
+    return "\n".join([*lines, legend])
