@@ -56,11 +56,17 @@ class Sinusoid(MultiSine):
 
     Args:
         amplitude: [rad], scalar or per joint; ``size`` sets the joint count when all are scalars.
-        frequency: [rad/s]; phase: [rad]; offset: [rad].
+        frequency: the angular frequency [rad/s] (default 1 rad/s); phase: [rad]; offset: [rad].
+        frequency_hz: the frequency in cycles per second [Hz] instead (``frequency = 2 pi frequency_hz``).
     """
 
-    def __init__(self, amplitude: ArrayLike, frequency: ArrayLike = 1.0, phase: ArrayLike = 0.0,
-                 offset: ArrayLike = 0.0, size: int | None = None) -> None:
+    def __init__(self, amplitude: ArrayLike, frequency: ArrayLike | None = None, phase: ArrayLike = 0.0,
+                 offset: ArrayLike = 0.0, size: int | None = None, frequency_hz: ArrayLike | None = None) -> None:
+        if frequency is not None and frequency_hz is not None:
+            raise InvalidParameterError("Sinusoid: give frequency [rad/s] or frequency_hz [Hz], not both")
+        if frequency_hz is not None:
+            frequency = 2.0 * np.pi * np.asarray(frequency_hz, dtype=float)
+        frequency = 1.0 if frequency is None else frequency
         sizes = {np.size(x) for x in (amplitude, frequency, phase, offset) if np.ndim(x) > 0}
         if size is not None:
             sizes.add(size)
