@@ -22,7 +22,7 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     run.add_argument("--controllers", nargs="*", metavar="LABEL", help="only these controller labels")
     run.add_argument("--no-figures", action="store_true", help="skip the PNG figures")
     run.add_argument("--html", action="store_true", help="also write a self-contained meshcat playback "
-                     "(playback.html) per controller")
+                     "(playback.html) per controller; the robot's meshes are checked before any run")
     run.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", dest="assignments",
                      help="change a key of the scenario, as a dotted path and a TOML value (repeatable), e.g. "
                      "--set simulation.duration=2 --set controllers.antsmc.gamma=[10,10,10]")
@@ -39,15 +39,17 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
 
 
 def simulate_scenario(source: str, labels: list[str] | None, show_progress: bool,
-                      assignments: Sequence[str] = ()):
+                      assignments: Sequence[str] = (), playback: bool = False):
     """Load a scenario (with ``--set`` changes) and simulate its controllers with a progress bar each.
 
-    Returns (scenario, results).
+    With ``playback`` the robot's meshes are checked first (``--html``). Returns (scenario, results).
     """
     from pinsmc.cli.overrides import scenario_with
     from pinsmc.scenarios import load_scenario
 
     scenario = scenario_with(load_scenario(source), assignments)
+    if playback:
+        scenario.check_meshes()
     return scenario, scenario.run(labels, progress=progress_bars(scenario.name) if show_progress else None)
 
 
@@ -58,7 +60,8 @@ def run_command(args: argparse.Namespace) -> int:
 
     if args.html:
         check_positive("--fps", args.fps)  # before the runs, not after them
-    scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet, args.assignments)
+    scenario, results = simulate_scenario(args.scenario, args.controllers, not args.quiet, args.assignments,
+                                          playback=args.html)
     table = write_scenario_results(scenario, results, args.out, figures=not args.no_figures,
                                    html_fps=args.fps if args.html else None)
     metrics_table(table, {label: m["joint_names"] for label, m in table.items()})

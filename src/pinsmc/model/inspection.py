@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.model.limits import unranged_joints
+from pinsmc.model.meshes import describe_missing, missing_meshes
 from pinsmc.model.robot_model import RobotModel
 
 
@@ -72,6 +73,10 @@ def summarize(robot: RobotModel) -> RobotSummary:
             raw = float(model.lowerPositionLimit[index_q])
             warnings.append(f"{name}: the URDF gives no range (lower = upper = {raw:g}): read as unlimited")
     warnings += _coaxial_warnings(model)
+    missing = missing_meshes(robot)
+    if missing:
+        warnings.append(f"{len(missing)} visual mesh file(s) cannot be found, so a 3-D playback cannot be drawn: "
+                        f"{describe_missing(robot, missing)}")
     g = robot.gravity_vector
     return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass, (float(g[0]), float(g[1]), float(g[2])),
                         joints, warnings, [str(r) for r in robot.mimic_joints], float(model.inertias[0].mass))

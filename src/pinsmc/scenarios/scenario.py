@@ -85,10 +85,28 @@ class Scenario:
         return 0.0, float(self.data["simulation"]["duration"])
 
     def robot(self) -> RobotModel:
-        """The URDF model, unperturbed."""
+        """The URDF model, unperturbed (relative ``package_dirs`` are folders relative to this file)."""
         spec = self.data["robot"]
         options = {k: spec[k] for k in ("lock_joints", "package_dirs", "fix_base", "side_file") if k in spec}
+        if "package_dirs" in options and self.path is not None:
+            options["package_dirs"] = [str(self.path.parent / Path(d).expanduser()) for d in options["package_dirs"]]
         return self._wrap("robot", lambda: load_robot(self._resolve(spec["source"]), **options))
+
+    def check_meshes(self, robot: RobotModel | None = None) -> None:
+        """Raise a ScenarioError naming ``robot.package_dirs`` when a visual mesh of the robot cannot be found.
+
+        A 3-D playback (``pinsmc run --html``, :mod:`pinsmc.viz`) draws those meshes: checked before any run.
+        """
+        from pinsmc.model.meshes import describe_missing, missing_meshes
+
+        robot = robot or self.robot()
+        missing = missing_meshes(robot)
+        if missing:
+            where = ("robot", "package_dirs" if "package_dirs" in self.data["robot"] else "source")
+            raise self._error("robot.package_dirs", f"key 'robot.package_dirs': {len(missing)} visual mesh file(s) of "
+                              f"robot {robot.name!r} cannot be found, and the 3-D playback draws them: "
+                              f"{describe_missing(robot, missing)} (robot.package_dirs, a list of folders relative "
+                              "to this file)", where)
 
     def nominal_robot(self, robot: RobotModel | None = None) -> RobotModel:
         """The controllers' model: ``robot.nominal`` perturbation of the URDF (or the URDF)."""
