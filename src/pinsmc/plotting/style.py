@@ -8,12 +8,16 @@ Publication rules applied by every figure (see docs/figures.md):
   blow-up does not flatten the completed runs;
 * fault onsets as dashed vertical lines named in words ("loss of effectiveness"), a healthy wiring
   (``B = I``) is no fault;
-* legends outside the data (right of the panels).
+* legends outside the data (right of the panels), compact: one entry per run or joint (colour), and one per
+  line style (what dotted means), labels wrapped;
+* a run drawn as a chattering band (thin, translucent, underneath) never hides the smooth ones; a run whose
+  curves equal another's is drawn dashed on top and says so.
 """
 
 from __future__ import annotations
 
 import os
+import textwrap
 from collections.abc import Sequence
 from typing import Any
 
@@ -164,22 +168,37 @@ def plot_runs(ax: Any, curves: Sequence[tuple[SimulationResult, np.ndarray, dict
     ax.set_ylim(low, high)
 
 
-def outside_legend(fig: Any, axes: Sequence[Any], extra: Sequence[Any] = ()) -> Any:
-    """One legend for the figure, right of the panels (labels deduplicated, in drawing order)."""
+def outside_legend(fig: Any, axes: Sequence[Any], extra: Sequence[Any] = (), hide: Any = ()) -> Any:
+    """One compact legend for the figure, right of the panels (labels deduplicated, in drawing order).
+
+    Curves whose label is in ``hide`` stay out of it (``extra`` handles, such as a line style's meaning, say
+    what they are once); a label of more than :data:`LEGEND_WRAP` characters is wrapped.
+    """
     handles: dict[str, Any] = {}
     for ax in axes:
         for handle, label in zip(*ax.get_legend_handles_labels(), strict=True):
-            if not label.startswith("_"):
+            if not label.startswith("_") and label not in hide:
                 handles.setdefault(label, handle)
     for handle in extra:
         handles.setdefault(handle.get_label(), handle)
     if not handles:
         return None
+    labels = [textwrap.fill(label, LEGEND_WRAP) for label in handles]
+    options = {"fontsize": "small", "frameon": False, "handlelength": 2.0, "borderaxespad": 0.2}
     if _constrained(fig):
-        return fig.legend(list(handles.values()), list(handles), loc="outside right upper", fontsize="small",
-                          frameon=False)
-    return axes[0].legend(list(handles.values()), list(handles), loc="upper left", bbox_to_anchor=(1.01, 1.0),
-                          fontsize="small", frameon=False)
+        return fig.legend(list(handles.values()), labels, loc="outside right upper", **options)
+    return axes[0].legend(list(handles.values()), labels, loc="upper left", bbox_to_anchor=(1.01, 1.0), **options)
+
+
+LEGEND_WRAP = 24
+"""Characters per legend line: a long label wraps rather than widening the legend."""
+
+
+def style_handle(label: str, **style: Any) -> Any:
+    """A legend entry for a line style (``linestyle=":"``: what dotted lines are), drawn in grey."""
+    from matplotlib.lines import Line2D
+
+    return Line2D([], [], color="0.35", linewidth=1.1, label=label, **style)
 
 
 def set_title(fig: Any, text: str) -> None:
@@ -194,9 +213,27 @@ def diverged_handle(ax: Any) -> Any:
     return Line2D([], [], color="0.4", label="diverged here (clipped to the axes)", **DIVERGED_MARKER)
 
 
-def steady_window(result: SimulationResult, window: tuple[float, float] | None) -> tuple[float, float]:
-    """``window``, else the second half of the run [s]."""
+def steady_window(results: SimulationResult | Sequence[SimulationResult],
+                  window: tuple[float, float] | None) -> tuple[float, float]:
+    """``window``, else a fault-free stretch [s] to judge the steady state on.
+
+    The second half of the last span between fault onsets (and the run's ends) that lasts a quarter of the run
+    or more (else of the longest span): a steady-state zoom never holds a fault's onset.
+    """
     if window is not None:
         return float(window[0]), float(window[1])
-    end = float(result.metadata.get("duration", result.t[-1] if result.t.size else 1.0))
-    return 0.5 * end, end
+    runs = [results] if isinstance(results, SimulationResult) else list(results)
+    first = runs[0]
+    end = float(first.metadata.get("duration", first.t[-1] if first.t.size else 1.0))
+    onsets = sorted({o.start for r in runs for o in r.fault_onsets(start=1e-12, end=end)})
+    edges = [0.0, *[t for t in onsets if t < end], end]
+    spans = [(a, b) for a, b in zip(edges[:-1], edges[1:], strict=True) if b > a]
+    long = [span for span in spans if span[1] - span[0] >= 0.25 * end]
+    start, stop = long[-1] if long else max(spans, key=lambda span: span[1] - span[0])
+    return start + 0.5 * (stop - start), stop
+
+
+def faults_in(results: Sequence[SimulationResult], window: tuple[float, float]) -> list[float]:
+    """The fault onsets [s] inside ``window`` (its ends excluded) of any of ``results``."""
+    return sorted({o.start for r in results for o in r.fault_onsets(start=1e-12)
+                   if window[0] < o.start < window[1]})

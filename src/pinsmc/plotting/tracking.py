@@ -17,6 +17,7 @@ from pinsmc.plotting.style import (
     plot_runs,
     pyplot,
     set_title,
+    style_handle,
 )
 from pinsmc.simulation.result import SimulationResult
 
@@ -25,7 +26,8 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
     """Three stacked panels: joint angles with the reference (dashed), tracking error, torque.
 
     Continuous joints are drawn as unwrapped angles. The torque panel shows the applied torque (solid), the
-    commanded one (dotted) where it differs, and the saturation limits (dashed grey). A diverged run ends
+    commanded one (dotted) where it differs, and the saturation limits (dashed grey). The legend names each
+    joint's colour once and the dotted style once. A diverged run ends
     in a cross at its divergence, clipped to the range it had before.
 
     Args:
@@ -77,7 +79,9 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
     axes[1].set_ylabel(r"error $e = q \ominus q_d$ [rad]")
     axes[2].set_ylabel(r"torque $\tau$ [N m]" + "\n(solid applied, dotted commanded)")
     axes[2].set_xlabel(r"time $t$ [s]")
-    outside_legend(fig, axes, [] if result.success else [diverged_handle(axes[0])])
+    commanded = {line.get_label() for line in axes[2].get_lines() if "(commanded" in line.get_label()}
+    styles = [style_handle("commanded (clipped to the axes when far beyond)", linestyle=":")] if commanded else []
+    outside_legend(fig, axes, styles + ([] if result.success else [diverged_handle(axes[0])]), hide=commanded)
     meta = result.metadata
     label = meta.get("controller_label", meta.get("controller", "controller"))
     set_title(fig, title or f"{meta.get('robot', 'robot')}: {label} ({result.status})")

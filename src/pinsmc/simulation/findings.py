@@ -40,12 +40,31 @@ def findings(tau_cmd: np.ndarray, limit: np.ndarray, t: np.ndarray, signals: dic
         for i in np.flatnonzero(grown & (end > 1e-9)):
             messages.append(f"wind-up: adaptive estimate {name}[{i}] grew from {start[i]:.3g} to {end[i]:.3g} over "
                             f"the second half of the run (more than {WIND_UP_GROWTH:g} times)")
-    step = np.diff(tau_cmd, axis=0)
     scale = np.where(np.isfinite(limit), limit, np.abs(tau_cmd).max(axis=0))
-    big = np.abs(step) > CHATTER_STEP * np.maximum(scale, 1e-12)
-    reversal = (np.sign(step[1:]) * np.sign(step[:-1]) < 0) & big[1:] & big[:-1]
-    chatter = reversal.mean(axis=0)
+    chatter = chattering_share(tau_cmd, scale)
     for j in np.flatnonzero(chatter > CHATTER_SHARE):
         messages.append(f"chattering: joint {joint_names[int(j)]!r} torque reverses by more than "
                         f"{100 * CHATTER_STEP:g} % of {scale[j]:.3g} N m on {100 * chatter[j]:.0f} % of the samples")
     return messages
+
+
+def chattering_share(tau: np.ndarray, scale: np.ndarray | float) -> np.ndarray:
+    """Per joint, the share of the samples where the torque step reverses sign, both steps large.
+
+    Large: above :data:`CHATTER_STEP` times ``scale`` [N m]. ``tau`` is ``(N, nv)`` [N m]; 0 with fewer than 3
+    samples.
+    """
+    tau = np.asarray(tau, dtype=float)
+    if tau.shape[0] < 3:
+        return np.zeros(tau.shape[1:])
+    return reversals(tau, scale).mean(axis=0)
+
+
+def reversals(tau: np.ndarray, scale: np.ndarray | float) -> np.ndarray:
+    """``(N - 2, nv)``: True at each sample where the torque step reverses sign, both steps large.
+
+    Large as for :func:`chattering_share`.
+    """
+    step = np.diff(np.asarray(tau, dtype=float), axis=0)
+    big = np.abs(step) > CHATTER_STEP * np.maximum(scale, 1e-12)
+    return (np.sign(step[1:]) * np.sign(step[:-1]) < 0) & big[1:] & big[:-1]
