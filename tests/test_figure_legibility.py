@@ -122,3 +122,14 @@ def test_the_steady_state_zoom_holds_no_fault(smooth):
     given = plot_comparison({"ct": smooth}, "error", steady_state=(0.5, 2.0)).axes[1]
     assert given.get_title(loc="left") == "zoom, 0.5-2 s (fault at 1 s)"  # asked for: no longer "steady"
     pyplot().close("all")
+
+
+def test_the_panda_tracking_legend_has_an_entry_per_joint_and_one_for_the_limits():
+    panda = pinsmc.load_robot("panda", lock_joints=["panda_finger_joint1", "panda_finger_joint2"])
+    reference = Sinusoid(amplitude=0.2, frequency=1.5, offset=panda.reference_configurations["default"])
+    result = pinsmc.simulate(pinsmc.Plant(panda, [pinsmc.Saturation()]),
+                             pinsmc.controllers.make("computed_torque", panda, kp=100.0, kd=20.0), reference,
+                             duration=0.1, dt=1e-3)
+    texts = legend_texts(plot_tracking(result))
+    assert texts == [*panda.joint_names, "saturation limits (in the joint's colour)"]  # 14 entries before
+    pyplot().close("all")

@@ -198,7 +198,7 @@ def style_handle(label: str, **style: Any) -> Any:
     """A legend entry for a line style (``linestyle=":"``: what dotted lines are), drawn in grey."""
     from matplotlib.lines import Line2D
 
-    return Line2D([], [], color="0.35", linewidth=1.1, label=label, **style)
+    return Line2D([], [], **{"color": "0.35", "linewidth": 1.1, **style}, label=label)
 
 
 def set_title(fig: Any, text: str) -> None:

@@ -8,6 +8,7 @@ import numpy as np
 
 from pinsmc.plotting.comparison import COMMAND_SPAN
 from pinsmc.plotting.style import (
+    LIMIT_STYLE,
     diverged_handle,
     joint_angles,
     joint_names,
@@ -79,9 +80,14 @@ def plot_tracking(result: SimulationResult, axes: Any = None, title: str | None 
     axes[1].set_ylabel(r"error $e = q \ominus q_d$ [rad]")
     axes[2].set_ylabel(r"torque $\tau$ [N m]" + "\n(solid applied, dotted commanded)")
     axes[2].set_xlabel(r"time $t$ [s]")
-    commanded = {line.get_label() for line in axes[2].get_lines() if "(commanded" in line.get_label()}
+    drawn = {line.get_label() for line in axes[2].get_lines()}
+    commanded = {label for label in drawn if "(commanded" in label}
+    limited = {label for label in drawn if label.endswith(" saturation limit")}  # one per joint, in its colour
     styles = [style_handle("commanded (clipped to the axes when far beyond)", linestyle=":")] if commanded else []
-    outside_legend(fig, axes, styles + ([] if result.success else [diverged_handle(axes[0])]), hide=commanded)
+    styles += [style_handle("saturation limits (in the joint's colour)", linestyle=LIMIT_STYLE["linestyle"],
+                            linewidth=LIMIT_STYLE["linewidth"])] if limited else []
+    outside_legend(fig, axes, styles + ([] if result.success else [diverged_handle(axes[0])]),
+                   hide=commanded | limited)
     meta = result.metadata
     label = meta.get("controller_label", meta.get("controller", "controller"))
     set_title(fig, title or f"{meta.get('robot', 'robot')}: {label} ({result.status})")
