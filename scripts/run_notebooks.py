@@ -1,8 +1,9 @@
 """Execute notebooks from a clean kernel and store them with their outputs (``make notebooks``).
 
-Usage: ``python scripts/run_notebooks.py notebooks/*.ipynb``. Each notebook runs in its own folder (so
-``playback/...`` pages land in ``notebooks/playback/``, which git ignores) and is written back only when every
-cell succeeded; a failing notebook is reported and left as it was (exit status 1).
+Usage: ``python scripts/run_notebooks.py notebooks/*.ipynb``. Each notebook runs in its own folder (so the
+``playback/...`` pages its 3-D cells write land in ``notebooks/playback/``, where the repository keeps them: a
+stored 3-D view shows on a fresh clone) and is written back only when every cell succeeded; a failing notebook
+is reported and left as it was (exit status 1).
 """
 
 from __future__ import annotations

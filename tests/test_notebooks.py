@@ -65,6 +65,60 @@ def test_stored_notebook_holds_its_outputs(path):
     assert all(size < MAX_HTML_OUTPUT for size in html), html
 
 
+REFERENCE = re.compile(r"""\b(?:src|href)\s*=\s*["']([^"'#]+)["']""")
+"""A file an HTML output (or a page it shows) loads or links to."""
+MIN_DPI = 100
+
+
+def _tracked(path: Path) -> bool:
+    """True when git tracks ``path`` (a fresh clone has it)."""
+    import subprocess
+
+    result = subprocess.run(["git", "ls-files", "--error-unmatch", path.name], cwd=path.parent, capture_output=True)
+    return result.returncode == 0
+
+
+def _local_references(html: str) -> list[str]:
+    return [ref for ref in REFERENCE.findall(html) if not re.match(r"^[a-z][a-z0-9+.-]*:", ref)]
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_stored_outputs_reference_only_tracked_files(path):
+    """What a stored cell shows (an iframe's page, the viewer script that page loads) is in the repository: a
+    fresh clone shows it without running the notebook."""
+    book = nbformat.read(path, as_version=4)
+    pages = [o["data"]["text/html"] for cell in _code(book) for o in cell.get("outputs", [])
+             if "text/html" in o.get("data", {})]
+    seen = []
+    for html in pages:
+        for reference in _local_references(html):
+            target = (path.parent / reference).resolve()
+            assert target.is_file() and _tracked(target), f"{path.name} shows {reference}, which git does not track"
+            seen.append(target)
+            if target.suffix == ".html":
+                for inner in _local_references(target.read_text(encoding="utf-8")):
+                    loaded = (target.parent / inner).resolve()
+                    assert loaded.is_file() and _tracked(loaded), f"{reference} loads {inner}, which git does not track"
+    if path.stem in ("01_quick_start", "04_your_robot"):
+        assert any(p.suffix == ".html" for p in seen), "the stored 3-D playback"
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_stored_figures_are_drawn_at_100_dpi_or_more(path):
+    import base64
+    import io
+
+    from PIL import Image
+
+    book = nbformat.read(path, as_version=4)
+    figures = [base64.b64decode(o["data"]["image/png"]) for cell in _code(book) for o in cell.get("outputs", [])
+               if "image/png" in o.get("data", {})]
+    assert figures
+    for data in figures:
+        with Image.open(io.BytesIO(data)) as image:
+            assert image.info.get("dpi", (0, 0))[0] >= MIN_DPI - 0.5, (path.name, image.info.get("dpi"), image.size)
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebooks_use_the_public_api_only(path):
     book = nbformat.read(path, as_version=4)
