@@ -10,12 +10,14 @@ from pathlib import Path
 import pytest
 
 from pinsmc.cli import main
+from pinsmc.cli.output import set_quiet
 from pinsmc.cli.overrides import scenario_with, sweep_with
 from pinsmc.scenarios import ScenarioError, load_scenario, parse_scenario
 from pinsmc.sweep import SweepError, parse_sweep
 
 
 def test_set_duration_clips_the_window_the_file_gave_for_the_longer_run(capsys):
+    set_quiet(False)  # as `pinsmc run` without -q (an earlier command may have left it on)
     scenario = scenario_with(load_scenario("paper000"), ["simulation.duration=5"])
     assert scenario.metrics_window == (2.0, 5.0) and scenario.data["simulation"]["duration"] == 5
     err = capsys.readouterr().err
