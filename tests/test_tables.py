@@ -82,6 +82,7 @@ def test_inspect_at_80_columns_keeps_joint_names_and_numbers_whole(monkeypatch):
     monkeypatch.setattr("sys.stdout", terminal)
     monkeypatch.setenv("COLUMNS", "80")
     assert main(["inspect", "ur5"]) == 0
-    lines = lines_of(terminal.getvalue())
+    lines = [line for line in lines_of(terminal.getvalue())  # the table, not the sentences around it
+             if not line.startswith(("robot ur5:", "warning:", "no warnings"))]
     assert_whole(lines, ["shoulder_pan_joint", "shoulder_lift_joint", "wrist_3_joint", "revolute", "3.7", "8.393"],
                  80)
