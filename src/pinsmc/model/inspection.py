@@ -8,6 +8,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.model.limits import unranged_joints
+from pinsmc.model.meshes import describe_missing, missing_meshes
 from pinsmc.model.robot_model import RobotModel
 
 
@@ -43,6 +44,8 @@ class RobotSummary:
     warnings: list[str] = field(default_factory=list)
     mimics: list[str] = field(default_factory=list)
     """The mimic relations, e.g. ``"finger2 = 1 * finger1 + 0"`` [rad or m]."""
+    fixed_mass: float = 0.0
+    """Mass welded to the world [kg]: the fixed base and the links fixed to it, left out of ``total_mass``."""
 
 
 def summarize(robot: RobotModel) -> RobotSummary:
@@ -70,9 +73,13 @@ def summarize(robot: RobotModel) -> RobotSummary:
             raw = float(model.lowerPositionLimit[index_q])
             warnings.append(f"{name}: the URDF gives no range (lower = upper = {raw:g}): read as unlimited")
     warnings += _coaxial_warnings(model)
+    missing = missing_meshes(robot)
+    if missing:
+        warnings.append(f"{len(missing)} visual mesh file(s) cannot be found, so a 3-D playback cannot be drawn: "
+                        f"{describe_missing(robot, missing)}")
     g = robot.gravity_vector
     return RobotSummary(robot.name, robot.nq, robot.nv, robot.total_mass, (float(g[0]), float(g[1]), float(g[2])),
-                        joints, warnings, [str(r) for r in robot.mimic_joints])
+                        joints, warnings, [str(r) for r in robot.mimic_joints], float(model.inertias[0].mass))
 
 
 def joint_kind(shortname: str) -> str:
