@@ -12,8 +12,7 @@ The plant's effects that switch on or off at a time (faults, disturbances) are b
 exactly there and restarts, so no step straddles a jump in time.
 
 Every accepted step is checked by a terminal divergence event, ``|v|^2 = DIVERGENCE_LIMIT^2`` (or a controller state
-that is not finite), located on the step's dense output; the log and the control-rate torque are the dense output
-evaluated on the grid ``k dt``.
+that is not finite), located on the step's dense output; the log and the control-rate torque are the dense output evaluated on the grid ``k dt``.
 """
 
 from __future__ import annotations
