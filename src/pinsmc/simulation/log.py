@@ -6,7 +6,6 @@ signals are written in the loop; the tracking error is computed for all rows at 
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
@@ -17,22 +16,17 @@ from pinsmc.model import RobotModel
 from pinsmc.simulation.result import ControlRate, SimulationResult
 
 DIVERGENCE_LIMIT = 1e8
-"""A joint velocity [rad/s] or torque [N m] beyond this magnitude counts as diverged (no arm comes near it)."""
+"""A state component beyond this magnitude (rad, rad/s) counts as diverged."""
 _SQUARED_LIMIT = DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
 
 
 def finite(v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
-    """True when the arm's velocity and torque are inside :data:`DIVERGENCE_LIMIT` and the controller's state is finite.
-
-    Each quantity is judged in its own unit: ``v`` [rad/s] and ``tau`` [N m] against the physical limit, the
-    controller's internal state (least-squares sums, integrals, estimates: any unit and scale) only for being
-    finite, so a law with large sums on a bounded arm is not taken for a blow-up. One dot product per array.
-    """
-    # NaN, inf and blow-ups all fail the comparisons. q is the integral of v, so a finite v over the past
+    """True when v, z and tau are finite and inside :data:`DIVERGENCE_LIMIT` (one dot product per array)."""
+    # NaN, inf and blow-ups all fail the comparison. q is the integral of v, so a finite v over the past
     # sample keeps q finite.
-    if v.dot(v) + tau.dot(tau) < _SQUARED_LIMIT:
-        return not z.size or math.isfinite(z.dot(z)) or bool(np.isfinite(z).all())
-    return False
+    if z.size:
+        return v.dot(v) + tau.dot(tau) + z.dot(z) < _SQUARED_LIMIT
+    return v.dot(v) + tau.dot(tau) < _SQUARED_LIMIT
 
 
 class Log:

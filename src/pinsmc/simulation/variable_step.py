@@ -11,8 +11,8 @@ from there. Configurations are never integrated as free (cos, sin) coordinates.
 The plant's effects that switch on or off at a time (faults, disturbances) are breakpoints: the solver stops
 exactly there and restarts, so no step straddles a jump in time.
 
-Every accepted step is checked by a terminal divergence event, ``|v|^2 = DIVERGENCE_LIMIT^2`` (or a controller state
-that is not finite), located on the step's dense output; the log and the control-rate torque are the dense output evaluated on the grid ``k dt``.
+Every accepted step is checked by a terminal divergence event, ``|v|^2 + |z|^2 = DIVERGENCE_LIMIT^2``, located on
+the step's dense output; the log and the control-rate torque are the dense output evaluated on the grid ``k dt``.
 """
 
 from __future__ import annotations
@@ -198,9 +198,9 @@ def _rejections(solver: Any, evaluated_before: int, calls: list[float], t_old: f
 
 
 def _squared_norm(solver: Any, nv: int) -> float:
-    """``|v|^2`` at the solver's current state, or ``inf`` when the controller's state is not finite."""
-    velocity, state = solver.y[nv:2 * nv], solver.y[2 * nv:]
-    return float(velocity.dot(velocity)) if np.isfinite(state).all() else math.inf
+    """``|v|^2 + |z|^2`` at the solver's current state."""
+    rest = solver.y[nv:]
+    return float(rest.dot(rest))
 
 
 def _divergence_time(solver: Any, nv: int, t_old: float) -> float | None:
@@ -214,8 +214,8 @@ def _divergence_time(solver: Any, nv: int, t_old: float) -> float | None:
     dense = solver.dense_output()
 
     def event(t: float) -> float:
-        velocity = dense(t)[nv:2 * nv]
-        return float(velocity.dot(velocity)) - limit
+        rest = dense(t)[nv:]
+        return float(rest.dot(rest)) - limit
 
     return float(optimize.brentq(event, t_old, solver.t)) if event(t_old) < 0 else float(t_old)
 
