@@ -125,6 +125,8 @@ class DirectionEstimator:
         self._effort = np.where(np.isfinite(self.robot.effort_limit), self.robot.effort_limit, np.inf)
         self.layout = estimator_layout(law_state, self.nv)
         self._parts = self.layout.parts
+        self._no_flip = np.zeros(self.nv, dtype=bool)
+        self._no_flip.flags.writeable = False
 
     def logged_states(self) -> tuple[str, ...]:
         """The law's own state, the held direction and its evidence, the last velocity (not the sums)."""
@@ -141,40 +143,44 @@ class DirectionEstimator:
     def estimate(self, x: ControlInput, z: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """The state right after the instant ``x`` (the estimator's jump) and which directions flipped."""
         n, parts = self.nv, self._parts
-        view = self.layout.view(z)
-        y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - view.v_prev) / dt)
-        u_bar = view.command_integral / dt  # the mean (clipped) command since the previous instant
-        mean_v = 0.5 * (x.v + view.v_prev)
+        v_prev, mean_command_prev = z[parts.v_prev], z[parts.mean_command_prev]
         jumped = z.copy()
-        flipped = np.zeros(n, dtype=bool)
-        if view.mean_command_prev.any():  # two previous periods with a command: the increments exist
+        y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
+        u_bar = np.divide(z[parts.command_integral], dt, out=jumped[parts.mean_command_prev])  # the mean command
+        mean_v = np.add(x.v, v_prev, out=jumped[parts.mean_v_prev])
+        mean_v *= 0.5
+        flipped = self._no_flip
+        if mean_command_prev.any():  # two previous periods with a command: the increments exist
             phi = np.empty((n, REGRESSORS))
-            phi[:, 0], phi[:, 1] = u_bar - view.mean_command_prev, mean_v - view.mean_v_prev
-            phi[:, 2] = np.sign(mean_v) - np.sign(view.mean_v_prev)
-            dy = y - view.y_prev
-            residual = dy - np.einsum("ij,ij->i", view.theta, phi)  # theta of the last instant
-            count = float(view.residual_count[0])
-            weight = huber_weight(residual, view.residual_squares, count, view.determined > 0.0)
+            np.subtract(u_bar, mean_command_prev, out=phi[:, 0])
+            np.subtract(mean_v, z[parts.mean_v_prev], out=phi[:, 1])
+            np.subtract(np.sign(mean_v), np.sign(z[parts.mean_v_prev]), out=phi[:, 2])
+            dy = y - z[parts.y_prev]
+            theta = z[parts.theta].reshape(n, REGRESSORS)  # of the last instant
+            residual = dy - np.einsum("ij,ij->i", theta, phi)
+            count = float(z[parts.residual_count][0])
+            squares = z[parts.residual_squares]
+            weight = huber_weight(residual, squares, count, z[parts.determined] > 0.0)
             rho = self.forgetting
-            normal = rho * view.normal + weight[:, None, None] * phi[:, :, None] * phi[:, None, :]
-            moment = rho * view.moment + (weight * dy)[:, None] * phi
+            normal = np.multiply(rho, z[parts.normal].reshape(n, REGRESSORS, REGRESSORS),
+                                 out=jumped[parts.normal].reshape(n, REGRESSORS, REGRESSORS))
+            normal += (weight[:, None] * phi)[:, :, None] * phi[:, None, :]
+            moment = np.multiply(rho, z[parts.moment].reshape(n, REGRESSORS),
+                                 out=jumped[parts.moment].reshape(n, REGRESSORS))
+            moment += (weight * dy)[:, None] * phi
             estimate, inflation = least_squares(normal, moment)
             determined = inflation < INFLATION
-            direction = view.held_direction
-            new_direction, held = flip_evidence(estimate[:, 0], direction, view.evidence, self.threshold, self.hold,
-                                                dt, determined)
+            direction = z[parts.held_direction]
+            new_direction, held = flip_evidence(estimate[:, 0], direction, z[parts.evidence], self.threshold,
+                                                self.hold, dt, determined)
             flipped = new_direction != direction
-            out = self.layout.view(jumped)
-            out.normal[...], out.moment[...] = normal, moment
-            out.residual_squares[...] = rho * view.residual_squares + weight * residual * residual
-            out.residual_count[...] = rho * count + 1.0
-            out.theta[...], out.determined[...] = estimate, determined
-            out.held_direction[...], out.evidence[...] = new_direction, held
+            jumped[parts.residual_squares] = rho * squares + weight * residual * residual
+            jumped[parts.residual_count] = rho * count + 1.0
+            jumped[parts.theta], jumped[parts.determined] = estimate.ravel(), determined
+            jumped[parts.held_direction], jumped[parts.evidence] = new_direction, held
         jumped[parts.v_prev] = x.v
         jumped[parts.command_integral] = 0.0
-        jumped[parts.mean_command_prev] = u_bar
         jumped[parts.y_prev] = y
-        jumped[parts.mean_v_prev] = mean_v
         return jumped, flipped
 
     def estimator_initial(self, law_state: str, value: object) -> np.ndarray:
