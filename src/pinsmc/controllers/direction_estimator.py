@@ -71,9 +71,14 @@ def huber_weight(residual: np.ndarray, square_sum: np.ndarray, count: float,
     forgetting-weighted number of samples, the same for every joint). Until the estimate is determined and
     ``sigma`` is known, every sample weighs 1.
     """
-    bound = OUTLIER * np.sqrt(square_sum / count) if count > 0.0 else np.zeros_like(square_sum)
-    gated = determined & (bound > 0.0) & (np.abs(residual) > bound)
-    return np.where(gated, bound / np.where(gated, np.abs(residual), 1.0), 1.0)
+    weight = np.ones(residual.shape)
+    if count > 0.0:
+        bound = OUTLIER * np.sqrt(square_sum / count)
+        magnitude = np.abs(residual)
+        gated = determined & (bound > 0.0) & (magnitude > bound)
+        if gated.any():
+            weight[gated] = bound[gated] / magnitude[gated]
+    return weight
 
 
 def flip_evidence(gain_hat: np.ndarray, direction: np.ndarray, held: np.ndarray, threshold: float,
@@ -86,10 +91,13 @@ def flip_evidence(gain_hat: np.ndarray, direction: np.ndarray, held: np.ndarray,
     the estimate is not ``determined`` neither add nor clear evidence.
     """
     agreement = gain_hat * direction
-    grown = np.where(agreement < -threshold, held + dt, np.where(agreement > threshold, 0.0, held))
-    held = np.where(determined, grown, held)
+    held = np.where(determined & (agreement < -threshold), held + dt, held)
+    held[determined & (agreement > threshold)] = 0.0
     flip = held >= hold - 0.5 * dt
-    return np.where(flip, -direction, direction), np.where(flip, 0.0, held)
+    if flip.any():
+        held[flip] = 0.0
+        direction = np.where(flip, -direction, direction)
+    return direction, held
 
 
 def estimator_layout(law_state: str, n: int) -> StateLayout:
