@@ -89,7 +89,8 @@ class ANTSMC(TerminalLaw):
         self.leakage = check_number("leakage", gains["leakage"])
         self.ceiling_ratio = check_number("ceiling_ratio", gains["ceiling_ratio"], positive=True)
         self._rho_cap = self.ceiling_ratio * self.switching_gain
-        self._zero3 = np.zeros(3)
+        self._factors0 = tuple(self.bound_factors0.tolist())
+        self._growth = tuple((self.adaptation * self.bound_factors0).tolist())  # adaptation bound_factors0
         self.layout = (StateLayout(bound_factors=3, integral=self.nv) if self._integral
                        else StateLayout(bound_factors=3))
         self._parts = self.layout.parts
@@ -105,16 +106,20 @@ class ANTSMC(TerminalLaw):
         s, a = self.manifold(x)
         factors = z[parts.bound_factors]
         speed = math.sqrt(x.v @ x.v)
-        phi = np.array([1.0, speed, speed * speed])
-        rho = np.minimum(self.switching_gain * float(factors @ phi), self._rho_cap)
+        speed2 = speed * speed
+        rho = np.minimum(self.switching_gain * float(factors @ np.array([1.0, speed, speed2])), self._rho_cap)
         derivative = np.empty(z.size)
-        tau, sigma_rate, big_s = self.layer_torque(x, a, s, rho, z[parts.integral] if self._integral else self._empty)
-        excess = min(max(float(np.max(np.abs(big_s) * self._inv_layer)) - 1.0, 0.0), 1.0)  # the switching saturates
-        weights = self.bound_factors0 * phi
-        total = float(weights.sum())
+        tau, sigma_rate, ratio = self.layer_torque(x, a, s, rho, z[parts.integral] if self._integral else self._empty)
+        excess = min(max(float(np.abs(ratio).max()) - 1.0, 0.0), 1.0)  # the switching saturates
+        # on three entries, in floats: w_k = bound_factors0_k phi_k and each factor's growth
+        b0, b1, b2 = self._factors0
+        weights = (b0 * 1.0, b1 * speed, b2 * speed2)
+        total = weights[0] + weights[1] + weights[2]
         # each factor grows by at most `adaptation` initial values per second, in proportion to its share
-        growth = self.adaptation * self.bound_factors0 * weights * (excess / total) if total > 0.0 else self._zero3
-        derivative[parts.bound_factors] = growth - self.leakage * (factors - self.bound_factors0)
+        growth = [rate * weight * (excess / total) for rate, weight in zip(self._growth, weights)] \
+            if total > 0.0 else [0.0, 0.0, 0.0]
+        derivative[parts.bound_factors] = [grow - self.leakage * (factor - start)
+                                           for grow, factor, start in zip(growth, factors.tolist(), self._factors0)]
         if self._integral:
             derivative[parts.integral] = sigma_rate
         return ControlOutput(tau, derivative, {"s": s, "switching_gain": rho} if log else NO_SIGNALS)

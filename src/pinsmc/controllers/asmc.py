@@ -92,9 +92,10 @@ class AdaptiveSlidingModeControl(FirstOrderLaw):
         parts = self._parts
         gain = z[parts.switching_gain]
         e, s, a = self.designed_surface(x, z[parts.integral] if self.integral else z)
-        tau = self.torque(x, a - gain * sat(s * self._inv_layer))
+        ratio = s * self._inv_layer  # |ratio| = |s| / boundary_layer exactly: the layer is positive
+        tau = self.torque(x, a - gain * sat(ratio))
         derivative = np.empty(z.size)
-        derivative[parts.switching_gain] = (self._growth * clamp(np.abs(s) * self._inv_layer - 1.0, 0.0, 1.0)
+        derivative[parts.switching_gain] = (self._growth * clamp(np.abs(ratio) - 1.0, 0.0, 1.0)
                                             - self.leakage * (gain - self.switching_gain0))
         if self.integral:
             derivative[parts.integral] = e

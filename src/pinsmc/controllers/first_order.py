@@ -57,7 +57,7 @@ class FirstOrderLaw(DesignedLaw):
         self.boundary_layer = check_vector("boundary_layer", gains["boundary_layer"], n, positive=True)
         self.integral = bool(gains["integral"])
         self.known_direction = check_direction("known_direction", gains["known_direction"], n)
-        self._inverse_b = 1.0 / self.known_direction
+        self._inverse_b = None if np.all(self.known_direction == 1.0) else 1.0 / self.known_direction
         self._inv_layer = 1.0 / self.boundary_layer
         self._two_lam, self._lam2 = 2.0 * self.lam, self.lam * self.lam
 
@@ -74,7 +74,8 @@ class FirstOrderLaw(DesignedLaw):
 
     def torque(self, x: ControlInput, a: np.ndarray) -> np.ndarray:
         """``B^-1 (M0(q) a + h0(q, q'))`` [N m]."""
-        return nominal_torque(self._model, self._data, x, a) * self._inverse_b
+        tau = nominal_torque(self._model, self._data, x, a)
+        return tau if self._inverse_b is None else tau * self._inverse_b  # B = I: nothing to divide
 
     def integral_limit(self, largest: np.ndarray) -> np.ndarray:
         """``|int(e)|`` bound [rad s]: the integral never asks for more than ``largest`` through the gains."""

@@ -100,7 +100,7 @@ class TerminalLaw(DesignedLaw):
 
     def layer_torque(self, x: ControlInput, a: np.ndarray, s: np.ndarray, rho: np.ndarray,
                      sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The torque [N m], the conditional integrator's derivative [rad/s] and ``S`` [rad].
+        """The torque [N m], the conditional integrator's derivative [rad/s] and ``S / manifold_layer`` [-].
 
         ``tau = M0(q) (a - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')`` with
         ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer) - integral_rate
@@ -109,10 +109,11 @@ class TerminalLaw(DesignedLaw):
         relaxes it towards that bound: Seshagiri & Khalil 2005). Without the integrator ``S = s``.
         """
         big_s = s + self.integral_rate * sigma if self._integral else s
-        unit = sat(big_s * self._inv_layer)
+        ratio = big_s * self._inv_layer
+        unit = sat(ratio)
         sigma_rate = self.manifold_layer * unit - self.integral_rate * sigma if self._integral else self._empty
         tau = nominal_torque(self._model, self._data, x, a - rho * unit - self.stiffness * big_s)
-        return tau, sigma_rate, big_s
+        return tau, sigma_rate, ratio
 
     def largest_switching_gain(self) -> np.ndarray:
         """The largest switching gain the law can apply [rad/s^2]."""
