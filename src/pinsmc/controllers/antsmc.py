@@ -116,10 +116,10 @@ class ANTSMC(TerminalLaw):
         weights = (b0 * 1.0, b1 * speed, b2 * speed2)
         total = weights[0] + weights[1] + weights[2]
         # each factor grows by at most `adaptation` initial values per second, in proportion to its share
-        growth = [rate * weight * (excess / total) for rate, weight in zip(self._growth, weights)] \
-            if total > 0.0 else [0.0, 0.0, 0.0]
-        derivative[parts.bound_factors] = [grow - self.leakage * (factor - start)
-                                           for grow, factor, start in zip(growth, factors.tolist(), self._factors0)]
+        growth = ([rate * weight * (excess / total) for rate, weight in zip(self._growth, weights, strict=True)]
+                  if total > 0.0 else [0.0, 0.0, 0.0])
+        derivative[parts.bound_factors] = [grow - self.leakage * (factor - start) for grow, factor, start
+                                           in zip(growth, factors.tolist(), self._factors0, strict=True)]
         if self._integral:
             derivative[parts.integral] = sigma_rate
         return ControlOutput(tau, derivative, {"s": s, "switching_gain": rho} if log else NO_SIGNALS)
