@@ -149,12 +149,15 @@ class DirectionEstimator:
         return clamp(tau, -self._effort, self._effort)
 
     def estimate(self, x: ControlInput, z: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
-        """The state right after the instant ``x`` (the estimator's jump) and which directions flipped."""
+        """The state right after the instant ``x`` (the estimator's jump) and which directions flipped.
+
+        The flags are read-only; the state is a fresh vector.
+        """
         n, parts = self.nv, self._parts
         v_prev, mean_command_prev = z[parts.v_prev], z[parts.mean_command_prev]
         jumped = z.copy()
         y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
-        u_bar = np.divide(z[parts.command_integral], dt, out=jumped[parts.mean_command_prev])  # the mean command
+        u_bar = np.divide(z[parts.command_integral], dt, out=jumped[parts.mean_command_prev])  # mean clipped u
         mean_v = np.add(x.v, v_prev, out=jumped[parts.mean_v_prev])
         mean_v *= 0.5
         flipped = self._no_flip
