@@ -52,7 +52,7 @@ def terminal_gains(period: float, bound: np.ndarray, bound_reason: str) -> tuple
               "integral_rate": rounded1(omega / INTEGRAL_RATIO), "velocity_layer": rounded(velocity_layer)}
     reasons = {"p_num": "terminal exponent numerator (r = p_num / q_den = 5/3)",
                "q_den": "terminal exponent denominator",
-               "beta": "critical damping of the layer at its own scale: beta = 2 r omega (omega phi)^(r-1)",
+               "beta": "critical damping of the layer at its own scale: beta = 2 r omega (omega manifold_layer)^(r-1)",
                "switching_gain": bound_reason,
                "manifold_layer": f"[rad] = 2 switching_gain / omega^2, omega = {TERMINAL_LAYER_PERIOD:g} / period: "
                                  f"with the stiffness, the layer's natural frequency times the period is "
