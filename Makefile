@@ -4,8 +4,11 @@ VENV := .venv
 PY := $(VENV)/bin/python
 STAMP := $(VENV)/.installed
 OUT ?= out
+TIMED := $(PY) scripts/timed.py
+# The tests run on every core; tests that share one expensive run (the report's) share an xdist_group.
+PARALLEL ?= -n auto --dist loadgroup
 
-.PHONY: setup browser run test bench lint notebooks clean
+.PHONY: setup browser run test check bench lint notebooks clean
 
 setup: $(STAMP)
 
@@ -19,11 +22,17 @@ $(STAMP): pyproject.toml
 browser:
 	bash scripts/install-browser.sh
 
+# Each of run, test and check prints its wall time (and the machine's load) on stderr when it ends.
 run: setup
-	$(VENV)/bin/pinsmc report --out $(OUT) --html
+	$(TIMED) "make run" -- $(VENV)/bin/pinsmc report --out $(OUT) --html
 
+# The whole suite (CI): every test, every property test's full count of examples.
 test: setup browser
-	$(PY) -m pytest
+	$(TIMED) "make test" -- $(PY) -m pytest $(PARALLEL)
+
+# The fast tier for the inner loop: the tests not marked slow, hypothesis's quick profile (docs: README, "Tests").
+check: setup browser
+	PINSMC_HYPOTHESIS=dev $(TIMED) "make check" -- $(PY) -m pytest -m "not slow" $(PARALLEL)
 
 # The MuJoCo peer (extra 'bench') comes with setup ('all'); without it the benchmark says so and skips it.
 bench: setup

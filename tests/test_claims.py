@@ -79,6 +79,13 @@ MUTATIONS: dict[str, tuple[dict[Run, Run], tuple[bool, ...]]] = {
 _CACHE: dict[Run, object] = {}
 
 
+@pytest.fixture
+def reported(make_run) -> None:
+    """Every run the report of ``make run`` measured (conftest's ``make_run``) is a run of this cache: the same
+    simulation, done once."""
+    _CACHE.update({run: result for run, result in make_run.outcome.results.items() if run not in _CACHE})
+
+
 def _runs(runs: list[Run]) -> dict:
     _CACHE.update(C.simulate_runs([r for r in runs if r not in _CACHE], _CACHE))  # type: ignore[arg-type]
     return {run: _CACHE[run] for run in runs}
@@ -110,7 +117,7 @@ def test_every_claim_has_a_mutation_test():
 
 @pytest.mark.slow
 @pytest.mark.parametrize("key", list(MUTATIONS))
-def test_disabling_the_mechanism_changes_the_verdict(key):
+def test_disabling_the_mechanism_changes_the_verdict(key, reported):
     claim = BY_KEY[key]
     substitutions, mutated_held = MUTATIONS[key]
     assert set(substitutions) <= set(claim.judged_runs), "a mutation must replace a run the claim judges"

@@ -14,6 +14,7 @@ import pinsmc
 from conftest import ROBOT_NAMES, load
 from pinsmc.controllers import available, make
 from pinsmc.controllers.base import ControlInput, clamp, sat
+from profiles import examples
 
 CONTROLLERS = available()
 SRC = Path(pinsmc.__file__).parent / "controllers"
@@ -102,7 +103,7 @@ def test_docstring_gives_equations_numbers_and_whose_parameters(name):
     assert re.search(r"\[C\]|our choice|\bours\b", doc, re.IGNORECASE), f"{name}: does not name our choices"
 
 
-@settings(max_examples=200, deadline=None)
+@settings(max_examples=examples(200), deadline=None)
 @given(values=st.lists(st.floats(allow_nan=True, allow_infinity=True) | st.sampled_from([-0.0, 0.0, -1.0, 1.0]),
                        min_size=1, max_size=8),
        bounds=st.tuples(st.floats(-10, 0), st.floats(0, 10)))

@@ -25,13 +25,14 @@ from hypothesis import strategies as st
 from pinsmc.errors import PinsmcError
 from pinsmc.scenarios import load_scenario, parse_scenario, schema
 from pinsmc.sweep import load_sweep, parse_sweep
+from profiles import examples
 
 SCENARIOS = {p.name: p.read_text() for p in resources.files("pinsmc.scenarios.data").iterdir()
              if p.name.endswith(".toml")}
 SWEEPS = {p.name: p.read_text() for p in resources.files("pinsmc.sweep.data").iterdir() if p.name.endswith(".toml")}
 SCENARIO_DIR = Path(str(resources.files("pinsmc.scenarios.data")))
 SWEEP_DIR = Path(str(resources.files("pinsmc.sweep.data")))
-FUZZ = settings(max_examples=500, deadline=None, derandomize=True, database=None,
+FUZZ = settings(max_examples=examples(500), deadline=None, derandomize=True, database=None,
                 suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 KEYS = sorted({*schema.TOP, *schema.ROBOT, *schema.SIMULATION, *schema.INITIAL, *schema.METRICS,

@@ -19,6 +19,7 @@ from hypothesis import strategies as st
 
 import pinsmc
 from pinsmc.errors import PinsmcError
+from profiles import examples
 
 ROBOTS = Path(__file__).resolve().parent.parent / "robots"
 SOURCES = [(ROBOTS / name).read_text() for name in ("two_link.urdf", "three_link.urdf")]
@@ -100,8 +101,8 @@ def urdf_path(tmp_path_factory: pytest.TempPathFactory) -> Path:
     return tmp_path_factory.mktemp("fuzz") / "mutant.urdf"
 
 
-# Derandomized (the same 500 examples every run, no example database): the suite stays deterministic.
-@settings(max_examples=500, deadline=None, derandomize=True, database=None,
+# Derandomized (the same examples every run, no example database): the suite stays deterministic.
+@settings(max_examples=examples(500), deadline=None, derandomize=True, database=None,
           suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=mutated(), seed=st.integers(0, 2**32 - 1))
 def test_a_mutated_urdf_loads_as_a_valid_model_or_raises_a_pinsmc_error(urdf_path, data, seed):

@@ -232,11 +232,24 @@ def test_nussbaum_paper_mode_continuous_diverges_with_actuator_1_reversed(run, d
     assert not result.success and result.diverged_at == pytest.approx(0.0899, abs=1e-3)  # 0.0899 s at both
 
 
+@pytest.fixture
+def small_gain(make_run) -> dict[str, pinsmc.SimulationResult]:
+    """``run("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)`` by wiring case: the same runs,
+    measured once by the report of ``make run`` (conftest's ``make_run``; wiring_matrix.nussbaum_small_gain_runs)."""
+    results = make_run.outcome.measured["nussbaum_small_gain"]
+    for wiring, result in results.items():
+        case = P.paper001_case("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)
+        assert result.metadata["controller_parameters"] == case.controller.parameters()
+        assert [result.metadata[k] for k in ("mode", "dt", "duration", "log_every")] == [
+            "continuous", 1e-4, case.duration, round(P.SAMPLING_PERIOD / case.dt)]
+    return results
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("wiring", ["healthy", "joint1"])
-def test_nussbaum_with_a_small_zeta_gain_tracks_with_none_or_one_reversed(run, wiring: str) -> None:
+def test_nussbaum_with_a_small_zeta_gain_tracks_with_none_or_one_reversed(small_gain, wiring: str) -> None:
     """zeta_gain = 0.01 [C], continuous at 1e-4 s, Table 2's gains: tracks; N < 0 on exactly the reversed joint."""
-    result = run("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)
+    result = small_gain[wiring]
     assert result.success
     # RMS over 5-10 s: healthy (0.01, 0.02, 0.13)e-3 rad, joint1 (0.92, 0.34, 0.46)e-3 rad
     assert np.all(second_half_rms(result) <= TRACKS)
@@ -247,10 +260,10 @@ def test_nussbaum_with_a_small_zeta_gain_tracks_with_none_or_one_reversed(run, w
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("wiring", "diverged_at"), [("joints12", 0.2867), ("all", 2.0357)])
-def test_nussbaum_with_a_small_zeta_gain_diverges_with_two_or_three_reversed(run, wiring: str,
+def test_nussbaum_with_a_small_zeta_gain_diverges_with_two_or_three_reversed(small_gain, wiring: str,
                                                                                diverged_at: float) -> None:
     """The measured outcome with zeta_gain = 0.01, continuous at 1e-4 s: it diverges (reported as is)."""
-    result = run("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)
+    result = small_gain[wiring]
     assert not result.success and result.diverged_at == pytest.approx(diverged_at, abs=0.01)
 
 

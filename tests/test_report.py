@@ -2,29 +2,15 @@
 
 from __future__ import annotations
 
-import contextlib
-import io
 import json
 import re
-import shlex
-from pathlib import Path
 
 import pytest
 
-from pinsmc.cli import main
+from conftest import MakeRun, make_run_arguments
 from pinsmc.scenarios import load_scenario
 from pinsmc.studies.claims import CLAIMS, OUTCOMES, PAPER000, PAPER001, needed_runs
 from pinsmc.studies.report import PAPERS
-
-MAKEFILE = Path(__file__).resolve().parent.parent / "Makefile"
-
-
-def make_run_arguments(out: Path) -> list[str]:
-    """The arguments ``make run`` gives the ``pinsmc`` command, with ``$(OUT)`` set to ``out``."""
-    recipe = MAKEFILE.read_text().split("\nrun:", 1)[1].split("\n\n", 1)[0]
-    line = next(part for part in recipe.splitlines() if "/bin/pinsmc " in part)
-    return [str(out) if word == "$(OUT)" else word for word in shlex.split(line.split("/bin/pinsmc ", 1)[1])]
-
 
 PRINTED: dict[str, str] = {}
 """What the job of ``make run`` printed on stdout (filled by the ``report`` fixture)."""
@@ -33,14 +19,11 @@ MAKE_RUN_BUDGET = 40e6
 
 
 @pytest.fixture(scope="module")
-def report(tmp_path_factory):
-    """Run exactly the job of ``make run`` (into a temporary folder); its exit code and the claims."""
-    out = tmp_path_factory.mktemp("report")
-    stdout = io.StringIO()
-    with contextlib.redirect_stdout(stdout):
-        code = main(["-q", *make_run_arguments(out)])
-    PRINTED["stdout"] = stdout.getvalue()
-    return out, code, json.loads((out / "claims.json").read_text())
+def report(make_run: MakeRun):
+    """Exactly the job of ``make run`` (into a temporary folder, once per session: conftest's ``make_run``); its
+    folder, exit code and the claims."""
+    PRINTED["stdout"] = make_run.stdout
+    return make_run.out, make_run.code, json.loads((make_run.out / "claims.json").read_text())
 
 
 def test_make_run_is_the_report_with_playbacks(tmp_path):

@@ -330,12 +330,11 @@ def test_outcome_reads_when_the_direction_settled() -> None:
 
 
 @pytest.mark.slow
-def test_paper001_wiring_table_measures_every_wiring() -> None:
+def test_paper001_wiring_table_measures_every_wiring(make_run) -> None:
     """The report's table: on the paper's arm the paper's law diverges in all 8 wirings (0.024-0.429 s); the
-    two unknown-direction laws complete all 8 with the right direction (RMS 1.5e-4 and 1.9-5.0e-3 rad)."""
-    from pinsmc.studies.wiring_matrix import paper001_outcomes
-
-    outcomes = paper001_outcomes()
+    two unknown-direction laws complete all 8 with the right direction (RMS 1.5e-4 and 1.9-5.0e-3 rad).
+    The outcomes are the ones the report of ``make run`` measured (conftest's ``make_run``)."""
+    outcomes = make_run.outcome.measured["wiring_outcomes"]
     assert len(outcomes) == 24
     for (label, _), case in outcomes.items():
         if label == "nussbaum_asmc":

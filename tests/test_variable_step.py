@@ -183,14 +183,19 @@ def test_antsmc_dop853_agrees_with_fixed_step_rk4_over_the_first_second():
 
 
 @pytest.mark.slow
-def test_paper_nussbaum_asmc_passes_the_zero_of_n_with_an_error_controlled_solver():
-    """B = I: fixed-step RK4 (1e-4 s) diverges at 0.4221 s; DOP853 (rtol 1e-6) comes through and tracks at 0.5 s."""
+def test_paper_nussbaum_asmc_passes_the_zero_of_n_with_an_error_controlled_solver(make_run):
+    """B = I: fixed-step RK4 (1e-4 s) diverges at 0.4221 s; DOP853 (rtol 1e-6) comes through and tracks at 0.5 s.
+
+    The DOP853 run is the report's (conftest's ``make_run``): claims.NUSSBAUM_VARIABLE is this very case."""
     from pinsmc.studies.case import make_case
+    from pinsmc.studies.claims import NUSSBAUM_VARIABLE, VARIABLE_STEP_SOLVER
 
     fixed = make_case("paper001", "nussbaum_asmc", mode="continuous", dt=1e-4, duration=0.5).run(log_every=10)
     assert fixed.status == "diverged" and fixed.diverged_at == pytest.approx(0.4221, abs=1e-4)
-    adaptive = make_case("paper001", "nussbaum_asmc", mode="continuous", dt=1e-3, duration=0.5).run(
-        integrator="DOP853", rtol=1e-6, atol=1e-8)
+    adaptive = make_run.outcome.results[NUSSBAUM_VARIABLE]
+    assert VARIABLE_STEP_SOLVER == {"integrator": "DOP853", "rtol": 1e-6, "atol": 1e-8}
+    assert [adaptive.metadata[k] for k in ("controller_label", "mode", "integrator", "dt", "duration")] == [
+        "nussbaum_asmc", "continuous", "DOP853", 1e-3, 0.5]
     assert adaptive.success
     # measured: zeta ends at (-3.176, -3.161, -3.179), past the zero of N at -1; max |e| 0.056 rad
     assert np.all(adaptive.signals["zeta"][-1] < -3.0) and np.all(adaptive.signals["N"][-1] > 0)

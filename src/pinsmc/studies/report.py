@@ -44,11 +44,11 @@ def _wiring_matrix(measured: Mapping[str, Any]) -> list[str]:
             "[[C]](../docs/paper001.md#our-choices)", "",
             "Evaluated continuously (controller inside every RK4 stage) at 1e-4 s, Table 2's gains; the paper's "
             "zeta_gain = 1 diverges in every case (claims above: not reproduced).", "",
-            *measured["nussbaum_small_gain"], ""]
+            *matrix.nussbaum_small_gain_table(measured["nussbaum_small_gain"]), ""]
 
 
 SECTION_JOBS: dict[str, Callable[[], Any]] = {"wiring_outcomes": matrix.paper001_outcomes,
-                                              "nussbaum_small_gain": matrix.nussbaum_small_gain_lines}
+                                              "nussbaum_small_gain": matrix.nussbaum_small_gain_runs}
 """What the extra sections measure, by name: each a job of its own (it may run in another process)."""
 SECTIONS: dict[str, tuple[Callable[[Mapping[str, Any]], list[str]], ...]] = {"000": (), "001": (_wiring_matrix,)}
 """Paper -> extra report sections, each ``section(measured)`` giving markdown lines (after the claims) from the
@@ -57,11 +57,13 @@ values of :data:`SECTION_JOBS`."""
 
 @dataclass(frozen=True)
 class ReportOutcome:
-    """What the report found: the verdict of every claim and where the report is."""
+    """What the report found: the verdict of every claim, where the report is, and what it measured."""
 
     path: Path
     verdicts: tuple[Verdict, ...]
     results: Runs
+    measured: Mapping[str, Any]
+    """The extra sections' values, by the names of :data:`SECTION_JOBS`."""
 
     @property
     def all_claims_hold(self) -> bool:
@@ -108,9 +110,10 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     out.mkdir(parents=True, exist_ok=True)
     verdicts = tuple(claim.evaluate(runs) for claim in CLAIMS)
     write_json(out / "claims.json", [_claim_json(v) for v in verdicts])
-    text = _markdown(tables, verdicts, {key: measured[key] for key in SECTION_JOBS}, html, out)
+    sections = {key: measured[key] for key in SECTION_JOBS}
+    text = _markdown(tables, verdicts, sections, html, out)
     path = atomic_write(out / "report.md", lambda stream: stream.write(text.encode()))
-    return ReportOutcome(path, verdicts, runs)
+    return ReportOutcome(path, verdicts, runs, sections)
 
 
 def _simulate_detached(run: Run) -> SimulationResult:

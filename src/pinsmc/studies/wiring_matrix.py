@@ -106,14 +106,29 @@ SMALL_ZETA_GAIN = 0.01
 """The scaled Nussbaum adaptation gain of the report's second table [C]."""
 
 
-def nussbaum_small_gain_lines(zeta_gain: float = SMALL_ZETA_GAIN, dt: float = 1e-4) -> list[str]:
-    """``nussbaum_asmc`` with ``zeta_gain`` on the paper's 4 wiring cases, evaluated continuously: a table."""
+def nussbaum_small_gain_runs(zeta_gain: float = SMALL_ZETA_GAIN, dt: float = 1e-4) -> dict[str, SimulationResult]:
+    """``nussbaum_asmc`` with ``zeta_gain`` on the paper's 4 wiring cases, evaluated continuously at ``dt`` [s].
+
+    Logged every millisecond; each result without its in-memory robot, so that it pickles (it rebuilds on
+    demand: :meth:`SimulationResult.load_robot`).
+    """
     from pinsmc.studies import paper001
 
-    lines = ["| wiring | outcome | RMS e over 5-10 s [rad] | final N | direction right |", "|---|---|---|---|---|"]
+    results = {}
     for wiring in ("healthy", *paper001.MISWIRED_CASES):
         result = paper001.paper001_case("nussbaum_asmc", wiring, mode="continuous", dt=dt, zeta_gain=zeta_gain).run(
             log_every=max(1, round(1e-3 / dt)))
+        result.robot = None
+        results[wiring] = result
+    return results
+
+
+def nussbaum_small_gain_table(results: dict[str, SimulationResult]) -> list[str]:
+    """The runs of :func:`nussbaum_small_gain_runs` as a table: outcome, RMS e over 5-10 s, final N, direction."""
+    from pinsmc.studies import paper001
+
+    lines = ["| wiring | outcome | RMS e over 5-10 s [rad] | final N | direction right |", "|---|---|---|---|---|"]
+    for wiring, result in results.items():
         signs = paper001.WIRING_CASES[wiring]  # read from the scenario files on first use
         case = outcome(result, signs, window=(5.0, 10.0))
         if not case.completed:
