@@ -26,6 +26,7 @@ def _fail() -> None:
     raise UnknownNameError("controller", "smcc", ["smc", "asmc"])
 
 
+@pytest.mark.slow
 def test_workers_take_jobs_from_the_front_and_this_process_from_the_back():
     jobs = {i: functools.partial(_pid_after, 0.5) for i in range(10)}  # 5 s of work
     done = []
@@ -46,6 +47,7 @@ def test_without_workers_every_job_runs_here_in_order():
     assert done == ["a", "b"] == background.ran_here
 
 
+@pytest.mark.slow
 def test_a_job_error_comes_back_whole_and_stops_the_rest():
     with pytest.raises(UnknownNameError, match="unknown controller 'smcc'; known controllers: asmc, smc"), \
             Background({"x": _fail}, workers=1) as background:
@@ -58,6 +60,7 @@ def test_a_job_error_comes_back_whole_and_stops_the_rest():
         Background({}, workers=-1)
 
 
+@pytest.mark.slow
 def test_a_run_simulated_in_a_worker_is_the_run_simulated_here():
     run = Run("paper001", "asmc", duration=0.3)
     here = run.simulate()
@@ -70,6 +73,7 @@ def test_a_run_simulated_in_a_worker_is_the_run_simulated_here():
     assert there.robot is None and there.load_robot().nv == here.robot.nv  # rebuilt from its metadata
 
 
+@pytest.mark.slow
 def test_workers_that_die_leave_their_jobs_to_this_process(tmp_path):
     """A script without the main guard: its spawned worker re-runs it and dies; the values still come, warned."""
     script = tmp_path / "unguarded.py"

@@ -58,6 +58,7 @@ def check_run_folder(folder, label):
     return result
 
 
+@pytest.mark.slow
 def test_run_quickstart_writes_results_metrics_and_figures(tmp_path):
     assert main(["run", "quickstart", "--out", str(tmp_path)]) == 0
     folder = tmp_path / "quickstart"
@@ -77,6 +78,7 @@ def test_run_every_shipped_scenario(tmp_path, name):
     assert json.loads((folder / "metrics.json").read_text()).keys() == set(labels)
 
 
+@pytest.mark.slow
 def test_run_html_writes_the_playback_next_to_the_results(tmp_path):
     assert main(["-q", "run", "quickstart", "--out", str(tmp_path), "--no-figures", "--html", "--fps", "10"]) == 0
     page = (tmp_path / "quickstart" / "computed_torque" / "playback.html").read_text()
@@ -182,6 +184,7 @@ def shell(command):
                           timeout=300)
 
 
+@pytest.mark.slow
 def test_list_through_a_shell_pipe():
     """Results are on stdout: grep in a real pipe finds them (issue 14, done means 1)."""
     listed = shell("{pinsmc} list | grep paper000")
@@ -190,6 +193,7 @@ def test_list_through_a_shell_pipe():
     assert int(silent.stdout) > 20
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("urdf", CONTINUOUS_ARMS, ids=lambda p: p.stem)
 def test_inspect_through_a_shell_pipe(urdf):
     """``pinsmc inspect ARM | grep continuous`` prints the continuous joint's line (issue 14, done means 1)."""
@@ -245,6 +249,7 @@ def test_inspect_refuses_implausible_inertia_unless_allowed(tmp_path, capsys):
     assert "violate the triangle inequality" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_plot_saved_results(tmp_path):
     assert main(["-q", "run", "quickstart", "--out", str(tmp_path), "--no-figures"]) == 0
     result = tmp_path / "quickstart" / "computed_torque" / "result.npz"

@@ -89,6 +89,7 @@ def _read_until(fd: int, marker: bytes, timeout: float) -> bytes:
     return seen
 
 
+@pytest.mark.slow
 def test_ctrl_c_during_a_run_exits_130_without_traceback(tmp_path):
     """SIGINT once the progress bar shows the simulation running (stderr is a terminal, so tqdm draws)."""
     scenario = tmp_path / "long.toml"

@@ -42,6 +42,7 @@ def test_a_failed_write_leaves_neither_target_nor_temporary(tmp_path):
     assert list(tmp_path.iterdir()) == []
 
 
+@pytest.mark.slow
 def test_a_write_killed_midway_leaves_a_temporary_that_the_next_write_removes(tmp_path):
     target = tmp_path / "result.npz"
     code = ("import sys, time; from pinsmc.io import atomic_open\n"

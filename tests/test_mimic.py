@@ -76,6 +76,7 @@ def test_a_mimic_joint_with_joints_after_it(rng):
         np.testing.assert_allclose(robot.forward_dynamics(q, v, tau), a, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_a_mimic_robot_simulates_and_conserves_energy(robots):
     robot, _ = robots
     plant = pinsmc.Plant(robot)

@@ -17,6 +17,7 @@ from pathlib import Path
 import psutil
 import pytest
 
+pytestmark = pytest.mark.slow  # each waits for a sweep's or a server's processes, then up to 15 s for them to go
 HOSTILE = Path(__file__).parent / "hostile"
 SRC = Path(__file__).resolve().parents[1] / "src"
 GRACE = 15.0  # [s]

@@ -195,6 +195,7 @@ def test_reproduces_the_numbers_of_equations_md(run) -> None:
                                rtol=0.03)
 
 
+@pytest.mark.slow
 def test_literal_asmc_gain_runs_away_after_the_paper_horizon(run) -> None:
     """Beyond 10 s the fixed 1e-3 band never contains the sampled chattering: the gain feeds itself."""
     literal = run("asmc", duration=30.0)
@@ -280,6 +281,7 @@ def test_nussbaum_paper_law_with_a_positive_initial_gain_tracks_in_continuous_mo
 
 
 # ---------------------------------------------------------------------------- 6. miswired actuators
+@pytest.mark.slow
 @pytest.mark.parametrize("wiring", P.MISWIRED_CASES)
 def test_direction_estimator_tracks_miswired_three_link(run, wiring: str) -> None:
     result = run("direction_asmc", wiring)
@@ -293,12 +295,14 @@ def test_direction_estimator_tracks_miswired_three_link(run, wiring: str) -> Non
     assert np.all(estimate[:, direction > 0] == 1.0)  # a healthy joint never flipped
 
 
+@pytest.mark.slow
 def test_direction_estimator_keeps_the_healthy_direction(run) -> None:
     result = run("direction_asmc")
     assert np.all(result.signals["direction"] == 1.0)
     assert np.all(second_half_rms(result) <= TRACKS)  # (0.2, 0.4, 2.1)e-3 rad
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("wiring", P.MISWIRED_CASES)
 def test_direction_estimator_tracks_miswired_with_disturbance(run, wiring: str) -> None:
     """The stress case d = [1.0, 0.5, 0.5] sin 2t N m [C] on top of the friction."""
@@ -307,6 +311,7 @@ def test_direction_estimator_tracks_miswired_with_disturbance(run, wiring: str) 
     np.testing.assert_array_equal(result.signals["direction"][-1], P.WIRING_CASES[wiring])
 
 
+@pytest.mark.slow
 def test_direction_estimator_tracks_miswired_ur5(run) -> None:
     """UR5, joints 1 and 3 reversed; gains P.UR5_CONTROLLERS (Table 2's, scalar kappa1 = 1e-2, band T)."""
     result = run("direction_asmc", P.UR5_MISWIRED, ur5=True)
@@ -319,12 +324,14 @@ def test_direction_estimator_tracks_miswired_ur5(run) -> None:
     assert np.all(estimate[result.t >= 1.0] == P.UR5_MISWIRED)
 
 
+@pytest.mark.slow
 def test_direction_estimator_keeps_the_healthy_ur5_direction(run) -> None:
     result = run("direction_asmc", UR5_HEALTHY, ur5=True)
     assert np.all(second_half_rms(result) <= TRACKS)
     assert np.all(result.signals["direction"] == 1.0)  # never a flip
 
 
+@pytest.mark.slow
 def test_direction_estimator_without_the_band_diverges_after_15_s(run) -> None:
     """Table 2's gains with the paper's fixed band: fine over the paper's 10 s, then the ASMC gain runaway."""
     result = run("direction_asmc", "all", duration=40.0, band_period=0.0)
@@ -332,6 +339,7 @@ def test_direction_estimator_without_the_band_diverges_after_15_s(run) -> None:
     assert not result.success and result.diverged_at == pytest.approx(17.31, abs=1.0)  # diverged at 17.31 s
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("friction_scale", [1.5, 2.0])
 def test_direction_estimator_never_flips_a_healthy_joint_with_more_friction(friction_scale: float) -> None:
     """The former estimator flipped joint 3 of the healthy arm 18 times at friction x1.5; this one never."""

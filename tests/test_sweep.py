@@ -83,6 +83,7 @@ def check_complete(rows, total: int, controllers: list[str]) -> None:
     assert pairs == [(i, c) for i in range(total) for c in controllers]  # sorted, none missing or duplicated
 
 
+@pytest.mark.slow
 def test_rows_read_with_pandas(reference, tmp_path):
     import pandas as pd
 
@@ -291,6 +292,7 @@ def test_a_changed_description_is_refused_but_more_samples_extend(tmp_path):
 
 
 # ------------------------------------------------------------------------------------------ executors
+@pytest.mark.slow
 def test_local_processes_and_a_dask_local_cluster_give_identical_rows(sweep_file, reference, tmp_path):
     rows, parquet = reference
     check_complete(rows, 40, ["ntsmc2", "antsmc"])
@@ -312,6 +314,7 @@ def test_local_processes_and_a_dask_local_cluster_give_identical_rows(sweep_file
     assert len(workers) == 2 and all(w.startswith("tcp://127.0.0.1:") for w in workers)
 
 
+@pytest.mark.slow
 def test_dask_local_executor_starts_a_two_worker_loopback_cluster():
     from pinsmc.sweep.executors import make_executor
 
@@ -321,6 +324,7 @@ def test_dask_local_executor_starts_a_two_worker_loopback_cluster():
         assert executor.client.scheduler.address.startswith("tcp://127.0.0.1:")
 
 
+@pytest.mark.slow
 def test_the_dask_executor_tracks_its_futures_on_its_own_loop_inside_another_client(monkeypatch, tmp_path):
     """Regression: as_completed(loop=None) takes the *current* client's loop; inside `with Client(...)` that is
     another client's, and a future's asyncio.Event got bound to the wrong loop (RuntimeError under load)."""
@@ -347,6 +351,7 @@ def test_the_dask_executor_tracks_its_futures_on_its_own_loop_inside_another_cli
             assert loops == [executor.client.loop] and sorted(records) == [0, 1]
 
 
+@pytest.mark.slow
 def test_a_killed_dask_worker_loses_and_duplicates_no_sample(sweep_file, reference, tmp_path):
     from distributed import Client, LocalCluster
 
@@ -372,6 +377,7 @@ def test_a_killed_dask_worker_loses_and_duplicates_no_sample(sweep_file, referen
     assert outcome.rows.equals(reference[0])
 
 
+@pytest.mark.slow
 def test_a_killed_client_resumes_with_only_the_missing_samples(sweep_file, reference, tmp_path):
     out = tmp_path / "out"
     command = [sys.executable, "-m", "pinsmc.cli", "sweep", str(sweep_file), "--out", str(out), "--workers", "2"]
@@ -395,6 +401,7 @@ def test_a_killed_client_resumes_with_only_the_missing_samples(sweep_file, refer
     assert (out / "rows.parquet").read_bytes() == reference[1]
 
 
+@pytest.mark.slow
 def test_ctrl_c_keeps_the_finished_samples_and_a_rerun_completes(sweep_file, reference, tmp_path):
     sweep = load_sweep(sweep_file).with_samples(12)
     seen = []

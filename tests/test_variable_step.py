@@ -32,6 +32,7 @@ def free_swing(robot, v0, **kwargs):
     return result, energy
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["two_link", "panda"])
 def test_dop853_conserves_energy_to_1e_9(name):
     robot = load(name)
@@ -62,6 +63,7 @@ def test_continuous_joints_are_integrated_in_one_global_chart():
     assert gap < 1e-7  # measured 3.9e-9 (a chaotic swing: the two agree until the gap is amplified after ~3 s)
 
 
+@pytest.mark.slow
 def test_a_planar_joint_is_integrated_in_a_re_anchored_chart():
     """A planar joint (SE(2), whose group does not commute) mid-chain: the chart is re-anchored as delta grows,
     the rotation stays on its circle, energy is kept, and fixed-step RK4 converges to the same motion (at
@@ -124,6 +126,7 @@ class FiniteEscape(Controller):
         return ControlOutput(pin.rnea(self._model, self._data, x.q, x.v, x.v * np.abs(x.v)), z, {})
 
 
+@pytest.mark.slow
 def test_a_blow_up_is_a_terminal_event_never_nan():
     robot = load("two_link")
     result = pinsmc.simulate(pinsmc.Plant(robot), FiniteEscape(robot), Sinusoid(amplitude=0.0, size=2),

@@ -94,6 +94,7 @@ def test_missing_meshcat_raises_missing_dependency_error(monkeypatch, two_link_r
 
 
 # ------------------------------------------------------------------------------------------ 1. export
+@pytest.mark.slow
 def test_export_html_renders_and_animates_in_headless_chromium(exports, tmp_path):
     missing = chromium_missing_message()
     if missing:
@@ -167,6 +168,7 @@ def test_show_inline_returns_an_iframe_display_object(two_link_result):
 
 
 # ------------------------------------------------------------------------------------------ 2. live
+@pytest.mark.slow
 def test_live_server_listens_on_loopback_only(two_link_result):
     with viz.LiveServer() as server:
         assert server.web_url.startswith("http://127.0.0.1:") and server.zmq_url.startswith("tcp://127.0.0.1:")
@@ -285,6 +287,7 @@ def test_continuous_joint_playback_matches_forward_kinematics(pendulum_result):
         np.testing.assert_allclose(point, data.oMf[frame].translation, atol=1e-12)
 
 
+@pytest.mark.slow
 def test_locked_joint_playback_matches_forward_kinematics(panda_result):
     robot = panda_result.robot
     assert robot.nq == 7 and set(robot.source.locked_joints) == set(PANDA_LOCKED)

@@ -66,6 +66,7 @@ def _node_positions(commands: list[dict], frame: int) -> tuple[dict[int, np.ndar
     return {run: np.array(p) for run, p in positions.items()}, np.array([ex, -minus_ey, ez])
 
 
+@pytest.mark.slow
 def test_comparison_page_plays_every_controllers_robot_in_headless_chromium(runs, tmp_path):
     missing = chromium_missing_message()
     assert missing is None, missing
