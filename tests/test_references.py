@@ -68,3 +68,16 @@ def test_shapes_are_checked():
         Sinusoid(amplitude=[1.0, 2.0], offset=[0.0, 0.0, 0.0])
     with pytest.raises(ShapeError, match=r"coefficients: expected shape \(2, 2\)"):
         ExponentialSum([1.0, 1.0], [[1.0, 2.0, 3.0]], [1.0, 2.0])
+
+
+@pytest.mark.parametrize("name", REFERENCES)
+def test_a_sample_is_the_grid_at_that_time_to_the_last_bit(name):
+    """``sample(t)`` (an error-controlled solver's every stage) and ``sample_grid`` (the fixed-step loops) agree
+    exactly: a run's numbers do not depend on which the simulator asks for."""
+    ref = REFERENCES[name]
+    times = np.concatenate([np.linspace(0.0, 30.0, 301), np.random.default_rng(5).uniform(0.0, 30.0, 200)])
+    grid = ref.sample_grid(times)
+    for i, t in enumerate(times):
+        sample = ref.sample(float(t))
+        for got, expected in zip(sample, grid, strict=True):
+            np.testing.assert_array_equal(got, expected[i], strict=True)

@@ -36,8 +36,12 @@ class MultiSine(Reference):
                 raise InvalidParameterError(f"{name}: expected finite values")
 
     def sample(self, t: float) -> ReferenceSample:
-        grid = self.sample_grid(np.array([t], dtype=float))
-        return ReferenceSample(grid.position[0], grid.velocity[0], grid.acceleration[0])
+        # sample_grid's arithmetic on one time, without the grid's axis (an error-controlled solver's every stage)
+        angle = self.frequencies * float(t) + self.phases
+        sin, cos = np.sin(angle), np.cos(angle)
+        w = self.frequencies
+        return ReferenceSample(self.offset + (self.amplitudes * sin).sum(axis=0),
+                               (self.amplitudes * w * cos).sum(axis=0), -(self.amplitudes * w * w * sin).sum(axis=0))
 
     def sample_grid(self, times: np.ndarray) -> ReferenceSample:
         t = np.asarray(times, dtype=float)[:, None, None]
