@@ -329,6 +329,24 @@ def test_outcome_reads_when_the_direction_settled() -> None:
     assert outcome(result, (1.0, 1.0), window=(0.0, 0.4)).direction_right_after is None
 
 
+def test_the_scenarios_run_the_wiring_table_cases_of_their_wiring() -> None:
+    """The report reads these cases of the table from the scenarios' own runs: the same simulation, to the bit."""
+    from pinsmc.studies.claims import Run
+    from pinsmc.studies.paper001 import paper001_case
+    from pinsmc.studies.wiring_matrix import TABLE_CONTROLLERS, all_wirings, scenario_wirings
+
+    wired = scenario_wirings()
+    assert sorted(wired.values()) == ["paper001", "paper001_all", "paper001_joint1", "paper001_joints12"]
+    assert set(wired) < set(all_wirings(3))
+    for signs, name in wired.items():
+        for label in TABLE_CONTROLLERS:
+            table, scenario = paper001_case(label, signs, duration=0.2).run(), Run(name, label, duration=0.2).simulate()
+            assert table.metadata["plant_effects"] == scenario.metadata["plant_effects"]
+            assert table.metadata["controller_parameters"] == scenario.metadata["controller_parameters"]
+            for quantity in ("q", "v", "tau_cmd", "tau_applied", "tau_joint"):
+                np.testing.assert_array_equal(getattr(table, quantity), getattr(scenario, quantity))
+
+
 @pytest.mark.slow
 def test_paper001_wiring_table_measures_every_wiring(make_run) -> None:
     """The report's table: on the paper's arm the paper's law diverges in all 8 wirings (0.024-0.429 s); the

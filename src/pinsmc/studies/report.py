@@ -47,12 +47,21 @@ def _wiring_matrix(measured: Mapping[str, Any]) -> list[str]:
             *matrix.nussbaum_small_gain_table(measured["nussbaum_small_gain"]), ""]
 
 
-SECTION_JOBS: dict[str, Callable[[], Any]] = {"wiring_outcomes": matrix.paper001_outcomes,
-                                              "nussbaum_small_gain": matrix.nussbaum_small_gain_runs}
-"""What the extra sections measure, by name: each a job of its own (it may run in another process)."""
+SECTION_JOBS: dict[str, Callable[[], Any]] = {"nussbaum_small_gain": matrix.nussbaum_small_gain_runs}
+"""What the extra sections measure, by name: each a job of its own (it may run in another process). The
+sections also have ``"wiring_outcomes"``: the wiring table, whose cases are jobs of their own
+(:class:`WiringCase`) but for the wirings a scenario of the report runs as it is (taken from that run)."""
 SECTIONS: dict[str, tuple[Callable[[Mapping[str, Any]], list[str]], ...]] = {"000": (), "001": (_wiring_matrix,)}
 """Paper -> extra report sections, each ``section(measured)`` giving markdown lines (after the claims) from the
-values of :data:`SECTION_JOBS`."""
+values of :data:`SECTION_JOBS` and ``"wiring_outcomes"``."""
+
+
+@dataclass(frozen=True)
+class WiringCase:
+    """A job's key: one case of the wiring table (:func:`pinsmc.studies.wiring_matrix.paper001_outcome`)."""
+
+    label: str
+    signs: tuple[float, ...]
 
 
 @dataclass(frozen=True)
@@ -95,12 +104,17 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     Also writes ``out/claims.json`` (every check's number) and each scenario's files. The claims' extra runs
     and the extra sections' measurements are jobs for ``workers`` other processes (default: one per other
     core; 0: all here) while this process runs the scenarios and draws their figures
-    (:mod:`pinsmc.studies.background`); the numbers are the same either way.
+    (:mod:`pinsmc.studies.background`); the numbers are the same either way. A case of the wiring table that
+    a scenario of the report runs as it is (B = I and the three miswired scenarios) is read from that run.
     """
     names = tuple(n for _, scenarios in PAPERS.values() for n in scenarios)
     scenario_runs = {Run(name, label) for name in names for label in load_scenario(name).labels}
-    jobs: dict[Any, Callable[[], Any]] = {**SECTION_JOBS, **{run: functools.partial(_simulate_detached, run)
-                                                             for run in needed_runs() if run not in scenario_runs}}
+    wired = {signs: name for signs, name in matrix.scenario_wirings().items() if name in names}
+    wiring_jobs = {WiringCase(label, signs): functools.partial(matrix.paper001_outcome, label, signs)
+                   for label in matrix.TABLE_CONTROLLERS for signs in matrix.all_wirings(3) if signs not in wired}
+    jobs: dict[Any, Callable[[], Any]] = {**SECTION_JOBS, **wiring_jobs,
+                                          **{run: functools.partial(_simulate_detached, run)
+                                             for run in needed_runs() if run not in scenario_runs}}
     with Background(jobs, default_workers() if workers is None else workers) as background:
         where = f"in {background.workers} background worker(s)" if background.workers else "after the scenarios"
         bars = progress(f"{len(jobs)} jobs {where}: the claims' extra runs, the wiring matrix") if progress else None
@@ -110,7 +124,11 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     out.mkdir(parents=True, exist_ok=True)
     verdicts = tuple(claim.evaluate(runs) for claim in CLAIMS)
     write_json(out / "claims.json", [_claim_json(v) for v in verdicts])
-    sections = {key: measured[key] for key in SECTION_JOBS}
+    known = {(key.label, key.signs): value for key, value in measured.items() if isinstance(key, WiringCase)}
+    known.update({(label, signs): matrix.outcome(runs[Run(name, label)], signs, window=matrix.TABLE_WINDOW)
+                  for signs, name in wired.items() for label in matrix.TABLE_CONTROLLERS})
+    sections = {**{key: measured[key] for key in SECTION_JOBS},
+                "wiring_outcomes": matrix.paper001_outcomes(known=known)}  # every case known: nothing runs here
     text = _markdown(tables, verdicts, sections, html, out)
     path = atomic_write(out / "report.md", lambda stream: stream.write(text.encode()))
     return ReportOutcome(path, verdicts, runs, sections)
@@ -125,6 +143,8 @@ def _simulate_detached(run: Run) -> SimulationResult:
 
 def _job_label(key: Any) -> str:
     """A background job's name in progress bars: ``scenario (mode) label``, or the section's measurement."""
+    if isinstance(key, WiringCase):
+        return f"wiring table: {key.label}, B = diag({', '.join(f'{b:+.0f}' for b in key.signs)})"
     return f"{key.scenario} ({key.mode}) {key.label}" if isinstance(key, Run) else str(key)
 
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,15 +71,33 @@ Outcomes = dict[tuple[str, tuple[float, ...]], CaseOutcome]
 """(controller label, wiring) -> what the case measured."""
 
 
-def paper001_outcomes(controllers: Sequence[str] = TABLE_CONTROLLERS) -> Outcomes:
-    """Each controller of the paper-001 scenario on the paper's 3-link arm, its friction, every wiring (1 kHz, 10 s)."""
+TABLE_WINDOW = (5.0, 10.0)
+"""The window of the table's errors [s]: the second half of the paper's 10 s."""
+
+
+def paper001_outcome(label: str, signs: tuple[float, ...]) -> CaseOutcome:
+    """Controller ``label`` of the paper-001 scenario on the paper's 3-link arm and friction, wiring ``signs``."""
     from pinsmc.studies.paper001 import paper001_case
 
-    outcomes = {}
-    for label in controllers:
-        for signs in all_wirings(3):
-            outcomes[label, signs] = outcome(paper001_case(label, signs).run(), signs, window=(5.0, 10.0))
-    return outcomes
+    return outcome(paper001_case(label, signs).run(), signs, window=TABLE_WINDOW)
+
+
+def scenario_wirings() -> dict[tuple[float, ...], str]:
+    """The table's wirings that a shipped paper-001 scenario runs as it is: wiring -> scenario name."""
+    from pinsmc.studies import paper001
+
+    return {paper001.WIRING_CASES[case]: name for case, name in paper001.SCENARIOS.items()}
+
+
+def paper001_outcomes(controllers: Sequence[str] = TABLE_CONTROLLERS,
+                      known: Mapping[tuple[str, tuple[float, ...]], CaseOutcome] | None = None) -> Outcomes:
+    """Each controller of the paper-001 scenario on the paper's 3-link arm, its friction, every wiring (1 kHz, 10 s).
+
+    ``known``: outcomes already measured (e.g. from a scenario's own run of the same case), taken as they are.
+    """
+    known = known or {}
+    return {(label, signs): known[label, signs] if (label, signs) in known else paper001_outcome(label, signs)
+            for label in controllers for signs in all_wirings(3)}
 
 
 def markdown_table(outcomes: Outcomes) -> list[str]:
