@@ -193,6 +193,7 @@ def test_reproduces_the_numbers_of_equations_md(run) -> None:
                                rtol=0.03)
 
 
+@pytest.mark.slow
 def test_literal_asmc_gain_runs_away_after_the_paper_horizon(run) -> None:
     """Beyond 10 s the fixed 1e-3 band never contains the sampled chattering: the gain feeds itself."""
     literal = run("asmc", duration=30.0)
@@ -230,11 +231,24 @@ def test_nussbaum_paper_mode_continuous_diverges_with_actuator_1_reversed(run, d
     assert not result.success and result.diverged_at == pytest.approx(0.0899, abs=1e-3)  # 0.0899 s at both
 
 
+@pytest.fixture
+def small_gain(make_run) -> dict[str, pinsmc.SimulationResult]:
+    """``run("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)`` by wiring case: the same runs,
+    measured once by the report of ``make run`` (conftest's ``make_run``; wiring_matrix.nussbaum_small_gain_runs)."""
+    results = make_run.outcome.measured["nussbaum_small_gain"]
+    for wiring, result in results.items():
+        case = P.paper001_case("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)
+        assert result.metadata["controller_parameters"] == case.controller.parameters()
+        assert [result.metadata[k] for k in ("mode", "dt", "duration", "log_every")] == [
+            "continuous", 1e-4, case.duration, round(P.SAMPLING_PERIOD / case.dt)]
+    return results
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("wiring", ["healthy", "joint1"])
-def test_nussbaum_with_a_small_zeta_gain_tracks_with_none_or_one_reversed(run, wiring: str) -> None:
+def test_nussbaum_with_a_small_zeta_gain_tracks_with_none_or_one_reversed(small_gain, wiring: str) -> None:
     """zeta_gain = 0.01 [C], continuous at 1e-4 s, Table 2's gains: tracks; N < 0 on exactly the reversed joint."""
-    result = run("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)
+    result = small_gain[wiring]
     assert result.success
     # RMS over 5-10 s: healthy (0.01, 0.02, 0.13)e-3 rad, joint1 (0.92, 0.34, 0.46)e-3 rad
     assert np.all(second_half_rms(result) <= TRACKS)
@@ -245,10 +259,10 @@ def test_nussbaum_with_a_small_zeta_gain_tracks_with_none_or_one_reversed(run, w
 
 @pytest.mark.slow
 @pytest.mark.parametrize(("wiring", "diverged_at"), [("joints12", 0.2867), ("all", 2.0357)])
-def test_nussbaum_with_a_small_zeta_gain_diverges_with_two_or_three_reversed(run, wiring: str,
+def test_nussbaum_with_a_small_zeta_gain_diverges_with_two_or_three_reversed(small_gain, wiring: str,
                                                                                diverged_at: float) -> None:
     """The measured outcome with zeta_gain = 0.01, continuous at 1e-4 s: it diverges (reported as is)."""
-    result = run("nussbaum_asmc", wiring, mode="continuous", dt=1e-4, zeta_gain=0.01)
+    result = small_gain[wiring]
     assert not result.success and result.diverged_at == pytest.approx(diverged_at, abs=0.01)
 
 
@@ -265,6 +279,7 @@ def test_nussbaum_paper_law_with_a_positive_initial_gain_tracks_in_continuous_mo
 
 
 # ---------------------------------------------------------------------------- 6. miswired actuators
+@pytest.mark.slow
 @pytest.mark.parametrize("wiring", P.MISWIRED_CASES)
 def test_direction_estimator_tracks_miswired_three_link(run, wiring: str) -> None:
     result = run("direction_asmc", wiring)
@@ -278,12 +293,14 @@ def test_direction_estimator_tracks_miswired_three_link(run, wiring: str) -> Non
     assert np.all(estimate[:, direction > 0] == 1.0)  # a healthy joint never flipped
 
 
+@pytest.mark.slow
 def test_direction_estimator_keeps_the_healthy_direction(run) -> None:
     result = run("direction_asmc")
     assert np.all(result.signals["direction"] == 1.0)
     assert np.all(second_half_rms(result) <= TRACKS)  # (0.2, 0.4, 2.1)e-3 rad
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("wiring", P.MISWIRED_CASES)
 def test_direction_estimator_tracks_miswired_with_disturbance(run, wiring: str) -> None:
     """The stress case d = [1.0, 0.5, 0.5] sin 2t N m [C] on top of the friction."""
@@ -292,6 +309,7 @@ def test_direction_estimator_tracks_miswired_with_disturbance(run, wiring: str) 
     np.testing.assert_array_equal(result.signals["direction"][-1], P.WIRING_CASES[wiring])
 
 
+@pytest.mark.slow
 def test_direction_estimator_tracks_miswired_ur5(run) -> None:
     """UR5, joints 1 and 3 reversed; gains P.UR5_CONTROLLERS (Table 2's, scalar kappa1 = 1e-2, band T)."""
     result = run("direction_asmc", P.UR5_MISWIRED, ur5=True)
@@ -304,12 +322,14 @@ def test_direction_estimator_tracks_miswired_ur5(run) -> None:
     assert np.all(estimate[result.t >= 1.0] == P.UR5_MISWIRED)
 
 
+@pytest.mark.slow
 def test_direction_estimator_keeps_the_healthy_ur5_direction(run) -> None:
     result = run("direction_asmc", UR5_HEALTHY, ur5=True)
     assert np.all(second_half_rms(result) <= TRACKS)
     assert np.all(result.signals["direction"] == 1.0)  # never a flip
 
 
+@pytest.mark.slow
 def test_direction_estimator_without_the_band_diverges_after_15_s(run) -> None:
     """Table 2's gains with the paper's fixed band: fine over the paper's 10 s, then the ASMC gain runaway."""
     result = run("direction_asmc", "all", duration=40.0, band_period=0.0)
@@ -317,6 +337,7 @@ def test_direction_estimator_without_the_band_diverges_after_15_s(run) -> None:
     assert not result.success and result.diverged_at == pytest.approx(17.31, abs=1.0)  # diverged at 17.31 s
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("friction_scale", [1.5, 2.0])
 def test_direction_estimator_never_flips_a_healthy_joint_with_more_friction(friction_scale: float) -> None:
     """The former estimator flipped joint 3 of the healthy arm 18 times at friction x1.5; this one never."""

@@ -32,6 +32,7 @@ def free_swing(robot, v0, **kwargs):
     return result, energy
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["two_link", "panda"])
 def test_dop853_conserves_energy_to_1e_9(name):
     robot = load(name)
@@ -62,6 +63,7 @@ def test_continuous_joints_are_integrated_in_one_global_chart():
     assert gap < 1e-7  # measured 3.9e-9 (a chaotic swing: the two agree until the gap is amplified after ~3 s)
 
 
+@pytest.mark.slow
 def test_a_planar_joint_is_integrated_in_a_re_anchored_chart():
     """A planar joint (SE(2), whose group does not commute) mid-chain: the chart is re-anchored as delta grows,
     the rotation stays on its circle, energy is kept, and fixed-step RK4 converges to the same motion (at
@@ -124,6 +126,7 @@ class FiniteEscape(Controller):
         return ControlOutput(pin.rnea(self._model, self._data, x.q, x.v, x.v * np.abs(x.v)), z, {})
 
 
+@pytest.mark.slow
 def test_a_blow_up_is_a_terminal_event_never_nan():
     robot = load("two_link")
     result = pinsmc.simulate(pinsmc.Plant(robot), FiniteEscape(robot), Sinusoid(amplitude=0.0, size=2),
@@ -183,14 +186,19 @@ def test_antsmc_dop853_agrees_with_fixed_step_rk4_over_the_first_second():
 
 
 @pytest.mark.slow
-def test_paper_nussbaum_asmc_passes_the_zero_of_n_with_an_error_controlled_solver():
-    """B = I: fixed-step RK4 (1e-4 s) diverges at 0.4221 s; DOP853 (rtol 1e-6) comes through and tracks at 0.5 s."""
+def test_paper_nussbaum_asmc_passes_the_zero_of_n_with_an_error_controlled_solver(make_run):
+    """B = I: fixed-step RK4 (1e-4 s) diverges at 0.4221 s; DOP853 (rtol 1e-6) comes through and tracks at 0.5 s.
+
+    The DOP853 run is the report's (conftest's ``make_run``): claims.NUSSBAUM_VARIABLE is this very case."""
     from pinsmc.studies.case import make_case
+    from pinsmc.studies.claims import NUSSBAUM_VARIABLE, VARIABLE_STEP_SOLVER
 
     fixed = make_case("paper001", "nussbaum_asmc", mode="continuous", dt=1e-4, duration=0.5).run(log_every=10)
     assert fixed.status == "diverged" and fixed.diverged_at == pytest.approx(0.4221, abs=1e-4)
-    adaptive = make_case("paper001", "nussbaum_asmc", mode="continuous", dt=1e-3, duration=0.5).run(
-        integrator="DOP853", rtol=1e-6, atol=1e-8)
+    adaptive = make_run.outcome.results[NUSSBAUM_VARIABLE]
+    assert VARIABLE_STEP_SOLVER == {"integrator": "DOP853", "rtol": 1e-6, "atol": 1e-8}
+    assert [adaptive.metadata[k] for k in ("controller_label", "mode", "integrator", "dt", "duration")] == [
+        "nussbaum_asmc", "continuous", "DOP853", 1e-3, 0.5]
     assert adaptive.success
     # measured: zeta ends at (-3.176, -3.161, -3.179), past the zero of N at -1; max |e| 0.056 rad
     assert np.all(adaptive.signals["zeta"][-1] < -3.0) and np.all(adaptive.signals["N"][-1] > 0)

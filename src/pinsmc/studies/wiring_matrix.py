@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,15 +71,33 @@ Outcomes = dict[tuple[str, tuple[float, ...]], CaseOutcome]
 """(controller label, wiring) -> what the case measured."""
 
 
-def paper001_outcomes(controllers: Sequence[str] = TABLE_CONTROLLERS) -> Outcomes:
-    """Each controller of the paper-001 scenario on the paper's 3-link arm, its friction, every wiring (1 kHz, 10 s)."""
+TABLE_WINDOW = (5.0, 10.0)
+"""The window of the table's errors [s]: the second half of the paper's 10 s."""
+
+
+def paper001_outcome(label: str, signs: tuple[float, ...]) -> CaseOutcome:
+    """Controller ``label`` of the paper-001 scenario on the paper's 3-link arm and friction, wiring ``signs``."""
     from pinsmc.studies.paper001 import paper001_case
 
-    outcomes = {}
-    for label in controllers:
-        for signs in all_wirings(3):
-            outcomes[label, signs] = outcome(paper001_case(label, signs).run(), signs, window=(5.0, 10.0))
-    return outcomes
+    return outcome(paper001_case(label, signs).run(), signs, window=TABLE_WINDOW)
+
+
+def scenario_wirings() -> dict[tuple[float, ...], str]:
+    """The table's wirings that a shipped paper-001 scenario runs as it is: wiring -> scenario name."""
+    from pinsmc.studies import paper001
+
+    return {paper001.WIRING_CASES[case]: name for case, name in paper001.SCENARIOS.items()}
+
+
+def paper001_outcomes(controllers: Sequence[str] = TABLE_CONTROLLERS,
+                      known: Mapping[tuple[str, tuple[float, ...]], CaseOutcome] | None = None) -> Outcomes:
+    """Each controller of the paper-001 scenario on the paper's 3-link arm, its friction, every wiring (1 kHz, 10 s).
+
+    ``known``: outcomes already measured (e.g. from a scenario's own run of the same case), taken as they are.
+    """
+    known = known or {}
+    return {(label, signs): known[label, signs] if (label, signs) in known else paper001_outcome(label, signs)
+            for label in controllers for signs in all_wirings(3)}
 
 
 def markdown_table(outcomes: Outcomes) -> list[str]:
@@ -106,14 +124,29 @@ SMALL_ZETA_GAIN = 0.01
 """The scaled Nussbaum adaptation gain of the report's second table [C]."""
 
 
-def nussbaum_small_gain_lines(zeta_gain: float = SMALL_ZETA_GAIN, dt: float = 1e-4) -> list[str]:
-    """``nussbaum_asmc`` with ``zeta_gain`` on the paper's 4 wiring cases, evaluated continuously: a table."""
+def nussbaum_small_gain_runs(zeta_gain: float = SMALL_ZETA_GAIN, dt: float = 1e-4) -> dict[str, SimulationResult]:
+    """``nussbaum_asmc`` with ``zeta_gain`` on the paper's 4 wiring cases, evaluated continuously at ``dt`` [s].
+
+    Logged every millisecond; each result without its in-memory robot, so that it pickles (it rebuilds on
+    demand: :meth:`SimulationResult.load_robot`).
+    """
     from pinsmc.studies import paper001
 
-    lines = ["| wiring | outcome | RMS e over 5-10 s [rad] | final N | direction right |", "|---|---|---|---|---|"]
+    results = {}
     for wiring in ("healthy", *paper001.MISWIRED_CASES):
         result = paper001.paper001_case("nussbaum_asmc", wiring, mode="continuous", dt=dt, zeta_gain=zeta_gain).run(
             log_every=max(1, round(1e-3 / dt)))
+        result.robot = None
+        results[wiring] = result
+    return results
+
+
+def nussbaum_small_gain_table(results: dict[str, SimulationResult]) -> list[str]:
+    """The runs of :func:`nussbaum_small_gain_runs` as a table: outcome, RMS e over 5-10 s, final N, direction."""
+    from pinsmc.studies import paper001
+
+    lines = ["| wiring | outcome | RMS e over 5-10 s [rad] | final N | direction right |", "|---|---|---|---|---|"]
+    for wiring, result in results.items():
         signs = paper001.WIRING_CASES[wiring]  # read from the scenario files on first use
         case = outcome(result, signs, window=(5.0, 10.0))
         if not case.completed:
