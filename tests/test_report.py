@@ -4,10 +4,12 @@ from __future__ import annotations
 
 import json
 import re
+from pathlib import Path
 
 import pytest
 
 from conftest import MakeRun, make_run_arguments
+from pinsmc.cli import main
 from pinsmc.scenarios import load_scenario
 from pinsmc.studies.claims import CLAIMS, OUTCOMES, PAPER000, PAPER001, needed_runs
 from pinsmc.studies.report import PAPERS
