@@ -67,7 +67,7 @@ class MakeRun:
 
 @pytest.fixture(scope="session")
 def make_run(tmp_path_factory: pytest.TempPathFactory) -> MakeRun:
-    """Run exactly the job of ``make run`` once per session (into a temporary folder), through the CLI.
+    """Run exactly the job of ``make run`` once per pytest run (into a temporary folder), through the CLI.
 
     The tests of the report read its files; tests of the claims, the wiring table and the variable-step run
     reuse the results it measured (the same computations they would repeat). With xdist these tests share one

@@ -22,7 +22,7 @@ MAKE_RUN_BUDGET = 40e6
 
 @pytest.fixture(scope="module")
 def report(make_run: MakeRun):
-    """Exactly the job of ``make run`` (into a temporary folder, once per session: conftest's ``make_run``); its
+    """Exactly the job of ``make run`` (into a temporary folder, once per pytest run: conftest's ``make_run``); its
     folder, exit code and the claims."""
     PRINTED["stdout"] = make_run.stdout
     return make_run.out, make_run.code, json.loads((make_run.out / "claims.json").read_text())
@@ -177,7 +177,7 @@ def test_the_printed_claims_set_ours_apart_and_mark_an_unexpected_verdict(tmp_pa
 
     verdicts = (verdict("p1", "paper", True), verdict("p2", "paper", False), verdict("o1", "ours", True))
     monkeypatch.setattr(report_module, "write_report",
-                        lambda out, html, progress: ReportOutcome(out / "report.md", verdicts, {}))
+                        lambda out, html, progress: ReportOutcome(out / "report.md", verdicts, {}, {}))
     assert main(["-q", "report", "--out", str(tmp_path)]) == 1  # a verdict is not the expected one
     lines = capsys.readouterr().out.splitlines()
     assert lines[0] == "The papers' claims:" and lines[1].split() == ["paper", "verdict", "claim"]

@@ -14,6 +14,8 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
 FOLDERS = ("docs", "src", "tests", "benchmarks", "notebooks")
+GENERATED = {"meshcat.js"}
+"""Files that are not our prose: meshcat's own viewer script, which the notebooks' stored playback pages load."""
 BINARY = {".pyc", ".png", ".jpg", ".jpeg", ".gif", ".ico", ".npz", ".npy", ".gz", ".zip", ".parquet", ".stl", ".dae",
           ".obj", ".woff", ".woff2"}
 PROCESS = {
@@ -61,7 +63,7 @@ def sources() -> list[Path]:
         paths = [ROOT / "README.md", *(p for folder in FOLDERS for p in (ROOT / folder).rglob("*")
                                        if not {"__pycache__", ".ipynb_checkpoints"} & set(p.parts)
                                        and not any(part.endswith(".egg-info") for part in p.parts))]
-    return sorted(p for p in paths if p.is_file() and p.suffix.lower() not in BINARY)
+    return sorted(p for p in paths if p.is_file() and p.suffix.lower() not in BINARY and p.name not in GENERATED)
 
 
 def test_the_repository_never_tells_how_its_work_was_organised():

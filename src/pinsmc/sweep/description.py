@@ -295,8 +295,8 @@ def _check_probe(sweep: Sweep, path: Path | None, locator: Locator) -> None:
     _check_extremes(sweep, values, path, locator)
 
 
-def _check_extremes(sweep: Sweep, probes: Mapping[str, Any], path: Path | None, locator: Locator) -> None:
-    """Each end of each parameter's range (the others at their probes) must give a valid scenario file.
+def _check_extremes(sweep: Sweep, centre: Mapping[str, Any], path: Path | None, locator: Locator) -> None:
+    """Each end of each parameter's range (the others at ``centre``) must give a valid scenario file.
 
     Caught before any sample runs: a range that leaves the run (a fault onset past a shortened duration) would
     otherwise fail every sample drawn beyond it.
@@ -304,7 +304,7 @@ def _check_extremes(sweep: Sweep, probes: Mapping[str, Any], path: Path | None, 
     for index, parameter in enumerate(sweep.parameters):
         for key, value in parameter.extremes():
             try:
-                sweep.scenario({**probes, parameter.name: value})
+                sweep.scenario({**centre, parameter.name: value})
             except (PinsmcError, TypeError, ValueError, KeyError) as exc:
                 where = f"parameters[{index}].{key}"
                 bound = {"low": f"down to its low = {parameter.options.get('low')}",
