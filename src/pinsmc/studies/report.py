@@ -18,7 +18,7 @@ from pinsmc.scenarios import load_scenario
 from pinsmc.simulation import SimulationResult
 from pinsmc.studies import wiring_matrix as matrix
 from pinsmc.studies.background import Background, default_workers
-from pinsmc.studies.claims import CLAIMS, REPRODUCED, Run, Runs, Verdict, headline, needed_runs
+from pinsmc.studies.claims import CLAIMS, REPRODUCED, SAMPLED, Run, Runs, Verdict, headline, needed_runs
 
 PAPERS = {
     "000": ("Adaptive nonsingular terminal sliding mode control for robot manipulator with parameter uncertainty "
@@ -112,9 +112,11 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     wired = {signs: name for signs, name in matrix.scenario_wirings().items() if name in names}
     wiring_jobs = {WiringCase(label, signs): functools.partial(matrix.paper001_outcome, label, signs)
                    for label in matrix.TABLE_CONTROLLERS for signs in matrix.all_wirings(3) if signs not in wired}
-    jobs: dict[Any, Callable[[], Any]] = {**SECTION_JOBS, **wiring_jobs,
-                                          **{run: functools.partial(_simulate_detached, run)
-                                             for run in needed_runs() if run not in scenario_runs}}
+    extra = sorted((run for run in needed_runs() if run not in scenario_runs), key=lambda run: run.mode == SAMPLED)
+    # The long jobs first (the workers take the front), the short ones last (this process takes the back when
+    # its scenarios are done), so that the last job to finish is a short one.
+    jobs: dict[Any, Callable[[], Any]] = {**SECTION_JOBS, **{run: functools.partial(_simulate_detached, run)
+                                                             for run in extra}, **wiring_jobs}
     with Background(jobs, default_workers() if workers is None else workers) as background:
         where = f"in {background.workers} background worker(s)" if background.workers else "after the scenarios"
         bars = progress(f"{len(jobs)} jobs {where}: the claims' extra runs, the wiring matrix") if progress else None
