@@ -135,6 +135,7 @@ def test_to_xarray_has_time_and_joint_dims_with_units(spinning_wrist):
     assert data["tau_cmd"].attrs["units"] == "N m" and data.attrs["status"] == "completed"
 
 
+@pytest.mark.slow
 def test_import_pinsmc_does_not_import_pandas_or_xarray():
     code = ("import sys, pinsmc; r = pinsmc.SimulationResult; "
             "print(any(m in sys.modules for m in ('pandas', 'xarray')))")

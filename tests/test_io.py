@@ -25,6 +25,7 @@ def test_a_write_never_touches_the_process_umask(tmp_path, monkeypatch):
     assert path.stat().st_mode & 0o777 == 0o666 & ~io.UMASK
 
 
+@pytest.mark.slow
 def test_the_umask_read_at_import_is_the_process_one():
     code = "import os; os.umask(0o027); import pinsmc.io as io; print(oct(io.UMASK), oct(os.umask(0)))"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,

@@ -44,6 +44,7 @@ def test_controllers_never_import_the_plant():
         assert "simulation" not in _imports(path), path.name
 
 
+@pytest.mark.slow
 def test_importing_pinsmc_loads_no_face():
     code = ("import sys, pinsmc; bad = [m for m in sys.modules if m.split('.')[0] in "
             "('matplotlib', 'meshcat', 'dask', 'distributed', 'yourdfpy', 'IPython')]; print(bad)")
@@ -51,6 +52,7 @@ def test_importing_pinsmc_loads_no_face():
     assert out.strip() == "[]"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("module", ["pinsmc", "pinsmc.studies", "pinsmc.studies.report"])
 def test_importing_reads_no_data_file(module):
     """Importing opens no file of the package but its code: no scenario, robot or data file is parsed."""
@@ -62,6 +64,7 @@ def test_importing_reads_no_data_file(module):
     assert out.strip() == "[]"
 
 
+@pytest.mark.slow
 def test_the_audit_hook_sees_a_data_file_read():
     """The check above would see a scenario file being read (here: on purpose, after the import)."""
     code = ("import sys\nopened = []\n"

@@ -217,6 +217,7 @@ def test_nussbaum_paper_mode_diverges_at_1khz_with_correct_wiring(run) -> None:
     assert np.abs(result.error[early]).max() <= 0.03
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("dt", [1e-4, 5e-5])
 def test_nussbaum_paper_mode_diverges_in_continuous_mode_too(run, dt: float) -> None:
     """Evaluated inside every RK4 stage (a Simulink-like continuous model): the same blow-up, whatever the step."""
@@ -395,6 +396,7 @@ def test_nussbaum_paper_mode_continuous_survives_all_three_miswired(run) -> None
 
 
 # ------------------------------------------------------- 7. the torque a miswired actuator receives
+@pytest.mark.slow
 @pytest.mark.parametrize("wiring", P.MISWIRED_CASES)
 def test_miswired_actuator_receives_the_opposite_torque(run, wiring: str) -> None:
     healthy, miswired = run("direction_asmc"), run("direction_asmc", wiring)
@@ -410,6 +412,7 @@ def test_miswired_actuator_receives_the_opposite_torque(run, wiring: str) -> Non
         assert mean_miswired == pytest.approx(b * mean_healthy, rel=0.01)  # (72.80, 27.65, 5.38) N m
 
 
+@pytest.mark.slow
 def test_miswired_ur5_actuators_receive_the_opposite_torque(run) -> None:
     healthy, miswired = run("direction_asmc", UR5_HEALTHY, ur5=True), run("direction_asmc", P.UR5_MISWIRED,
                                                                           ur5=True)
@@ -422,6 +425,7 @@ def test_miswired_ur5_actuators_receive_the_opposite_torque(run) -> None:
         assert np.sign(mean_miswired) == -np.sign(mean_healthy)  # 0.259 vs -0.261, -13.82 vs 13.82 N m
 
 
+@pytest.mark.slow
 def test_direction_estimator_with_correct_wiring_is_the_banded_asmc(run) -> None:
     """B = I: the paper-form direction_asmc never flips, so it applies exactly the banded ASMC's torque."""
     estimator, banded = run("direction_asmc"), run("asmc_banded")

@@ -33,6 +33,7 @@ def _case(robot_name="two_link"):
     return robot, plant, Sinusoid(amplitude=0.3, frequency=2.0, size=robot.nv)
 
 
+@pytest.mark.slow
 def test_continuous_mode_converges_to_the_sampled_mode_as_the_period_shrinks():
     robot, plant, ref = _case()
     ctrl = IntegralAction(robot)

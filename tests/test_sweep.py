@@ -110,6 +110,7 @@ def test_cli_set_changes_the_sweep_and_its_samples(sweep_file, tmp_path, capsys)
 
 
 # ------------------------------------------------------------------------------------------ imports
+@pytest.mark.slow
 def test_importing_pinsmc_and_the_sweep_package_loads_no_dask():
     code = ("import sys, pinsmc, pinsmc.sweep, pinsmc.cli.sweeping; print(sorted({m.split('.')[0] for m in sys.modules"
             " if m.split('.')[0] in ('dask', 'distributed', 'pyarrow', 'matplotlib')}))")

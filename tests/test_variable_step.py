@@ -47,6 +47,7 @@ def test_dop853_conserves_energy_to_1e_9(name):
     assert meta["rhs_evaluations"] >= 12 * (meta["accepted_steps"] + meta["rejected_steps"])  # 12 per attempt
 
 
+@pytest.mark.slow
 def test_continuous_joints_are_integrated_in_one_global_chart():
     """nq != nv, spun fast (about 10 turns): on the circle, energy kept, RK4's answer, and no re-anchoring
     (the circle's group commutes: the chart ``base (+) delta`` covers every angle)."""

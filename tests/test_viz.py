@@ -75,6 +75,7 @@ def _commands_in(html: Path) -> list[dict]:
 
 
 # ------------------------------------------------------------------------------------------ imports
+@pytest.mark.slow
 def test_importing_pinsmc_and_viz_does_not_load_meshcat():
     code = ("import sys, pinsmc, pinsmc.viz; "
             "print(sorted(m for m in ('meshcat', 'umsgpack', 'zmq', 'tornado', 'IPython') if m in sys.modules))")
