@@ -52,10 +52,12 @@ def test_a_job_error_comes_back_whole_and_stops_the_rest():
     with pytest.raises(UnknownNameError, match="unknown controller 'smcc'; known controllers: asmc, smc"), \
             Background({"x": _fail}, workers=1) as background:
         background.values()
-    jobs = {"x": _fail, **{i: functools.partial(_pid_after, 1.0) for i in range(6)}}
+    # 30 one-second jobs: values() runs them here only until the worker's failure is known (a worker spawned on a
+    # busy machine, the suite's other workers at work, may take several seconds to start); all 30 without the stop
+    jobs = {"x": _fail, **{i: functools.partial(_pid_after, 1.0) for i in range(30)}}
     with pytest.raises(UnknownNameError), Background(jobs, workers=1) as background:
-        background.values()  # runs slow jobs here only until the worker's failure is known
-    assert len(background.ran_here) < 6
+        background.values()
+    assert len(background.ran_here) < 30
     with pytest.raises(InvalidParameterError, match="workers: expected a whole number >= 0, received -1"):
         Background({}, workers=-1)
 
