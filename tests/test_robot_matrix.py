@@ -122,8 +122,7 @@ def test_the_design_follows_the_period(robot_name: str, dt: float, controller: s
 @pytest.mark.slow
 def test_adaptation_recovers_an_understated_uncertainty() -> None:
     """Designed for u = 0.02 (25 times too little): asmc's gains grow and beat smc's error by half; antsmc's
-    estimates grow (c0 to 1.24 times its start: it adapts only while the switching term saturates on S), stay
-    within their ceilings, and it tracks."""
+    estimates grow, stay within their ceilings, and it tracks."""
     import pinsmc
     from pinsmc import metrics
     from robot_matrix import plant, reference
@@ -137,11 +136,11 @@ def test_adaptation_recovers_an_understated_uncertainty() -> None:
                                  duration=10.0, dt=1e-3)
         assert result.status == "completed"
         errors[name] = metrics.max_error(result, 6.0, 10.0).max()
-        estimates[name] = (result.signals.get("switching_gain", result.signals.get("bound_factors")), params)
+        estimates[name] = (result.signals.get("bound_factors" if name == "antsmc" else "switching_gain"), params)
     assert errors["asmc"] < 0.5 * errors["smc"] and errors["antsmc"] < TOLERANCE
     gain, params = estimates["asmc"]
     assert np.any(gain[-1] > 2 * np.asarray(params["switching_gain0"])) and np.all(
         gain <= params["switching_gain_max"])
     factors, params = estimates["antsmc"]
-    assert factors[-1][0] > 1.2 * params["bound_factors0"][0] and np.all(factors <= np.asarray(
+    assert factors[-1][0] > 2 * params["bound_factors0"][0] and np.all(factors <= np.asarray(
         params["bound_factors_max"]))
