@@ -22,6 +22,7 @@ def _load() -> str:
 
 
 def main(argv: list[str]) -> int:
+    """Run ``argv[2:]`` (after ``NAME --``), print the wall time on stderr, return the command's exit status."""
     if len(argv) < 3 or argv[1] != "--":
         print("usage: timed.py NAME -- COMMAND [ARGS...]", file=sys.stderr)
         return 2
