@@ -17,6 +17,7 @@ from pinsmc.errors import InvalidParameterError, SettingsError, ShapeError
 from pinsmc.model import RobotModel
 from pinsmc.plant import Plant
 from pinsmc.references.base import Reference, ReferenceSample
+from pinsmc.simulation.compiled import CompiledStep, compiled_step
 from pinsmc.simulation.integrators import Advance, get_integrator
 from pinsmc.simulation.settings import RunSettings
 
@@ -51,6 +52,11 @@ class ClosedLoop:
         self.progress_stride = max(1, settings.samples // 100)
         self.step = get_integrator("rk4" if settings.error_controlled else settings.integrator, settings.dt)
         """The plant's step of length dt (error-controlled runs: unused)."""
+        self.compiled: CompiledStep | None
+        """The plant's held samples in C++ (sampled mode), or None: the Python path, for ``python_reason``."""
+        self.python_reason: str | None
+        self.compiled, self.python_reason = compiled_step(plant, settings.mode == "sampled", settings.integrator,
+                                                          settings.dt, settings.substeps)
         robot = plant.robot
         self.advance: Advance
         if robot.has_continuous_joints:
@@ -85,6 +91,8 @@ class ClosedLoop:
             "reference": self.reference.describe(),
             **self.settings.describe(),
             "saturation_limit": self.plant.saturation_limit.tolist(),
+            "plant_step": "python" if self.compiled is None else "compiled",
+            "plant_step_reason": self.python_reason,
         }
 
 

@@ -118,6 +118,8 @@ def _initial_state(plant: Plant, reference: Reference, q0: np.ndarray | None,
 def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance, settings = s.plant, s.controller, s.step, s.advance, s.settings
     joint, hold = plant.joint_torque, plant.hold_schedule().hold
+    compiled = s.compiled.sample if s.compiled is not None else None  # the held samples in C++
+    q_next = v_next = q
     environment = plant.has_environment_effects
     compute, update, project, jump = controller.compute, controller.update, controller.project_state, controller.jump
     jumps = overrides(controller, "jump")  # a law without discrete transitions pays no call per sample
@@ -140,8 +142,11 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
             tau = out.tau
             if not _finite(v, z, tau):
                 return log.diverged(t, controller, z)
-            held = hold(t, t + period, q, v, tau)  # zero-order hold of the sampled command
-            applied = held.tau_applied
+            if compiled is not None:  # the same numbers as the hold and sub-steps below
+                applied, q_next, v_next = compiled(t, t + period, q, v, tau)
+            else:
+                held = hold(t, t + period, q, v, tau)  # zero-order hold of the sampled command
+                applied = held.tau_applied
             log.feed(tau, applied)
             if logging:
                 log.record(q, v, z, out, applied, joint(t, q, v, applied) if environment else None)
@@ -151,6 +156,9 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
                 progress(k / last)
             if stateful:
                 z = project(update(x, z, out, period), z)
+            if compiled is not None:
+                q, v = q_next, v_next
+                continue
             accel = held.acceleration
             for i in range(substeps):
                 q, v = step(accel, advance, t + i * h, q, v)
