@@ -12,7 +12,9 @@ PARALLEL ?= -n auto --dist loadgroup
 
 setup: $(STAMP)
 
-$(STAMP): pyproject.toml
+# The install builds the compiled plant step (setup.py); install-compiler.sh brings g++ and python3-dev when missing.
+$(STAMP): pyproject.toml setup.py src/pinsmc/simulation/_plant_step.cpp
+	bash scripts/install-compiler.sh $(PYTHON)
 	$(PYTHON) -m venv $(VENV)
 	$(PY) -m pip install --quiet --upgrade pip
 	$(PY) -m pip install --quiet -e '.[all]'
@@ -47,4 +49,4 @@ lint: setup
 	$(VENV)/bin/mypy src/pinsmc
 
 clean:
-	rm -rf $(VENV) $(OUT) build src/*.egg-info
+	rm -rf $(VENV) $(OUT) build src/*.egg-info src/pinsmc/simulation/_plant_step*.so

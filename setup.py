@@ -46,8 +46,8 @@ def _extension() -> Extension:
                        ("BOOST_MPL_LIMIT_VECTOR_SIZE", "30"), ("BOOST_MPL_CFG_NO_PREPROCESSED_HEADERS", None),
                        ("BOOST_FUSION_INVOKE_MAX_ARITY", "12"), ("NDEBUG", None)],
         # -ffp-contract=off: no fused multiply-add, so every product and sum rounds as numpy's do.
-        extra_compile_args=["-std=c++17", "-O2", "-g0", "-ffp-contract=off", "-fvisibility=hidden", "-fno-strict-aliasing",
-                            "-w"],
+        extra_compile_args=["-std=c++17", "-O2", "-g0", "-ffp-contract=off", "-fvisibility=hidden",
+                            "-fno-strict-aliasing", "-w"],
         extra_link_args=["-Wl,--as-needed"],
         language="c++",
     )

@@ -17,6 +17,7 @@ path to the last bit. A run takes the Python path instead, and its result's meta
 
 from __future__ import annotations
 
+import importlib
 import os
 import sys
 from collections.abc import Callable
@@ -26,16 +27,26 @@ import numpy as np
 import pinocchio as pin  # loads Pinocchio's shared library, which the extension links
 
 from pinsmc.model.mimic import has_mimic
-from pinsmc.plant import (BiasFault, Disturbance, Effect, Friction, LossOfEffectiveness, Plant, Saturation,
-                          StuckActuator, Wiring)
+from pinsmc.plant import (
+    BiasFault,
+    Disturbance,
+    Effect,
+    Friction,
+    LossOfEffectiveness,
+    Plant,
+    Saturation,
+    StuckActuator,
+    Wiring,
+)
 
 ENVIRONMENT = "PINSMC_PLANT_STEP"
 """Environment variable: ``python`` makes every run take the Python path."""
 
+_extension: Any
 try:
-    from pinsmc.simulation import _plant_step as _extension
+    _extension = importlib.import_module("pinsmc.simulation._plant_step")
 except ImportError as error:  # not built: the Python path, said once when a run would have used it
-    _extension: Any = None
+    _extension = None
     _MISSING = f"the compiled plant step is not built ({error})"
 else:
     _MISSING = "" if _extension.PINOCCHIO_VERSION == pin.__version__ else \
@@ -97,6 +108,11 @@ class CompiledStep:
         sub-steps from ``(q, v)`` at ``t0``.
         """
         return self._step.sample(t0, t1, q, v, tau_cmd)
+
+
+def missing() -> str | None:
+    """Why the extension cannot run here (not built, or built against another Pinocchio), or None."""
+    return _MISSING or None
 
 
 def python_reason(plant: Plant, sampled: bool) -> str | None:
