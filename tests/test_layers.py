@@ -21,6 +21,7 @@ LAYERS = (
     ("io", "lifeline", "signals"),
     ("model", "references"),
     ("plant", "controllers"),
+    ("sensing",),
     ("simulation",),
     ("metrics",),
     ("scenarios", "plotting", "viz", "pinsmc"),  # "pinsmc": the package's own __init__ (the public API)

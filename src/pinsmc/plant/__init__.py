@@ -2,9 +2,11 @@
 
 Contract: every effect is an :class:`Effect` with an activation window ``[start, end)`` [s] and one method,
 ``apply(t, q, v, tau) -> tau``; the :class:`Plant` applies them in the documented stage order
-(saturation, wiring, loss of effectiveness, stuck actuators, bias, friction, disturbance).
+(dead zone, saturation, wiring, loss of effectiveness, stuck actuators, bias, friction, disturbance).
 """
 
+from pinsmc.plant.actuation import Actuation
+from pinsmc.plant.dead_zone import DeadZone
 from pinsmc.plant.disturbance import Disturbance
 from pinsmc.plant.effect import Effect, Stage
 from pinsmc.plant.faults import BiasFault, LossOfEffectiveness, StuckActuator
@@ -14,6 +16,7 @@ from pinsmc.plant.saturation import Saturation
 from pinsmc.plant.wiring import Wiring
 
 EFFECTS: dict[str, type[Effect]] = {
+    "dead_zone": DeadZone,
     "saturation": Saturation,
     "wiring": Wiring,
     "loss_of_effectiveness": LossOfEffectiveness,
@@ -36,9 +39,11 @@ def is_fault_description(description: object) -> bool:
 
 
 __all__ = [
+    "Actuation",
     "EFFECTS",
     "FAULT_NAMES",
     "BiasFault",
+    "DeadZone",
     "Disturbance",
     "Effect",
     "Friction",

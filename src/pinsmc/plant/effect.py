@@ -3,7 +3,7 @@
 The plant applies its effects in a fixed order, by stage (see :class:`Stage`), whatever the order in
 which they were given:
 
-    tau_cmd --saturation--> sat(tau) --wiring B--> B sat(tau) --loss of effectiveness Phi-->
+    tau_cmd --dead zone--> --saturation--> sat(tau) --wiring B--> B sat(tau) --loss of effectiveness Phi-->
     --stuck actuators--> --bias f(t)--> tau_applied          (what the actuators deliver)
     tau_joint = tau_applied - friction(q') + disturbance(t)  (what the rigid body feels)
 
@@ -32,6 +32,7 @@ if TYPE_CHECKING:
 class Stage(IntEnum):
     """Where an effect sits on the torque path (lower acts first)."""
 
+    DEAD_ZONE = 5
     SATURATION = 10
     WIRING = 20
     EFFECTIVENESS = 30

@@ -12,6 +12,7 @@ import numpy as np
 from pinsmc.errors import InvalidParameterError
 from pinsmc.model import RobotModel
 from pinsmc.model.mimic import aba_function
+from pinsmc.plant.actuation import Actuation
 from pinsmc.plant.effect import Effect
 from pinsmc.plant.saturation import Saturation
 
@@ -32,15 +33,21 @@ class Plant:
     Args:
         robot: the true model (typically ``nominal.perturbed(...)``).
         effects: the effects; each is checked and resolved for ``robot`` here.
+        actuation: the actuation chain in front of the effects (computation delay, rate limit, first-order
+            lag; :mod:`pinsmc.plant.actuation`); default: the ideal actuator.
     """
 
-    def __init__(self, robot: RobotModel, effects: Sequence[Effect] = ()) -> None:
+    def __init__(self, robot: RobotModel, effects: Sequence[Effect] = (), actuation: Actuation | None = None) -> None:
         if not isinstance(robot, RobotModel):
             raise InvalidParameterError(f"robot: expected a RobotModel, received {type(robot).__name__}")
         for effect in effects:
             if not isinstance(effect, Effect):
                 raise InvalidParameterError(f"effects: expected Effect objects, received "
                                             f"{type(effect).__name__}")
+        if actuation is not None and not isinstance(actuation, Actuation):
+            raise InvalidParameterError(f"actuation: expected an Actuation, received {type(actuation).__name__}")
+        self.actuation: Actuation = (actuation or Actuation()).bind(robot)
+        """The actuation chain, resolved for ``robot``."""
         ordered = sorted((e.bind(robot) for e in effects), key=lambda e: e.stage)  # stable within a stage
         self.robot = robot
         self.effects: tuple[Effect, ...] = tuple(ordered)

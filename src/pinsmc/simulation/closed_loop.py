@@ -2,7 +2,7 @@
 
 The settings are checked on their own by :class:`~pinsmc.simulation.settings.RunSettings`; here the checks that
 need the objects (sizes, a discrete-time law in continuous mode, discrete transitions with an error-controlled
-solver) and the run's memory on this robot.
+solver, the measurement and actuation chains a mode cannot honour) and the run's memory on this robot.
 """
 
 from __future__ import annotations
@@ -17,6 +17,7 @@ from pinsmc.errors import InvalidParameterError, SettingsError, ShapeError
 from pinsmc.model import RobotModel
 from pinsmc.plant import Plant
 from pinsmc.references.base import Reference, ReferenceSample
+from pinsmc.sensing import MeasurementChain
 from pinsmc.simulation.integrators import Advance, get_integrator
 from pinsmc.simulation.settings import RunSettings
 
@@ -25,7 +26,7 @@ class ClosedLoop:
     """The checked objects and settings of one run, and the precomputed pieces the loops share."""
 
     def __init__(self, plant: Plant, controller: Controller, reference: Reference, settings: RunSettings,
-                 progress: Callable[[float], None] | None) -> None:
+                 progress: Callable[[float], None] | None, sensing: MeasurementChain | None = None) -> None:
         if not isinstance(plant, Plant):
             raise InvalidParameterError(f"plant: expected a Plant, received {type(plant).__name__}")
         if not isinstance(controller, Controller):
@@ -45,6 +46,24 @@ class ClosedLoop:
             raise SettingsError(f"{settings.integrator!r} cannot apply the discrete transitions (jump) of controller "
                                 f"{controller.name!r}; use integrator='rk4' (its jumps act between steps) or "
                                 "mode='sampled'", key="integrator")
+        if sensing is not None and not isinstance(sensing, MeasurementChain):
+            raise InvalidParameterError(f"sensing: expected a MeasurementChain, received {type(sensing).__name__}")
+        self.sensing: MeasurementChain | None = None
+        """The bound measurement chain, None when the controller reads the true state."""
+        if sensing is not None and not sensing.is_perfect:
+            self.sensing = sensing.bind(plant.robot)
+            if settings.mode == "continuous":
+                self.sensing.check_continuous()
+        self.actuated = not plant.actuation.is_ideal
+        """True when the plant's actuation chain delays, rate-limits or lags the command (sampled mode only)."""
+        if self.actuated:
+            if settings.mode == "continuous":
+                raise SettingsError("continuous mode cannot honour the plant's actuation chain "
+                                    f"({plant.actuation!r}): its computation delay, rate limit and lag act per "
+                                    "control sample; use mode='sampled'", key="actuation")
+            plant.actuation.delay(settings.control_period)  # a fractional delay is refused before the run
+        if self.sensing is not None and self.sensing.delay is not None:
+            self.sensing.delay.delay(settings.control_period)
         settings.check_size(plant.nq, plant.nv)
         self.plant, self.controller, self.reference, self.settings = plant, controller, reference, settings
         self.progress = progress
@@ -58,6 +77,11 @@ class ClosedLoop:
             self.advance = lambda q, dq: pin.integrate(model, q, dq)
         else:
             self.advance = np.add
+
+    def reading(self, t: float, q: np.ndarray) -> np.ndarray:
+        """The configuration the controller reads at ``t`` [s] in continuous mode: ``q`` quantised while active."""
+        quantiser = None if self.sensing is None else self.sensing.quantiser
+        return quantiser.apply(q) if quantiser is not None and quantiser.active(t) else q
 
     def reference_grid(self, times: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Reference configurations ``(N, nq)``, velocities and accelerations ``(N, nv)`` at ``times``."""
@@ -81,6 +105,8 @@ class ClosedLoop:
             "controller": self.controller.name or type(self.controller).__name__,
             "controller_parameters": self.controller.parameters(),
             "plant_effects": self.plant.describe(),
+            **({"actuation": self.plant.actuation.describe()} if self.actuated else {}),
+            **({"sensing": self.sensing.describe()} if self.sensing is not None else {}),
             "perturbation": robot.perturbation.as_dict() if robot.perturbation else None,
             "reference": self.reference.describe(),
             **self.settings.describe(),

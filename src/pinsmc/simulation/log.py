@@ -35,18 +35,21 @@ class Log:
     Besides the (possibly decimated) rows, :meth:`feed` keeps the commanded and applied torque at every
     control sample (``control_rows`` of them, one every control period): the full-rate torque the chattering
     metrics need, independent of ``log_every``. When every control sample is logged (``times`` has
-    ``control_rows`` entries) the rows' torques are those arrays, written once by :meth:`feed`.
+    ``control_rows`` entries) the rows' torques are those arrays, written once by :meth:`feed`. With
+    ``measured``, the rows also keep what the controller read (:meth:`record_measured`): the result's signals
+    ``q_measured`` and ``v_measured``.
     """
 
     def __init__(self, controller: Controller, times: np.ndarray,
                  reference: tuple[np.ndarray, np.ndarray, np.ndarray], nq: int, nv: int,
-                 environment: bool, control_rows: int) -> None:
+                 environment: bool, control_rows: int, measured: bool = False) -> None:
         rows = times.size
         self.control_tau_cmd, self.control_tau_applied = np.empty((control_rows, nv)), np.empty((control_rows, nv))
         self.control_count = 0
         self.rows, self.count = rows, 0
         self.times, self.reference = times, reference
         self.q, self.v = np.empty((rows, nq)), np.empty((rows, nv))
+        self.measured = {"q_measured": np.empty((rows, nq)), "v_measured": np.empty((rows, nv))} if measured else {}
         self._torques_fed = rows == control_rows
         if self._torques_fed:
             self.tau_cmd, self.tau_applied = self.control_tau_cmd, self.control_tau_applied
@@ -89,6 +92,11 @@ class Log:
             array[i] = value
         self.count = i + 1
 
+    def record_measured(self, q_measured: np.ndarray, v_measured: np.ndarray) -> None:
+        """Write what the controller read into the next row, before :meth:`record` of the same sample."""
+        i = self.count
+        self.measured["q_measured"][i], self.measured["v_measured"][i] = q_measured, v_measured
+
     def feed(self, tau_cmd: np.ndarray, tau_applied: np.ndarray) -> None:
         """Keep the torques of the next control sample (every sample, logged or not)."""
         i = self.control_count
@@ -101,7 +109,7 @@ class Log:
 
     def _new_signal(self, name: str, value: Any) -> np.ndarray:
         """The rows of a controller signal first seen with ``value`` (NaN until written)."""
-        if name in self._layout:
+        if name in self._layout or name in self.measured:
             raise InvalidParameterError(f"controller signal {name!r} has the name of one of its states "
                                         f"({sorted(self._layout)}); rename the signal")
         array = self.signals[name] = np.full((self.rows, int(np.size(value))), np.nan)
@@ -138,7 +146,8 @@ class Log:
         m = self.control_count
         control = ControlRate(float(metadata["period"]), self.control_tau_cmd[:m].copy(),
                               self.control_tau_applied[:m].copy())
+        logged = {**self.states, **self.signals, **self.measured}
         return SimulationResult(status=self.status, message=self.message,  # type: ignore[arg-type]
-                                signals={k: v[:n].copy() for k, v in {**self.states, **self.signals}.items()},
+                                signals={k: v[:n].copy() for k, v in logged.items()},
                                 metadata=metadata, diverged_at=self.diverged_at, last_finite_state=last,
                                 control_rate=control, **cut)

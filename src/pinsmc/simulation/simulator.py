@@ -26,7 +26,9 @@ import numpy as np
 from pinsmc.controllers.base import ControlInput, Controller
 from pinsmc.errors import InvalidParameterError, ShapeError
 from pinsmc.plant import Plant
+from pinsmc.plant.drive import Drive
 from pinsmc.references.base import Reference
+from pinsmc.sensing import MeasurementChain
 from pinsmc.simulation import variable_step
 from pinsmc.simulation.closed_loop import ClosedLoop, overrides
 from pinsmc.simulation.findings import findings
@@ -43,7 +45,8 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, setting
              progress: Callable[[float], None] | None = None, duration: float | None = None,
              dt: float | None = None, period: float | None = None, mode: Mode | None = None,
              integrator: str | None = None, rtol: float | None = None, atol: float | None = None,
-             max_step: float | None = None, log_every: int | None = None) -> SimulationResult:
+             max_step: float | None = None, log_every: int | None = None,
+             sensing: MeasurementChain | None = None) -> SimulationResult:
     """Simulate the closed loop and return the logged result.
 
     Args:
@@ -59,6 +62,9 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, setting
         duration, dt, period, mode, integrator, rtol, atol, max_step, log_every: the fields of
             :class:`RunSettings`; each one given replaces that field of ``settings`` (without ``settings``,
             they make the settings: ``simulate(plant, controller, reference, duration=2.0, dt=5e-4)``).
+        sensing: what the controller reads of the true state (:class:`pinsmc.sensing.MeasurementChain`:
+            noise, quantisation, delay, velocity estimation); default: the true state. The result logs the true
+            state and, with a chain, the measured one (signals ``q_measured``, ``v_measured``).
 
     Returns:
         A :class:`SimulationResult`; ``status`` is ``"diverged"`` if the state stopped being finite.
@@ -74,7 +80,7 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, setting
         raise InvalidParameterError(f"settings: expected a RunSettings, received {type(settings).__name__}")
     elif given:
         settings = settings.replace(**given)
-    loop = ClosedLoop(plant, controller, reference, settings, progress)
+    loop = ClosedLoop(plant, controller, reference, settings, progress, sensing)
     q, v = _initial_state(plant, reference, q0, v0)
     controller.check_period(settings.control_period, sampled=settings.mode == "sampled")  # warns; changes nothing
     z = controller.initial_state()
@@ -126,13 +132,19 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
     q_ref, v_ref, a_ref = s.reference_grid(times)
     every = settings.log_every
     log = Log(controller, times[::every], (q_ref[::every], v_ref[::every], a_ref[::every]), plant.nq,
-              plant.nv, environment, times.size)
+              plant.nv, environment, times.size, measured=s.sensing is not None)
+    sensor = None if s.sensing is None else s.sensing.sensor(q, v, settings.control_period)
+    if s.actuated:
+        hold = Drive(plant, settings.control_period).hold
     h, substeps, period, last = settings.dt, settings.substeps, settings.control_period, settings.samples
     progress, stride = s.progress, s.progress_stride
     rows = zip(times.tolist(), q_ref, v_ref, a_ref, strict=True)  # Python floats and row views: cheap to index
     with np.errstate(all="ignore"):
         for k, (t, q_d, v_d, a_d) in enumerate(rows):
-            x = ControlInput(t, q, v, q_d, v_d, a_d)
+            if sensor is None:
+                x = ControlInput(t, q, v, q_d, v_d, a_d)
+            else:
+                x = ControlInput(t, *sensor.measure(t, q, v), q_d, v_d, a_d)
             logging = k % every == 0
             if jumps:
                 z = jump(x, z, period)
@@ -144,6 +156,8 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
             applied = held.tau_applied
             log.feed(tau, applied)
             if logging:
+                if sensor is not None:
+                    log.record_measured(x.q, x.v)
                 log.record(q, v, z, out, applied, joint(t, q, v, applied) if environment else None)
             if k == last:
                 break
@@ -167,13 +181,16 @@ def _run_continuous(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) 
     q_ref, v_ref, a_ref = s.reference_grid(half_times)
     every = settings.log_every
     environment = plant.has_environment_effects
+    measured = s.sensing is not None
+    reading = s.reading
     log = Log(controller, half_times[::2][::every],
               (q_ref[::2][::every], v_ref[::2][::every], a_ref[::2][::every]), plant.nq, plant.nv, environment,
-              steps + 1)
+              steps + 1, measured=measured)
 
     def derivative(j: int, q_: np.ndarray, v_: np.ndarray, z_: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         t_ = float(half_times[j])
-        out = compute(ControlInput(t_, q_, v_, q_ref[j], v_ref[j], a_ref[j]), z_, False)
+        out = compute(ControlInput(t_, reading(t_, q_) if measured else q_, v_, q_ref[j], v_ref[j], a_ref[j]), z_,
+                      False)
         return accel(t_, q_, v_, out.tau), out.state_derivative
 
     half, full, sixth, two = np.array(0.5 * h), np.array(h), np.array(h / 6.0), np.array(2.0)  # see integrators
@@ -182,7 +199,7 @@ def _run_continuous(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) 
             j = 2 * k
             logging = k % every == 0
             t = float(half_times[j])
-            x = ControlInput(t, q, v, q_ref[j], v_ref[j], a_ref[j])
+            x = ControlInput(t, reading(t, q) if measured else q, v, q_ref[j], v_ref[j], a_ref[j])
             if jumps:  # at the previous step's end
                 z = jump(x, z, h)
             out = compute(x, z, logging)
@@ -191,6 +208,8 @@ def _run_continuous(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) 
             tau_applied, tau_joint = torques(t, q, v, out.tau)  # the first stage's effects, applied once
             log.feed(out.tau, tau_applied)
             if logging:
+                if measured:
+                    log.record_measured(x.q, x.v)
                 log.record(q, v, z, out, tau_applied, tau_joint if environment else None)
             if k == steps:
                 break

@@ -72,8 +72,10 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
     every = s.settings.log_every
     q_ref, v_ref, a_ref = s.reference_grid(times)
     environment = plant.has_environment_effects
+    measured = s.sensing is not None  # continuous mode: the quantiser only (ClosedLoop refuses the rest)
+    reading = s.reading
     log = Log(controller, times[::every], (q_ref[::every], v_ref[::every], a_ref[::every]), plant.nq, nv,
-              environment, control_rows=times.size)
+              environment, control_rows=times.size, measured=measured)
     chart = _Chart(s, q)
     continuous = robot.has_continuous_joints
     calls: list[float] = []
@@ -84,7 +86,8 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
         q_ = chart.configuration(delta)
         sample = reference.sample(t)
         q_d = robot.configuration_from_coordinates(sample.position) if continuous else sample.position
-        out = compute(ControlInput(t, q_, v_, q_d, sample.velocity, sample.acceleration), z_, False)
+        out = compute(ControlInput(t, reading(t, q_) if measured else q_, v_, q_d, sample.velocity,
+                                   sample.acceleration), z_, False)
         return np.concatenate((chart.tangent_rate(delta, v_), accel(t, q_, v_, out.tau), out.state_derivative))
 
     def record(k: int, y: np.ndarray) -> bool:
@@ -93,12 +96,15 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
         q_ = chart.configuration(delta)
         t = float(times[k])
         logging = k % every == 0
-        out = compute(ControlInput(t, q_, v_, q_ref[k], v_ref[k], a_ref[k]), z_, logging)
+        q_read = reading(t, q_) if measured else q_
+        out = compute(ControlInput(t, q_read, v_, q_ref[k], v_ref[k], a_ref[k]), z_, logging)
         if not finite(v_, z_, out.tau):
             return False
         applied = actuator(t, q_, v_, out.tau)
         log.feed(out.tau, applied)
         if logging:
+            if measured:
+                log.record_measured(q_read, v_)
             log.record(q_, v_, z_, out, applied, joint(t, q_, v_, applied) if environment else None)
         return True
 

@@ -1,0 +1,164 @@
+"""The measurement chain between the plant and the controller: what the controller reads of the true state.
+
+At every control sample ``k`` (time ``t_k``, period ``T``), from the true ``q_k`` [rad] and ``v_k`` [rad/s]:
+
+1. noise (:class:`MeasurementNoise`): ``p = q + position_std n``, ``w = v + velocity_std m`` (drawn always,
+   added while active);
+2. quantisation (:class:`Quantiser`): ``p <- Q(p)`` while active;
+3. delay (:class:`MeasurementDelay`): ``(p, w) <- (p, w)`` of ``d`` samples ago while active (fed always);
+4. velocity estimation (:class:`VelocityEstimator`, fed ``(p, w)`` always): ``v_hat`` while active, else ``w``.
+
+The controller reads ``q_measured = p`` and ``v_measured = v_hat``. The default chain (every element None)
+reads the true state, and :func:`pinsmc.simulate` then runs exactly as without one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from pinsmc.errors import InvalidParameterError, SettingsError, UnknownNameError
+from pinsmc.model import RobotModel
+from pinsmc.plant.delay_line import DelayLine
+from pinsmc.sensing.delay import MeasurementDelay
+from pinsmc.sensing.levant import LevantDifferentiator
+from pinsmc.sensing.noise import MeasurementNoise
+from pinsmc.sensing.quantiser import Quantiser
+from pinsmc.sensing.velocity import BackwardDifference, Estimate, FirstOrderFilter, TrueVelocity, VelocityEstimator
+
+ESTIMATORS: dict[str, type[VelocityEstimator]] = {
+    cls.name: cls for cls in (TrueVelocity, BackwardDifference, FirstOrderFilter, LevantDifferentiator)}
+"""The velocity estimators by name, for scenario files and the CLI."""
+
+
+@dataclass(frozen=True)
+class MeasurementChain:
+    """What the controller reads: noise, quantisation, delay and velocity estimation, in that order.
+
+    Attributes:
+        quantiser, noise, delay, velocity: the elements (None: absent; ``velocity`` None is the measured
+            velocity, :class:`TrueVelocity`).
+        seed: the seed of the run's noise generator (``numpy.random.default_rng(seed)``): the same seed gives the
+            same noise, bit for bit, in every process.
+    """
+
+    quantiser: Quantiser | None = None
+    noise: MeasurementNoise | None = None
+    delay: MeasurementDelay | None = None
+    velocity: VelocityEstimator | None = None
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        for name, kind in (("quantiser", Quantiser), ("noise", MeasurementNoise), ("delay", MeasurementDelay),
+                           ("velocity", VelocityEstimator)):
+            value = getattr(self, name)
+            if value is not None and not isinstance(value, kind):
+                raise InvalidParameterError(f"MeasurementChain.{name}: expected a {kind.__name__} or None, "
+                                            f"received {type(value).__name__}")
+        if isinstance(self.seed, bool) or not isinstance(self.seed, int | np.integer) or self.seed < 0:
+            raise InvalidParameterError(f"MeasurementChain.seed: expected a whole number >= 0, received {self.seed!r}")
+
+    @property
+    def is_perfect(self) -> bool:
+        """True when the controller reads the true state (no element, or a plain :class:`TrueVelocity`)."""
+        return (self.quantiser is None and self.noise is None and self.delay is None
+                and (self.velocity is None or type(self.velocity) is TrueVelocity))
+
+    def elements(self) -> dict[str, object]:
+        """The elements present, by name, in the order they act."""
+        return {name: value for name in ("noise", "quantiser", "delay", "velocity")
+                if (value := getattr(self, name)) is not None}
+
+    def bind(self, robot: RobotModel) -> MeasurementChain:
+        """A copy with every element's per-joint parameters resolved for ``robot``.
+
+        A robot with continuous joints (a ``(cos, sin)`` pair in ``q``) is refused: the chain reads angles.
+        """
+        if robot.has_continuous_joints and not self.is_perfect:
+            raise SettingsError(f"robot {robot.name!r} has continuous joints (cos, sin in q): the measurement chain "
+                                "quantises, delays and differentiates joint angles of revolute and prismatic joints "
+                                "only", key="sensing")
+        return MeasurementChain(quantiser=None if self.quantiser is None else self.quantiser.bind(robot),
+                                noise=None if self.noise is None else self.noise.bind(robot), delay=self.delay,
+                                velocity=None if self.velocity is None else self.velocity.bind(robot), seed=self.seed)
+
+    def check_continuous(self) -> None:
+        """SettingsError naming the first element continuous mode cannot honour (it honours only the quantiser)."""
+        reasons = {"noise": "white noise has no meaning inside the integrator's stages (it is drawn per sample)",
+                   "delay": "a delay of whole samples needs samples",
+                   "velocity": "the estimators are discrete-time filters of the sampled position"}
+        for name, value in self.elements().items():
+            if name == "velocity" and type(value) is TrueVelocity:
+                continue
+            if name in reasons:
+                raise SettingsError(f"continuous mode cannot honour the measurement chain's {name} "
+                                    f"({type(value).__name__}): {reasons[name]}; use mode='sampled'",
+                                    key=f"sensing.{name}")
+
+    def sensor(self, q: np.ndarray, v: np.ndarray, period: float) -> Sensor:
+        """One run of the (bound) chain from the true state ``q``, ``v`` at t = 0, every ``period`` [s]."""
+        return Sensor(self, q, v, period)
+
+    def describe(self) -> dict[str, object]:
+        """A JSON-friendly description (the run's metadata ``sensing``)."""
+        return {**{name: value.describe() for name, value in self.elements().items()},  # type: ignore[attr-defined]
+                "seed": int(self.seed)}
+
+
+class Sensor:
+    """One run of a measurement chain: its named state, advanced by :meth:`measure` once per sample, in order.
+
+    State: ``rng`` (the noise generator), ``readings`` (the delay's :class:`DelayLine` of ``(p, w)`` pairs) and
+    ``estimate`` (the velocity estimator's run, started at the first sample).
+    """
+
+    def __init__(self, chain: MeasurementChain, q: np.ndarray, v: np.ndarray, period: float) -> None:
+        self.chain, self.period, self.nv = chain, period, v.size
+        self.rng = np.random.default_rng(chain.seed)
+        self.readings = DelayLine(chain.delay.delay(period) if chain.delay is not None else 0)
+        self.estimate: Estimate | None = None
+
+    def measure(self, t: float, q: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(q_measured, v_measured)`` at sample time ``t`` [s] from the true ``q`` [rad], ``v`` [rad/s]."""
+        chain = self.chain
+        p, w = q, v
+        noise = chain.noise
+        if noise is not None:
+            n, m = noise.draw(self.rng, self.nv)
+            if noise.active(t):
+                p, w = p + n, w + m
+        quantiser = chain.quantiser
+        if quantiser is not None and quantiser.active(t):
+            p = quantiser.apply(p)
+        delay = chain.delay
+        if delay is not None:
+            stacked = self.readings.push(np.concatenate((p, w)))
+            if delay.active(t):
+                p, w = stacked[:p.size], stacked[p.size:]
+        velocity = chain.velocity
+        if velocity is None:
+            return p, w
+        if self.estimate is None:
+            self.estimate = velocity.run(p, w, self.period)
+        v_hat = self.estimate(p, w)
+        return p, (v_hat if velocity.active(t) else w)
+
+
+def velocity_estimator(name: str, **options: object) -> VelocityEstimator:
+    """The estimator called ``name`` (:data:`ESTIMATORS`) with ``options``."""
+    if name not in ESTIMATORS:
+        raise UnknownNameError("velocity estimator", name, list(ESTIMATORS))
+    return ESTIMATORS[name](**options)  # type: ignore[arg-type]
+
+
+def encoder(bits: int = 16, velocity: str = "backward_difference", **options: object) -> MeasurementChain:
+    """An encoder of ``bits`` bits per turn (``2**bits`` counts) on every joint, velocity by ``velocity``.
+
+    ``encoder(16)`` is a 16-bit encoder with the backward difference; ``options`` go to the estimator
+    (``encoder(12, "first_order", time_constant=0.01)``).
+    """
+    if isinstance(bits, bool) or not isinstance(bits, int) or not 1 <= bits <= 48:
+        raise InvalidParameterError(f"encoder bits: expected a whole number in [1, 48], received {bits!r}")
+    return MeasurementChain(quantiser=Quantiser(counts_per_revolution=float(2 ** bits)),
+                            velocity=velocity_estimator(velocity, **options))
