@@ -48,11 +48,12 @@ from pinsmc.errors import PinsmcError, SettingsError, UnknownNameError, echo
 from pinsmc.io import file_name_problem
 from pinsmc.model import Payload, RobotModel, load_robot
 from pinsmc.model.side_file import looks_like_side_file
-from pinsmc.plant import EFFECTS, Effect, Plant
+from pinsmc.plant import EFFECTS, Actuation, Effect, Plant
 from pinsmc.references import REFERENCES
 from pinsmc.references.base import Reference
 from pinsmc.scenarios import schema
 from pinsmc.scenarios.schema import Locator, ScenarioError, check_table
+from pinsmc.sensing import MeasurementChain, measurement_chain
 from pinsmc.signals import Sine
 from pinsmc.simulation import RunSettings, SimulationResult, simulate
 from pinsmc.simulation.settings import setting_of
@@ -132,7 +133,18 @@ class Scenario:
             params = {k: _signal(v) for k, v in spec.items() if k != "type"}
             effects.append(self._wrap(f"effects[{index}]", partial(_bound_effect, cls, params, true),
                                       ("effects", index)))
-        return Plant(true, effects)
+        actuation = self.actuation()
+        return self._wrap("actuation", lambda: Plant(true, effects, actuation), ("actuation", 0))
+
+    def actuation(self) -> Actuation | None:
+        """The plant's actuation chain: the ``[actuation]`` table (None without one)."""
+        spec = self.data.get("actuation")
+        return None if spec is None else self._wrap("actuation", lambda: Actuation(**spec), ("actuation", 0))
+
+    def sensing(self) -> MeasurementChain | None:
+        """The measurement chain: the ``[sensing]`` table (None without one: the controller reads the true state)."""
+        spec = self.data.get("sensing")
+        return None if spec is None else self._wrap("sensing", lambda: measurement_chain(**spec), ("sensing", 0))
 
     def reference(self) -> Reference:
         """The reference trajectory."""
@@ -159,15 +171,19 @@ class Scenario:
 
     def simulate_kwargs(self, reference: Reference | None = None, robot: RobotModel | None = None
                         ) -> dict[str, Any]:
-        """Keyword arguments of :func:`pinsmc.simulate`: ``settings`` (``[simulation]``) and ``q0``, ``v0``.
+        """Keyword arguments of :func:`pinsmc.simulate`: ``settings`` (``[simulation]``), ``q0``, ``v0`` and ``sensing``.
 
         ``reference`` and ``robot`` are built from the file when not given; the run's memory on the robot is
         checked here.
         """
         settings = self.settings()
         kwargs: dict[str, Any] = {"settings": settings}
-        initial = self.data.get("initial", {})
+        sensing = self.sensing()
         robot = robot or self.robot()
+        if sensing is not None:
+            true = self.true_robot(robot)
+            kwargs["sensing"] = self._wrap("sensing", lambda: sensing.bind(true), ("sensing", 0))
+        initial = self.data.get("initial", {})
         reference = reference or self.reference()
         if reference.size != robot.nv:
             raise self._error("reference", f"[reference]: the reference has {reference.size} joints, the robot "
@@ -447,6 +463,14 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
                                 file=file, key="initial.offset", line=locator.line("initial", "offset"))
     if "metrics" in data:
         check(data["metrics"], schema.METRICS, "metrics.", "metrics")
+    for table, spec, build in (("sensing", schema.SENSING, measurement_chain),
+                               ("actuation", schema.ACTUATION, Actuation)):
+        if table in data:
+            check(data[table], spec, f"{table}.", table)
+            try:
+                build(**data[table])
+            except PinsmcError as exc:
+                raise ScenarioError(f"[{table}]: {exc}", file=file, key=table, line=locator.line(table)) from exc
     _check_typed("reference", [data["reference"]], REFERENCES, file, locator, array=False)
     _check_typed("effects", data.get("effects", []), EFFECTS, file, locator)
     _check_typed("controllers", data["controllers"], controller_registry.registry.REGISTRY, file, locator)
@@ -487,7 +511,8 @@ def _check_finite(data: Mapping[str, Any], file: Path | None, locator: Locator) 
     are its own to judge, except NaN.
     """
     tables: list[tuple[str, str, int, Mapping[str, Any]]] = [
-        (name, name, 0, data[name]) for name in ("robot", "reference", "initial", "metrics", "simulation")
+        (name, name, 0, data[name]) for name in ("robot", "reference", "initial", "metrics", "simulation", "sensing",
+                                                 "actuation")
         if isinstance(data.get(name), Mapping)]
     for name in ("effects", "controllers"):
         tables += [(f"{name}[{i}]", name, i, item) for i, item in enumerate(data.get(name, []))]
@@ -499,7 +524,8 @@ def _check_finite(data: Mapping[str, Any], file: Path | None, locator: Locator) 
                 stack.extend(reversed([(f"{key}.{k}", v) for k, v in value.items()]))
                 continue
             numbers = _numbers_in(value)
-            infinite_ok = table == "controllers" or (table == "effects" and key in _INFINITE_OK)
+            infinite_ok = table == "controllers" or (table == "effects" and key in _INFINITE_OK) or (
+                table == "sensing" and key == "end") or (table == "actuation" and key == "rate_limit")
             if any(math.isnan(x) or (math.isinf(x) and not infinite_ok) for x in numbers):
                 what = "numbers, not NaN" if infinite_ok else "finite numbers (no NaN or inf)"
                 raise ScenarioError(f"key '{where}.{key}' must hold {what}, received {echo(value)}", file=file,

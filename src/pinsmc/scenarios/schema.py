@@ -43,7 +43,7 @@ TOP = {
     "robot": Field((TABLE,), True),
     "effects": Field(("array of tables",)), "reference": Field((TABLE,), True),
     "controllers": Field(("array of tables",), True), "simulation": Field((TABLE,), True),
-    "initial": Field((TABLE,)), "metrics": Field((TABLE,)),
+    "initial": Field((TABLE,)), "metrics": Field((TABLE,)), "sensing": Field((TABLE,)), "actuation": Field((TABLE,)),
 }
 ROBOT = {
     "source": Field((STRING,), True), "lock_joints": Field((STRINGS, TABLE)), "package_dirs": Field((STRINGS,)),
@@ -78,6 +78,17 @@ def _settings_table() -> dict[str, Field]:
 
 SIMULATION = _settings_table()
 """The keys of ``[simulation]``: the fields of :class:`pinsmc.simulation.settings.RunSettings`, checked there."""
+PER_JOINT = (NUMBER, NUMBERS, TABLE)
+SENSING = {
+    "resolution": Field(PER_JOINT), "counts_per_revolution": Field(PER_JOINT), "position_std": Field(PER_JOINT),
+    "velocity_std": Field(PER_JOINT), "delay_samples": Field((INTEGER,)), "delay_time": Field((NUMBER,)),
+    "velocity": Field((STRING,)), "time_constant": Field(PER_JOINT), "acceleration_bound": Field(PER_JOINT),
+    "seed": Field((INTEGER,)), "start": Field((NUMBER,)), "end": Field((NUMBER,)),
+}
+"""The keys of ``[sensing]``: :func:`pinsmc.sensing.measurement_chain`'s parameters."""
+ACTUATION = {"delay_samples": Field((INTEGER,)), "delay_time": Field((NUMBER,)), "rate_limit": Field(PER_JOINT),
+             "bandwidth": Field(PER_JOINT)}
+"""The keys of ``[actuation]``: :class:`pinsmc.plant.Actuation`'s parameters."""
 INITIAL = {"q0": Field((NUMBERS,)), "offset": Field((NUMBERS,)), "v0": Field((NUMBERS,))}
 METRICS = {"window": Field((NUMBERS,)), "settling_tolerance": Field((NUMBER,))}
 

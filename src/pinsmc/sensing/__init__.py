@@ -7,7 +7,14 @@ The controller reads only the measured state; the simulator logs the true state 
 (``q_measured``, ``v_measured``). docs/sensing.md has the chain's mathematics and the estimators' bounds.
 """
 
-from pinsmc.sensing.chain import ESTIMATORS, MeasurementChain, Sensor, encoder, velocity_estimator
+from pinsmc.sensing.chain import (
+    ESTIMATORS,
+    MeasurementChain,
+    Sensor,
+    encoder,
+    measurement_chain,
+    velocity_estimator,
+)
 from pinsmc.sensing.delay import MeasurementDelay
 from pinsmc.sensing.levant import LevantDifferentiator
 from pinsmc.sensing.noise import MeasurementNoise
@@ -27,5 +34,6 @@ __all__ = [
     "TrueVelocity",
     "VelocityEstimator",
     "encoder",
+    "measurement_chain",
     "velocity_estimator",
 ]

@@ -14,6 +14,8 @@ reads the true state, and :func:`pinsmc.simulate` then runs exactly as without o
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
@@ -149,7 +151,10 @@ def velocity_estimator(name: str, **options: object) -> VelocityEstimator:
     """The estimator called ``name`` (:data:`ESTIMATORS`) with ``options``."""
     if name not in ESTIMATORS:
         raise UnknownNameError("velocity estimator", name, list(ESTIMATORS))
-    return ESTIMATORS[name](**options)  # type: ignore[arg-type]
+    try:
+        return ESTIMATORS[name](**options)  # type: ignore[arg-type]
+    except TypeError as exc:
+        raise InvalidParameterError(f"velocity estimator {name!r}: {exc}") from exc
 
 
 def encoder(bits: int = 16, velocity: str = "backward_difference", **options: object) -> MeasurementChain:
@@ -162,3 +167,40 @@ def encoder(bits: int = 16, velocity: str = "backward_difference", **options: ob
         raise InvalidParameterError(f"encoder bits: expected a whole number in [1, 48], received {bits!r}")
     return MeasurementChain(quantiser=Quantiser(counts_per_revolution=float(2 ** bits)),
                             velocity=velocity_estimator(velocity, **options))
+
+
+def measurement_chain(resolution: object = None, counts_per_revolution: object = None, position_std: object = 0.0,
+                      velocity_std: object = 0.0, delay_samples: int = 0, delay_time: float = 0.0,
+                      velocity: str = "true", time_constant: object = None, acceleration_bound: object = None,
+                      seed: int = 0, start: float = 0.0, end: float = math.inf) -> MeasurementChain:
+    """A chain from flat settings (a scenario's ``[sensing]`` table; every element shares ``start``, ``end`` [s]).
+
+    Args:
+        resolution, counts_per_revolution: the quantiser's (:class:`Quantiser`; neither: no quantiser).
+        position_std, velocity_std: the noise's (:class:`MeasurementNoise`; both 0: no noise) [rad], [rad/s].
+        delay_samples, delay_time: the delay's [samples], [s] (:class:`MeasurementDelay`; both 0: none).
+        velocity: the estimator's name (:data:`ESTIMATORS`); ``time_constant`` [s] is the ``first_order``
+            filter's, ``acceleration_bound`` [rad/s^2] Levant's.
+        seed: the noise generator's seed.
+    """
+    window = {"start": start, "end": end}
+    quantiser = None
+    if resolution is not None or counts_per_revolution is not None:
+        quantiser = Quantiser(resolution, counts_per_revolution, **window)
+    noisy = np.any(np.asarray(_values(position_std)) != 0) or np.any(np.asarray(_values(velocity_std)) != 0)
+    noise = MeasurementNoise(position_std, velocity_std, **window) if noisy else None
+    delay = MeasurementDelay(delay_samples, delay_time, **window) if delay_samples or delay_time else None
+    options: dict[str, object] = {}
+    for key, value, owner in (("time_constant", time_constant, "first_order"),
+                              ("acceleration_bound", acceleration_bound, "levant")):
+        if value is not None:
+            if velocity != owner:
+                raise InvalidParameterError(f"sensing.{key}: belongs to the velocity estimator {owner!r}, received "
+                                            f"with velocity={velocity!r}")
+            options[key] = value
+    estimator = velocity_estimator(velocity, **options, **window)
+    return MeasurementChain(quantiser, noise, delay, estimator, seed)
+
+
+def _values(value: object) -> object:
+    return list(value.values()) if isinstance(value, Mapping) else value

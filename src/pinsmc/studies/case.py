@@ -80,7 +80,7 @@ def make_case(scenario: str | Scenario, label: str, *, extra_effects: Sequence[E
     reference = scenario.reference()
     plant = scenario.plant(robot)
     if extra_effects:
-        plant = Plant(plant.robot, [*plant.effects, *extra_effects])
+        plant = Plant(plant.robot, [*plant.effects, *extra_effects], plant.actuation)
     initial = scenario.simulate_kwargs(reference, robot)
     settings: RunSettings = initial.pop("settings")
     settings = settings.replace(**{name: value for name, value in (("mode", mode), ("dt", dt), ("duration", duration))
