@@ -9,7 +9,7 @@ import pytest
 
 import pinsmc
 from pinsmc.controllers import make
-from pinsmc.controllers.base import ControlInput, ControlOutput, Controller
+from pinsmc.controllers.base import ControlInput, Controller, ControlOutput
 from pinsmc.errors import InvalidParameterError, SettingsError
 from pinsmc.plant import Actuation, DeadZone, Plant, Saturation
 from pinsmc.plant.drive import Drive

@@ -171,7 +171,7 @@ class Scenario:
 
     def simulate_kwargs(self, reference: Reference | None = None, robot: RobotModel | None = None
                         ) -> dict[str, Any]:
-        """Keyword arguments of :func:`pinsmc.simulate`: ``settings`` (``[simulation]``), ``q0``, ``v0`` and ``sensing``.
+        """Keyword arguments of :func:`pinsmc.simulate`: ``settings`` (``[simulation]``), ``q0``, ``v0``, ``sensing``.
 
         ``reference`` and ``robot`` are built from the file when not given; the run's memory on the robot is
         checked here.
