@@ -15,8 +15,9 @@ import numpy as np
 import pinsmc
 from pinsmc import metrics
 from pinsmc.model.posture import quiet_posture, sinusoid_amplitudes
-from pinsmc.plant import Friction, LossOfEffectiveness, Plant, Saturation
+from pinsmc.plant import Actuation, Friction, LossOfEffectiveness, Plant, Saturation
 from pinsmc.references import Sinusoid
+from pinsmc.sensing import MeasurementChain, encoder
 
 PANDA_FINGERS = ["panda_finger_joint1", "panda_finger_joint2"]
 MATRIX_ROBOTS = ["two_link", "three_link", "ur5", "panda", "ur10", "stress_arm", "double_pendulum", "kinova", "xarm7",
@@ -27,6 +28,16 @@ FREQUENCY = 2 * np.pi * 0.25  # [rad/s]
 DURATION = 10.0
 FAULT_START = 5.0
 TORQUE_SHARE = 0.4
+
+
+def realistic_chain(bits: int = 16, velocity: str = "backward_difference",
+                    computation_delay: int = 1) -> tuple[MeasurementChain, Actuation]:
+    """An encoder of ``bits`` bits, velocity by ``velocity``, a computation delay of whole samples.
+
+    ``run_case``'s ``sensing`` and ``actuation``: ``sensing, actuation = realistic_chain()``,
+    ``run_case("ur5", "smc", sensing=sensing, actuation=actuation)``.
+    """
+    return encoder(bits, velocity), Actuation(delay_samples=computation_delay)
 
 
 def load_matrix_robot(name: str) -> pinsmc.RobotModel:
@@ -44,14 +55,14 @@ def nominal_torques(robot: pinsmc.RobotModel, ref: Sinusoid) -> np.ndarray:
                      for p, v, a in zip(grid.position, grid.velocity, grid.acceleration, strict=True)])
 
 
-def plant(robot: pinsmc.RobotModel, ref: Sinusoid) -> Plant:
+def plant(robot: pinsmc.RobotModel, ref: Sinusoid, actuation: Actuation | None = None) -> Plant:
     peak = nominal_torques(robot, ref).max(axis=0)
     speed = np.abs(ref.sample_grid(np.arange(0.0, DURATION, 0.01)).velocity).max(axis=0)
     effectiveness = np.ones(robot.nv)
     effectiveness[1] = 0.7
     effects = [Saturation(), Friction(viscous=0.05 * peak / speed, coulomb=0.10 * peak),
                LossOfEffectiveness(effectiveness=effectiveness, start=FAULT_START)]
-    return Plant(robot.perturbed(mass_scale=1.2), effects)
+    return Plant(robot.perturbed(mass_scale=1.2), effects, actuation)
 
 
 @dataclass
@@ -63,11 +74,14 @@ class Outcome:
     result: object
 
 
-def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.RobotModel | None = None) -> Outcome:
+def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.RobotModel | None = None, *,
+             sensing: MeasurementChain | None = None, actuation: Actuation | None = None) -> Outcome:
+    """One case; ``sensing`` and ``actuation`` (default: perfect) are the measurement and actuation chains."""
     robot = robot or load_matrix_robot(robot_name)
     ref = reference(robot)
     ctrl = pinsmc.controllers.make(controller, robot, period=dt)
-    result = pinsmc.simulate(plant(robot, ref), ctrl, ref, duration=DURATION, dt=dt, period=dt)
+    result = pinsmc.simulate(plant(robot, ref, actuation), ctrl, ref, duration=DURATION, dt=dt, period=dt,
+                             sensing=sensing)
     if result.status != "completed":
         return Outcome(result.status, np.full(robot.nv, np.inf), np.ones(robot.nv), {}, result)
     growth = {}
