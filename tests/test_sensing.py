@@ -335,3 +335,14 @@ def test_noise_driven_sweeps_are_bit_identical_across_executors_and_worker_count
     assert len(set(tables.values())) == 1
     errors = rows.column("max_abs_error").to_pylist()
     assert len(set(errors)) == 6  # every sample its own values: the parameters reach the run
+
+
+def test_the_high_frequency_torque_as_a_share_of_the_limit_grows_with_a_coarse_encoder(robot, reference):
+    from pinsmc import metrics
+
+    controller = make("smc", robot)
+    plain = run(robot, reference, controller=controller, duration=1.0)
+    coarse = run(robot, reference, encoder(12), controller=controller, duration=1.0)
+    share = metrics.torque_high_frequency_effort_share(coarse, 0.5, 1.0)
+    assert np.allclose(share, metrics.torque_high_frequency_rms(coarse, 0.5, 1.0) / 50.0, rtol=1e-12)
+    assert np.all(share > 10 * metrics.torque_high_frequency_effort_share(plain, 0.5, 1.0))

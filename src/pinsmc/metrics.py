@@ -150,6 +150,18 @@ def torque_high_frequency_rms(result: SimulationResult, start: float = -np.inf, 
     return np.sqrt(_high_frequency_power(result, start, end, cutoff, signal, allow_diverged)[0])
 
 
+def torque_high_frequency_effort_share(result: SimulationResult, start: float = -np.inf, end: float = np.inf, *,
+                                       cutoff: float = CHATTERING_CUTOFF, signal: str = "tau_cmd",
+                                       allow_diverged: bool = False) -> np.ndarray:
+    """:func:`torque_high_frequency_rms` over each joint's saturation limit (``metadata["saturation_limit"]``) [-].
+
+    0.05 is an RMS above ``cutoff`` [Hz] of 5 % of the joint's limit; NaN for a joint without a finite limit.
+    """
+    limit = np.asarray(result.metadata.get("saturation_limit", np.full(result.v.shape[1], np.inf)), dtype=float)
+    rms = torque_high_frequency_rms(result, start, end, cutoff=cutoff, signal=signal, allow_diverged=allow_diverged)
+    return np.where(np.isfinite(limit), rms / np.where(np.isfinite(limit), limit, 1.0), np.nan)
+
+
 def time_in_saturation(result: SimulationResult, start: float = -np.inf, end: float = np.inf, *,
                        limit: np.ndarray | None = None, allow_diverged: bool = False) -> np.ndarray:
     """Time [s] per joint during which the command reached the saturation limit [N m].
