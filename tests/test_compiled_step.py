@@ -16,7 +16,9 @@ import pytest
 import pinsmc
 from conftest import load
 from pinsmc.plant import (
+    Actuation,
     BiasFault,
+    DeadZone,
     Disturbance,
     Effect,
     Friction,
@@ -141,6 +143,27 @@ def test_a_plant_the_compiled_step_does_not_carry_takes_the_python_path(effects,
     if BUILT:
         assert (fallback.metadata["plant_step"], fallback.metadata["plant_step_reason"]) == ("python", reason)
     np.testing.assert_array_equal(fallback.q, reference_run.q)
+
+
+@pytest.mark.parametrize("actuation, effects, reason", [
+    (Actuation(delay_samples=1), [Saturation()],
+     "the actuation chain (computation delay, rate limit, lag) has no compiled form"),
+    (Actuation(bandwidth=50.0), [Saturation()],
+     "the actuation chain (computation delay, rate limit, lag) has no compiled form"),
+    (Actuation(), [DeadZone(band=0.5), Saturation()], "the effect DeadZone has no compiled form"),
+])
+def test_an_actuation_chain_or_a_dead_zone_takes_the_python_path(actuation, effects, reason, monkeypatch):
+    robot = load("two_link")
+    ctrl = pinsmc.controllers.make("computed_torque", robot, kp=400.0, kd=40.0)
+    ref = Sinusoid(amplitude=0.6, frequency=2.0, offset=robot.coordinates_from_configuration(robot.neutral()))
+    results = []
+    for path in ("", "python"):
+        monkeypatch.setenv(compiled.ENVIRONMENT, path)
+        results.append(pinsmc.simulate(Plant(robot, effects, actuation=actuation), ctrl, ref, duration=0.5, dt=1e-3))
+    chosen, reference_run = results
+    if BUILT:
+        assert (chosen.metadata["plant_step"], chosen.metadata["plant_step_reason"]) == ("python", reason)
+    np.testing.assert_array_equal(chosen.q, reference_run.q)
 
 
 def test_continuous_mode_and_mimic_joints_take_the_python_path(monkeypatch):

@@ -11,6 +11,7 @@ path to the last bit. A run takes the Python path instead, and its result's meta
 * ``PINSMC_PLANT_STEP=python`` is set (the reference path, for comparisons);
 * the run is in continuous mode or uses an error-controlled solver (the controller acts inside every stage);
 * the plant's robot has mimic joints (its forward dynamics is a CRBA solve in numpy, :mod:`pinsmc.model.mimic`);
+* the plant has an actuation chain (computation delay, rate limit, first-order lag: :mod:`pinsmc.plant.actuation`);
 * an effect has no compiled form (:data:`COMPILED_EFFECTS`: a class of its own, a smooth Coulomb term whose
   ``tanh`` numpy and C++ compute differently in the last bit).
 """
@@ -126,6 +127,8 @@ def python_reason(plant: Plant, sampled: bool) -> str | None:
         return _MISSING
     if has_mimic(plant.robot.pin_model):
         return "mimic joints (forward dynamics by a CRBA solve in numpy)"
+    if not plant.actuation.is_ideal:
+        return "the actuation chain (computation delay, rate limit, lag) has no compiled form"
     for effect in plant.effects:
         carries = COMPILED_EFFECTS.get(type(effect))
         if carries is None:
