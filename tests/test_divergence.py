@@ -8,6 +8,7 @@ import pytest
 import pinsmc
 from conftest import load
 from pinsmc import metrics
+from pinsmc.controllers.han_sliding import RUNAWAY
 from pinsmc.errors import SimulationDivergedError
 from pinsmc.references import Sinusoid
 
@@ -49,3 +50,96 @@ def test_diverged_result_round_trips(diverged, tmp_path):
     loaded = pinsmc.SimulationResult.load(diverged.save(tmp_path / "d.npz"))
     assert loaded.status == "diverged" and loaded.diverged_at == diverged.diverged_at
     np.testing.assert_array_equal(loaded.last_finite_state[0], diverged.last_finite_state[0])
+
+
+# ------------------------------------------------------------------------------ each quantity in its own unit
+class LargeSums(pinsmc.controllers.Controller):
+    """A PD law with a bookkeeping sum that starts at 1e10 and grows at 1e12 per second (or turns NaN).
+
+    ``limit``: the limit the sum's part declares (None: the default ``STATE_LIMIT``).
+    """
+
+    name = "large_sums_test"
+
+    def __init__(self, robot, limit: float | None = 1e20, nan_at: float | None = None) -> None:
+        super().__init__(robot)
+        layout = pinsmc.controllers.StateLayout(sums=1)
+        self.layout = layout if limit is None else layout.with_limits(sums=limit)
+        self.limit, self.nan_at = limit, nan_at
+
+    def initial_state(self) -> np.ndarray:
+        return np.array([1e10])
+
+    def compute(self, x, z, log=False):
+        e, de = self.tracking_error(x)
+        tau = self.robot.inverse_dynamics(x.q, x.v, x.a_ref - 100.0 * e - 20.0 * de)
+        rate = np.array([np.nan if self.nan_at is not None and x.t >= self.nan_at else 1e12])
+        return pinsmc.controllers.ControlOutput(tau, rate, {})
+
+
+def _large_sums_run(controller_options: dict, mode: str = "sampled", **options) -> pinsmc.SimulationResult:
+    robot = load("two_link")
+    reference = Sinusoid(amplitude=0.2, frequency=1.0, size=2)
+    return pinsmc.simulate(pinsmc.Plant(robot), LargeSums(robot, **controller_options), reference, duration=0.1,
+                           dt=1e-3, mode=mode, **options)
+
+
+@pytest.mark.parametrize(("mode", "integrator"), [("sampled", None), ("continuous", None), ("continuous", "RK45")])
+def test_large_controller_sums_on_a_bounded_arm_complete(mode, integrator):
+    """The arm stays bounded while the law's sum passes 1e10 (to 1e11), inside the limit its part declares."""
+    result = _large_sums_run({}, mode, integrator=integrator)
+    assert result.status == "completed"
+    assert result.controller_state[0] > 1e11 and np.abs(result.v).max() < 10.0
+
+
+@pytest.mark.parametrize(("mode", "integrator"), [("sampled", None), ("continuous", None), ("continuous", "RK45")])
+def test_a_state_part_past_its_own_limit_is_a_divergence(mode, integrator):
+    """The same sum against the default limit (1e8) diverges at once, and a limit of 5e10 at about 0.04 s."""
+    default = _large_sums_run({"limit": None}, mode, integrator=integrator)
+    assert default.status == "diverged" and default.diverged_at == 0.0
+    assert "'sums'" in default.message
+    declared = _large_sums_run({"limit": 5e10}, mode, integrator=integrator)
+    assert declared.status == "diverged" and declared.diverged_at == pytest.approx(0.04, abs=1.5e-3)
+
+
+def test_a_controller_state_that_is_not_finite_is_a_divergence():
+    result = _large_sums_run({"limit": np.inf, "nan_at": 0.05})
+    assert result.status == "diverged" and 0.05 <= result.diverged_at <= 0.052
+
+
+def test_the_direction_estimator_sums_of_a_heavy_arm_are_no_divergence():
+    """A UR10 30 times heavier, no effort limits, 0.2 rad off: the least-squares sums pass 1e8 in 2 ms.
+
+    Judged in their own unit ((N m)^2 times the estimator's memory) they are no blow-up; the arm tracks.
+    """
+    base = load("ur10")
+    model = base.pin_model.copy()
+    model.effortLimit[:] = 0.0  # read as "not given"
+    heavy = base.with_pin_model(model, None).perturbed(mass_scale=30.0)
+    reference = Sinusoid(amplitude=0.2, frequency=0.25, size=heavy.nv)
+    q0 = heavy.configuration_from_coordinates(reference.sample(0.0).position + 0.2)
+    result = pinsmc.simulate(pinsmc.Plant(heavy.perturbed(mass_scale=1.2)),
+                             pinsmc.controllers.make("direction_asmc", heavy), reference,
+                             duration=0.3, dt=1e-3, q0=q0)
+    assert result.status == "completed"
+    assert np.abs(result.controller_state).max() > 1e8  # the sums (2.3e8 by 2 ms)
+    assert np.abs(result.v).max() < 5.0 and np.abs(result.error[-1]).max() < 0.2
+
+
+
+def test_an_adaptive_gain_run_away_past_ten_times_the_effort_limit_is_a_divergence():
+    """The literal ASMC with a fast adaptation on a heavier 3-link arm: eta_hat passes 10 x the effort limits.
+
+    The run is reported diverged at 0.40 s, naming the gain, while velocity and torque are still moderate; judged
+    against the default STATE_LIMIT alone it would complete with eta_hat (4.9e3, 1.7e4, 2.7e4) N m at 1 s.
+    """
+    robot = load("three_link")
+    reference = Sinusoid(amplitude=0.2, frequency=1.0, size=3)
+    controller = pinsmc.controllers.make("han_asmc", robot, kappa1=1.0)
+    result = pinsmc.simulate(pinsmc.Plant(robot.perturbed(mass_scale=1.5)), controller, reference, duration=1.0,
+                             dt=1e-3, q0=[0.1, 0.1, 0.1])
+    assert result.status == "diverged" and result.diverged_at == pytest.approx(0.401, abs=0.01)
+    assert "'eta_hat'" in result.message
+    assert np.abs(result.v).max() < 10.0 and np.abs(result.tau_cmd).max() < 2e3  # 6.7 rad/s, 1.4e3 N m
+    gain = result.signals["eta_hat"][-1] / (RUNAWAY * robot.effort_limit)
+    assert 0.5 < np.linalg.norm(gain) <= 1.0  # the scaled norm reaches 1 at the next sample

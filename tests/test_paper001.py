@@ -332,10 +332,16 @@ def test_direction_estimator_keeps_the_healthy_ur5_direction(run) -> None:
 
 @pytest.mark.slow
 def test_direction_estimator_without_the_band_diverges_after_15_s(run) -> None:
-    """Table 2's gains with the paper's fixed band: fine over the paper's 10 s, then the ASMC gain runaway."""
+    """Table 2's gains with the paper's fixed band: fine over the paper's 10 s, then the ASMC gain runaway.
+
+    The gain reaches ten times the effort limits (han_sliding.RUNAWAY, in the norm of eta_hat / limit) at
+    29.9 s; without that limit it is (693, 2047, 1088) N m at 30 s and (3034, 8936, 4610) N m at 40 s, the arm
+    then at 16 rad/s and 0.86 rad off.
+    """
     result = run("direction_asmc", "all", duration=40.0, band_period=0.0)
     assert np.all(second_half_rms(result) <= 0.011)  # (3.5, 5.2, 10.3)e-3 rad
-    assert not result.success and result.diverged_at == pytest.approx(17.31, abs=1.0)  # diverged at 17.31 s
+    assert not result.success and result.diverged_at == pytest.approx(29.93, abs=1.0)  # diverged at 29.934 s
+    assert "'eta_hat'" in result.message
 
 
 @pytest.mark.slow

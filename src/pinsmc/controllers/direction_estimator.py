@@ -30,7 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.controllers.base import ControlInput, clamp
-from pinsmc.controllers.state import StateLayout
+from pinsmc.controllers.state import STATE_LIMIT, StateLayout
 from pinsmc.controllers.surfaces import check_signs
 from pinsmc.errors import InvalidParameterError, check_number
 from pinsmc.model import RobotModel
@@ -100,11 +100,18 @@ def flip_evidence(gain_hat: np.ndarray, direction: np.ndarray, held: np.ndarray,
     return direction, held
 
 
-def estimator_layout(law_state: str, n: int) -> StateLayout:
-    """The state of a law with internal state ``law_state`` (n,) and the estimator's parts, for ``n`` joints."""
-    return StateLayout(**{law_state: n}, held_direction=n, evidence=n, normal=(n, REGRESSORS, REGRESSORS),
-                       moment=(n, REGRESSORS), v_prev=n, command_integral=n, mean_command_prev=n, y_prev=n,
-                       mean_v_prev=n, residual_squares=n, residual_count=1, theta=(n, REGRESSORS), determined=n)
+def estimator_layout(law_state: str, n: int, forgetting: float) -> StateLayout:
+    """The state of a law with internal state ``law_state`` (n,) and the estimator's parts, for ``n`` joints.
+
+    The least-squares sums are judged in their own unit: a forgetting-weighted sum of products of two
+    quantities each within :data:`~pinsmc.controllers.state.STATE_LIMIT` stays within ``STATE_LIMIT^2 /
+    (1 - forgetting)``, their limit (a heavy arm's torque increments of 1e4 N m give sums of 1e8 and more).
+    """
+    layout = StateLayout(**{law_state: n}, held_direction=n, evidence=n, normal=(n, REGRESSORS, REGRESSORS),
+                         moment=(n, REGRESSORS), v_prev=n, command_integral=n, mean_command_prev=n, y_prev=n,
+                         mean_v_prev=n, residual_squares=n, residual_count=1, theta=(n, REGRESSORS), determined=n)
+    sums = STATE_LIMIT * STATE_LIMIT / (1.0 - forgetting)
+    return layout.with_limits(normal=sums, moment=sums, residual_squares=sums)
 
 
 ESTIMATOR_INTERNALS = ("normal", "moment", "command_integral", "mean_command_prev", "y_prev", "mean_v_prev",
@@ -131,7 +138,7 @@ class DirectionEstimator:
         self.hold = check_number("hold", hold, positive=True)
         self.direction0 = check_signs("direction0", direction0, self.nv)
         self._effort = np.where(np.isfinite(self.robot.effort_limit), self.robot.effort_limit, np.inf)
-        self.layout = estimator_layout(law_state, self.nv)
+        self.layout = estimator_layout(law_state, self.nv, self.forgetting)
         self._parts = self.layout.parts
         self._no_flip = np.zeros(self.nv, dtype=bool)
         self._no_flip.flags.writeable = False

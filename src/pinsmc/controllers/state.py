@@ -4,6 +4,11 @@ The simulator integrates and logs one flat vector ``z``; a law reads and writes 
 of its :class:`StateLayout` (``layout.view(z).integral``), never by slot number. A view shares memory
 with the vector it was taken from, so writing into a view of a fresh vector (``layout.zeros()``) builds a
 state derivative without concatenating parts.
+
+Each part has a limit in its own unit (default :data:`STATE_LIMIT`): the simulator counts a run diverged once
+the state, each entry divided by its part's limit, has a norm of 1 or more, or is not finite. A law declares
+the limits that its quantities need (:meth:`StateLayout.with_limits`): an adaptive gain the physical limit
+past which it has run away, a least-squares sum the scale of its own unit.
 """
 
 from __future__ import annotations
@@ -18,12 +23,17 @@ from pinsmc.errors import InvalidParameterError
 
 Shape = int | tuple[int, ...]
 
+STATE_LIMIT = 1e8
+"""The default limit of a state part, in the part's unit: a magnitude no integral or estimate of a working law
+comes near."""
+
 
 class StateLayout:
     """Named parts of a flat state vector, each of a fixed shape, in order.
 
     ``StateLayout(integral=3, normal=(3, 3, 3))`` describes a vector of 30 entries: ``integral`` (3,) and
     ``normal`` (3, 3, 3). :meth:`view` returns a named tuple of views (writable, sharing memory).
+    Every part's limit is :data:`STATE_LIMIT` until :meth:`with_limits` declares its own.
     """
 
     def __init__(self, **parts: Shape) -> None:
@@ -42,6 +52,44 @@ class StateLayout:
         self._views = namedtuple("StateView", list(self.shapes))  # type: ignore[misc]
         self.parts: Any = self._views(*self._slices)  # type: ignore[arg-type]
         """The flat slice of each part, by name: ``z[layout.parts.integral]``."""
+        self.limits: dict[str, np.ndarray] = {name: np.full(size, STATE_LIMIT) for name, size in self.sizes.items()}
+        """Each part's limit per entry (flat), in the part's unit: see :meth:`with_limits`."""
+
+    def with_limits(self, **limits: float | np.ndarray) -> StateLayout:
+        """The same parts with the limits given; the other parts keep theirs.
+
+        Each limit is a positive number in the part's unit, one for the part or one per entry; ``inf``: the
+        part need only be finite.
+        """
+        unknown = sorted(set(limits) - set(self.shapes))
+        if unknown:
+            raise InvalidParameterError(f"state limits: unknown part(s) {unknown}; the layout has {list(self.shapes)}")
+        layout = StateLayout(**self.shapes)  # type: ignore[arg-type]
+        layout.limits = {name: array.copy() for name, array in self.limits.items()}
+        for name, limit in limits.items():
+            value = np.asarray(limit, dtype=float)
+            if value.size not in (1, self.sizes[name]) or not np.all(value > 0.0):
+                raise InvalidParameterError(f"state limit of {name!r}: expected a positive number or "
+                                            f"{self.sizes[name]} of them, received {limit!r}")
+            layout.limits[name] = np.broadcast_to(value.ravel(), (self.sizes[name],)).copy()
+        return layout
+
+    def inverse_limits(self) -> np.ndarray | None:
+        """``1 / limit`` per entry of the flat vector (0 where infinite); None when all are :data:`STATE_LIMIT`."""
+        if not self.size:
+            return None
+        limits = np.concatenate(list(self.limits.values()))
+        if np.all(limits == STATE_LIMIT):
+            return None
+        return 1.0 / limits
+
+    def largest_part(self, z: np.ndarray) -> str:
+        """The part of ``z`` furthest out in units of its limit (a part that is not finite first), for messages."""
+        def size(item: tuple[str, slice]) -> float:
+            name, part = item
+            scaled = z[part] / self.limits[name]
+            return float(np.sqrt(scaled.dot(scaled))) if np.all(np.isfinite(z[part])) else np.inf
+        return max(zip(self.shapes, self._slices, strict=True), key=size)[0]
 
     def view(self, z: np.ndarray) -> Any:
         """The named parts of ``z`` as views (writing into one writes into ``z``)."""

@@ -6,27 +6,81 @@ signals are written in the loop; the tracking error is computed for all rows at 
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
 from pinsmc.controllers.base import Controller, ControlOutput
+from pinsmc.controllers.state import STATE_LIMIT, StateLayout
 from pinsmc.errors import InvalidParameterError
 from pinsmc.model import RobotModel
 from pinsmc.simulation.result import ControlRate, SimulationResult
 
 DIVERGENCE_LIMIT = 1e8
-"""A state component beyond this magnitude (rad, rad/s) counts as diverged."""
+"""A joint velocity [rad/s] or torque [N m] of this magnitude counts as diverged (no arm comes near it)."""
 _SQUARED_LIMIT = DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
 
 
-def finite(v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
-    """True when v, z and tau are finite and inside :data:`DIVERGENCE_LIMIT` (one dot product per array)."""
-    # NaN, inf and blow-ups all fail the comparison. q is the integral of v, so a finite v over the past
-    # sample keeps q finite.
-    if z.size:
-        return v.dot(v) + tau.dot(tau) + z.dot(z) < _SQUARED_LIMIT
-    return v.dot(v) + tau.dot(tau) < _SQUARED_LIMIT
+class DivergenceTest:
+    """When a run has diverged, each quantity judged in its own unit.
+
+    The arm's velocity [rad/s] and the commanded torque [N m] against :data:`DIVERGENCE_LIMIT` (the norm of
+    each), the controller's state in units of its parts' limits (``controller.layout``,
+    :meth:`~pinsmc.controllers.state.StateLayout.with_limits`: the norm of ``z / limit``, an infinite limit
+    only for being finite). NaN and inf fail every comparison. :attr:`finite` is the per-sample test: one dot
+    product per array; a state beyond its smallest limit costs one multiplication more.
+    """
+
+    def __init__(self, controller: Controller) -> None:
+        layout = controller.layout
+        if layout.sizes != controller.state_layout():
+            layout = StateLayout(**controller.state_layout())
+        self.layout = layout
+        inverse = layout.inverse_limits()
+        self.inverse_limits = inverse
+        if inverse is None:
+            self.finite = _finite_default
+        else:
+            scaled = np.empty(inverse.size)
+            largest = float(inverse.max())
+            inside = 1.0 / (largest * largest) if largest > 0.0 else math.inf  # |z| below the smallest limit
+
+            def finite(v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
+                if v.dot(v) < _SQUARED_LIMIT and tau.dot(tau) < _SQUARED_LIMIT:
+                    if z.dot(z) < inside:
+                        return True
+                    w = np.multiply(z, inverse, out=scaled)
+                    return bool(w.dot(w) < 1.0)
+                return False
+
+            self.finite = finite
+
+    def state_excess(self, z: np.ndarray) -> float:
+        """The squared norm of ``z`` in units of its limits, minus 1 (negative inside, NaN when not finite)."""
+        scaled = z / STATE_LIMIT if self.inverse_limits is None else z * self.inverse_limits
+        return float(scaled.dot(scaled)) - 1.0
+
+    def cause(self, v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> str:
+        """Which quantity left its range, in words (called once, at a divergence)."""
+        if not v.dot(v) < _SQUARED_LIMIT:
+            return f"the joint velocity (|v| = {np.sqrt(v.dot(v)):.3g} rad/s, limit {DIVERGENCE_LIMIT:g})"
+        if not tau.dot(tau) < _SQUARED_LIMIT:
+            return f"the commanded torque (|tau| = {np.sqrt(tau.dot(tau)):.3g} N m, limit {DIVERGENCE_LIMIT:g})"
+        if z.size:
+            return f"the controller state (its part {self.layout.largest_part(z)!r} past its limit)"
+        return "the state"
+
+
+def _finite_default(v: np.ndarray, z: np.ndarray, tau: np.ndarray) -> bool:
+    """The test of :class:`DivergenceTest` when every state part has the default limit :data:`STATE_LIMIT`."""
+    # q is the integral of v, so a finite v over the past sample keeps q finite.
+    if v.dot(v) < _SQUARED_LIMIT and tau.dot(tau) < _SQUARED_LIMIT:
+        return not z.size or bool(z.dot(z) < _SQUARED_STATE_LIMIT)
+    return False
+
+
+_SQUARED_STATE_LIMIT = STATE_LIMIT * STATE_LIMIT
 
 
 class Log:
@@ -107,11 +161,11 @@ class Log:
         array = self.signals[name] = np.full((self.rows, int(np.size(value))), np.nan)
         return array
 
-    def diverged(self, t: float, controller: Controller, z: np.ndarray) -> Log:
-        """Close the log at a blow-up detected at time ``t`` [s]."""
+    def diverged(self, t: float, controller: Controller, z: np.ndarray, cause: str = "the state or torque") -> Log:
+        """Close the log at a blow-up detected at time ``t`` [s]; ``cause`` names what left its range."""
         self.status = "diverged"
         self.diverged_at = float(t)
-        self.message = (f"diverged: the state or torque left the finite range at t = {t:.6g} s; "
+        self.message = (f"diverged: {cause} left its range at t = {t:.6g} s; "
                         f"last finite sample at {self.last_time()}")
         self.final_controller_state = z if np.all(np.isfinite(z)) else controller.initial_state()
         return self

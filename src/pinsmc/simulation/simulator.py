@@ -30,8 +30,7 @@ from pinsmc.references.base import Reference
 from pinsmc.simulation import variable_step
 from pinsmc.simulation.closed_loop import ClosedLoop, overrides
 from pinsmc.simulation.findings import findings
-from pinsmc.simulation.log import DIVERGENCE_LIMIT, Log
-from pinsmc.simulation.log import finite as _finite
+from pinsmc.simulation.log import DIVERGENCE_LIMIT, DivergenceTest, Log
 from pinsmc.simulation.result import SimulationResult
 from pinsmc.simulation.settings import Mode, RunSettings
 
@@ -61,7 +60,8 @@ def simulate(plant: Plant, controller: Controller, reference: Reference, setting
             they make the settings: ``simulate(plant, controller, reference, duration=2.0, dt=5e-4)``).
 
     Returns:
-        A :class:`SimulationResult`; ``status`` is ``"diverged"`` if the state stopped being finite.
+        A :class:`SimulationResult`; ``status`` is ``"diverged"`` once the velocity or the torque reached
+        :data:`DIVERGENCE_LIMIT`, or the controller's state its limits (:class:`~pinsmc.simulation.log.DivergenceTest`).
     """
     fields: dict[str, Any] = {"duration": duration, "dt": dt, "period": period, "mode": mode, "integrator": integrator,
                               "rtol": rtol, "atol": atol, "max_step": max_step, "log_every": log_every}
@@ -122,6 +122,8 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
     compute, update, project, jump = controller.compute, controller.update, controller.project_state, controller.jump
     jumps = overrides(controller, "jump")  # a law without discrete transitions pays no call per sample
     stateful = z.size > 0 or overrides(controller, "update") or overrides(controller, "project_state")
+    divergence = DivergenceTest(controller)
+    finite = divergence.finite
     times = np.arange(settings.samples + 1) * settings.control_period
     q_ref, v_ref, a_ref = s.reference_grid(times)
     every = settings.log_every
@@ -138,8 +140,8 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
                 z = jump(x, z, period)
             out = compute(x, z, logging)
             tau = out.tau
-            if not _finite(v, z, tau):
-                return log.diverged(t, controller, z)
+            if not finite(v, z, tau):
+                return log.diverged(t, controller, z, divergence.cause(v, z, tau))
             held = hold(t, t + period, q, v, tau)  # zero-order hold of the sampled command
             applied = held.tau_applied
             log.feed(tau, applied)
@@ -162,6 +164,8 @@ def _run_continuous(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) 
     accel, torques, response = plant.acceleration, plant.torques, plant.response
     compute, project, jump = controller.compute, controller.project_state, controller.jump
     jumps = overrides(controller, "jump")
+    divergence = DivergenceTest(controller)
+    finite = divergence.finite
     h, steps = settings.dt, settings.samples
     half_times = np.arange(2 * steps + 1) * (0.5 * h)  # t_k and t_k + h/2
     q_ref, v_ref, a_ref = s.reference_grid(half_times)
@@ -186,8 +190,8 @@ def _run_continuous(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) 
             if jumps:  # at the previous step's end
                 z = jump(x, z, h)
             out = compute(x, z, logging)
-            if not _finite(v, z, out.tau):
-                return log.diverged(t, controller, z)
+            if not finite(v, z, out.tau):
+                return log.diverged(t, controller, z, divergence.cause(v, z, out.tau))
             tau_applied, tau_joint = torques(t, q, v, out.tau)  # the first stage's effects, applied once
             log.feed(out.tau, tau_applied)
             if logging:

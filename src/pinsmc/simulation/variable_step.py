@@ -11,8 +11,9 @@ from there. Configurations are never integrated as free (cos, sin) coordinates.
 The plant's effects that switch on or off at a time (faults, disturbances) are breakpoints: the solver stops
 exactly there and restarts, so no step straddles a jump in time.
 
-Every accepted step is checked by a terminal divergence event, ``|v|^2 + |z|^2 = DIVERGENCE_LIMIT^2``, located on
-the step's dense output; the log and the control-rate torque are the dense output evaluated on the grid ``k dt``.
+Every accepted step is checked by a terminal divergence event, ``|v| = DIVERGENCE_LIMIT`` or the controller's
+state at its limits (:class:`~pinsmc.simulation.log.DivergenceTest`), located on the step's dense output; the log
+and the control-rate torque are the dense output evaluated on the grid ``k dt``.
 """
 
 from __future__ import annotations
@@ -25,7 +26,7 @@ import pinocchio as pin
 from scipy import integrate, optimize
 
 from pinsmc.controllers.base import ControlInput
-from pinsmc.simulation.log import DIVERGENCE_LIMIT, Log, finite
+from pinsmc.simulation.log import DIVERGENCE_LIMIT, DivergenceTest, Log
 from pinsmc.simulation.settings import ERROR_CONTROLLED
 
 if TYPE_CHECKING:
@@ -77,6 +78,9 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
     chart = _Chart(s, q)
     continuous = robot.has_continuous_joints
     calls: list[float] = []
+    divergence = DivergenceTest(controller)
+    finite = divergence.finite
+    causes: list[str] = []
 
     def rhs(t: float, y: np.ndarray) -> np.ndarray:
         calls.append(t)
@@ -95,6 +99,7 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
         logging = k % every == 0
         out = compute(ControlInput(t, q_, v_, q_ref[k], v_ref[k], a_ref[k]), z_, logging)
         if not finite(v_, z_, out.tau):
+            causes.append(divergence.cause(v_, z_, out.tau))
             return False
         applied = actuator(t, q_, v_, out.tau)
         log.feed(out.tau, applied)
@@ -112,7 +117,7 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
     last_z = z
     with np.errstate(all="ignore"):
         if not record(0, y):
-            return log.diverged(0.0, controller, z), _statistics(s, stats, nfev)
+            return log.diverged(0.0, controller, z, causes[-1]), _statistics(s, stats, nfev)
         next_k = 1
         t0 = 0.0
         for t_bound in breakpoints:
@@ -134,7 +139,7 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
                 stats["smallest_step"] = min(stats["smallest_step"], h)
                 stats["largest_step"] = max(stats["largest_step"], h)
                 t_new = solver.t
-                crossing = _divergence_time(solver, nv, t_old)
+                crossing = _divergence_time(solver, nv, t_old, divergence)
                 t_end = t_new if crossing is None else crossing
                 stop = int(np.searchsorted(times, t_end, side="right"))
                 if stop > next_k:
@@ -143,7 +148,7 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
                     for i, k in enumerate(range(next_k, stop)):
                         if not record(k, points[:, i]):
                             nfev += solver.nfev
-                            return log.diverged(times[k], controller, points[2 * nv:, i]), \
+                            return log.diverged(times[k], controller, points[2 * nv:, i], causes[-1]), \
                                 _statistics(s, stats, nfev)
                         last_z = points[2 * nv:, i]
                         if s.progress is not None and k % s.progress_stride == 0:
@@ -151,7 +156,9 @@ def run_variable_step(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray
                     next_k = stop
                 if crossing is not None:
                     nfev += solver.nfev
-                    return log.diverged(crossing, controller, last_z), _statistics(s, stats, nfev)
+                    end = solver.y
+                    cause = divergence.cause(end[nv:2 * nv], end[2 * nv:], np.zeros(0))
+                    return log.diverged(crossing, controller, last_z, cause), _statistics(s, stats, nfev)
                 if solver.status == "running" and chart.needs_anchor(solver.y[:nv]):
                     y, first_step = _anchor(chart, solver.y, nv), h
                     nfev += solver.nfev
@@ -197,25 +204,28 @@ def _rejections(solver: Any, evaluated_before: int, calls: list[float], t_old: f
     return max(attempts - accepted, 0)
 
 
-def _squared_norm(solver: Any, nv: int) -> float:
-    """``|v|^2 + |z|^2`` at the solver's current state."""
-    rest = solver.y[nv:]
-    return float(rest.dot(rest))
+def _excess(y: np.ndarray, nv: int, divergence: DivergenceTest) -> float:
+    """How far the state ``y`` is past its limits: ``max(|v|^2 / DIVERGENCE_LIMIT^2, |z / limit|^2) - 1``.
+
+    Negative inside; NaN (or inf) when not finite.
+    """
+    velocity = y[nv:2 * nv]
+    state = divergence.state_excess(y[2 * nv:])
+    speed = float(velocity.dot(velocity)) / (DIVERGENCE_LIMIT * DIVERGENCE_LIMIT) - 1.0
+    return max(state, speed) if state == state and speed == speed else math.nan  # NaN stays NaN
 
 
-def _divergence_time(solver: Any, nv: int, t_old: float) -> float | None:
-    """The time the step crossed the divergence limit (terminal event), or None when it stayed inside."""
-    limit = DIVERGENCE_LIMIT * DIVERGENCE_LIMIT
-    end = _squared_norm(solver, nv)
-    if end < limit:  # NaN and inf fail this comparison
+def _divergence_time(solver: Any, nv: int, t_old: float, divergence: DivergenceTest) -> float | None:
+    """The time the step crossed the divergence limits (terminal event), or None when it stayed inside."""
+    end = _excess(solver.y, nv, divergence)
+    if end < 0.0:  # NaN and inf fail this comparison
         return None
     if not math.isfinite(end):
         return float(t_old)
     dense = solver.dense_output()
 
     def event(t: float) -> float:
-        rest = dense(t)[nv:]
-        return float(rest.dot(rest)) - limit
+        return _excess(dense(t), nv, divergence)
 
     return float(optimize.brentq(event, t_old, solver.t)) if event(t_old) < 0 else float(t_old)
 
