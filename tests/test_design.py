@@ -325,3 +325,52 @@ def test_the_terminal_bound_goes_to_every_terminal_sliding_mode_whatever_its_nam
     assert len(first_order) == 2 and all(
         "violates the sampled-data bound (linear_gain + switching_gain / boundary_layer) period <= 1: 400" in m
         for m in first_order)
+
+
+# ------------------------------------------------------------------------------ the predicted accuracy
+@pytest.mark.parametrize("controller", ["smc", "asmc", "ntsmc", "antsmc", "direction_asmc"])
+def test_the_design_predicts_its_accuracy_for_the_uncertainty_reference_and_period(controller):
+    """The l1 bound of the sampled loop times the uncertainty: it grows with the reference and the period."""
+    robot = load("ur5")
+    reference = Sinusoid(amplitude=0.3, frequency=1.0, size=robot.nv)
+    at_rest = design_gains(controller, robot, 1e-3)
+    moving = design_gains(controller, robot, 1e-3, reference=reference)
+    slow = design_gains(controller, robot, 4e-3, reference=reference)
+    assert len(at_rest.accuracy) == robot.nv and min(at_rest.accuracy) > 0.0
+    assert np.all(np.array(moving.disturbance) > np.array(at_rest.disturbance))  # + u max |q_d''|
+    np.testing.assert_allclose(np.array(moving.accuracy) / np.array(at_rest.accuracy),
+                               np.array(moving.disturbance) / np.array(at_rest.disturbance), rtol=1e-3)
+    growth = np.array(slow.accuracy) / np.array(moving.accuracy)
+    if controller != "direction_asmc":  # gains in 1 / T: the error goes as T^2
+        np.testing.assert_allclose(growth, 16.0, rtol=0.01)
+    assert np.all(growth > 1.5)
+    assert "predicted max |e|" in moving.to_toml()
+
+
+def test_the_predicted_accuracy_is_the_l1_norm_of_the_sampled_loop():
+    """smc's loop (e, e', int e) under a held unit disturbance, summed by hand over 20 s of samples."""
+    robot, period = load("two_link"), 1e-3
+    design = design_gains("smc", robot, period)
+    law = make("smc", robot, period=period, **design.params)
+    matrix = law.sampled_loop(1.0, joint=0, resting=True)
+    x, total = np.array([0.5 * period ** 2, period, 0.0]), 0.0
+    for _ in range(20000):
+        total, x = total + abs(x[0]), matrix @ x
+    assert design.accuracy[0] == pytest.approx(total * design.disturbance[0], rel=1e-3)
+
+
+def test_a_tolerance_the_period_cannot_meet_warns_with_a_period_that_would():
+    robot = load("ur5")
+    reference = Sinusoid(amplitude=0.3, frequency=0.25, size=robot.nv)
+    predicted = max(design_gains("antsmc", robot, 4e-3, reference=reference).accuracy)
+    with pytest.warns(GainWarning, match=r"above the tolerance .*; period = ([0-9.e-]+) s") as record:
+        design_gains("antsmc", robot, 4e-3, reference=reference, tolerance=predicted / 10)
+    named = float(re.search(r"period = ([0-9.e-]+) s \(", str(record[0].message)).group(1))
+    assert named < 4e-3
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GainWarning)  # the named period meets the tolerance: no warning
+        assert max(design_gains("antsmc", robot, named, reference=reference,
+                                tolerance=predicted / 10).accuracy) <= predicted / 10
+        design_gains("antsmc", robot, 4e-3, reference=reference, tolerance=predicted)  # met: no warning
+    with pytest.raises(InvalidParameterError, match="tolerance"):
+        design_gains("antsmc", robot, 4e-3, tolerance=-1.0)

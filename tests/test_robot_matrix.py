@@ -144,3 +144,23 @@ def test_adaptation_recovers_an_understated_uncertainty() -> None:
     factors, params = estimates["antsmc"]
     assert factors[-1][0] > 2 * params["bound_factors0"][0] and np.all(factors <= np.asarray(
         params["bound_factors_max"]))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("robot_name", "controller"),
+                         [(r, c) for r in MATRIX_ROBOTS for c in MATRIX_CONTROLLERS])
+def test_at_250_hz_the_error_stays_within_twice_the_designed_prediction(robot_name: str, controller: str) -> None:
+    """The design's predicted max |e| (for the matrix's reference) bounds the observed one to a factor 2.
+
+    Observed / predicted per joint is at most 0.91 (panda, direction_asmc); python benchmarks/robot_matrix.py
+    prints the figures. direction_asmc on the xarm7 diverges at 250 Hz (its light wrist saturates: outside the
+    prediction's assumptions), pinned here.
+    """
+    robot = load_matrix_robot(robot_name)
+    predicted = np.array(design(controller, robot, 4e-3, reference=reference(robot)).accuracy)
+    outcome = run_case(robot_name, controller, 4e-3, robot=robot)
+    if (robot_name, controller) == ("xarm7", "direction_asmc"):
+        assert outcome.status == "diverged"
+        return
+    assert outcome.status == "completed"
+    assert np.all(outcome.max_error <= 2.0 * predicted)

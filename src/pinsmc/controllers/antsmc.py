@@ -98,6 +98,10 @@ class ANTSMC(TerminalLaw):
     def largest_switching_gain(self) -> np.ndarray:
         return self._rho_cap
 
+    def resting_switching_gain(self) -> np.ndarray:
+        """``switching_gain c0`` at rest: the estimates leak back to ``bound_factors0`` and grow only above."""
+        return np.minimum(self.switching_gain * self.bound_factors0[0], self._rho_cap)
+
     def initial_state(self) -> np.ndarray:
         return self.layout.pack({"bound_factors": self.bound_factors0})
 

@@ -85,6 +85,9 @@ class AdaptiveSlidingModeControl(FirstOrderLaw):
     def largest_switching_gain(self) -> np.ndarray:
         return self.switching_gain_max
 
+    def resting_switching_gain(self) -> np.ndarray:
+        return self.switching_gain0
+
     def initial_state(self) -> np.ndarray:
         return self.layout.pack({"switching_gain": self.switching_gain0})
 

@@ -6,17 +6,22 @@ only what several of them use. Every constant is one of our choices [C], explain
 
 from __future__ import annotations
 
+import warnings
 from abc import abstractmethod
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, ClassVar
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
 from pinsmc.controllers.base import DEFAULT_PERIOD, Controller
-from pinsmc.errors import InvalidParameterError, check_number, check_positive
+from pinsmc.controllers.sampled_loop import peak_error_gain
+from pinsmc.errors import GainWarning, InvalidParameterError, check_number, check_positive
 from pinsmc.model import RobotModel
 from pinsmc.model.workspace import Workspace, workspace
+
+if TYPE_CHECKING:
+    from pinsmc.references.base import Reference
 
 DEFAULT_UNCERTAINTY = 0.5
 """Default uncertainty: half of the model torque (the gravity load over the workspace) [C]."""
@@ -33,6 +38,13 @@ ADAPTATION = 2.0
 """[1/s]: an estimate grows at most by this many designed values per second [C]."""
 LEAKAGE = 0.2
 """[1/s]: the pull of an adaptive estimate back towards its designed value [C]."""
+PREDICTION_HORIZON = 10.0
+"""[s]: the stretch of a given reference whose largest acceleration the predicted accuracy covers [C]."""
+ACCURACY_ASSUMPTIONS = ("each joint inside its boundary layer (no reaching phase, no saturation), the direction "
+                        "right, the plant's acceleration the commanded one plus a matched uncertainty d with "
+                        "|d_i| <= the stated bound, constant over each period (zero-order hold, its delay included); "
+                        "adaptive gains at their designed (smallest) value")
+"""What the predicted accuracy of a design assumes."""
 WORKSPACE_OPTIONS = ("samples", "seed")
 """The options of :func:`pinsmc.model.workspace.workspace` that ``design`` passes on."""
 
@@ -69,6 +81,9 @@ class Design:
         reasons: gain name -> a short note on how it was chosen.
         uncertainty: the stated (or default) uncertainty fraction.
         robot: the robot's name.
+        accuracy: the predicted largest tracking error per joint [rad]: the l1 norm of the sampled loop's
+            response from a matched uncertainty to ``e`` times ``disturbance`` (under :data:`ACCURACY_ASSUMPTIONS`).
+        disturbance: the bound on the matched uncertainty per joint the prediction is for [rad/s^2].
     """
 
     controller: str
@@ -78,6 +93,8 @@ class Design:
     uncertainty: float
     robot: str = ""
     workspace: Workspace | None = field(default=None, repr=False, compare=False)
+    accuracy: list[float] = field(default_factory=list)
+    disturbance: list[float] = field(default_factory=list)
 
     def controller_table(self, label: str | None = None) -> dict[str, Any]:
         """The ``[[controllers]]`` table of a scenario: type, label, period and every gain."""
@@ -89,9 +106,28 @@ class Design:
                  f"uncertainty = {self.uncertainty:g}", "[[controllers]]",
                  f'label = "{label or self.controller}"', f'type = "{self.controller}"',
                  f"period = {self.period!r}  # [s] the control period the gains are designed for"]
+        if self.accuracy:
+            lines.insert(1, f"# predicted max |e| per joint [rad]: {_toml_value(rounded(self.accuracy))} for |d| <= "
+                            f"{_toml_value(rounded(self.disturbance))} rad/s^2")
         for key, value in self.params.items():
             lines.append(f"{key} = {_toml_value(value)}  # {self.reasons.get(key, '')}")
         return "\n".join(lines) + "\n"
+
+
+def _largest_acceleration(reference: Reference | None, nv: int, period: float) -> np.ndarray:
+    """``max |q_d''|`` per joint over :data:`PREDICTION_HORIZON` [rad/s^2] (zeros without a reference)."""
+    if reference is None:
+        return np.zeros(nv)
+    if reference.size != nv:
+        raise InvalidParameterError(f"reference: expected size {nv} (the robot's nv), received {reference.size}")
+    times = np.arange(0.0, PREDICTION_HORIZON, min(period, 1e-2))
+    return np.abs(reference.sample_grid(times).acceleration).max(axis=0)
+
+
+def _two_digits_down(value: float) -> float:
+    """``value`` rounded down to two significant digits."""
+    unit = 10.0 ** (np.floor(np.log10(value)) - 1)
+    return float(np.floor(value / unit) * unit)
 
 
 def _toml_value(value: Any) -> str:
@@ -147,8 +183,11 @@ class DesignedLaw(Controller):
 
     @classmethod
     def design(cls, robot: RobotModel, period: float = DEFAULT_PERIOD, *, uncertainty: float | None = None,
-               **options: Any) -> Design:
+               reference: Reference | None = None, tolerance: float | None = None, **options: Any) -> Design:
         """The gains of this law for ``robot`` run every ``period`` [s], with the reason for each.
+
+        The design also predicts the tracking error its gains give (``Design.accuracy``, per joint [rad]) for
+        the stated uncertainty, the reference and the period, under :data:`ACCURACY_ASSUMPTIONS`.
 
         Args:
             robot: the nominal model the controller will use.
@@ -156,6 +195,11 @@ class DesignedLaw(Controller):
             uncertainty: the matched uncertainty as a fraction of the model torque (default
                 :data:`DEFAULT_UNCERTAINTY`), mapped to an acceleration bound per joint through the
                 workspace's ``|M^-1|`` ranges.
+            reference: the trajectory to track: the uncertainty also scales its acceleration, so the bound
+                on ``d`` grows by ``uncertainty x max |q_d''|`` over :data:`PREDICTION_HORIZON` (default: none,
+                a reference at rest).
+            tolerance: the largest tracking error wanted [rad]: a :class:`pinsmc.errors.GainWarning` when
+                the prediction exceeds it on a joint, naming a period whose design would meet it.
             options: ``samples`` and ``seed`` of :func:`pinsmc.model.workspace.workspace`.
         """
         unknown = sorted(set(options) - set(WORKSPACE_OPTIONS))
@@ -163,10 +207,54 @@ class DesignedLaw(Controller):
             raise InvalidParameterError(f"design: unknown option(s) {unknown}; accepted: {list(WORKSPACE_OPTIONS)}")
         period = check_positive("period", period)
         u = DEFAULT_UNCERTAINTY if uncertainty is None else check_number("uncertainty", uncertainty)
+        wanted = None if tolerance is None else check_positive("tolerance", tolerance)
         space = workspace(robot, **options)
         bound, bound_reason = uncertainty_bound(space, u)
+        disturbance = bound + u * _largest_acceleration(reference, robot.nv, period)
         params, reasons = cls.design_gains(space, period, bound, bound_reason)
-        return Design(cls.name, period, params, reasons, u, robot.name, space)
+        accuracy = cls._accuracy(robot, period, u, params, disturbance)
+        design = Design(cls.name, period, params, reasons, u, robot.name, space, rounded(accuracy),
+                        rounded(disturbance))
+        if wanted is not None and accuracy.max() > wanted:
+            joint = int(np.argmax(accuracy))
+            faster = cls._period_meeting(robot, space, period, u, bound, bound_reason, disturbance, wanted)
+            advice = (f"period = {faster:.3g} s ({1.0 / faster:.4g} Hz) would meet it" if faster is not None else
+                      "no period down to 1e-3 x this one meets it")
+            warnings.warn(f"{cls.name}: the design predicts max |e| = {accuracy[joint]:.3g} rad on joint "
+                          f"{robot.joint_names[joint]!r} (index {joint}) at period = {period:g} s, above the "
+                          f"tolerance {wanted:g} rad; {advice}", GainWarning, stacklevel=2)
+        return design
+
+    @classmethod
+    def _accuracy(cls, robot: RobotModel, period: float, uncertainty: float, params: dict[str, Any],
+                  disturbance: np.ndarray) -> np.ndarray:
+        """The predicted largest ``|e_i|`` [rad] of the law with gains ``params`` under ``|d_i| <= disturbance_i``."""
+        law = cls(robot, period=period, uncertainty=uncertainty, **params)  # type: ignore[call-arg]
+        return np.array([disturbance[j] * peak_error_gain(law.sampled_loop(1.0, joint=j, resting=True), period)
+                         for j in range(robot.nv)])
+
+    @classmethod
+    def _period_meeting(cls, robot: RobotModel, space: Workspace, period: float, uncertainty: float,
+                        bound: np.ndarray, bound_reason: str, disturbance: np.ndarray, tolerance: float
+                        ) -> float | None:
+        """A period [s] (two significant digits, rounded down) whose design's prediction is within ``tolerance``."""
+        candidate = period
+        while candidate > 1e-3 * period:
+            params, _ = cls.design_gains(space, candidate, bound, bound_reason)
+            worst = float(cls._accuracy(robot, candidate, uncertainty, params, disturbance).max())
+            if worst <= tolerance:
+                return candidate
+            step = min(0.95, 0.98 * float(np.sqrt(tolerance / worst)))  # the first-order laws' error goes as T^2
+            candidate = _two_digits_down(candidate * max(step, 0.1))
+        return None
+
+    def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0,
+                     resting: bool = False) -> np.ndarray:
+        """Joint ``joint``'s linearised loop over one held period (:mod:`pinsmc.controllers.sampled_loop`).
+
+        At the largest switching gain the law can reach, or (``resting``) at its smallest.
+        """
+        raise NotImplementedError
 
     @classmethod
     @abstractmethod

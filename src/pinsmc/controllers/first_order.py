@@ -91,15 +91,24 @@ class FirstOrderLaw(DesignedLaw):
         return bound_messages(self.name, self.robot, value, LINEAR_BOUND,
                               "(linear_gain + switching_gain / boundary_layer) period", period)
 
-    def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0) -> np.ndarray:
+    def resting_switching_gain(self) -> np.ndarray:
+        """The smallest switching gain the law applies [rad/s^2]: its designed value (an estimate's start)."""
+        return self.largest_switching_gain()
+
+    def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0,
+                     resting: bool = False) -> np.ndarray:
         """Joint ``joint``'s loop inside the layer at its largest switching gain, over one held period.
+
+        ``resting``: at its smallest (:meth:`resting_switching_gain`) instead, the stiffness the accuracy
+        of :meth:`predicted_error` assumes.
 
         ``Gamma = linear_gain + switching_gain / boundary_layer``; with the integral (states ``e, e', int(e)``)
         ``a = -(lam^2 + 2 lam Gamma) e - (2 lam + Gamma) e' - Gamma lam^2 int(e)``, else ``a = -lam Gamma e -
         (lam + Gamma) e'`` (see :mod:`pinsmc.controllers.sampled_loop`).
         """
         lam, j = float(self.lam[joint]), joint
-        gamma = float(self.linear_gain[j] + self.largest_switching_gain()[j] * self._inv_layer[j])
+        rho = self.resting_switching_gain() if resting else self.largest_switching_gain()
+        gamma = float(self.linear_gain[j] + rho[j] * self._inv_layer[j])
         if self.integral:
             feedback = np.array([-(lam * lam + 2 * lam * gamma), -(2 * lam + gamma), -gamma * lam * lam])
             return loop_matrix(feedback, np.array([1.0, 0.0]), period or self.period, scale)

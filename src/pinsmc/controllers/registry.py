@@ -62,8 +62,9 @@ def design(name: str, robot: RobotModel, period: float | None = None, *, uncerta
     """The designed gains of law ``name`` for ``robot`` run every ``period`` [s], each with its reason.
 
     ``make(name, robot, period=period, **design(...).params)`` builds the same controller as
-    ``make(name, robot, period=period, uncertainty=uncertainty)``. ``options``: ``samples`` and ``seed`` of
-    the workspace (:func:`pinsmc.model.workspace.workspace`).
+    ``make(name, robot, period=period, uncertainty=uncertainty)``. ``options``: ``reference`` and
+    ``tolerance`` (the predicted accuracy, :meth:`DesignedLaw.design`), ``samples`` and ``seed`` of the
+    workspace (:func:`pinsmc.model.workspace.workspace`).
     """
     from pinsmc.controllers.base import DEFAULT_PERIOD
 

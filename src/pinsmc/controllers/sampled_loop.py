@@ -42,6 +42,29 @@ def loop_matrix(feedback: np.ndarray, integral: np.ndarray | None, period: float
     return matrix
 
 
+def peak_error_gain(matrix: np.ndarray, period: float, *, tolerance: float = 1e-9, steps: int = 200_000) -> float:
+    """The largest ``|e|`` [rad] a disturbance ``|d(t)| <= 1`` [rad/s^2] can give the loop ``matrix`` (``F``).
+
+    ``d`` enters the plant's acceleration, ``e'' = kappa a + d``, constant over each period (the hold's
+    samples): ``x+ = F x + B d`` with ``B`` of :func:`hold_matrices`. The worst ``d`` follows the sign of the
+    impulse response, so the peak is its l1 norm, ``sum_k |e_k|`` after a unit ``d`` over one period (summed
+    until the response has decayed below ``tolerance`` of its sum).
+    """
+    radius = spectral_radius(matrix)
+    if radius >= 1.0:
+        return float("inf")
+    x = np.zeros(matrix.shape[0])
+    x[:2] = hold_matrices(period)[1]
+    units = np.array([1.0, period, 1.0 / period][:x.size])  # (e, e', int e) in units of e
+    total = 0.0
+    for _ in range(steps):
+        total += abs(x[0])
+        x = matrix @ x
+        if np.abs(x * units).max() < tolerance * (1.0 - radius) * total:  # what is left adds < tolerance
+            break
+    return total
+
+
 def spectral_radius(matrix: np.ndarray) -> float:
     """The largest eigenvalue modulus of ``matrix``."""
     return float(np.max(np.abs(np.linalg.eigvals(matrix))))

@@ -125,8 +125,16 @@ class TerminalLaw(DesignedLaw):
         return bound_messages(self.name, self.robot, value, TERMINAL_BOUND,
                               "sqrt(stiffness + switching_gain / manifold_layer) period", period)
 
-    def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0) -> np.ndarray:
+    def resting_switching_gain(self) -> np.ndarray:
+        """The smallest switching gain the law applies [rad/s^2]: its designed value (an estimate's start)."""
+        return self.largest_switching_gain()
+
+    def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0,
+                     resting: bool = False) -> np.ndarray:
         """Joint ``joint``'s loop inside both layers at its largest switching gain, over one held period.
+
+        ``resting``: at its smallest (:meth:`resting_switching_gain`) instead, the stiffness the accuracy
+        of :meth:`predicted_error` assumes.
 
         Near ``e' = 0`` the manifold is ``s = e`` to first order (``sig^r`` has a zero slope there, ``r > 1``),
         the velocity term is ``K_v e'`` (its secant slope below ``velocity_layer``) and, with
@@ -134,7 +142,8 @@ class TerminalLaw(DesignedLaw):
         ``sigma' = e`` (see :mod:`pinsmc.controllers.sampled_loop`).
         """
         j = joint
-        omega2 = float(self.stiffness[j] + self.largest_switching_gain()[j] * self._inv_layer[j])
+        rho = self.resting_switching_gain() if resting else self.largest_switching_gain()
+        omega2 = float(self.stiffness[j] + rho[j] * self._inv_layer[j])
         slope = float(self._slope[j])
         if self._integral:
             feedback = np.array([-omega2, -slope, -omega2 * self.integral_rate])

@@ -103,8 +103,11 @@ class DirectionLaw(DesignedLaw):
         """``xi`` inside ``|integral_gain xi| <= integral_limit``."""
         return clamp(xi, -self._xi_max, self._xi_max)
 
-    def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0) -> np.ndarray:
+    def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0,
+                     resting: bool = False) -> np.ndarray:
         """Joint ``joint``'s loop inside the layer with the right direction, over one held period.
+
+        The switching gain is fixed, so ``resting`` (the smallest gain) changes nothing.
 
         With ``g = linear_gain + switching_gain / boundary_layer``: ``a = -lam g e - (lam + g) e' -
         integral_gain xi``, ``xi' = s = e' + lam e`` (see :mod:`pinsmc.controllers.sampled_loop`).
