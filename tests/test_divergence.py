@@ -8,7 +8,6 @@ import pytest
 import pinsmc
 from conftest import load
 from pinsmc import metrics
-from pinsmc.controllers.han_sliding import RUNAWAY
 from pinsmc.errors import SimulationDivergedError
 from pinsmc.references import Sinusoid
 
@@ -125,21 +124,3 @@ def test_the_direction_estimator_sums_of_a_heavy_arm_are_no_divergence():
     assert np.abs(result.controller_state).max() > 1e8  # the sums (2.3e8 by 2 ms)
     assert np.abs(result.v).max() < 5.0 and np.abs(result.error[-1]).max() < 0.2
 
-
-
-def test_an_adaptive_gain_run_away_past_ten_times_the_effort_limit_is_a_divergence():
-    """The literal ASMC with a fast adaptation on a heavier 3-link arm: eta_hat passes 10 x the effort limits.
-
-    The run is reported diverged at 0.40 s, naming the gain, while velocity and torque are still moderate; judged
-    against the default STATE_LIMIT alone it would complete with eta_hat (4.9e3, 1.7e4, 2.7e4) N m at 1 s.
-    """
-    robot = load("three_link")
-    reference = Sinusoid(amplitude=0.2, frequency=1.0, size=3)
-    controller = pinsmc.controllers.make("han_asmc", robot, kappa1=1.0)
-    result = pinsmc.simulate(pinsmc.Plant(robot.perturbed(mass_scale=1.5)), controller, reference, duration=1.0,
-                             dt=1e-3, q0=[0.1, 0.1, 0.1])
-    assert result.status == "diverged" and result.diverged_at == pytest.approx(0.401, abs=0.01)
-    assert "'eta_hat'" in result.message
-    assert np.abs(result.v).max() < 10.0 and np.abs(result.tau_cmd).max() < 2e3  # 6.7 rad/s, 1.4e3 N m
-    gain = result.signals["eta_hat"][-1] / (RUNAWAY * robot.effort_limit)
-    assert 0.5 < np.linalg.norm(gain) <= 1.0  # the scaled norm reaches 1 at the next sample

@@ -331,17 +331,19 @@ def test_direction_estimator_keeps_the_healthy_ur5_direction(run) -> None:
 
 
 @pytest.mark.slow
-def test_direction_estimator_without_the_band_diverges_after_15_s(run) -> None:
+def test_direction_estimator_without_the_band_runs_its_gain_away_and_loses_the_arm_by_40_s(run) -> None:
     """Table 2's gains with the paper's fixed band: fine over the paper's 10 s, then the ASMC gain runaway.
 
-    The gain reaches ten times the effort limits (han_sliding.RUNAWAY, in the norm of eta_hat / limit) at
-    29.9 s; without that limit it is (693, 2047, 1088) N m at 30 s and (3034, 8936, 4610) N m at 40 s, the arm
-    then at 16 rad/s and 0.86 rad off.
+    The gain grows without bound ((28, 51, 24) N m at 10 s, (3034, 8936, 4610) N m at 40 s) and its chattering
+    loses the arm (0.88 rad off, 16 rad/s by 40 s); nothing blows up, so the run completes: only a quantity past
+    its own limit is a divergence (docs/simulation.md).
     """
     result = run("direction_asmc", "all", duration=40.0, band_period=0.0)
-    assert np.all(second_half_rms(result) <= 0.011)  # (3.5, 5.2, 10.3)e-3 rad
-    assert not result.success and result.diverged_at == pytest.approx(29.93, abs=1.0)  # diverged at 29.934 s
-    assert "'eta_hat'" in result.message
+    assert result.status == "completed"
+    assert np.all(second_half_rms(result) <= 0.011)  # (3.0, 5.1, 8.2)e-3 rad
+    eta_hat = result.signals["eta_hat"]
+    assert np.all(eta_hat[-1] >= 100.0 * eta_hat[np.searchsorted(result.t, 10.0)])
+    assert metrics.max_error(result, 35.0, 40.0).max() > 0.5  # (0.33, 0.88, 0.47) rad
 
 
 @pytest.mark.slow

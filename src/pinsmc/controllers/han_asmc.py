@@ -47,7 +47,7 @@ class HanASMC(HanAdaptiveGain):
         self.configure_gain(eps1, kappa1, kappa2, eta_hat0, band_rule, mu, band_period, band_factor)
         self.known_direction = check_direction("known_direction", known_direction, self.nv)
         self._inverse_b = 1.0 / self.known_direction
-        self.layout = StateLayout(eta_hat=self.nv).with_limits(eta_hat=self.gain_limit())
+        self.layout = StateLayout(eta_hat=self.nv)
 
     def initial_state(self) -> np.ndarray:
         return self.eta_hat0.copy()

@@ -45,7 +45,6 @@ class HanDirectionASMC(DirectionEstimator, HanAdaptiveGain):
         self.configure_surface(lam, k, boundary_layer)
         self.configure_gain(eps1, kappa1, kappa2, eta_hat0, band_rule, mu, band_period, band_factor)
         self.configure_estimator("eta_hat", forgetting, threshold, hold, direction0)
-        self.layout = self.layout.with_limits(eta_hat=self.gain_limit())
 
     def initial_state(self) -> np.ndarray:
         return self.estimator_initial("eta_hat", self.eta_hat0)  # the first two samples add nothing to the sums

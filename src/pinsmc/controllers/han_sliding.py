@@ -21,15 +21,10 @@ import pinocchio as pin
 
 from pinsmc.controllers.base import ControlInput, Controller
 from pinsmc.controllers.design import LINEAR_BOUND
-from pinsmc.controllers.state import STATE_LIMIT
 from pinsmc.errors import InvalidParameterError, check_number, check_vector
 from pinsmc.model.workspace import workspace
 
 BAND_RULES = ("decrease", "freeze")
-RUNAWAY = 10.0
-"""An adaptive switching gain ``eta_hat_i`` [N m] of this many times its joint's effort limit has run away: its
-switching term alone asks ten times what the actuator can give. The simulator counts the run diverged there
-(the gain's limit in the state layout; a joint without an effort limit: ``STATE_LIMIT``) [C]."""
 
 
 class HanSlidingMode(Controller):
@@ -137,11 +132,6 @@ class HanAdaptiveGain(HanSlidingMode):
         self._rate = self.kappa1 / self.kappa2
         self._decrease = band_rule == "decrease"
         self._zeros = np.zeros(self.nv)
-
-    def gain_limit(self) -> np.ndarray:
-        """The limit of ``eta_hat`` in the state layout [N m]: :data:`RUNAWAY` times the effort limits."""
-        effort = self.robot.effort_limit
-        return np.where(np.isfinite(effort), RUNAWAY * np.where(np.isfinite(effort), effort, 0.0), STATE_LIMIT)
 
     def gain_rate(self, q: np.ndarray, s: np.ndarray, eta_hat: np.ndarray) -> np.ndarray:
         """``eta_hat'`` of eq. 13 with the in-band rule [N m/s]."""

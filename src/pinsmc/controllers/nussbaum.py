@@ -68,7 +68,7 @@ class NussbaumASMC(HanAdaptiveGain):
         self.configure_gain(eps1, kappa1, kappa2, eta_hat0, band_rule, mu, band_period, band_factor)
         self.zeta_gain = check_vector("zeta_gain", zeta_gain, self.nv, positive=True)
         self.zeta0 = check_vector("zeta0", zeta0, self.nv)
-        self.layout = StateLayout(eta_hat=self.nv, zeta=self.nv).with_limits(eta_hat=self.gain_limit())
+        self.layout = StateLayout(eta_hat=self.nv, zeta=self.nv)
         self._parts = self.layout.parts
 
     def initial_state(self) -> np.ndarray:
