@@ -25,7 +25,9 @@ LAYERS = (
     ("metrics",),
     ("scenarios", "plotting", "viz", "pinsmc"),  # "pinsmc": the package's own __init__ (the public API)
     ("artifacts",),
-    ("sweep", "studies"),
+    ("sweep",),
+    ("margins",),
+    ("studies",),
     ("cli",),
 )
 """Bottom to top. A package imports only packages of lower layers (never one of its own layer)."""

@@ -349,7 +349,7 @@ def _parse(text: str, path: Path | None, chain: tuple[Path, ...]) -> Scenario:
     return Scenario(name, data, path.resolve() if path else None)
 
 
-_MERGED_TABLES = ("robot", "simulation", "metrics")
+_MERGED_TABLES = ("robot", "simulation", "metrics", "margins")
 
 
 def _extend(data: dict[str, Any], path: Path | None, locator: Locator, chain: tuple[Path, ...]) -> dict[str, Any]:
@@ -447,6 +447,8 @@ def _validate(data: Mapping[str, Any], file: Path | None, locator: Locator) -> N
                                 file=file, key="initial.offset", line=locator.line("initial", "offset"))
     if "metrics" in data:
         check(data["metrics"], schema.METRICS, "metrics.", "metrics")
+    if "margins" in data:
+        check(data["margins"], schema.MARGINS, "margins.", "margins")
     _check_typed("reference", [data["reference"]], REFERENCES, file, locator, array=False)
     _check_typed("effects", data.get("effects", []), EFFECTS, file, locator)
     _check_typed("controllers", data["controllers"], controller_registry.registry.REGISTRY, file, locator)

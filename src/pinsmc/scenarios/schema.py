@@ -43,7 +43,7 @@ TOP = {
     "robot": Field((TABLE,), True),
     "effects": Field(("array of tables",)), "reference": Field((TABLE,), True),
     "controllers": Field(("array of tables",), True), "simulation": Field((TABLE,), True),
-    "initial": Field((TABLE,)), "metrics": Field((TABLE,)),
+    "initial": Field((TABLE,)), "metrics": Field((TABLE,)), "margins": Field((TABLE,)),
 }
 ROBOT = {
     "source": Field((STRING,), True), "lock_joints": Field((STRINGS, TABLE)), "package_dirs": Field((STRINGS,)),
@@ -80,6 +80,10 @@ SIMULATION = _settings_table()
 """The keys of ``[simulation]``: the fields of :class:`pinsmc.simulation.settings.RunSettings`, checked there."""
 INITIAL = {"q0": Field((NUMBERS,)), "offset": Field((NUMBERS,)), "v0": Field((NUMBERS,))}
 METRICS = {"window": Field((NUMBERS,)), "settling_tolerance": Field((NUMBER,))}
+MARGINS = {"controllers": Field((STRINGS,)), "axes": Field((STRINGS,)), "tolerance": Field((NUMBER,)),
+           "saturated_share": Field((NUMBER,)), "high_frequency_rms": Field((NUMBER, NUMBERS)),
+           "checks": Field((INTEGER,)), "resolution": Field((TABLE,))}
+"""The keys of ``[margins]``: a margin study's defaults (:mod:`pinsmc.margins.study`, which checks their values)."""
 
 
 class ScenarioError(PinsmcError, ValueError):

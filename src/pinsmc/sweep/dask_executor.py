@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING, Any
 
 from pinsmc.errors import InvalidParameterError, require
 from pinsmc.lifeline import cpu_count
-from pinsmc.sweep.sample import OnDone, run_sample
+from pinsmc.sweep.sample import Batch, OnDone, task_of
 from pinsmc.sweep.schema import SweepError
 
 if TYPE_CHECKING:
@@ -167,14 +167,14 @@ class DaskExecutor:
             cluster.close()
         _QUIET.setLevel(getattr(self, "_log_level", logging.NOTSET))
 
-    def run(self, sweep: Sweep, indices: Sequence[int], on_done: OnDone) -> None:
+    def run(self, sweep: Sweep | Batch, indices: Sequence[int], on_done: OnDone) -> None:
         from distributed import as_completed
         from distributed.scheduler import KilledWorker
 
         if self.client is None:
             raise RuntimeError("DaskExecutor.run outside its 'with' block")
         prefix = f"pinsmc-sweep-{sweep.hash[:16]}-"
-        futures = [self.client.submit(run_sample, sweep, i, key=f"{prefix}{i}") for i in indices]
+        futures = [self.client.submit(task_of(sweep), sweep, i, key=f"{prefix}{i}") for i in indices]
         index_of = {f.key: i for f, i in zip(futures, indices, strict=True)}
         lost: list[int] = []  # samples whose workers kept dying: not results, so not recorded (a rerun retries)
         try:

@@ -1,6 +1,8 @@
 """Executors: run :func:`pinsmc.sweep.sample.run_sample` over sample indices, reporting each as it finishes.
 
-Every executor is a context manager with ``run(sweep, indices, on_done)``; ``on_done(index, record)`` is
+Every executor is a context manager with ``run(sweep, indices, on_done)``; ``sweep`` is a sweep, or any
+:class:`~pinsmc.sweep.sample.Batch` (its items run with ``batch.run_item``: the margin search's rounds run so,
+with the same pools, restarts and ordering). ``on_done(index, record)`` is
 called in the calling process, once per index, in completion order. A sample whose execution failed
 outside :func:`run_sample` (a worker that kept dying) still gets a record, with ``"failed"`` rows.
 
@@ -22,7 +24,7 @@ from typing import TYPE_CHECKING, Protocol
 
 from pinsmc.errors import InvalidParameterError
 from pinsmc.lifeline import cpu_count, stop_pool, worker_pool
-from pinsmc.sweep.sample import OnDone, run_sample
+from pinsmc.sweep.sample import Batch, OnDone, task_of
 from pinsmc.sweep.schema import SweepError
 
 if TYPE_CHECKING:
@@ -41,7 +43,7 @@ class Executor(Protocol):
 
     def __exit__(self, *exc: object) -> None: ...
 
-    def run(self, sweep: Sweep, indices: Sequence[int], on_done: OnDone) -> None: ...
+    def run(self, sweep: Sweep | Batch, indices: Sequence[int], on_done: OnDone) -> None: ...
 
 
 def make_executor(name: str | None = None, workers: int | None = None, scheduler: str | None = None) -> Executor:
@@ -79,9 +81,10 @@ class SerialExecutor:
     def __exit__(self, *exc: object) -> None:
         return None
 
-    def run(self, sweep: Sweep, indices: Sequence[int], on_done: OnDone) -> None:
+    def run(self, sweep: Sweep | Batch, indices: Sequence[int], on_done: OnDone) -> None:
+        task = task_of(sweep)
         for index in indices:
-            on_done(index, run_sample(sweep, index))
+            on_done(index, task(sweep, index))
 
 
 def _warm(seconds: float) -> int:
@@ -136,12 +139,13 @@ class LocalExecutor:
         if pool is not None:
             stop_pool(pool, cancel)
 
-    def run(self, sweep: Sweep, indices: Sequence[int], on_done: OnDone) -> None:
+    def run(self, sweep: Sweep | Batch, indices: Sequence[int], on_done: OnDone) -> None:
+        task = task_of(sweep)
         pending = list(indices)
         breaks = 0
         while pending:
             pool = self._start()
-            futures: dict[Future, int] = {pool.submit(run_sample, sweep, i): i for i in pending}
+            futures: dict[Future, int] = {pool.submit(task, sweep, i): i for i in pending}
             finished: set[int] = set()
             try:
                 waiting = set(futures)

@@ -9,7 +9,8 @@ from __future__ import annotations
 
 import time
 from collections.abc import Callable
-from typing import TYPE_CHECKING, Any
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Protocol
 
 from pinsmc import metrics
 from pinsmc.simulation import SimulationResult, simulate
@@ -19,6 +20,34 @@ if TYPE_CHECKING:
 
 OnDone = Callable[[int, dict[str, Any]], None]
 """``on_done(index, record)``: what an executor calls with each sample's record (:func:`run_sample`)."""
+
+
+class Batch(Protocol):
+    """Work other than a sweep that an executor runs item by item (the runs of one round of a margin search).
+
+    Picklable and self-contained, like a :class:`~pinsmc.sweep.description.Sweep`: ``hash`` names its tasks on
+    a Dask cluster (it must differ between batches of different items), ``path`` is the file named in errors.
+    """
+
+    @property
+    def hash(self) -> str: ...
+
+    @property
+    def path(self) -> Path | None: ...
+
+    def run_item(self, index: int) -> dict[str, Any]:
+        """The JSON-friendly record of item ``index`` (never raises on a bad item: the record says it failed)."""
+        ...
+
+
+def run_item(batch: Batch, index: int) -> dict[str, Any]:
+    """Item ``index`` of ``batch`` (a module-level function, so that it pickles by reference to workers)."""
+    return batch.run_item(index)
+
+
+def task_of(work: Sweep | Batch) -> Callable[[Any, int], dict[str, Any]]:
+    """What an executor calls as ``task(work, index)``: :func:`run_sample` for a sweep, else :func:`run_item`."""
+    return run_item if hasattr(work, "run_item") else run_sample
 
 def run_sample(sweep: Sweep, index: int) -> dict[str, Any]:
     """The record of sample ``index``: its parameter values and one row per chosen controller."""
