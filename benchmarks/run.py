@@ -10,6 +10,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 import bench_controllers  # noqa: E402
 import bench_step  # noqa: E402
 import bench_sweep  # noqa: E402
+import margins_time  # noqa: E402
 
 
 def main() -> None:
@@ -19,6 +20,8 @@ def main() -> None:
     bench_controllers.main()
     print()
     bench_sweep.main()
+    print()
+    margins_time.main()
 
 
 if __name__ == "__main__":

@@ -32,7 +32,7 @@ MAX_MESSAGE = 4000
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
-    from pinsmc.cli import inspecting, plotting, reporting, running, sweeping, tuning
+    from pinsmc.cli import inspecting, margining, plotting, reporting, running, sweeping, tuning
 
     parser = argparse.ArgumentParser(
         prog="pinsmc", description="Robust control of URDF robot arms: controllers on a nominal model against "
@@ -44,7 +44,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("-q", "--quiet", action="store_true",
                         help="no progress bars or notes on stderr (results still print on stdout)")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
-    for module in (inspecting, running, plotting, reporting, sweeping, tuning):
+    for module in (inspecting, running, plotting, reporting, sweeping, margining, tuning):
         module.add_commands(sub)
     return parser
 

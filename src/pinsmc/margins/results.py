@@ -10,8 +10,9 @@ from typing import Any
 
 from pinsmc.errors import require
 from pinsmc.margins.search import MARGIN, NO_MARGIN, Margin
-from pinsmc.margins.store import MARGINS_JSON
 
+MARGINS_JSON = "margins.json"
+MARGINS_PARQUET = "margins.parquet"
 COLUMNS = ("law", "axis", "unit", "verdict", "margin", "last_pass", "first_fail", "resolution", "nominal", "end",
            "failed_checks", "reason", "runs")
 

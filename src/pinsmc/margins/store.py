@@ -23,6 +23,7 @@ from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 from pinsmc.io import atomic_write, remove_stale_temporaries_in
+from pinsmc.margins.results import MARGINS_JSON, MARGINS_PARQUET, margins_table
 from pinsmc.sweep.columns import METRICS
 from pinsmc.sweep.rows import STATUSES
 
@@ -32,8 +33,6 @@ if TYPE_CHECKING:
 
 MANIFEST = "study.json"
 RUNS = "runs"
-MARGINS_JSON = "margins.json"
-MARGINS_PARQUET = "margins.parquet"
 FIGURE = Path("figures") / "margins.png"
 MAX_FILE_BYTES = 16 << 20
 """Largest run file read [bytes] (they are about a kilobyte)."""
@@ -82,8 +81,6 @@ class MarginStore:
 
     def write_results(self, study: MarginStudy, margins: Sequence[Margin], figures: bool = True) -> list[Path]:
         """``margins.json``, ``margins.parquet`` and (with ``figures``) the figure, each written atomically."""
-        from pinsmc.margins.results import margins_table
-
         payload = {"study": study.describe(), "hash": study.hash, "margins": [m.as_dict() for m in margins]}
         text = json.dumps(payload, indent=2, allow_nan=False).encode()
         written = [atomic_write(self.out / MARGINS_JSON, lambda stream: stream.write(text))]

@@ -1,0 +1,45 @@
+"""Wall time and runs of ``pinsmc margins ur5`` for the six laws on the axes that exist, against a 10 min target.
+
+The command as a user types it (the defaults of docs/margins.md: 4 s runs at 1 ms, window 1-4 s, each axis's
+own resolution, 3 checks), on local worker processes (every core), into a fresh folder; start-up, the design
+of the laws and the writing of the files are counted. Prints the wall time, the runs the searches took, and the
+table the command printed. The printed target, on a 2-core machine: at most 600 s.
+"""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+LAWS = ("computed_torque", "smc", "asmc", "ntsmc", "antsmc", "monitoring_smc")
+AXES = ("mass", "effectiveness")
+"""Both mass axes (heavier and lighter) and the loss of effectiveness of every actuator."""
+TARGET = 600.0
+"""[s]: the most the command may take on a 2-core machine."""
+
+
+def main() -> None:
+    """Run the command once and print what it took."""
+    with tempfile.TemporaryDirectory() as folder:
+        out = Path(folder) / "margins"
+        command = [sys.executable, "-m", "pinsmc.cli", "margins", "ur5", *[f"--controller={law}" for law in LAWS],
+                   *[f"--axis={axis}" for axis in AXES], "--out", str(out), "--no-figures"]
+        start = time.perf_counter()
+        done = subprocess.run(command, capture_output=True, text=True)
+        elapsed = time.perf_counter() - start
+        if done.returncode not in (0, 1):
+            raise SystemExit(f"pinsmc margins failed ({done.returncode}): {done.stderr}")
+        margins = json.loads((out / "margins.json").read_text())["margins"]
+        runs = len(list((out / "runs").glob("*.json")))
+    print(f"pinsmc margins ur5: {len(LAWS)} laws x {len(margins) // len(LAWS)} axes ({', '.join(AXES)}): "
+          f"{elapsed:.0f} s wall, {runs} runs ({sum(m['runs'] for m in margins)} judged by the searches, the "
+          f"nominal runs shared); target <= {TARGET:.0f} s: {'met' if elapsed <= TARGET else 'NOT met'}")
+    print(done.stdout.rstrip())
+
+
+if __name__ == "__main__":
+    main()
