@@ -22,7 +22,7 @@ from pinsmc.margins import (
     Judgement,
     Margin,
     Specification,
-    make_study,
+    make_setup,
     plan,
     read_margins,
     register_axis,
@@ -72,9 +72,9 @@ def test_the_lighter_mass_margin_of_sampled_computed_torque_is_its_discrete_gain
     period = 0.02
     analytic = 1.0 / gain_margin(lambda k: pd_loop(period, k))
     assert analytic == pytest.approx(KD * period / 2, rel=1e-6)  # a root leaves through z = -1 at kappa = 2 / (kd T)
-    study = make_study(one_joint_scenario(one_joint, period), axes=["mass_lighter"], specification=LOOSE,
+    setup = make_setup(one_joint_scenario(one_joint, period), axes=["mass_lighter"], specification=LOOSE,
                        resolutions={"mass_lighter": 0.002})
-    (margin,) = run_margins(study, tmp_path, executor="serial", progress=False, figures=False).margins
+    (margin,) = run_margins(setup, tmp_path, executor="serial", progress=False, figures=False).margins
     assert margin.verdict == MARGIN
     assert margin.first_fail < analytic < margin.last_pass == margin.margin
     assert margin.last_pass - margin.first_fail <= 0.002 * (1 + 1e-9)
@@ -89,9 +89,9 @@ def test_the_control_period_margin_of_sampled_computed_torque_is_its_discrete_st
         middle = 0.5 * (stable + unstable)
         stable, unstable = (middle, unstable) if spectral_radius(pd_loop(middle, 1.0)) < 1 else (stable, middle)
     assert stable == pytest.approx(2 / KD, rel=1e-6)
-    study = make_study(one_joint_scenario(one_joint, 0.01, duration=40.0), axes=["control_period"],
+    setup = make_setup(one_joint_scenario(one_joint, 0.01, duration=40.0), axes=["control_period"],
                        specification=LOOSE, resolutions={"control_period": 0.001})
-    (margin,) = run_margins(study, tmp_path, executor="serial", progress=False, figures=False).margins
+    (margin,) = run_margins(setup, tmp_path, executor="serial", progress=False, figures=False).margins
     assert margin.verdict == MARGIN and margin.unit == "s"
     assert margin.last_pass < stable < margin.first_fail
     assert margin.first_fail - margin.last_pass <= 0.001 * (1 + 1e-9)
@@ -166,8 +166,8 @@ def test_a_constructed_axis_failing_inside_the_bracket_is_reported_non_monotone(
     register_axis("banded", banded)
     try:
         scenario = robot_scenario("two_link", ["computed_torque"], period=2e-3, duration=1.5)
-        study = make_study(scenario, axes=["banded"], specification=Specification(tolerance=0.02))
-        (margin,) = run_margins(study, tmp_path, executor="serial", progress=False, figures=False).margins
+        setup = make_setup(scenario, axes=["banded"], specification=Specification(tolerance=0.02))
+        (margin,) = run_margins(setup, tmp_path, executor="serial", progress=False, figures=False).margins
     finally:
         del AXES["banded"]
     assert margin.verdict == NON_MONOTONE and margin.margin is None
@@ -176,19 +176,19 @@ def test_a_constructed_axis_failing_inside_the_bracket_is_reported_non_monotone(
 
 
 # ------------------------------------------------------------------------------------------------ executors
-def small_study():
+def small_setup():
     scenario = robot_scenario("two_link", ["computed_torque", "smc"], period=2e-3, duration=1.5)
-    return make_study(scenario, axes=["mass_heavier", "effectiveness"], resolutions={"mass_heavier": 0.5,
+    return make_setup(scenario, axes=["mass_heavier", "effectiveness"], resolutions={"mass_heavier": 0.5,
                                                                                       "effectiveness": 0.05})
 
 
 @pytest.mark.slow
 def test_margins_are_bit_identical_on_every_executor_and_worker_count(tmp_path):
-    study = small_study()
+    setup = small_setup()
     files = {}
     for name, executor, workers in (("serial", "serial", None), ("local1", "local", 1), ("local2", "local", 2),
                                     ("dask", "dask-local", 2)):
-        outcome = run_margins(study, tmp_path / name, executor=executor, workers=workers, progress=False,
+        outcome = run_margins(setup, tmp_path / name, executor=executor, workers=workers, progress=False,
                               figures=False)
         assert outcome.ran == outcome.runs > 0
         files[name] = ((tmp_path / name / "margins.json").read_bytes(),
@@ -198,7 +198,7 @@ def test_margins_are_bit_identical_on_every_executor_and_worker_count(tmp_path):
 
 
 def test_an_interrupted_study_resumes_without_repeating_a_finished_run(tmp_path):
-    study = small_study()
+    setup = small_setup()
     seen = []
 
     def interrupt(key, record):
@@ -207,26 +207,26 @@ def test_an_interrupted_study_resumes_without_repeating_a_finished_run(tmp_path)
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        run_margins(study, tmp_path, executor="serial", progress=False, figures=False, on_run=interrupt)
+        run_margins(setup, tmp_path, executor="serial", progress=False, figures=False, on_run=interrupt)
     saved = {path.name: path.stat().st_mtime_ns for path in (tmp_path / "runs").glob("*.json")}
     assert len(saved) == 7 and not (tmp_path / "margins.json").exists()
     again = []
-    outcome = run_margins(study, tmp_path, executor="serial", progress=False, figures=False,
+    outcome = run_margins(setup, tmp_path, executor="serial", progress=False, figures=False,
                           on_run=lambda key, record: again.append(key))
     assert outcome.ran == outcome.runs - 7 and not set(again) & set(seen)
     assert {name: (tmp_path / "runs" / name).stat().st_mtime_ns for name in saved} == saved
-    fresh = run_margins(study, tmp_path / "fresh", executor="serial", progress=False, figures=False)
+    fresh = run_margins(setup, tmp_path / "fresh", executor="serial", progress=False, figures=False)
     assert [m.as_dict() for m in fresh.margins] == [m.as_dict() for m in outcome.margins]
     assert read_margins(tmp_path) == outcome.margins
     assert list(outcome.to_pandas()["law"]) == ["computed_torque", "computed_torque", "smc", "smc"]
 
 
 def test_a_damaged_run_file_runs_again(tmp_path):
-    study = small_study()
-    first = run_margins(study, tmp_path, executor="serial", progress=False, figures=False)
+    setup = small_setup()
+    first = run_margins(setup, tmp_path, executor="serial", progress=False, figures=False)
     victim = sorted((tmp_path / "runs").glob("*.json"))[0]
     victim.write_text("{")
-    again = run_margins(study, tmp_path, executor="serial", progress=False, figures=False)
+    again = run_margins(setup, tmp_path, executor="serial", progress=False, figures=False)
     assert again.ran == 1 and again.margins == first.margins
 
 
@@ -234,38 +234,38 @@ def test_a_damaged_run_file_runs_again(tmp_path):
 def test_every_axis_changes_the_scenario_as_documented():
     scenario = robot_scenario("two_link", ["computed_torque"], period=2e-3, duration=1.5)
     robot = scenario.robot()
-    study = make_study(scenario, axes=["mass", "payload", "friction", "effectiveness", "effectiveness:elbow",
+    setup = make_setup(scenario, axes=["mass", "payload", "friction", "effectiveness", "effectiveness:elbow",
                                        "bias", "control_period", "disturbance"])
-    axes = {axis.name: axis for axis in study.axes}
-    assert study.run_data(axes["bias"], 0.0) == dict(scenario.data)  # the nominal is the base, for every axis
-    assert study.run_data(axes["mass_heavier"], 2.0)["robot"]["true"]["mass_scale"] == 2.0
+    axes = {axis.name: axis for axis in setup.axes}
+    assert setup.run_data(axes["bias"], 0.0) == dict(scenario.data)  # the nominal is the base, for every axis
+    assert setup.run_data(axes["mass_heavier"], 2.0)["robot"]["true"]["mass_scale"] == 2.0
     assert axes["mass_lighter"].end < 1.0 < axes["mass_heavier"].end
-    payload = study.run_data(axes["payload"], 1.5)["robot"]["true"]["payload"]
+    payload = setup.run_data(axes["payload"], 1.5)["robot"]["true"]["payload"]
     assert payload["mass"] == 1.5 and axes["payload"].end == pytest.approx(robot.total_mass, rel=1e-3)
-    assert study.run_data(axes["effectiveness:elbow"], 0.5)["effects"][-1] == {
+    assert setup.run_data(axes["effectiveness:elbow"], 0.5)["effects"][-1] == {
         "type": "loss_of_effectiveness", "effectiveness": {"elbow": 0.5}}
-    bias = study.run_data(axes["bias"], 0.5)["effects"][-1]["bias"]
+    bias = setup.run_data(axes["bias"], 0.5)["effects"][-1]["bias"]
     assert bias == pytest.approx(0.5 * robot.effort_limit)
-    timing = study.run_data(axes["control_period"], 3e-3)["simulation"]
+    timing = setup.run_data(axes["control_period"], 3e-3)["simulation"]
     assert timing["period"] == timing["dt"] == 3e-3 and timing["duration"] == pytest.approx(1.5)
-    friction = study.run_data(axes["friction"], 2.0)["effects"][-1]
+    friction = setup.run_data(axes["friction"], 2.0)["effects"][-1]
     assert friction["type"] == "friction" and min(friction["viscous"]) > 0
-    for axis in study.axes:
-        validate_scenario_data(study.run_data(axis, axis.at(axis.span / 2)), "check")  # each a valid scenario
+    for axis in setup.axes:
+        validate_scenario_data(setup.run_data(axis, axis.at(axis.span / 2)), "check")  # each a valid scenario
 
 
 def test_bad_inputs_name_what_is_wrong():
     scenario = robot_scenario("two_link", ["computed_torque"], period=2e-3, duration=1.5)
     with pytest.raises(UnknownNameError, match="unknown axis 'mas'.*mass"):
-        make_study(scenario, axes=["mas"])
+        make_setup(scenario, axes=["mas"])
     with pytest.raises(UnknownNameError, match="unknown joint 'wrist'"):
-        make_study(scenario, axes=["effectiveness:wrist"])
+        make_setup(scenario, axes=["effectiveness:wrist"])
     with pytest.raises(InvalidParameterError, match="controllers: .*'smc'.* labels: computed_torque"):
-        make_study(scenario, ["smc"], ["mass"])
+        make_setup(scenario, ["smc"], ["mass"])
     with pytest.raises(InvalidParameterError, match="tolerance: expected a positive error"):
         Specification(tolerance=-1.0)
     with pytest.raises(InvalidParameterError, match="resolution: 'bias' is not an axis"):
-        make_study(scenario, axes=["mass"], resolutions={"bias": 0.1})
+        make_setup(scenario, axes=["mass"], resolutions={"bias": 0.1})
 
 
 def test_a_scenario_margins_table_gives_the_defaults_and_its_errors_name_the_line(tmp_path):
@@ -274,15 +274,15 @@ def test_a_scenario_margins_table_gives_the_defaults_and_its_errors_name_the_lin
         "[[controllers]]", 'type = "computed_torque"', "[simulation]", "duration = 1.5", "dt = 0.002",
         "[margins]", 'axes = ["mass_heavier", "bias"]', "tolerance = 0.02", "checks = 2",
         "resolution = { bias = 0.05 }", ""])
-    study = make_study(parse_scenario(text, tmp_path / "m.toml"))
-    assert [a.name for a in study.axes] == ["mass_heavier", "bias"] and study.specification.tolerance == 0.02
-    assert study.checks == 2 and study.resolution(study.axes[1]) == 0.05 and study.laws == ("computed_torque",)
+    setup = make_setup(parse_scenario(text, tmp_path / "m.toml"))
+    assert [a.name for a in setup.axes] == ["mass_heavier", "bias"] and setup.specification.tolerance == 0.02
+    assert setup.checks == 2 and setup.resolution(setup.axes[1]) == 0.05 and setup.laws == ("computed_torque",)
     path = tmp_path / "bad.toml"
     path.write_text(text.replace("tolerance = 0.02", "tolerance = -2.0"))
     from pinsmc.scenarios import load_scenario
 
     with pytest.raises(ScenarioError, match=r"bad\.toml, line 14: \[margins\] tolerance: expected a positive"):
-        make_study(load_scenario(path))
+        make_setup(load_scenario(path))
     path.write_text(text.replace("checks = 2", 'checks = "two"'))
     with pytest.raises(ScenarioError, match="margins.checks"):
         load_scenario(path)

@@ -14,7 +14,7 @@ NOTEBOOKS = sorted((Path(__file__).resolve().parent.parent / "notebooks").glob("
 FIGURE_CALL = re.compile(r"\b(plot_\w+|Image)\(")
 """A code cell calling one of these makes a figure."""
 PUBLIC_MODULES = {"pinsmc", "pinsmc.controllers", "pinsmc.metrics", "pinsmc.references", "pinsmc.errors",
-                  "pinsmc.plotting", "pinsmc.viz", "pinsmc.scenarios", "pinsmc.sweep",
+                  "pinsmc.plotting", "pinsmc.viz", "pinsmc.scenarios", "pinsmc.sweep", "pinsmc.margins",
                   "pinsmc.studies", "pinsmc.studies.claims"}
 """The packages a notebook may import from (their ``__init__``: the documented API), and the claims module
 the glossary documents."""

@@ -15,8 +15,8 @@ EXIT_FAILED, EXIT_INTERRUPTED = 1, 130  # = pinsmc.cli.EXIT_FAILED, EXIT_INTERRU
 def add_commands(sub: argparse._SubParsersAction) -> None:
     """Register ``margins``."""
     from pinsmc.margins import DEFAULT_AXES, DEFAULT_LAWS, known_axes
+    from pinsmc.margins.setup import DURATION, PERIOD
     from pinsmc.margins.specification import SATURATED_SHARE, TOLERANCE
-    from pinsmc.margins.study import DURATION, PERIOD
     from pinsmc.sweep.executors import EXECUTORS
 
     margins = sub.add_parser(
@@ -67,11 +67,11 @@ def add_commands(sub: argparse._SubParsersAction) -> None:
     margins.set_defaults(handler=margins_command)
 
 
-def study_from_args(args: argparse.Namespace):  # type: ignore[no-untyped-def]
-    """The study the arguments describe (every argument checked before anything runs)."""
+def setup_from_args(args: argparse.Namespace):  # type: ignore[no-untyped-def]
+    """The setup the arguments describe (every argument checked before anything runs)."""
     from pinsmc.cli.overrides import parse_assignment, scenario_with
     from pinsmc.errors import InvalidParameterError
-    from pinsmc.margins import DEFAULT_LAWS, Specification, make_study, robot_scenario
+    from pinsmc.margins import DEFAULT_LAWS, Specification, make_setup, robot_scenario
     from pinsmc.scenarios import load_scenario
     from pinsmc.scenarios.scenario import SHIPPED
     from pinsmc.scenarios.schema import shipped_names
@@ -87,7 +87,7 @@ def study_from_args(args: argparse.Namespace):  # type: ignore[no-untyped-def]
         laws = args.laws
     else:
         if args.assignments:
-            raise InvalidParameterError("--set changes a scenario; SOURCE is a robot (its study is built from "
+            raise InvalidParameterError("--set changes a scenario; SOURCE is a robot (its setup is built from "
                                         "--controller, --period, --duration)")
         laws = args.laws or list(DEFAULT_LAWS)
         scenario = robot_scenario(source, laws, period=args.period, duration=args.duration, lock=args.lock)
@@ -98,19 +98,19 @@ def study_from_args(args: argparse.Namespace):  # type: ignore[no-untyped-def]
                  "high_frequency_rms": args.high_frequency_rms}
         spec = Specification(**{k: v if v is not None else table_[k] for k, v in given.items()
                                 if v is not None or k in table_})
-    return make_study(scenario, laws, args.axes, specification=spec, resolutions=resolutions, checks=args.checks)
+    return make_setup(scenario, laws, args.axes, specification=spec, resolutions=resolutions, checks=args.checks)
 
 
 def margins_command(args: argparse.Namespace) -> int:
     """Search (or resume), print the table; 1 when a law fails at an axis's nominal, 130 when interrupted."""
     from pinsmc.margins import FAILS_AT_NOMINAL, run_margins, text_rows
 
-    study = study_from_args(args)
-    out = args.out or confined(Path("out") / "margins", study.name, "scenario name")
+    setup = setup_from_args(args)
+    out = args.out or confined(Path("out") / "margins", setup.name, "scenario name")
     if not args.quiet:
         logging.getLogger("pinsmc.margins").setLevel(logging.INFO)
     try:
-        outcome = run_margins(study, out, executor=args.executor, workers=args.workers, scheduler=args.scheduler,
+        outcome = run_margins(setup, out, executor=args.executor, workers=args.workers, scheduler=args.scheduler,
                               progress=not args.quiet, figures=not args.no_figures)
     except KeyboardInterrupt:
         from pinsmc.margins.store import MarginStore

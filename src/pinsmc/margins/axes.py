@@ -1,7 +1,7 @@
 """Axes of degradation: one-parameter families of changes to a scenario, each with its unit and its end.
 
 An :class:`Axis` maps a value to a change of the scenario's data. Its ``nominal`` value leaves the base scenario
-as it is (every axis of a study shares that run); the search moves from ``nominal`` towards ``end`` (the
+as it is (every axis shares that run); the search moves from ``nominal`` towards ``end`` (the
 physical end of the axis, or the bound of the search where the axis has none). Every axis is relative to the
 base scenario: ``mass_heavier = 2`` doubles the masses the base's plant has, whatever they are.
 
@@ -69,7 +69,7 @@ class Axis:
         unit: the unit of its values (``"1"``, ``"kg"``, ``"s"``, ``"samples"``, ``"bits"``).
         nominal: the value that leaves the base scenario unchanged.
         end: the farthest value searched: the axis's physical end, or the bound of the search.
-        resolution: default width of the final bracket, in the axis's unit (the study may set another).
+        resolution: default width of the final bracket, in the axis's unit (a setup may set another).
         apply: writes a value into a scenario's data (:data:`Apply`); never called with ``nominal``.
         integer: values are whole numbers (a delay in samples, bits of an encoder).
         description: one line for tables and docs.

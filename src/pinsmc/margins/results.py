@@ -34,7 +34,7 @@ def to_pandas(margins: Sequence[Margin]) -> Any:
 
 
 def read_margins(out: str | os.PathLike[str]) -> list[Margin]:
-    """The margins a finished study wrote in ``out`` (``margins.json``)."""
+    """The margins a finished search wrote in ``out`` (``margins.json``)."""
     from pinsmc.errors import InvalidParameterError
 
     path = Path(out) / MARGINS_JSON
@@ -43,9 +43,9 @@ def read_margins(out: str | os.PathLike[str]) -> list[Margin]:
         return [Margin(**{**entry, "failed_checks": tuple(entry["failed_checks"])}) for entry in payload["margins"]]
     except FileNotFoundError as exc:
         raise InvalidParameterError(f"{path} does not exist: the margins in {str(out)!r} have not been found yet "
-                                    "(run the study to completion)") from exc
+                                    "(run the search to completion)") from exc
     except (ValueError, KeyError, TypeError) as exc:
-        raise InvalidParameterError(f"{path} is not the margins file a study writes ({exc})") from exc
+        raise InvalidParameterError(f"{path} is not the margins file a search writes ({exc})") from exc
 
 
 def value_text(value: float | None) -> str:

@@ -1,10 +1,10 @@
-"""run_margins: every search of a study, in rounds, on the sweep's executors; resumable; the results' files.
+"""run_margins: every search of a setup, in rounds, on the sweep's executors; resumable; the results' files.
 
 Each round asks every unfinished search (:func:`pinsmc.margins.search.plan`) for the values it needs, and runs
 them together as one :class:`RoundBatch` on a sweep executor (local processes by default, Dask when asked). A run
 is named by what it simulates (the SHA-256 of its scenario data and its controller label), and its record is
-written atomically as it finishes (:class:`pinsmc.margins.store.MarginStore`): an interrupted study resumes
-without running a finished run again, and two axes (or two studies) that need the same run share it. The
+written atomically as it finishes (:class:`pinsmc.margins.store.MarginStore`): an interrupted search resumes
+without running a finished run again, and two axes (or two setups) that need the same run share it. The
 searches see only the records, so any executor and any worker count take the same steps and give the same
 margins.
 """
@@ -24,9 +24,9 @@ from typing import Any
 
 from pinsmc.errors import GainWarning
 from pinsmc.margins.search import Margin, plan
+from pinsmc.margins.setup import MarginSetup
 from pinsmc.margins.specification import Judgement
 from pinsmc.margins.store import MarginStore
-from pinsmc.margins.study import MarginStudy
 from pinsmc.sweep.executors import Executor, make_executor
 from pinsmc.sweep.sample import failed_row, result_row
 
@@ -82,13 +82,13 @@ class RoundBatch:
 
 @dataclass
 class MarginsOutcome:
-    """What a finished study found and wrote.
+    """What a finished search found and wrote.
 
     Attributes:
-        margins: one :class:`Margin` per (law, axis), laws outer, axes inner, in the study's order.
+        margins: one :class:`Margin` per (law, axis), laws outer, axes inner, in the setup's order.
         out: the output folder.
         ran: runs simulated by this call (the others were on disk).
-        runs: distinct runs the study needed.
+        runs: distinct runs the setup needed.
         files: the files written (JSON, Parquet, figure).
     """
 
@@ -105,13 +105,13 @@ class MarginsOutcome:
         return to_pandas(self.margins)
 
 
-def run_margins(study: MarginStudy, out: str | os.PathLike[str], *, executor: str | Executor | None = None,
+def run_margins(setup: MarginSetup, out: str | os.PathLike[str], *, executor: str | Executor | None = None,
                 workers: int | None = None, scheduler: str | None = None, progress: bool = True,
                 figures: bool = True, on_run: Callable[[str, Mapping[str, Any]], None] | None = None) -> MarginsOutcome:
-    """Search every law of ``study`` on every axis, into ``out`` (resuming what is there).
+    """Search every law of ``setup`` on every axis, into ``out`` (resuming what is there).
 
     Args:
-        study: from :func:`pinsmc.margins.make_study`.
+        setup: from :func:`pinsmc.margins.make_setup`.
         out: output folder (:mod:`pinsmc.margins.store`).
         executor, workers, scheduler: as :func:`pinsmc.sweep.run_sweep` (``"local"`` processes by default).
         progress: a log line (``pinsmc.margins``, INFO) per round on stderr.
@@ -124,9 +124,9 @@ def run_margins(study: MarginStudy, out: str | os.PathLike[str], *, executor: st
     runner = executor if executor is not None and not isinstance(executor, str) else \
         make_executor(executor, workers, scheduler)
     store = MarginStore(out)
-    store.open(study)
-    joints, limits = study.joints
-    bounds = study.specification.high_frequency_bounds(limits)
+    store.open(setup)
+    joints, limits = setup.joints
+    bounds = setup.specification.high_frequency_bounds(limits)
     cache: dict[str, Judgement] = {}
     ran = 0
     rounds = 0
@@ -137,28 +137,28 @@ def run_margins(study: MarginStudy, out: str | os.PathLike[str], *, executor: st
             record = store.read_run(key)
             if record is None:
                 return None
-            cache[key] = study.specification.judge(record["row"], record["window"] or (0.0, 1.0), bounds, joints)
+            cache[key] = setup.specification.judge(record["row"], record["window"] or (0.0, 1.0), bounds, joints)
         return cache[key]
 
     def walk() -> tuple[list[Margin], dict[str, Run]]:
         done: list[Margin] = []
         needed: dict[str, Run] = {}
-        for label in study.laws:
-            for axis in study.axes:
+        for label in setup.laws:
+            for axis in setup.axes:
                 keys: dict[float, str] = {}
 
                 def lookup(value: float, axis: Any = axis, label: str = label, keys: dict = keys) -> Judgement | None:
-                    keys[value] = run_key(study.run_data(axis, value), label)
+                    keys[value] = run_key(setup.run_data(axis, value), label)
                     return judge(keys[value])
 
-                step = plan(label, axis, study.resolution(axis), lookup, study.checks)
+                step = plan(label, axis, setup.resolution(axis), lookup, setup.checks)
                 if isinstance(step, Margin):
                     done.append(step)
                     continue
                 for value in step:
-                    key = keys.get(value) or run_key(study.run_data(axis, value), label)
-                    needed.setdefault(key, Run(key, label, study.run_data(axis, value), study.name,
-                                               study.scenario.path))
+                    key = keys.get(value) or run_key(setup.run_data(axis, value), label)
+                    needed.setdefault(key, Run(key, label, setup.run_data(axis, value), setup.name,
+                                               setup.scenario.path))
         return done, needed
 
     entered = runner is executor
@@ -172,10 +172,10 @@ def run_margins(study: MarginStudy, out: str | os.PathLike[str], *, executor: st
             rounds += 1
             runs = tuple(needed[k] for k in sorted(needed))  # the order of the keys: the same on every executor
             batch = RoundBatch(runs, hashlib.sha256("".join(r.key for r in runs).encode()).hexdigest(),
-                               study.scenario.path)
+                               setup.scenario.path)
             if progress:
                 log.info("margins round %d: %d runs; %d of %d searches done, %d runs so far, %.0f s", rounds,
-                         len(runs), len(done), len(study.laws) * len(study.axes), ran, time.monotonic() - started)
+                         len(runs), len(done), len(setup.laws) * len(setup.axes), ran, time.monotonic() - started)
 
             def on_done(index: int, record: dict[str, Any]) -> None:
                 nonlocal ran
@@ -194,5 +194,5 @@ def run_margins(study: MarginStudy, out: str | os.PathLike[str], *, executor: st
     if progress:
         log.info("margins: %d searches done in %d rounds, %d runs (%d run now), %.0f s", len(done), rounds,
                  len(cache), ran, time.monotonic() - started)
-    files = store.write_results(study, done, figures=figures)
+    files = store.write_results(setup, done, figures=figures)
     return MarginsOutcome(done, store.out, ran, len(cache), files)

@@ -1,15 +1,15 @@
-"""The output folder of a margin study; nothing finished is lost, an interrupted study resumes.
+"""The output folder of a margin search; nothing finished is lost, an interrupted search resumes.
 
 Layout::
 
-    DIR/study.json              the last study run here (its description, hash and base scenario)
+    DIR/setup.json              the last setup run here (its description, hash and base scenario)
     DIR/runs/<key>.json         one record per finished run, named by what it simulates, written atomically
-    DIR/margins.json            the margins (the study's description and one entry per law and axis)
+    DIR/margins.json            the margins (the setup's description and one entry per law and axis)
     DIR/margins.parquet         the same, one row per law and axis
     DIR/figures/margins.png     one group per axis, one bar per law, the bracket drawn
 
 A run's file is named by the SHA-256 of its scenario data and controller label, so it holds the answer to that
-run whatever study asked for it: a folder may serve several studies (another specification reuses every run).
+run whatever search asked for it: a folder may serve several setups (another specification reuses every run).
 A run file that is not a complete record (empty, not JSON, another key, a row missing) counts as missing, and the
 run runs again.
 """
@@ -29,9 +29,9 @@ from pinsmc.sweep.rows import STATUSES
 
 if TYPE_CHECKING:
     from pinsmc.margins.search import Margin
-    from pinsmc.margins.study import MarginStudy
+    from pinsmc.margins.setup import MarginSetup
 
-MANIFEST = "study.json"
+MANIFEST = "setup.json"
 RUNS = "runs"
 FIGURE = Path("figures") / "margins.png"
 MAX_FILE_BYTES = 16 << 20
@@ -39,18 +39,18 @@ MAX_FILE_BYTES = 16 << 20
 
 
 class MarginStore:
-    """Files of margin studies under ``out``."""
+    """Files of margin searches under ``out``."""
 
     def __init__(self, out: str | os.PathLike[str]) -> None:
         self.out = Path(out)
         self.runs_dir = self.out / RUNS
 
-    def open(self, study: MarginStudy) -> None:
-        """Create the folder and record ``study`` as the one running here."""
+    def open(self, setup: MarginSetup) -> None:
+        """Create the folder and record ``setup`` as the one running here."""
         self.runs_dir.mkdir(parents=True, exist_ok=True)
-        payload = {"hash": study.hash, "study": study.describe(),
-                   "scenario": {"name": study.scenario.name, "data": study.scenario.data,
-                                "path": None if study.scenario.path is None else str(study.scenario.path)}}
+        payload = {"hash": setup.hash, "setup": setup.describe(),
+                   "scenario": {"name": setup.scenario.name, "data": setup.scenario.data,
+                                "path": None if setup.scenario.path is None else str(setup.scenario.path)}}
         text = json.dumps(payload, indent=2, default=str).encode()
         atomic_write(self.out / MANIFEST, lambda stream: stream.write(text))
         remove_stale_temporaries_in(self.runs_dir)  # of killed writers only
@@ -79,9 +79,9 @@ class MarginStore:
         """Run files in the folder."""
         return sum(1 for _ in self.runs_dir.glob("*.json")) if self.runs_dir.is_dir() else 0
 
-    def write_results(self, study: MarginStudy, margins: Sequence[Margin], figures: bool = True) -> list[Path]:
+    def write_results(self, setup: MarginSetup, margins: Sequence[Margin], figures: bool = True) -> list[Path]:
         """``margins.json``, ``margins.parquet`` and (with ``figures``) the figure, each written atomically."""
-        payload = {"study": study.describe(), "hash": study.hash, "margins": [m.as_dict() for m in margins]}
+        payload = {"setup": setup.describe(), "hash": setup.hash, "margins": [m.as_dict() for m in margins]}
         text = json.dumps(payload, indent=2, allow_nan=False).encode()
         written = [atomic_write(self.out / MARGINS_JSON, lambda stream: stream.write(text))]
         import pyarrow.parquet as pq
@@ -92,7 +92,7 @@ class MarginStore:
             from pinsmc.plotting import save_figure
             from pinsmc.plotting.margins import plot_margins
 
-            figure = plot_margins([m.as_dict() for m in margins], title=f"margins on {study.scenario.name}")
+            figure = plot_margins([m.as_dict() for m in margins], title=f"margins on {setup.scenario.name}")
             save_figure(figure, self.out / FIGURE)
             written.append(self.out / FIGURE)
         return written

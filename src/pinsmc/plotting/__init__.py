@@ -5,7 +5,8 @@ Labels carry units; fault onsets are marked with dashed vertical lines.
 """
 
 from pinsmc.plotting.comparison import plot_comparison, plot_signal
+from pinsmc.plotting.margins import plot_margins
 from pinsmc.plotting.style import save_figure
 from pinsmc.plotting.tracking import plot_tracking
 
-__all__ = ["plot_comparison", "plot_signal", "plot_tracking", "save_figure"]
+__all__ = ["plot_comparison", "plot_margins", "plot_signal", "plot_tracking", "save_figure"]

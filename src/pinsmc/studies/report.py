@@ -19,6 +19,7 @@ from pinsmc.simulation import SimulationResult
 from pinsmc.studies import wiring_matrix as matrix
 from pinsmc.studies.background import Background, default_workers
 from pinsmc.studies.claims import CLAIMS, REPRODUCED, SAMPLED, Run, Runs, Verdict, headline, needed_runs
+from pinsmc.studies.margins_report import margins_section, report_margins
 
 PAPERS = {
     "000": ("Adaptive nonsingular terminal sliding mode control for robot manipulator with parameter uncertainty "
@@ -47,7 +48,8 @@ def _wiring_matrix(measured: Mapping[str, Any]) -> list[str]:
             *matrix.nussbaum_small_gain_table(measured["nussbaum_small_gain"]), ""]
 
 
-SECTION_JOBS: dict[str, Callable[[], Any]] = {"nussbaum_small_gain": matrix.nussbaum_small_gain_runs}
+SECTION_JOBS: dict[str, Callable[[], Any]] = {"nussbaum_small_gain": matrix.nussbaum_small_gain_runs,
+                                              "margins": report_margins}
 """What the extra sections measure, by name: each a job of its own (it may run in another process). The
 sections also have ``"wiring_outcomes"``: the wiring table, whose cases are jobs of their own
 (:class:`WiringCase`) but for the wirings a scenario of the report runs as it is (taken from that run)."""
@@ -230,6 +232,7 @@ def _markdown(tables: Mapping[str, Mapping[str, Any]], verdicts: tuple[Verdict, 
             lines += section(measured)
         for name in scenarios:
             lines += _scenario_section(name, tables[name], html, out)
+    lines += margins_section(measured)
     lines += ["## Notes", "",
               "- Torque total variation is summed sample to sample over the log (0.5 ms or 1 ms). A sampled "
               "sliding-mode law alternates at the sampling rate, so most of a sampled run's total is that "

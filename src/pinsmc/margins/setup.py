@@ -1,6 +1,6 @@
-"""A margin study: a base scenario, the laws (its controller labels), the axes, the specification and the search.
+"""A margin setup: a base scenario, the laws (its controller labels), the axes, the specification and the search.
 
-Built from a scenario (:func:`study_from_scenario`, its ``[margins]`` table giving the defaults) or from a robot
+Built from a scenario (:func:`make_setup`, its ``[margins]`` table giving the defaults) or from a robot
 and law names (:func:`robot_scenario`: the designed laws on the arm's test sinusoid, saturated at the effort
 limits). The ``[margins]`` table of a scenario file::
 
@@ -40,19 +40,19 @@ DEFAULT_AXES = ("mass", "effectiveness")
 DEFAULT_LAWS = ("computed_torque", "smc", "asmc", "ntsmc", "antsmc", "monitoring_smc")
 """The laws of ``pinsmc margins ROBOT`` when none are named."""
 DURATION = 4.0
-"""[s]: the default run of a robot's study: one cycle of the 0.25 Hz test sinusoid."""
+"""[s]: the default run of a robot's setup: one cycle of the 0.25 Hz test sinusoid."""
 SETTLE = 1.0
 """[s]: the metrics window starts here (after the reaching phase) and ends with the run."""
 PERIOD = 1e-3
-"""[s]: the default control period (also the plant's step) of a robot's study."""
+"""[s]: the default control period (also the plant's step) of a robot's setup."""
 TEST_FREQUENCY_HZ = 0.25
 """[Hz]: the test sinusoid's frequency (the same as ``pinsmc tune --out``)."""
 FORMAT = 1
-"""Version of a study's identity."""
+"""Version of a setup's identity."""
 
 
 @dataclass(frozen=True)
-class MarginStudy:
+class MarginSetup:
     """What to search: every law on every axis of the base scenario.
 
     Attributes:
@@ -87,7 +87,7 @@ class MarginStudy:
             raise InvalidParameterError(f"axes: repeated axes in {echo(names)}")
         for name, value in self.resolutions.items():
             if name not in names:
-                raise InvalidParameterError(f"resolution: {name!r} is not an axis of the study ({', '.join(names)})")
+                raise InvalidParameterError(f"resolution: {name!r} is not an axis of the setup ({', '.join(names)})")
             if not (isinstance(value, int | float) and math.isfinite(value) and value > 0):
                 raise InvalidParameterError(f"resolution.{name}: expected a positive number in the axis's unit, "
                                             f"received {echo(value)}")
@@ -121,16 +121,16 @@ class MarginStudy:
 
     @cached_property
     def hash(self) -> str:
-        """Identity of the study: its description and its base scenario's data."""
-        text = json.dumps({"study": self.describe(), "data": self.scenario.data}, sort_keys=True,
+        """Identity of the setup: its description and its base scenario's data."""
+        text = json.dumps({"setup": self.describe(), "data": self.scenario.data}, sort_keys=True,
                           separators=(",", ":"), default=str)
         return hashlib.sha256(text.encode()).hexdigest()
 
 
-def make_study(scenario: Scenario, laws: Sequence[str] | None = None, axes: Sequence[str] | None = None, *,
+def make_setup(scenario: Scenario, laws: Sequence[str] | None = None, axes: Sequence[str] | None = None, *,
                specification: Specification | None = None, resolutions: Mapping[str, float] | None = None,
-               checks: int | None = None) -> MarginStudy:
-    """A study of ``scenario``: the arguments given win over its ``[margins]`` table, which wins over the defaults."""
+               checks: int | None = None) -> MarginSetup:
+    """A setup of ``scenario``: the arguments given win over its ``[margins]`` table, which wins over the defaults."""
     table = scenario.data.get("margins", {})
     where = _Where(scenario)
     laws = list(laws or table.get("controllers") or scenario.labels)
@@ -153,7 +153,7 @@ def make_study(scenario: Scenario, laws: Sequence[str] | None = None, axes: Sequ
             raise where.error(key, str(exc)) from exc
     chosen = {**table.get("resolution", {}), **(resolutions or {})}
     try:
-        return MarginStudy(scenario, tuple(laws), tuple(bound), specification, chosen,
+        return MarginSetup(scenario, tuple(laws), tuple(bound), specification, chosen,
                            table.get("checks", CHECKS) if checks is None else checks)
     except InvalidParameterError as exc:
         key = str(exc).split(":")[0].split(".")[0]
@@ -176,7 +176,7 @@ class _Where:
 
 def robot_scenario(source: str, laws: Sequence[str] = DEFAULT_LAWS, *, period: float = PERIOD,
                    duration: float = DURATION, lock: Sequence[str] = ()) -> Scenario:
-    """The base scenario of a robot's study (``pinsmc margins ROBOT``).
+    """The base scenario of a robot's setup (``pinsmc margins ROBOT``).
 
     Each law on the URDF model, the plant the URDF saturated at its effort limits, the 0.25 Hz test sinusoid
     around the least gravity-loaded posture (as ``pinsmc tune --out`` writes),
