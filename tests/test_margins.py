@@ -301,3 +301,19 @@ def test_the_cli_prints_the_table_on_stdout_and_writes_the_files(tmp_path):
     assert (out / "margins.parquet").is_file() and (out / "figures" / "margins.png").is_file()
     bad = subprocess.run([*command[:7], "--axis", "nope"], capture_output=True, text=True, timeout=600)
     assert bad.returncode == 2 and "unknown axis 'nope'" in bad.stderr and "Traceback" not in bad.stderr
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("index", [0, 2], ids=["scenario", "robot"])
+def test_the_report_section_gives_the_numbers_the_cli_gives(index, tmp_path):
+    from pinsmc.studies.margins_report import STUDIES, margins_section, report_margins
+
+    (found,) = report_margins(STUDIES[index:index + 1])
+    command = found["command"]
+    assert command[:2] == ["pinsmc", "margins"]
+    done = subprocess.run([sys.executable, "-m", "pinsmc.cli", *command[1:], "--out", str(tmp_path), "--executor",
+                           "serial", "--no-figures"], capture_output=True, text=True, timeout=900)
+    assert done.returncode in (0, 1), done.stderr
+    assert json.loads((tmp_path / "margins.json").read_text())["margins"] == found["margins"]
+    section = "\n".join(margins_section({"margins": [found]}))
+    assert " ".join(command) in section and all(m["law"] in section for m in found["margins"])

@@ -52,7 +52,7 @@ def plot_margins(margins: Sequence[Mapping[str, Any]], title: str = "margins") -
                 ax.plot([nominal], [row], marker="x", color=colour, markersize=8)
                 ax.text(nominal, row + 0.32, verdict, fontsize=7, ha="left" if end > nominal else "right")
         ax.axvline(nominal, color="0.3", linewidth=0.8)
-        ax.set_xlim(*sorted((nominal, end)))
+        ax.set_xlim(nominal, end)  # the nominal on the left: a bar grows towards the end, whichever way it lies
         unit = first["unit"]
         ax.set_xlabel(f"{name} [{unit}]" if unit else name)
         ax.grid(axis="x", alpha=0.3)

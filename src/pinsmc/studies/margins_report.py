@@ -74,10 +74,10 @@ paper 001's SMC and ASMC on the 3-DOF arm (7 s, window 5-7 s), the designed SMC 
 Panda (fingers locked) at 2 ms (3 s, window 1-3 s)."""
 
 
-def report_margins() -> list[dict[str, Any]]:
-    """Every study of :data:`STUDIES`, in this process: its command and its margins (``Margin.as_dict()``)."""
+def report_margins(studies: tuple[ReportStudy, ...] = STUDIES) -> list[dict[str, Any]]:
+    """Every study of ``studies``, in this process: its command and its margins (``Margin.as_dict()``)."""
     found = []
-    for entry in STUDIES:
+    for entry in studies:
         with tempfile.TemporaryDirectory() as folder:
             outcome = run_margins(entry.study(), folder, executor="serial", progress=False, figures=False)
         found.append({"command": entry.command(), "runs": outcome.runs,
