@@ -28,6 +28,7 @@ from pinsmc.controllers.ntsmc import NTSMC
 from pinsmc.controllers.nussbaum import NussbaumASMC
 from pinsmc.controllers.open_loop import OpenLoop
 from pinsmc.controllers.registry import available, design, designable, make, parameter_names, register
+from pinsmc.controllers.sensor_design import SensorDesign, SensorSpec
 from pinsmc.controllers.smc import SlidingModeControl
 from pinsmc.controllers.state import StateLayout
 
@@ -52,6 +53,8 @@ __all__ = [
     "MonitoringSMC",
     "NussbaumASMC",
     "OpenLoop",
+    "SensorDesign",
+    "SensorSpec",
     "SlidingModeControl",
     "StateLayout",
     "available",

@@ -40,14 +40,25 @@ def parameter_names(name: str) -> list[str]:
     return [p for p in inspect.signature(cls.__init__).parameters if p not in ("self", "robot")]
 
 
-def make(name: str | type[Controller], robot: RobotModel, **params: Any) -> Controller:
+def make(name: str | type[Controller], robot: RobotModel, *, sensing: Any = None, actuation: Any = None,
+         budget: float | None = None, **params: Any) -> Controller:
     """Build controller ``name`` (or a Controller class) on the nominal ``robot``, complete.
 
     ``period`` [s] is the control period the controller is built for (default
     :data:`pinsmc.controllers.base.DEFAULT_PERIOD`); a designed law's gains not given are designed for it
-    (:func:`design`). Given parameters always win. Unknown parameters are an error naming them and listing
+    (:func:`design`), for the stated sensor when ``sensing`` is given (a measurement chain or a
+    :class:`~pinsmc.controllers.sensor_design.SensorSpec`, with ``actuation`` and ``budget``: see
+    :func:`design`). Given parameters always win. Unknown parameters are an error naming them and listing
     those accepted.
     """
+    if sensing is not None:
+        if isinstance(name, type):
+            name = name.name
+        chosen = design(name, robot, params.get("period"), uncertainty=params.get("uncertainty"), sensing=sensing,
+                        actuation=actuation, budget=budget)
+        params = {**chosen.params, **params}
+    elif actuation is not None or budget is not None:
+        raise InvalidParameterError("make: actuation and budget belong to a design for a sensor; give sensing too")
     cls = name if isinstance(name, type) else _lookup(name)
     accepted = [p for p in inspect.signature(cls.__init__).parameters if p not in ("self", "robot")]
     unknown = sorted(set(params) - set(accepted))
@@ -58,17 +69,31 @@ def make(name: str | type[Controller], robot: RobotModel, **params: Any) -> Cont
 
 
 def design(name: str, robot: RobotModel, period: float | None = None, *, uncertainty: float | None = None,
-           **options: Any) -> Design:
+           sensing: Any = None, actuation: Any = None, budget: float | None = None, **options: Any) -> Design:
     """The designed gains of law ``name`` for ``robot`` run every ``period`` [s], each with its reason.
 
     ``make(name, robot, period=period, **design(...).params)`` builds the same controller as
     ``make(name, robot, period=period, uncertainty=uncertainty)``. ``options``: ``samples`` and ``seed`` of
     the workspace (:func:`pinsmc.model.workspace.workspace`).
+
+    With ``sensing`` (a measurement chain, with the ``actuation`` chain, or a
+    :class:`~pinsmc.controllers.sensor_design.SensorSpec`) the design also chooses the bandwidth and the velocity
+    estimator so that the torque's RMS above 10 Hz stays within ``budget`` (a share of each joint's effort,
+    default 0.05): a :class:`~pinsmc.controllers.sensor_design.SensorDesign`
+    (:func:`pinsmc.controllers.sensor_design.design_for_sensor`).
     """
     from pinsmc.controllers.base import DEFAULT_PERIOD
 
     if name not in REGISTRY or not REGISTRY[name].designed:
         raise UnknownNameError("designable controller", name, designable())
+    if sensing is not None:
+        from pinsmc.controllers.sensor_design import BUDGET, design_for_sensor
+
+        return design_for_sensor(name, robot, DEFAULT_PERIOD if period is None else period, sensing,
+                                 actuation=actuation, budget=BUDGET if budget is None else budget,
+                                 uncertainty=uncertainty, **options)
+    if actuation is not None or budget is not None:
+        raise InvalidParameterError("design: actuation and budget belong to a design for a sensor; give sensing too")
     return REGISTRY[name].design(robot, DEFAULT_PERIOD if period is None else period,  # type: ignore[attr-defined]
                                  uncertainty=uncertainty, **options)
 

@@ -14,14 +14,17 @@ reads the true state, and :func:`pinsmc.simulate` then runs exactly as without o
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from collections.abc import Mapping
 from dataclasses import dataclass
 
 import numpy as np
 
+from pinsmc.controllers.sensor_design import SensorSpec
 from pinsmc.errors import InvalidParameterError, SettingsError, UnknownNameError
 from pinsmc.model import RobotModel
+from pinsmc.plant.actuation import Actuation
 from pinsmc.plant.delay_line import DelayLine
 from pinsmc.sensing.delay import MeasurementDelay
 from pinsmc.sensing.levant import LevantDifferentiator
@@ -101,6 +104,32 @@ class MeasurementChain:
     def sensor(self, q: np.ndarray, v: np.ndarray, period: float) -> Sensor:
         """One run of the (bound) chain from the true state ``q``, ``v`` at t = 0, every ``period`` [s]."""
         return Sensor(self, q, v, period)
+
+    def sensor_spec(self, robot: RobotModel, period: float, actuation: Actuation | None = None) -> SensorSpec:
+        """The chain (and the actuation chain's delay and bandwidth) as the sensor-aware design states it.
+
+        Resolution, noise and delay per joint for ``robot`` at the control period ``period`` [s]; the loop's
+        delay is the measurement's plus the computation's (:mod:`pinsmc.controllers.sensor_design`).
+        """
+        bound = self.bind(robot)
+        nv = robot.nv
+        resolution = np.zeros(nv) if bound.quantiser is None else np.asarray(bound.quantiser.resolution, float)
+        noise = bound.noise
+        position_std = np.zeros(nv) if noise is None else np.asarray(noise.position_std, float)
+        velocity_std = np.zeros(nv) if noise is None else np.asarray(noise.velocity_std, float)
+        delay = 0 if bound.delay is None else bound.delay.delay(period)
+        bandwidth = None
+        if actuation is not None:
+            acting = actuation.bind(robot)
+            delay += acting.delay(period)
+            bandwidth = acting.bandwidth
+        velocity = "true" if bound.velocity is None else bound.velocity.name
+        return SensorSpec(resolution=resolution, position_std=position_std, velocity_std=velocity_std, delay=delay,
+                          bandwidth=bandwidth, velocity=velocity)
+
+    def with_velocity(self, name: str, **options: object) -> MeasurementChain:
+        """A copy whose velocity estimator is ``name`` with ``options`` (a sensor design's choice)."""
+        return dataclasses.replace(self, velocity=velocity_estimator(name, **options))
 
     def describe(self) -> dict[str, object]:
         """A JSON-friendly description (the run's metadata ``sensing``)."""
