@@ -40,6 +40,18 @@ def realistic_chain(bits: int = 16, velocity: str = "backward_difference",
     return encoder(bits, velocity), Actuation(delay_samples=computation_delay)
 
 
+def sensed_case(robot_name: str, controller: str, bits: int, budget: float,
+                dt: float = 1e-3) -> tuple[Outcome, pinsmc.controllers.SensorDesign]:
+    """One case with :func:`realistic_chain` (``bits``, one-sample delay), the gains and the velocity estimator
+    designed for it within ``budget`` (a share of each joint's effort)."""
+    robot = load_matrix_robot(robot_name)
+    sensing, actuation = realistic_chain(bits)
+    design = pinsmc.controllers.design(controller, robot, dt, sensing=sensing, actuation=actuation, budget=budget)
+    assert isinstance(design, pinsmc.controllers.SensorDesign)
+    chain = sensing.with_velocity(design.velocity, **design.velocity_options)
+    return run_case(robot_name, controller, dt, robot, sensing=chain, actuation=actuation, params=design.params), design
+
+
 def load_matrix_robot(name: str) -> pinsmc.RobotModel:
     return pinsmc.load_robot(name, lock_joints=PANDA_FINGERS if name == "panda" else ())
 
@@ -75,11 +87,13 @@ class Outcome:
 
 
 def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.RobotModel | None = None, *,
-             sensing: MeasurementChain | None = None, actuation: Actuation | None = None) -> Outcome:
-    """One case; ``sensing`` and ``actuation`` (default: perfect) are the measurement and actuation chains."""
+             sensing: MeasurementChain | None = None, actuation: Actuation | None = None,
+             params: dict[str, object] | None = None) -> Outcome:
+    """One case; ``sensing`` and ``actuation`` (default: perfect) are the measurement and actuation chains,
+    ``params`` given gains (default: the designed ones)."""
     robot = robot or load_matrix_robot(robot_name)
     ref = reference(robot)
-    ctrl = pinsmc.controllers.make(controller, robot, period=dt)
+    ctrl = pinsmc.controllers.make(controller, robot, period=dt, **(params or {}))
     result = pinsmc.simulate(plant(robot, ref, actuation), ctrl, ref, duration=DURATION, dt=dt, period=dt,
                              sensing=sensing)
     if result.status != "completed":

@@ -89,7 +89,8 @@ def design(name: str, robot: RobotModel, period: float | None = None, *, uncerta
     if sensing is not None:
         from pinsmc.controllers.sensor_design import BUDGET, design_for_sensor
 
-        return design_for_sensor(name, robot, DEFAULT_PERIOD if period is None else period, sensing,
+        return design_for_sensor(REGISTRY[name], robot,  # type: ignore[arg-type]
+                                 DEFAULT_PERIOD if period is None else period, sensing,
                                  actuation=actuation, budget=BUDGET if budget is None else budget,
                                  uncertainty=uncertainty, **options)
     if actuation is not None or budget is not None:

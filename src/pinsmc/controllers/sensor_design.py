@@ -289,16 +289,6 @@ def joint_loop(feedback: np.ndarray, integral: np.ndarray | None, period: float,
     return Loop(step[:, :size], step[:, size:], command[None, :size], command[None, size:])
 
 
-def _designed_law(name: str) -> type[DesignedLaw]:
-    from pinsmc.controllers.registry import REGISTRY, designable
-    from pinsmc.errors import UnknownNameError
-
-    cls = REGISTRY.get(name)
-    if cls is None or not cls.designed:
-        raise UnknownNameError("designable controller", name, designable())
-    return cls  # type: ignore[return-value]
-
-
 def _as_spec(sensing: SensorSpec | Describes, robot: RobotModel, period: float, actuation: Any) -> SensorSpec:
     if isinstance(sensing, SensorSpec):
         if actuation is not None:
@@ -359,13 +349,13 @@ def candidates(spec: SensorSpec, period: float) -> list[Estimator]:
                                                          for k in TIME_CONSTANTS]
 
 
-def design_for_sensor(name: str, robot: RobotModel, period: float, sensing: SensorSpec | Describes, *,
+def design_for_sensor(cls: type[DesignedLaw], robot: RobotModel, period: float, sensing: SensorSpec | Describes, *,
                       actuation: Any = None, budget: float = BUDGET, uncertainty: float | None = None,
                       **options: Any) -> SensorDesign:
-    """The gains of law ``name`` and the velocity estimator for ``sensing`` within a torque-noise ``budget``.
+    """The gains of the designed law ``cls`` and the velocity estimator for ``sensing`` within a ``budget``.
 
     Args:
-        name: a designable law.
+        cls: a designed law (``pinsmc.controllers.design(name, ..., sensing=...)`` passes it by name).
         robot: the nominal model.
         period: the control period [s].
         sensing: a :class:`SensorSpec` or a measurement chain (``pinsmc.sensing.MeasurementChain``).
@@ -377,9 +367,6 @@ def design_for_sensor(name: str, robot: RobotModel, period: float, sensing: Sens
     the delay is stable over ``kappa`` in ``[1 / MARGIN, MARGIN]`` and whose predicted torque noise is within
     the budget on every joint with an effort limit; InvalidParameterError when none is.
     """
-    from pinsmc.controllers.registry import make
-
-    cls = _designed_law(name)
     period = check_positive("period", period)
     budget = check_number("budget", budget, positive=True)
     spec = _as_spec(sensing, robot, period, actuation)
@@ -393,7 +380,7 @@ def design_for_sensor(name: str, robot: RobotModel, period: float, sensing: Sens
     tried: list[str] = []
     for scale in SCALES:
         params, reasons = cls.design_gains(space, period / scale, bound, bound_reason)
-        controller = make(name, robot, period=period, uncertainty=base.uncertainty, **params)
+        controller = cls(robot, period=period, uncertainty=base.uncertainty, **params)  # type: ignore[call-arg]
         best: tuple[float, Estimator, np.ndarray] | None = None
         for estimator in candidates(spec, period):
             acceleration, radius = acceleration_noise(controller, spec, estimator)
@@ -408,7 +395,7 @@ def design_for_sensor(name: str, robot: RobotModel, period: float, sensing: Sens
                                budget, spec, radius, tried)
         tried.append(f"scale {scale:g}: " + ("no estimator keeps the loop stable" if best is None else
                                              f"at best {100 * best[0]:.3g} % ({best[1].label()})"))
-    raise InvalidParameterError(f"design: {name} on {robot.name!r} at period = {period:g} s: no bandwidth scale in "
+    raise InvalidParameterError(f"design: {cls.name} on {robot.name!r} at period = {period:g} s: no bandwidth scale in "
                                 f"[{SCALES[-1]:g}, 1] meets the torque-noise budget {100 * budget:g} % of effort "
                                 f"with the sensor {spec}; {tried[-1]}")
 
