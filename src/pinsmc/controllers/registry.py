@@ -73,8 +73,9 @@ def design(name: str, robot: RobotModel, period: float | None = None, *, uncerta
     """The designed gains of law ``name`` for ``robot`` run every ``period`` [s], each with its reason.
 
     ``make(name, robot, period=period, **design(...).params)`` builds the same controller as
-    ``make(name, robot, period=period, uncertainty=uncertainty)``. ``options``: ``samples`` and ``seed`` of
-    the workspace (:func:`pinsmc.model.workspace.workspace`).
+    ``make(name, robot, period=period, uncertainty=uncertainty)``. ``options``: ``reference`` and
+    ``tolerance`` (the predicted accuracy, :meth:`DesignedLaw.design`), ``samples`` and ``seed`` of the
+    workspace (:func:`pinsmc.model.workspace.workspace`).
 
     With ``sensing`` (a measurement chain, with the ``actuation`` chain, or a
     :class:`~pinsmc.controllers.sensor_design.SensorSpec`) the design also chooses the bandwidth and the velocity

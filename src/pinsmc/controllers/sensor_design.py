@@ -35,7 +35,7 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 import scipy.linalg
 
-from pinsmc.controllers.design import Design, DesignedLaw, rounded, uncertainty_bound
+from pinsmc.controllers.design import WORKSPACE_OPTIONS, Design, DesignedLaw, rounded, uncertainty_bound
 from pinsmc.errors import InvalidParameterError, check_number, check_positive, echo
 from pinsmc.model import RobotModel
 from pinsmc.model.workspace import workspace
@@ -371,7 +371,8 @@ def design_for_sensor(cls: type[DesignedLaw], robot: RobotModel, period: float, 
     budget = check_number("budget", budget, positive=True)
     spec = _as_spec(sensing, robot, period, actuation)
     base = cls.design(robot, period, uncertainty=uncertainty, **options)
-    space = base.workspace if base.workspace is not None else workspace(robot, **options)
+    space = base.workspace if base.workspace is not None else workspace(
+        robot, **{key: options[key] for key in WORKSPACE_OPTIONS if key in options})
     bound, bound_reason = uncertainty_bound(space, base.uncertainty)
     inertia = inertia_samples(robot, space.samples, space.seed)
     effort = np.asarray(robot.effort_limit, dtype=float)
@@ -391,8 +392,10 @@ def design_for_sensor(cls: type[DesignedLaw], robot: RobotModel, period: float, 
             if best is None or worst < best[0]:
                 best = (worst, estimator, torque)
             if np.all(torque <= allowed):
+                accuracy = rounded(cls._accuracy(robot, period, base.uncertainty, params,
+                                                 np.asarray(base.disturbance, float)))
                 return _record(cls.name, robot, period, base, params, reasons, scale, estimator, torque, effort,
-                               budget, spec, radius, tried)
+                               budget, spec, radius, tried, accuracy)
         tried.append(f"scale {scale:g}: " + ("no estimator keeps the loop stable" if best is None else
                                              f"at best {100 * best[0]:.3g} % ({best[1].label()})"))
     raise InvalidParameterError(f"design: {cls.name} on {robot.name!r} at period = {period:g} s: no bandwidth scale in "
@@ -402,7 +405,8 @@ def design_for_sensor(cls: type[DesignedLaw], robot: RobotModel, period: float, 
 
 def _record(name: str, robot: RobotModel, period: float, base: Design, params: Mapping[str, Any],
             reasons: Mapping[str, str], scale: float, estimator: Estimator, torque: np.ndarray, effort: np.ndarray,
-            budget: float, spec: SensorSpec, radius: float, tried: list[str]) -> SensorDesign:
+            budget: float, spec: SensorSpec, radius: float, tried: list[str], accuracy: list[float]
+            ) -> SensorDesign:
     share = np.where(np.isfinite(effort), torque / np.where(np.isfinite(effort), effort, 1.0), np.nan)
     worst = int(np.nanargmax(share)) if np.any(np.isfinite(share)) else 0
     why = (f"the largest scale of {list(SCALES)} whose predicted torque RMS above {CUTOFF:g} Hz is within "
@@ -419,5 +423,6 @@ def _record(name: str, robot: RobotModel, period: float, base: Design, params: M
                          "Levant's differentiator is not chosen: its accuracy constants have no closed form, so "
                          "its noise cannot be predicted")
     return SensorDesign(name, period, dict(params), notes, base.uncertainty, robot.name, base.workspace,
-                        velocity=estimator.name, velocity_options=estimator.options, bandwidth_scale=scale,
+                        accuracy=accuracy, disturbance=list(base.disturbance), velocity=estimator.name,
+                        velocity_options=estimator.options, bandwidth_scale=scale,
                         predicted_share=rounded(share), predicted_rms=rounded(torque), budget=budget, sensor=spec)
