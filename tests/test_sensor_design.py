@@ -157,3 +157,13 @@ def test_bad_sensor_requests_are_refused_clearly() -> None:
         pinsmc.controllers.make("smc", robot, actuation=Actuation(delay_samples=1))
     with pytest.raises(InvalidParameterError, match="no bandwidth scale"):
         pinsmc.controllers.design("smc", robot, T, sensing=sd.SensorSpec(resolution=0.1, delay=1), budget=1e-4)
+
+
+@pytest.mark.parametrize("delay", [2, 3])
+def test_longer_delays_are_the_characteristic_polynomial(delay: int) -> None:
+    # v+ = v + T u_{k-d}, u_k = -k v_k: lambda^(d+1) - lambda^d + k T = 0
+    gain_period = 0.3
+    loop = sd.joint_loop(np.array([0.0, -gain_period / T]), None, T, 1.0, sd.Estimator("true"), delay, None)
+    block = loop.phi[1:, 1:]
+    expected = np.roots([1.0, -1.0] + [0.0] * (delay - 1) + [gain_period])
+    np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(block)), np.sort_complex(expected), atol=1e-9)
