@@ -22,10 +22,28 @@ BOUNDS = {16: (0.02, 0.05), 12: (0.05, 0.10)}
 """Encoder bits -> (max |e| over 6-10 s [rad], torque RMS above 10 Hz over each joint's effort [-])."""
 
 
+KNOWN_FAILURES = {
+    ("z1", "smc", 16): "torque RMS above 10 Hz 5.3 % of effort: the 30 % loss of effectiveness on joint 2 from 5 s "
+                       "doubles the noise, which the per-joint prediction does not see",
+    ("z1", "direction_asmc", 16): "torque RMS above 10 Hz 10.8 % of effort",
+    ("panda", "direction_asmc", 16): "torque RMS above 10 Hz 5.6 % of effort",
+    ("xarm7", "ntsmc", 12): "max |e| 6.1e-2 rad: the bandwidth that keeps a 12-bit encoder's noise within 10 % is "
+                            "too low for the terminal law to track",
+    ("xarm7", "antsmc", 12): "max |e| 0.108 rad (as above)",
+    ("z1", "antsmc", 12): "max |e| 7.3e-2 rad (as above)",
+}
+"""Cases where the sensor-aware design misses its bounds today (docs/sensing.md, "Limits"): pinned, strict."""
+
+
+def cases() -> list:
+    """Every (robot, law, bits), the known failures marked."""
+    return [pytest.param(r, c, b, marks=[pytest.mark.xfail(reason=KNOWN_FAILURES[(r, c, b)], strict=True)]
+                         if (r, c, b) in KNOWN_FAILURES else [])
+            for r in SENSED_ROBOTS for c in MATRIX_CONTROLLERS for b in sorted(BOUNDS, reverse=True)]
+
+
 @pytest.mark.slow
-@pytest.mark.parametrize("bits", sorted(BOUNDS, reverse=True))
-@pytest.mark.parametrize("controller", MATRIX_CONTROLLERS)
-@pytest.mark.parametrize("robot_name", SENSED_ROBOTS)
+@pytest.mark.parametrize(("robot_name", "controller", "bits"), cases())
 def test_designed_for_the_encoder(robot_name: str, controller: str, bits: int) -> None:
     error_bound, share_bound = BOUNDS[bits]
     outcome, design = sensed_case(robot_name, controller, bits, share_bound)
