@@ -1,7 +1,8 @@
 """The optional compiled plant step (``pinsmc.simulation._plant_step``); everything else is in pyproject.toml.
 
 The extension links the C++ Pinocchio library of the ``pin`` wheel (headers and ``libpinocchio_default`` in its
-``cmeel.prefix``), Eigen's headers from ``cmeel-eigen`` and nanobind, all build requirements. Where it cannot be
+``cmeel.prefix``), Eigen's headers from ``cmeel-eigen``, nanobind, and numpy's C API for the arrays of its per-sample
+call, all build requirements. Where it cannot be
 built (no C++ compiler, no Python headers) the install goes on without it and says so: pinsmc then runs on the
 Python path (docs/simulation.md). ``PINSMC_BUILD_COMPILED=0`` skips the build; ``=1`` makes a failure an error.
 """
@@ -32,6 +33,7 @@ def _cmeel_prefixes() -> list[Path]:
 
 def _extension() -> Extension:
     import nanobind
+    import numpy
 
     prefixes = _cmeel_prefixes()
     includes = [str(p / "include") for p in prefixes] + [str(p / "include" / "eigen3") for p in prefixes]
@@ -39,7 +41,7 @@ def _extension() -> Extension:
     return Extension(
         MODULE,
         sources=[SOURCE],
-        include_dirs=[str(nb / "include"), str(nb / "ext" / "robin_map" / "include"), *includes],
+        include_dirs=[str(nb / "include"), str(nb / "ext" / "robin_map" / "include"), numpy.get_include(), *includes],
         library_dirs=[str(p / "lib") for p in prefixes],
         libraries=["pinocchio_default", "boost_serialization"],
         define_macros=[("PINOCCHIO_ENABLE_TEMPLATE_INSTANTIATION", None), ("BOOST_MPL_LIMIT_LIST_SIZE", "30"),

@@ -9,17 +9,20 @@
 // one of them and keeps the Python path for a plant with an effect that has none.
 
 #include <cmath>
+#include <cstring>
 #include <limits>
-#include <sstream>
 #include <string>
-#include <tuple>
 #include <utility>
 #include <vector>
 
 #include <nanobind/eigen/dense.h>
 #include <nanobind/nanobind.h>
 #include <nanobind/stl/string.h>
-#include <nanobind/stl/tuple.h>
+
+// numpy's C API for the arrays of the per-sample call: nanobind's own array conversion (the DLPack protocol, an
+// Eigen copy each way) costs several times the four ABA calls of a sample.
+#define NPY_NO_DEPRECATED_API NPY_1_7_API_VERSION
+#include <numpy/arrayobject.h>
 
 #include "pinocchio/algorithm/aba.hpp"
 #include "pinocchio/algorithm/joint-configuration.hpp"
@@ -29,13 +32,46 @@
 namespace nb = nanobind;
 using Vector = Eigen::VectorXd;
 using ConstRef = Eigen::Ref<const Vector>;
+using Map = Eigen::Map<Vector>;
+using ConstMap = Eigen::Map<const Vector>;
 
 namespace {
 
-struct Effect;
-using Apply = Vector (*)(const Effect &, double t, const Vector & q, const Vector & v, const Vector & tau);
+// A 1-D float64 array of `size` elements from `object` (an array of that kind passes through without a copy;
+// anything else numpy converts as np.asarray(object, float) would). Raises ValueError naming `name`.
+nb::object as_vector(nb::handle object, npy_intp size, const char * name) {
+  PyObject * array = PyArray_FROMANY(object.ptr(), NPY_DOUBLE, 0, 0, NPY_ARRAY_IN_ARRAY);
+  if (array == nullptr) throw nb::python_error();
+  nb::object owned = nb::steal(array);
+  PyArrayObject * a = reinterpret_cast<PyArrayObject *>(array);
+  if (PyArray_NDIM(a) != 1 || PyArray_DIM(a, 0) != size) {
+    std::string shape;
+    for (int i = 0; i < PyArray_NDIM(a); ++i) shape += std::to_string(PyArray_DIM(a, i)) + (i + 1 < PyArray_NDIM(a) ? ", " : "");
+    throw nb::value_error((std::string(name) + ": expected size " + std::to_string(size) + ", received " +
+                           (PyArray_NDIM(a) == 1 ? std::to_string(PyArray_DIM(a, 0)) : "shape (" + shape + ")"))
+                              .c_str());
+  }
+  return owned;
+}
 
-// One effect on the torque path, active for start <= t < end [s] (pinsmc.plant.Effect).
+const double * data(const nb::object & array) {
+  return static_cast<const double *>(PyArray_DATA(reinterpret_cast<PyArrayObject *>(array.ptr())));
+}
+
+// A new (size,) float64 numpy array holding `values`.
+nb::object new_array(const Vector & values) {
+  npy_intp size = values.size();
+  PyObject * array = PyArray_SimpleNew(1, &size, NPY_DOUBLE);
+  if (array == nullptr) throw nb::python_error();
+  std::memcpy(PyArray_DATA(reinterpret_cast<PyArrayObject *>(array)), values.data(),
+              static_cast<std::size_t>(size) * sizeof(double));
+  return nb::steal(array);
+}
+
+struct Effect;
+using Apply = void (*)(const Effect &, double t, const Vector & v, Vector & tau);
+
+// One effect on the torque path, active for start <= t < end [s] (pinsmc.plant.Effect); it changes tau in place.
 struct Effect {
   Apply apply;
   double start, end;
@@ -57,35 +93,25 @@ double minimum(double a, double b) { return (std::isnan(a) || a < b) ? a : (std:
 double sign(double x) { return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : (x == 0.0 ? 0.0 : x)); }
 
 // Saturation: minimum(maximum(tau, lower), upper); first = lower, second = upper [N m].
-Vector saturate(const Effect & e, double, const Vector &, const Vector &, const Vector & tau) {
-  Vector out(tau.size());
-  for (Eigen::Index i = 0; i < tau.size(); ++i) out[i] = minimum(maximum(tau[i], e.first[i]), e.second[i]);
-  return out;
+void saturate(const Effect & e, double, const Vector &, Vector & tau) {
+  for (Eigen::Index i = 0; i < tau.size(); ++i) tau[i] = minimum(maximum(tau[i], e.first[i]), e.second[i]);
 }
 
 // Wiring B and loss of effectiveness Phi: gains * tau; first = the diagonal.
-Vector scale(const Effect & e, double, const Vector &, const Vector &, const Vector & tau) {
-  return e.first.cwiseProduct(tau);
-}
+void scale(const Effect & e, double, const Vector &, Vector & tau) { tau.array() *= e.first.array(); }
 
 // Stuck actuator: joint `index` delivers `value` [N m].
-Vector stick(const Effect & e, double, const Vector &, const Vector &, const Vector & tau) {
-  Vector out = tau;
-  out[e.index] = e.value;
-  return out;
-}
+void stick(const Effect & e, double, const Vector &, Vector & tau) { tau[e.index] = e.value; }
 
 // Bias fault and disturbance: tau + signal(t) [N m].
-Vector add_signal(const Effect & e, double t, const Vector &, const Vector &, const Vector & tau) {
-  Vector offset = nb::cast<Vector>(e.signal(t));
-  return tau + offset;
+void add_signal(const Effect & e, double t, const Vector &, Vector & tau) {
+  nb::object offset = as_vector(e.signal(t), tau.size(), "signal");
+  tau += ConstMap(data(offset), tau.size());
 }
 
 // Friction: tau - (viscous * v + coulomb * sign(v)); first = viscous [N m s/rad], second = coulomb [N m].
-Vector subtract_friction(const Effect & e, double, const Vector &, const Vector & v, const Vector & tau) {
-  Vector out(tau.size());
-  for (Eigen::Index i = 0; i < tau.size(); ++i) out[i] = tau[i] - (e.first[i] * v[i] + e.second[i] * sign(v[i]));
-  return out;
+void subtract_friction(const Effect & e, double, const Vector & v, Vector & tau) {
+  for (Eigen::Index i = 0; i < tau.size(); ++i) tau[i] = tau[i] - (e.first[i] * v[i] + e.second[i] * sign(v[i]));
 }
 
 class PlantStep {
@@ -104,6 +130,11 @@ public:
       throw std::invalid_argument("integrator: expected 'rk4' or 'semi_implicit_euler', received '" + integrator +
                                   "'");
     if (substeps < 1) throw std::invalid_argument("substeps: expected at least 1");
+    for (Vector * work : {&held_, &applied_, &tau_, &v_, &q_stage_, &v2_, &v3_, &v4_, &a1_, &a2_, &a3_, &a23_,
+                          &a123_, &dq_})
+      work->resize(model_.nv);
+    q_.resize(model_.nq);
+    q_next_.resize(model_.nq);
   }
 
   int nq() const { return model_.nq; }
@@ -128,32 +159,32 @@ public:
     effects_.back().second = coulomb;
   }
 
-  // One control sample held over [t0, t1): the actuator output at t0 and the state after `substeps` steps
-  // from (q, v) at t0 (pinsmc.plant.Plant.hold followed by the integrator's steps).
-  std::tuple<Vector, Vector, Vector> sample(double t0, double t1, const Vector & q0, const Vector & v0,
-                                            const Vector & tau_cmd) {
-    check(q0, model_.nq, "q");
-    check(v0, model_.nv, "v");
-    check(tau_cmd, model_.nv, "tau");
+  // One control sample held over [t0, t1): (tau_applied, q, v), the actuator output at t0 and the state after
+  // `substeps` steps from (q, v) at t0 (pinsmc.plant.Plant.hold followed by the integrator's steps), as new
+  // arrays.
+  nb::tuple sample(double t0, double t1, nb::handle q0, nb::handle v0, nb::handle tau_cmd) {
+    const nb::object q_in = as_vector(q0, model_.nq, "q"), v_in = as_vector(v0, model_.nv, "v"),
+                     tau_in = as_vector(tau_cmd, model_.nv, "tau");
+    q_ = ConstMap(data(q_in), model_.nq);
+    v_ = ConstMap(data(v_in), model_.nv);
+    held_ = ConstMap(data(tau_in), model_.nv);
     // The leading effects that are constant while active and do not switch inside (t0, t1) act once.
-    Vector tau = tau_cmd;
     std::size_t lead = 0;
     for (; lead < effects_.size(); ++lead) {
       const Effect & e = effects_[lead];
       const bool switches = (t0 < e.start && e.start < t1) || (t0 < e.end && e.end < t1);
       if (!e.once || switches) break;
-      if (e.active(t0)) tau = e.apply(e, t0, q0, v0, tau);
+      if (e.active(t0)) e.apply(e, t0, v_, held_);
     }
     lead_ = lead;
-    Vector applied = tau;
+    applied_ = held_;
     for (std::size_t i = lead; i < effects_.size(); ++i) {
       const Effect & e = effects_[i];
-      if (e.on_actuator && e.active(t0)) applied = e.apply(e, t0, q0, v0, applied);
+      if (e.on_actuator && e.active(t0)) e.apply(e, t0, v_, applied_);
     }
-    held_ = std::move(tau);
-    Vector q = q0, v = v0;
-    for (int i = 0; i < substeps_; ++i) step(t0 + static_cast<double>(i) * h_, q, v);
-    return {std::move(applied), std::move(q), std::move(v)};
+    nb::object applied = new_array(applied_);
+    for (int i = 0; i < substeps_; ++i) step(t0 + static_cast<double>(i) * h_);
+    return nb::make_tuple(applied, new_array(q_), new_array(v_));
   }
 
 private:
@@ -168,58 +199,71 @@ private:
     return effects_.back();
   }
 
-  static void check(const Vector & x, int size, const char * name) {
-    if (x.size() != size)
-      throw std::invalid_argument(std::string(name) + ": expected size " + std::to_string(size) + ", received " +
-                                  std::to_string(x.size()));
-  }
-
-  // q'' at (t, q, v) under the held command: the remaining effects tested against their windows, then ABA.
-  Vector acceleration(double t, const Vector & q, const Vector & v) {
-    Vector tau = held_;
-    for (std::size_t i = lead_; i < effects_.size(); ++i) {
-      const Effect & e = effects_[i];
-      if (e.active(t)) tau = e.apply(e, t, q, v, tau);
+  // q'' at (t, q, v) under the held command into `a`: the remaining effects tested against their windows, then ABA.
+  void acceleration(double t, const Vector & q, const Vector & v, Vector & a) {
+    const Vector * tau = &held_;
+    if (lead_ < effects_.size()) {
+      tau_ = held_;
+      for (std::size_t i = lead_; i < effects_.size(); ++i) {
+        const Effect & e = effects_[i];
+        if (e.active(t)) e.apply(e, t, v, tau_);
+      }
+      tau = &tau_;
     }
-    return pinocchio::aba<double, 0, pinocchio::JointCollectionDefaultTpl, ConstRef, ConstRef, ConstRef>(
-        model_, data_, ConstRef(q), ConstRef(v), ConstRef(tau), pinocchio::Convention::LOCAL);
+    a = pinocchio::aba<double, 0, pinocchio::JointCollectionDefaultTpl, ConstRef, ConstRef, ConstRef>(
+        model_, data_, ConstRef(q), ConstRef(v), ConstRef(*tau), pinocchio::Convention::LOCAL);
   }
 
-  Vector advance(const Vector & q, const Vector & dq) const {
-    if (!manifold_) return q + dq;
-    return pinocchio::integrate<double, 0, pinocchio::JointCollectionDefaultTpl, Vector, Vector>(model_, q, dq);
+  // out = q (+) dq: q + dq, or pinocchio's integrate on a manifold (`out` is not `q`).
+  template <typename Increment>
+  void advance(const Vector & q, const Increment & dq, Vector & out) {
+    if (!manifold_) {
+      out.noalias() = q + dq;
+      return;
+    }
+    dq_ = dq;
+    out = pinocchio::integrate<double, 0, pinocchio::JointCollectionDefaultTpl, Vector, Vector>(model_, q, dq_);
   }
 
-  // pinsmc.simulation.integrators.rk4 and semi_implicit_euler, operation for operation.
-  void step(double t, Vector & q, Vector & v) {
+  // pinsmc.simulation.integrators.rk4 and semi_implicit_euler on (q_, v_), operation for operation (each
+  // expression below is evaluated element by element, rounding as numpy's array operations do).
+  void step(double t) {
     const double h = h_;
+    Vector & q = q_;
+    Vector & v = v_;
     if (!rk4_) {
-      Vector v_next = v + h * acceleration(t, q, v);
-      q = advance(q, h * v_next);
-      v = std::move(v_next);
+      acceleration(t, q, v, a1_);
+      v2_.noalias() = v + h * a1_;
+      advance(q, h * v2_, q_next_);
+      q.swap(q_next_);
+      v.swap(v2_);
       return;
     }
     const double half_h = 0.5 * h, sixth = h / 6.0, squared_sixth = h * h / 6.0;
-    const Vector a1 = acceleration(t, q, v);
-    const Vector v2 = v + half_h * a1;
-    const Vector a2 = acceleration(t + half_h, advance(q, half_h * v), v2);
-    const Vector v3 = v + half_h * a2;
-    const Vector a3 = acceleration(t + half_h, advance(q, half_h * v2), v3);
-    const Vector v4 = v + h * a3;
-    const Vector a4 = acceleration(t + h, advance(q, h * v3), v4);
-    const Vector a23 = a2 + a3;
-    const Vector a123 = a1 + a23;
-    const Vector dq = h * v + squared_sixth * a123;
-    const Vector a_sum = a123 + a23;
-    const Vector dv = sixth * (a_sum + a4);
-    q = advance(q, dq);
-    v = v + dv;
+    acceleration(t, q, v, a1_);
+    v2_.noalias() = v + half_h * a1_;
+    advance(q, half_h * v, q_stage_);
+    acceleration(t + half_h, q_stage_, v2_, a2_);
+    v3_.noalias() = v + half_h * a2_;
+    advance(q, half_h * v2_, q_stage_);
+    acceleration(t + half_h, q_stage_, v3_, a3_);
+    v4_.noalias() = v + h * a3_;
+    advance(q, h * v3_, q_stage_);
+    acceleration(t + h, q_stage_, v4_, v2_);  // a4 (v2 is not needed any more)
+    a23_.noalias() = a2_ + a3_;
+    a123_.noalias() = a1_ + a23_;
+    advance(q, h * v + squared_sixth * a123_, q_next_);
+    q.swap(q_next_);
+    v3_.noalias() = a123_ + a23_;                 // a_sum
+    v.noalias() = v + sixth * (v3_ + v2_);         // v + h/6 (a_sum + a4)
   }
 
   pinocchio::Model model_;
   pinocchio::Data data_;
   std::vector<Effect> effects_;
-  Vector held_;
+  // The sample's held command, actuator output and state, and the integrator's work vectors (no allocation per
+  // sample outside pinocchio's integrate).
+  Vector held_, applied_, tau_, q_, v_, q_next_, q_stage_, v2_, v3_, v4_, a1_, a2_, a3_, a23_, a123_, dq_;
   std::size_t lead_ = 0;
   double h_;
   int substeps_;
@@ -230,6 +274,7 @@ private:
 }  // namespace
 
 NB_MODULE(_plant_step, m) {
+  if (_import_array() < 0) throw nb::python_error();
   m.doc() = "The plant's held-sample step in C++ (see pinsmc.simulation.compiled).";
   m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
   nb::class_<PlantStep>(m, "PlantStep")
