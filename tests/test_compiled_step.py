@@ -57,10 +57,10 @@ EFFECTS = {
 }
 
 
-def run(robot: pinsmc.RobotModel, effects, path: str, monkeypatch: pytest.MonkeyPatch,
-        **settings) -> pinsmc.SimulationResult:
+def run(robot: pinsmc.RobotModel, effects, path: str, monkeypatch: pytest.MonkeyPatch, kp: float = 400.0,
+        kd: float = 40.0, **settings) -> pinsmc.SimulationResult:
     monkeypatch.setenv(compiled.ENVIRONMENT, path)
-    ctrl = pinsmc.controllers.make("computed_torque", robot, kp=400.0, kd=40.0)
+    ctrl = pinsmc.controllers.make("computed_torque", robot, kp=kp, kd=kd)
     ref = Sinusoid(amplitude=0.6, frequency=2.0, offset=robot.coordinates_from_configuration(robot.neutral()))
     return pinsmc.simulate(Plant(robot, effects), ctrl, ref, **{"duration": 1.0, "dt": 1e-3, **settings})
 
@@ -72,6 +72,10 @@ def assert_same(a: pinsmc.SimulationResult, b: pinsmc.SimulationResult) -> None:
     assert a.signals.keys() == b.signals.keys()
     for name in a.signals:
         np.testing.assert_array_equal(a.signals[name], b.signals[name], err_msg=name)
+    for name in ("tau_cmd", "tau_applied"):  # every control sample's torques, whatever log_every
+        np.testing.assert_array_equal(getattr(a.control_rate, name), getattr(b.control_rate, name), err_msg=name)
+    assert (a.message, a.diverged_at) == (b.message, b.diverged_at)
+    np.testing.assert_array_equal(a.controller_state, b.controller_state)
 
 
 @needs_module
@@ -110,6 +114,36 @@ def test_the_robot_matrix_gives_the_same_rows_on_both_paths(name, monkeypatch):
         ctrl = pinsmc.controllers.make("smc", robot, period=1e-3)
         results.append(pinsmc.simulate(plant(robot, ref), ctrl, ref, duration=DURATION, dt=1e-3))
     assert_same(*results)
+
+
+@needs_module
+@pytest.mark.parametrize("every", [1, 3])
+@pytest.mark.parametrize("law, effects", [("asmc", "all"), ("antsmc", "all"), ("feng_ntsmc", "saturation")])
+def test_decimated_rows_with_states_signals_and_joint_torque_are_the_same_on_both_paths(law, effects, every,
+                                                                                        monkeypatch):
+    """The compiled step writes the log's torques and states; the loop the law's states, signals and tau_joint
+    (feng_ntsmc: signals only, no state and no tau_joint)."""
+    robot = load("two_link")
+    results = []
+    for path in ("python", "compiled"):
+        monkeypatch.setenv(compiled.ENVIRONMENT, path)
+        ctrl = pinsmc.controllers.make(law, robot, period=2e-3)
+        ref = Sinusoid(amplitude=0.6, frequency=2.0, offset=robot.coordinates_from_configuration(robot.neutral()))
+        results.append(pinsmc.simulate(Plant(robot, EFFECTS[effects]), ctrl, ref, duration=0.5, dt=1e-3,
+                                       period=2e-3, log_every=every))
+    assert_same(*results)
+    assert results[1].t.size == 250 // every + 1 and "s" in results[1].signals
+
+
+@needs_module
+@pytest.mark.parametrize("every", [1, 3, 4])
+def test_a_diverging_run_stops_at_the_same_sample_with_the_same_rows_on_both_paths(every, monkeypatch):
+    robot = load("two_link")
+    effects = [Saturation(limit=[1e6, 1e6]), Friction(viscous=0.1, coulomb=0.0)]
+    python = run(robot, effects, "python", monkeypatch, period=2e-2, log_every=every, kp=1e6, kd=2e3)
+    fast = run(robot, effects, "compiled", monkeypatch, period=2e-2, log_every=every, kp=1e6, kd=2e3)
+    assert python.status == "diverged" and 0.0 < python.diverged_at < 1.0
+    assert_same(python, fast)
 
 
 class _Halve(Effect):

@@ -68,6 +68,31 @@ nb::object new_array(const Vector & values) {
   return nb::steal(array);
 }
 
+// A run's (rows, cols) float64 log array that the step writes rows of: kept alive, its data pointer cached.
+struct Rows {
+  nb::object array;
+  double * data = nullptr;
+  npy_intp rows = 0, cols = 0;
+
+  Rows() = default;
+  Rows(nb::handle object, npy_intp width, const char * name) {
+    PyArrayObject * a = reinterpret_cast<PyArrayObject *>(object.ptr());
+    if (!PyArray_Check(object.ptr()) || PyArray_TYPE(a) != NPY_DOUBLE || PyArray_NDIM(a) != 2 ||
+        PyArray_DIM(a, 1) != width || !PyArray_IS_C_CONTIGUOUS(a) || !PyArray_ISWRITEABLE(a))
+      throw nb::value_error((std::string(name) + ": expected a writeable C-contiguous float64 array of " +
+                             std::to_string(width) + " columns")
+                                .c_str());
+    array = nb::borrow(object);
+    data = static_cast<double *>(PyArray_DATA(a));
+    rows = PyArray_DIM(a, 0);
+    cols = width;
+  }
+
+  void write(npy_intp row, const double * values) const {
+    std::memmove(data + row * cols, values, static_cast<std::size_t>(cols) * sizeof(double));
+  }
+};
+
 struct Effect;
 using Apply = void (*)(const Effect &, double t, const Vector & v, Vector & tau);
 
@@ -165,9 +190,50 @@ public:
   nb::tuple sample(double t0, double t1, nb::handle q0, nb::handle v0, nb::handle tau_cmd) {
     const nb::object q_in = as_vector(q0, model_.nq, "q"), v_in = as_vector(v0, model_.nv, "v"),
                      tau_in = as_vector(tau_cmd, model_.nv, "tau");
-    q_ = ConstMap(data(q_in), model_.nq);
-    v_ = ConstMap(data(v_in), model_.nv);
-    held_ = ConstMap(data(tau_in), model_.nv);
+    return held_sample(t0, t1, data(q_in), data(v_in), data(tau_in));
+  }
+
+  // The run's log arrays (pinsmc.simulation.log.Log.compiled_rows): each control sample's commanded and applied
+  // torque, and the logged rows' q, v, commanded and applied torque. `sample_logged` writes them.
+  void log_into(nb::handle control_tau_cmd, nb::handle control_tau_applied, nb::handle q, nb::handle v,
+                nb::handle tau_cmd, nb::handle tau_applied) {
+    control_tau_cmd_ = Rows(control_tau_cmd, model_.nv, "control_tau_cmd");
+    control_tau_applied_ = Rows(control_tau_applied, model_.nv, "control_tau_applied");
+    q_rows_ = Rows(q, model_.nq, "q");
+    v_rows_ = Rows(v, model_.nv, "v");
+    tau_cmd_rows_ = Rows(tau_cmd, model_.nv, "tau_cmd");
+    tau_applied_rows_ = Rows(tau_applied, model_.nv, "tau_applied");
+  }
+
+  // `sample`, writing the torques of control sample `index` and, for row >= 0, q, v and the torques of log row
+  // `row` into the arrays given to `log_into` (pinsmc.simulation.log.Log.feed and record, for those arrays).
+  nb::tuple sample_logged(npy_intp index, npy_intp row, double t0, double t1, nb::handle q0, nb::handle v0,
+                          nb::handle tau_cmd) {
+    if (control_tau_cmd_.data == nullptr) throw nb::value_error("sample_logged: call log_into first");
+    if (index < 0 || index >= control_tau_cmd_.rows || index >= control_tau_applied_.rows)
+      throw nb::index_error(("sample index " + std::to_string(index) + " outside the log").c_str());
+    if (row >= q_rows_.rows || row >= v_rows_.rows || row >= tau_cmd_rows_.rows || row >= tau_applied_rows_.rows)
+      throw nb::index_error(("log row " + std::to_string(row) + " outside the log").c_str());
+    const nb::object q_in = as_vector(q0, model_.nq, "q"), v_in = as_vector(v0, model_.nv, "v"),
+                     tau_in = as_vector(tau_cmd, model_.nv, "tau");
+    const double *q = data(q_in), *v = data(v_in), *tau = data(tau_in);
+    control_tau_cmd_.write(index, tau);
+    if (row >= 0) {
+      q_rows_.write(row, q);
+      v_rows_.write(row, v);
+      tau_cmd_rows_.write(row, tau);
+    }
+    nb::tuple out = held_sample(t0, t1, q, v, tau);
+    control_tau_applied_.write(index, applied_.data());
+    if (row >= 0) tau_applied_rows_.write(row, applied_.data());
+    return out;
+  }
+
+private:
+  nb::tuple held_sample(double t0, double t1, const double * q0, const double * v0, const double * tau_cmd) {
+    q_ = ConstMap(q0, model_.nq);
+    v_ = ConstMap(v0, model_.nv);
+    held_ = ConstMap(tau_cmd, model_.nv);
     // The leading effects that are constant while active and do not switch inside (t0, t1) act once.
     std::size_t lead = 0;
     for (; lead < effects_.size(); ++lead) {
@@ -187,7 +253,6 @@ public:
     return nb::make_tuple(applied, new_array(q_), new_array(v_));
   }
 
-private:
   Effect & add(Apply apply, double start, double end, bool once, bool on_actuator) {
     Effect e;
     e.apply = apply;
@@ -264,6 +329,7 @@ private:
   // The sample's held command, actuator output and state, and the integrator's work vectors (no allocation per
   // sample outside pinocchio's integrate).
   Vector held_, applied_, tau_, q_, v_, q_next_, q_stage_, v2_, v3_, v4_, a1_, a2_, a3_, a23_, a123_, dq_;
+  Rows control_tau_cmd_, control_tau_applied_, q_rows_, v_rows_, tau_cmd_rows_, tau_applied_rows_;
   std::size_t lead_ = 0;
   double h_;
   int substeps_;
@@ -290,5 +356,9 @@ NB_MODULE(_plant_step, m) {
            nb::arg("end"))
       .def("add_friction", &PlantStep::add_friction, nb::arg("viscous"), nb::arg("coulomb"), nb::arg("start"),
            nb::arg("end"))
-      .def("sample", &PlantStep::sample, nb::arg("t0"), nb::arg("t1"), nb::arg("q"), nb::arg("v"), nb::arg("tau"));
+      .def("sample", &PlantStep::sample, nb::arg("t0"), nb::arg("t1"), nb::arg("q"), nb::arg("v"), nb::arg("tau"))
+      .def("log_into", &PlantStep::log_into, nb::arg("control_tau_cmd"), nb::arg("control_tau_applied"), nb::arg("q"),
+           nb::arg("v"), nb::arg("tau_cmd"), nb::arg("tau_applied"))
+      .def("sample_logged", &PlantStep::sample_logged, nb::arg("index"), nb::arg("row"), nb::arg("t0"), nb::arg("t1"),
+           nb::arg("q"), nb::arg("v"), nb::arg("tau"));
 }

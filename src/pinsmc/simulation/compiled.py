@@ -38,6 +38,7 @@ from pinsmc.plant import (
     StuckActuator,
     Wiring,
 )
+from pinsmc.simulation.log import Log
 
 ENVIRONMENT = "PINSMC_PLANT_STEP"
 """Environment variable: ``python`` makes every run take the Python path."""
@@ -108,6 +109,16 @@ class CompiledStep:
         sub-steps from ``(q, v)`` at ``t0``.
         """
         return self._step.sample(t0, t1, q, v, tau_cmd)
+
+    def logged(self, log: Log) -> Callable[..., tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """:meth:`sample` for a run that writes ``log`` as it goes: ``call(k, row, t0, t1, q, v, tau_cmd)``.
+
+        Besides ``(tau_applied, q, v)`` it writes the commanded and applied torque of control sample ``k``
+        (:meth:`Log.feed`) and, for ``row >= 0``, row ``row``'s q, v and torques (those of :meth:`Log.record`)
+        into ``log``'s arrays (:meth:`Log.compiled_rows`), with no Python in between.
+        """
+        self._step.log_into(*log.compiled_rows())
+        return self._step.sample_logged  # type: ignore[no-any-return]
 
 
 def missing() -> str | None:

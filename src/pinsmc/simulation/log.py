@@ -1,7 +1,8 @@
 """The simulator's log: preallocated arrays filled sample by sample, cut at divergence.
 
 Times and the reference are known before the run, so only the state, the torques and the controller's
-signals are written in the loop; the tracking error is computed for all rows at the end.
+signals are written in the loop (on the compiled plant step's path the state and torques by the step itself, in
+C++: :meth:`Log.compiled_rows`); the tracking error is computed for all rows at the end.
 """
 
 from __future__ import annotations
@@ -74,6 +75,28 @@ class Log:
         self.q[i], self.v[i] = q, v
         if not self._torques_fed:
             self.tau_cmd[i], self.tau_applied[i] = out.tau, tau_applied
+        self.record_rest(i, z, out, tau_joint)
+        self.count = i + 1
+
+    @property
+    def has_rest(self) -> bool:
+        """True when a row holds more than q, v and the torques: logged controller states or ``tau_joint``.
+
+        (A controller output's signals come on top, see :meth:`record_rest`.)
+        """
+        return bool(self._logged) or self.tau_joint is not self.tau_applied
+
+    def compiled_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """The arrays the compiled plant step writes rows of.
+
+        ``(control_tau_cmd, control_tau_applied, q, v, tau_cmd, tau_applied)``: it does :meth:`feed` and the state
+        and torques of :meth:`record` itself; the loop then calls :meth:`record_rest` and, at the end,
+        :meth:`written`.
+        """
+        return (self.control_tau_cmd, self.control_tau_applied, self.q, self.v, self.tau_cmd, self.tau_applied)
+
+    def record_rest(self, i: int, z: np.ndarray, out: ControlOutput, tau_joint: np.ndarray | None) -> None:
+        """Write row ``i``'s logged controller states, signals and ``tau_joint`` (None: it equals tau_applied)."""
         if tau_joint is not None:
             self.tau_joint[i] = tau_joint
         states, signals = self.states, self.signals
@@ -87,7 +110,11 @@ class Log:
             if array is None:
                 array = self._new_signal(name, value)
             array[i] = value
-        self.count = i + 1
+
+    def written(self, samples: int, every: int) -> None:
+        """The compiled step wrote the first ``samples`` control samples, a row every ``every`` of them."""
+        self.control_count = samples
+        self.count = (samples + every - 1) // every
 
     def feed(self, tau_cmd: np.ndarray, tau_applied: np.ndarray) -> None:
         """Keep the torques of the next control sample (every sample, logged or not)."""

@@ -118,7 +118,6 @@ def _initial_state(plant: Plant, reference: Reference, q0: np.ndarray | None,
 def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> Log:
     plant, controller, step, advance, settings = s.plant, s.controller, s.step, s.advance, s.settings
     joint, hold = plant.joint_torque, plant.hold_schedule().hold
-    compiled = s.compiled.sample if s.compiled is not None else None  # the held samples in C++
     q_next = v_next = q
     environment = plant.has_environment_effects
     compute, update, project, jump = controller.compute, controller.update, controller.project_state, controller.jump
@@ -129,6 +128,9 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
     every = settings.log_every
     log = Log(controller, times[::every], (q_ref[::every], v_ref[::every], a_ref[::every]), plant.nq,
               plant.nv, environment, times.size)
+    # The held samples in C++, writing each sample's torques and each row's state and torques into the log.
+    compiled = s.compiled.logged(log) if s.compiled is not None else None
+    rest = log.has_rest  # a row holds more than the compiled step writes (besides a law's signals)
     h, substeps, period, last = settings.dt, settings.substeps, settings.control_period, settings.samples
     progress, stride = s.progress, s.progress_stride
     rows = zip(times.tolist(), q_ref, v_ref, a_ref, strict=True)  # Python floats and row views: cheap to index
@@ -141,15 +143,20 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
             out = compute(x, z, logging)
             tau = out.tau
             if not _finite(v, z, tau):
+                if compiled is not None:
+                    log.written(k, every)
                 return log.diverged(t, controller, z)
-            if compiled is not None:  # the same numbers as the hold and sub-steps below
-                applied, q_next, v_next = compiled(t, t + period, q, v, tau)
+            if compiled is not None:  # the same numbers and rows as the hold, log and sub-steps below
+                row = k // every if logging else -1
+                applied, q_next, v_next = compiled(k, row, t, t + period, q, v, tau)
+                if logging and (rest or out.signals):
+                    log.record_rest(row, z, out, joint(t, q, v, applied) if environment else None)
             else:
                 held = hold(t, t + period, q, v, tau)  # zero-order hold of the sampled command
                 applied = held.tau_applied
-            log.feed(tau, applied)
-            if logging:
-                log.record(q, v, z, out, applied, joint(t, q, v, applied) if environment else None)
+                log.feed(tau, applied)
+                if logging:
+                    log.record(q, v, z, out, applied, joint(t, q, v, applied) if environment else None)
             if k == last:
                 break
             if progress is not None and k % stride == 0:
@@ -162,6 +169,8 @@ def _run_sampled(s: ClosedLoop, q: np.ndarray, v: np.ndarray, z: np.ndarray) -> 
             accel = held.acceleration
             for i in range(substeps):
                 q, v = step(accel, advance, t + i * h, q, v)
+    if compiled is not None:
+        log.written(last + 1, every)
     return log.completed(z)
 
 
