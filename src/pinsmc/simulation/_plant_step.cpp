@@ -1,8 +1,9 @@
 // The plant's held-sample step in C++: the effects on the torque path and a fixed-step integrator around
 // Pinocchio's ABA, one call per control sample. The Python path (pinsmc.plant.Plant.hold and
 // pinsmc.simulation.integrators) is the reference; this file computes the same numbers to the last bit:
-//   * ABA and integrate are the instances compiled in Pinocchio's shared library (the ones the Python
-//     bindings call), reached through their exact template arguments;
+//   * ABA is the instance compiled in Pinocchio's shared library, reached through its exact template
+//     arguments; integrate (continuous joints) is compiled here from Pinocchio's headers, and the tests
+//     compare both with the Python path's to the last bit;
 //   * every vector operation is the element-wise operation numpy performs, in the same order, with no
 //     contraction into fused multiply-adds (the build passes -ffp-contract=off).
 // Each effect is one small function below; pinsmc/simulation/compiled.py maps each Python effect class to
@@ -141,11 +142,15 @@ void subtract_friction(const Effect & e, double, const Vector & v, Vector & tau)
 
 class PlantStep {
 public:
-  // model_text: pin.Model.saveToString(); integrator: "rk4" or "semi_implicit_euler"; dt [s]; substeps per
-  // sample; manifold: advance q with pinocchio's integrate (continuous joints) instead of q + dq.
-  PlantStep(const std::string & model_text, const std::string & integrator, double dt, int substeps, bool manifold)
+  // model: the model's binary archive (pinocchio.serialization.saveToBinary into a StreamBuffer: the doubles'
+  // bytes, and a small fraction of the text archive's cost each way); integrator: "rk4" or
+  // "semi_implicit_euler"; dt [s]; substeps per sample; manifold: advance q with pinocchio's integrate
+  // (continuous joints) instead of q + dq.
+  PlantStep(const nb::bytes & model, const std::string & integrator, double dt, int substeps, bool manifold)
       : h_(dt), substeps_(substeps), manifold_(manifold) {
-    model_.loadFromString(model_text);
+    boost::asio::streambuf archive;
+    archive.sputn(model.c_str(), static_cast<std::streamsize>(model.size()));
+    model_.loadFromBinary(archive);
     data_ = pinocchio::Data(model_);
     if (integrator == "rk4")
       rk4_ = true;
@@ -344,7 +349,7 @@ NB_MODULE(_plant_step, m) {
   m.doc() = "The plant's held-sample step in C++ (see pinsmc.simulation.compiled).";
   m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
   nb::class_<PlantStep>(m, "PlantStep")
-      .def(nb::init<const std::string &, const std::string &, double, int, bool>(), nb::arg("model_text"),
+      .def(nb::init<const nb::bytes &, const std::string &, double, int, bool>(), nb::arg("model"),
            nb::arg("integrator"), nb::arg("dt"), nb::arg("substeps"), nb::arg("manifold"))
       .def_prop_ro("nq", &PlantStep::nq)
       .def_prop_ro("nv", &PlantStep::nv)

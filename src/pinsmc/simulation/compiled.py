@@ -96,8 +96,9 @@ class CompiledStep:
 
     def __init__(self, plant: Plant, integrator: str, dt: float, substeps: int) -> None:
         robot = plant.robot
-        self._step = _extension.PlantStep(robot.pin_model.saveToString(), integrator, dt, substeps,
-                                          robot.has_continuous_joints)
+        archive = pin.serialization.StreamBuffer()  # the model's binary archive: exact, and quick to write and read
+        pin.serialization.saveToBinary(robot.pin_model, archive)
+        self._step = _extension.PlantStep(archive.tobytes(), integrator, dt, substeps, robot.has_continuous_joints)
         for effect in plant.effects:
             _add(self._step, effect)
 
