@@ -238,7 +238,7 @@ def main() -> dict[str, dict[str, float]]:
         exact = ("yes" if np.array_equal(simulate(plant, ctrl, ref, path="compiled").q[-1], python_q) else "NO") \
             if built else "-"
         print(f"{name:<11}{c:>9.1f}{py:>8.1f}{m:>8.1f}{f:>7.1f}{b:>7.1f}{us['plant']:>7.1f}{c / m:>12.2f}"
-              f"{py / m:>10.2f}{py / f:>8.2f}{f / b:>10.2f}{target:>22}{same:>9}{exact_hand:>5}{exact:>6}")
+              f"{py / m:>10.2f}{py / f:>8.2f}{f / b:>10.2f}{target:>28}{same:>9}{exact_hand:>5}{exact:>6}")
     port_comparison()
     return results
 
