@@ -205,7 +205,7 @@ def main() -> dict[str, dict[str, float]]:
     if not built:
         print(f"compiled path skipped: {compiled.missing()}")
     print(f"{'robot':<11}{'compiled':>9}{'python':>8}{'MuJoCo':>8}{'hand':>7}{'bare':>7}{'plant':>7}"
-          f"{'comp/MuJoCo':>12}{'py/MuJoCo':>10}{'py/hand':>8}{'hand/bare':>10}{'target':>22}{'same q':>9}"
+          f"{'comp/MuJoCo':>12}{'py/MuJoCo':>10}{'py/hand':>8}{'hand/bare':>10}{'target':>28}{'same q':>9}"
           f"{'same':>5}{'exact':>6}  [us per step]")
     results = {}
     for name in ROBOTS:
