@@ -210,3 +210,16 @@ def test_the_step_refuses_states_of_the_wrong_size():
     step = compiled.CompiledStep(Plant(load("two_link"), [Saturation()]), "rk4", 1e-3, 1)
     with pytest.raises(ValueError, match="q: expected size 2, received 3"):
         step.sample(0.0, 1e-3, np.zeros(3), np.zeros(2), np.zeros(2))
+    with pytest.raises(ValueError, match=r"tau: expected size 2, received shape \(1, 2\)"):
+        step.sample(0.0, 1e-3, np.zeros(2), np.zeros(2), np.zeros((1, 2)))
+
+
+@needs_module
+def test_the_step_reads_strided_and_integer_arrays_as_their_float64_copies():
+    step = compiled.CompiledStep(Plant(load("two_link"), [Saturation(limit=[3.0, 3.0])]), "rk4", 1e-3, 2)
+    wide = np.array([[0.3, 9.0, -0.2, 9.0], [0.5, 9.0, 1.5, 9.0]])
+    strided = (wide[0, ::2], wide[1, ::2], np.array([4, -1]))  # q, v views with a stride; an integer torque
+    copies = tuple(np.array(x, dtype=float) for x in strided)
+    for a, b in zip(step.sample(0.0, 2e-3, *strided), step.sample(0.0, 2e-3, *copies), strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(strided[0], [0.3, -0.2])  # the inputs are not changed
