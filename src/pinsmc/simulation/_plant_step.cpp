@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
@@ -345,7 +346,10 @@ private:
 }  // namespace
 
 NB_MODULE(_plant_step, m) {
-  if (_import_array() < 0) throw nb::python_error();
+  if (_import_array() < 0) {  // an ImportError that says why (numpy older than the one the module was built with)
+    nb::python_error error;
+    throw std::runtime_error(std::string("numpy's C API did not load: ") + error.what());
+  }
   m.doc() = "The plant's held-sample step in C++ (see pinsmc.simulation.compiled).";
   m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
   nb::class_<PlantStep>(m, "PlantStep")
