@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import math
 import os
+import types
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import pinsmc
@@ -203,6 +205,26 @@ def test_without_the_module_runs_take_the_python_path_and_say_so_once(monkeypatc
     monkeypatch.setattr(compiled, "_said", False)
     run(robot, [Saturation()], "python", monkeypatch, duration=0.05)
     assert capsys.readouterr().err == ""
+
+
+@pytest.mark.parametrize("outcome, reason", [
+    (ModuleNotFoundError("No module named 'pinsmc.simulation._plant_step'"),
+     "the compiled plant step is not built (No module named 'pinsmc.simulation._plant_step')"),
+    (ImportError("numpy's C API did not load: too old"),
+     "the compiled plant step does not load (numpy's C API did not load: too old); reinstall pinsmc to rebuild it"),
+    (types.SimpleNamespace(PINOCCHIO_VERSION="0.1.0"),
+     f"the compiled plant step was built against Pinocchio 0.1.0, this is {pin.__version__}; reinstall pinsmc to "
+     "rebuild it"),
+])
+def test_a_module_not_built_not_loading_or_built_for_another_pinocchio_says_which(outcome, reason, monkeypatch):
+    def import_module(name):
+        assert name == "pinsmc.simulation._plant_step"
+        if isinstance(outcome, Exception):
+            raise outcome
+        return outcome
+
+    monkeypatch.setattr(compiled.importlib, "import_module", import_module)
+    assert compiled._load() == (None, reason)
 
 
 @needs_module

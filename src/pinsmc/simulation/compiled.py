@@ -43,16 +43,24 @@ from pinsmc.simulation.log import Log
 ENVIRONMENT = "PINSMC_PLANT_STEP"
 """Environment variable: ``python`` makes every run take the Python path."""
 
+
+
+def _load() -> tuple[Any, str]:
+    """The extension, or None, and why it cannot run here ("" when it can): the Python path is said once then."""
+    try:
+        extension = importlib.import_module("pinsmc.simulation._plant_step")
+    except ModuleNotFoundError as error:
+        return None, f"the compiled plant step is not built ({error})"
+    except ImportError as error:  # built, but it does not load here (numpy's C API, Pinocchio's library)
+        return None, f"the compiled plant step does not load ({error}); reinstall pinsmc to rebuild it"
+    if extension.PINOCCHIO_VERSION != pin.__version__:
+        return None, (f"the compiled plant step was built against Pinocchio {extension.PINOCCHIO_VERSION}, "
+                      f"this is {pin.__version__}; reinstall pinsmc to rebuild it")
+    return extension, ""
+
+
 _extension: Any
-try:
-    _extension = importlib.import_module("pinsmc.simulation._plant_step")
-except ImportError as error:  # not built: the Python path, said once when a run would have used it
-    _extension = None
-    _MISSING = f"the compiled plant step is not built ({error})"
-else:
-    _MISSING = "" if _extension.PINOCCHIO_VERSION == pin.__version__ else \
-        (f"the compiled plant step was built against Pinocchio {_extension.PINOCCHIO_VERSION}, "
-         f"this is {pin.__version__}; reinstall pinsmc to rebuild it")
+_extension, _MISSING = _load()
 _said = False
 
 
