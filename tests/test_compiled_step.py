@@ -212,11 +212,14 @@ def test_without_the_module_runs_take_the_python_path_and_say_so_once(monkeypatc
      "the compiled plant step is not built (No module named 'pinsmc.simulation._plant_step')"),
     (ImportError("numpy's C API did not load: too old"),
      "the compiled plant step does not load (numpy's C API did not load: too old); reinstall pinsmc to rebuild it"),
-    (types.SimpleNamespace(PINOCCHIO_VERSION="0.1.0"),
+    (types.SimpleNamespace(PINOCCHIO_VERSION="0.1.0", INTERFACE=compiled.INTERFACE),
      f"the compiled plant step was built against Pinocchio 0.1.0, this is {pin.__version__}; reinstall pinsmc to "
      "rebuild it"),
+    (types.SimpleNamespace(PINOCCHIO_VERSION=pin.__version__),  # a module built before INTERFACE existed
+     f"the compiled plant step was built from other pinsmc source (interface 1, this pinsmc calls "
+     f"{compiled.INTERFACE}); reinstall pinsmc to rebuild it"),
 ])
-def test_a_module_not_built_not_loading_or_built_for_another_pinocchio_says_which(outcome, reason, monkeypatch):
+def test_a_module_not_built_not_loading_or_built_from_other_source_says_which(outcome, reason, monkeypatch):
     def import_module(name):
         assert name == "pinsmc.simulation._plant_step"
         if isinstance(outcome, Exception):

@@ -352,6 +352,7 @@ NB_MODULE(_plant_step, m) {
   }
   m.doc() = "The plant's held-sample step in C++ (see pinsmc.simulation.compiled).";
   m.attr("PINOCCHIO_VERSION") = PINOCCHIO_VERSION;
+  m.attr("INTERFACE") = 2;  // pinsmc.simulation.compiled.INTERFACE: raised with each change of the calls below
   nb::class_<PlantStep>(m, "PlantStep")
       .def(nb::init<const nb::bytes &, const std::string &, double, int, bool>(), nb::arg("model"),
            nb::arg("integrator"), nb::arg("dt"), nb::arg("substeps"), nb::arg("manifold"))

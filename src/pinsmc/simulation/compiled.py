@@ -43,6 +43,9 @@ from pinsmc.simulation.log import Log
 ENVIRONMENT = "PINSMC_PLANT_STEP"
 """Environment variable: ``python`` makes every run take the Python path."""
 
+INTERFACE = 2
+"""The extension's calls this module makes (its ``INTERFACE``): a module built from older source is not used."""
+
 
 
 def _load() -> tuple[Any, str]:
@@ -53,6 +56,10 @@ def _load() -> tuple[Any, str]:
         return None, f"the compiled plant step is not built ({error})"
     except ImportError as error:  # built, but it does not load here (numpy's C API, Pinocchio's library)
         return None, f"the compiled plant step does not load ({error}); reinstall pinsmc to rebuild it"
+    built = getattr(extension, "INTERFACE", 1)
+    if built != INTERFACE:
+        return None, (f"the compiled plant step was built from other pinsmc source (interface {built}, this pinsmc "
+                      f"calls {INTERFACE}); reinstall pinsmc to rebuild it")
     if extension.PINOCCHIO_VERSION != pin.__version__:
         return None, (f"the compiled plant step was built against Pinocchio {extension.PINOCCHIO_VERSION}, "
                       f"this is {pin.__version__}; reinstall pinsmc to rebuild it")
