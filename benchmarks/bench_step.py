@@ -205,7 +205,7 @@ def main() -> dict[str, dict[str, float]]:
     if not built:
         print(f"compiled path skipped: {compiled.missing()}")
     print(f"{'robot':<11}{'compiled':>9}{'python':>8}{'MuJoCo':>8}{'hand':>7}{'bare':>7}{'plant':>7}"
-          f"{'comp/MuJoCo':>12}{'py/MuJoCo':>10}{'py/hand':>8}{'hand/bare':>10}{'target':>22}{'same q':>9}"
+          f"{'comp/MuJoCo':>12}{'py/MuJoCo':>10}{'py/hand':>8}{'hand/bare':>10}{'target':>28}{'same q':>9}"
           f"{'same':>5}{'exact':>6}  [us per step]")
     results = {}
     for name in ROBOTS:
@@ -238,7 +238,7 @@ def main() -> dict[str, dict[str, float]]:
         exact = ("yes" if np.array_equal(simulate(plant, ctrl, ref, path="compiled").q[-1], python_q) else "NO") \
             if built else "-"
         print(f"{name:<11}{c:>9.1f}{py:>8.1f}{m:>8.1f}{f:>7.1f}{b:>7.1f}{us['plant']:>7.1f}{c / m:>12.2f}"
-              f"{py / m:>10.2f}{py / f:>8.2f}{f / b:>10.2f}{target:>22}{same:>9}{exact_hand:>5}{exact:>6}")
+              f"{py / m:>10.2f}{py / f:>8.2f}{f / b:>10.2f}{target:>28}{same:>9}{exact_hand:>5}{exact:>6}")
     port_comparison()
     return results
 

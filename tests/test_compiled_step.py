@@ -9,8 +9,10 @@ from __future__ import annotations
 
 import math
 import os
+import types
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import pinsmc
@@ -59,10 +61,10 @@ EFFECTS = {
 }
 
 
-def run(robot: pinsmc.RobotModel, effects, path: str, monkeypatch: pytest.MonkeyPatch,
-        **settings) -> pinsmc.SimulationResult:
+def run(robot: pinsmc.RobotModel, effects, path: str, monkeypatch: pytest.MonkeyPatch, kp: float = 400.0,
+        kd: float = 40.0, **settings) -> pinsmc.SimulationResult:
     monkeypatch.setenv(compiled.ENVIRONMENT, path)
-    ctrl = pinsmc.controllers.make("computed_torque", robot, kp=400.0, kd=40.0)
+    ctrl = pinsmc.controllers.make("computed_torque", robot, kp=kp, kd=kd)
     ref = Sinusoid(amplitude=0.6, frequency=2.0, offset=robot.coordinates_from_configuration(robot.neutral()))
     return pinsmc.simulate(Plant(robot, effects), ctrl, ref, **{"duration": 1.0, "dt": 1e-3, **settings})
 
@@ -74,6 +76,10 @@ def assert_same(a: pinsmc.SimulationResult, b: pinsmc.SimulationResult) -> None:
     assert a.signals.keys() == b.signals.keys()
     for name in a.signals:
         np.testing.assert_array_equal(a.signals[name], b.signals[name], err_msg=name)
+    for name in ("tau_cmd", "tau_applied"):  # every control sample's torques, whatever log_every
+        np.testing.assert_array_equal(getattr(a.control_rate, name), getattr(b.control_rate, name), err_msg=name)
+    assert (a.message, a.diverged_at) == (b.message, b.diverged_at)
+    np.testing.assert_array_equal(a.controller_state, b.controller_state)
 
 
 @needs_module
@@ -112,6 +118,36 @@ def test_the_robot_matrix_gives_the_same_rows_on_both_paths(name, monkeypatch):
         ctrl = pinsmc.controllers.make("smc", robot, period=1e-3)
         results.append(pinsmc.simulate(plant(robot, ref), ctrl, ref, duration=DURATION, dt=1e-3))
     assert_same(*results)
+
+
+@needs_module
+@pytest.mark.parametrize("every", [1, 3])
+@pytest.mark.parametrize("law, effects", [("asmc", "all"), ("antsmc", "all"), ("feng_ntsmc", "saturation")])
+def test_decimated_rows_with_states_signals_and_joint_torque_are_the_same_on_both_paths(law, effects, every,
+                                                                                        monkeypatch):
+    """The compiled step writes the log's torques and states; the loop the law's states, signals and tau_joint
+    (feng_ntsmc: signals only, no state and no tau_joint)."""
+    robot = load("two_link")
+    results = []
+    for path in ("python", "compiled"):
+        monkeypatch.setenv(compiled.ENVIRONMENT, path)
+        ctrl = pinsmc.controllers.make(law, robot, period=2e-3)
+        ref = Sinusoid(amplitude=0.6, frequency=2.0, offset=robot.coordinates_from_configuration(robot.neutral()))
+        results.append(pinsmc.simulate(Plant(robot, EFFECTS[effects]), ctrl, ref, duration=0.5, dt=1e-3,
+                                       period=2e-3, log_every=every))
+    assert_same(*results)
+    assert results[1].t.size == 250 // every + 1 and "s" in results[1].signals
+
+
+@needs_module
+@pytest.mark.parametrize("every", [1, 3, 4])
+def test_a_diverging_run_stops_at_the_same_sample_with_the_same_rows_on_both_paths(every, monkeypatch):
+    robot = load("two_link")
+    effects = [Saturation(limit=[1e6, 1e6]), Friction(viscous=0.1, coulomb=0.0)]
+    python = run(robot, effects, "python", monkeypatch, period=2e-2, log_every=every, kp=1e6, kd=2e3)
+    fast = run(robot, effects, "compiled", monkeypatch, period=2e-2, log_every=every, kp=1e6, kd=2e3)
+    assert python.status == "diverged" and 0.0 < python.diverged_at < 1.0
+    assert_same(python, fast)
 
 
 class _Halve(Effect):
@@ -194,8 +230,63 @@ def test_without_the_module_runs_take_the_python_path_and_say_so_once(monkeypatc
     assert capsys.readouterr().err == ""
 
 
+@pytest.mark.parametrize("outcome, reason", [
+    (ModuleNotFoundError("No module named 'pinsmc.simulation._plant_step'"),
+     "the compiled plant step is not built (No module named 'pinsmc.simulation._plant_step')"),
+    (ImportError("numpy's C API did not load: too old"),
+     "the compiled plant step does not load (numpy's C API did not load: too old); reinstall pinsmc to rebuild it"),
+    (types.SimpleNamespace(PINOCCHIO_VERSION="0.1.0", INTERFACE=compiled.INTERFACE),
+     f"the compiled plant step was built against Pinocchio 0.1.0, this is {pin.__version__}; reinstall pinsmc to "
+     "rebuild it"),
+    (types.SimpleNamespace(PINOCCHIO_VERSION=pin.__version__),  # a module built before INTERFACE existed
+     f"the compiled plant step was built from other pinsmc source (interface 1, this pinsmc calls "
+     f"{compiled.INTERFACE}); reinstall pinsmc to rebuild it"),
+])
+def test_a_module_not_built_not_loading_or_built_from_other_source_says_which(outcome, reason, monkeypatch):
+    def import_module(name):
+        assert name == "pinsmc.simulation._plant_step"
+        if isinstance(outcome, Exception):
+            raise outcome
+        return outcome
+
+    monkeypatch.setattr(compiled.importlib, "import_module", import_module)
+    assert compiled._load() == (None, reason)
+
+
 @needs_module
 def test_the_step_refuses_states_of_the_wrong_size():
     step = compiled.CompiledStep(Plant(load("two_link"), [Saturation()]), "rk4", 1e-3, 1)
     with pytest.raises(ValueError, match="q: expected size 2, received 3"):
         step.sample(0.0, 1e-3, np.zeros(3), np.zeros(2), np.zeros(2))
+    with pytest.raises(ValueError, match=r"tau: expected size 2, received shape \(1, 2\)"):
+        step.sample(0.0, 1e-3, np.zeros(2), np.zeros(2), np.zeros((1, 2)))
+
+
+@needs_module
+def test_the_step_reads_strided_and_integer_arrays_as_their_float64_copies():
+    step = compiled.CompiledStep(Plant(load("two_link"), [Saturation(limit=[3.0, 3.0])]), "rk4", 1e-3, 2)
+    wide = np.array([[0.3, 9.0, -0.2, 9.0], [0.5, 9.0, 1.5, 9.0]])
+    strided = (wide[0, ::2], wide[1, ::2], np.array([4, -1]))  # q, v views with a stride; an integer torque
+    copies = tuple(np.array(x, dtype=float) for x in strided)
+    for a, b in zip(step.sample(0.0, 2e-3, *strided), step.sample(0.0, 2e-3, *copies), strict=True):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(strided[0], [0.3, -0.2])  # the inputs are not changed
+
+
+@needs_module
+def test_a_measured_run_gives_the_python_paths_rows_with_what_the_controller_read(monkeypatch):
+    """A noisy encoder with a measurement delay: the compiled path logs the same true and measured rows."""
+    from pinsmc.sensing import measurement_chain
+
+    robot = load("two_link")
+    chain = measurement_chain(counts_per_revolution=2.0 ** 12, position_std=1e-4, delay_samples=1,
+                              velocity="first_order", time_constant=0.005, seed=7)
+    ctrl = pinsmc.controllers.make("smc", robot)
+    ref = Sinusoid(amplitude=0.6, frequency=2.0, offset=robot.coordinates_from_configuration(robot.neutral()))
+    results = []
+    for path in ("python", ""):
+        monkeypatch.setenv(compiled.ENVIRONMENT, path)
+        results.append(pinsmc.simulate(Plant(robot, [Saturation()]), ctrl, ref, duration=0.5, dt=1e-3, log_every=3,
+                                       sensing=chain))
+    assert_same(*results)
+    assert np.any(results[1].signals["q_measured"] != results[1].q)
