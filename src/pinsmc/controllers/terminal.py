@@ -17,11 +17,12 @@ which a sampled loop turns into a period-2 oscillation), along the secant throug
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
 
-from pinsmc.controllers.base import ControlInput, sat
+from pinsmc.controllers.base import ControlInput
 from pinsmc.controllers.design import TERMINAL_BOUND, DesignedLaw, bound_messages, rounded, rounded1
 from pinsmc.controllers.sampled_loop import loop_matrix
 from pinsmc.controllers.surfaces import check_exponents, nominal_torque
@@ -87,33 +88,43 @@ class TerminalLaw(DesignedLaw):
         # below the velocity layer the term continues along the secant through the origin and (v_c, its value):
         # continuous at v_c, with the slope (beta / r) v_c^(1-r), three times the tangent's (2 - r) (beta / r) v_c^(1-r)
         self._slope = self._ff_gain * np.where(self.velocity_layer > 0, self.velocity_layer, 1.0) ** (1.0 - r)
+        self._terminal_gains = list(zip(self._inv_beta.tolist(), self.velocity_layer.tolist(), self._slope.tolist(),
+                                        self._ff_gain.tolist(), self._inv_layer.tolist(),
+                                        self.manifold_layer.tolist(), self.stiffness.tolist(), strict=True))
         self._empty = np.zeros(0)
 
-    def manifold(self, x: ControlInput) -> tuple[np.ndarray, np.ndarray]:
-        """``s`` [rad] and the acceleration before the switching term, ``q_d'' - (1/r) beta sig^(2-r)(e')``."""
-        e, de = self.tracking_error(x)
-        ade = np.abs(de)
-        s = e + self._inv_beta * (de * ade ** self._r_minus_1)
-        term = np.where(ade < self.velocity_layer, self._slope * de,
-                        self._ff_gain * np.copysign(ade ** self._two_minus_r, de))
-        return s, x.a_ref - term
+    def terminal_law(self, x: ControlInput, rho: list[float], sigma: np.ndarray
+                     ) -> tuple[np.ndarray, list[float], list[float], list[float]]:
+        """The torque [N m], the conditional integrator's derivative [rad/s], ``s`` [rad] and ``S / manifold_layer``.
 
-    def layer_torque(self, x: ControlInput, a: np.ndarray, s: np.ndarray, rho: np.ndarray,
-                     sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The torque [N m], the conditional integrator's derivative [rad/s] and ``S / manifold_layer`` [-].
-
-        ``tau = M0(q) (a - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')`` with
-        ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer) - integral_rate
-        sigma`` [rad/s]. ``sigma`` stays within ``manifold_layer / integral_rate`` by construction; it
+        ``tau = M0(q) (q_d'' - (1/r) beta sig^(2-r)(e') - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')``
+        with ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer) -
+        integral_rate sigma``: ``sigma`` stays within ``manifold_layer / integral_rate`` by construction; it
         integrates ``S`` only inside the layer (outside, ``sigma' = +-manifold_layer - integral_rate sigma``
-        relaxes it towards that bound: Seshagiri & Khalil 2005). Without the integrator ``S = s``.
+        relaxes it towards that bound: Seshagiri & Khalil 2005). Without the integrator ``S = s`` and the
+        derivative is empty. ``rho``: the switching gain per joint [rad/s^2]. In Python floats, joint by
+        joint: on a few joints that costs less than array operations, and gives the same numbers.
         """
-        big_s = s + self.integral_rate * sigma if self._integral else s
-        ratio = big_s * self._inv_layer
-        unit = sat(ratio)
-        sigma_rate = self.manifold_layer * unit - self.integral_rate * sigma if self._integral else self._empty
-        tau = nominal_torque(self._model, self._data, x, a - rho * unit - self.stiffness * big_s)
-        return tau, sigma_rate, ratio
+        e, de = self.tracking_error(x)
+        integral, rate, r_minus_1, two_minus_r = self._integral, self.integral_rate, self._r_minus_1, self._two_minus_r
+        accelerations, surface, ratios, sigma_rate = [], [], [], []
+        rows = zip(e.tolist(), de.tolist(), x.a_ref.tolist(), sigma.tolist() if integral else rho, rho,
+                   self._terminal_gains, strict=True)
+        for error, d, a_ref, sigma_i, rho_i, (inv_beta, velocity_layer, slope, ff_gain, inv_layer, layer,
+                                              stiffness) in rows:
+            speed = abs(d)
+            s = error + inv_beta * (d * speed ** r_minus_1)
+            term = slope * d if speed < velocity_layer else ff_gain * math.copysign(speed ** two_minus_r, d)
+            big_s = s + rate * sigma_i if integral else s
+            ratio = big_s * inv_layer
+            unit = 1.0 if ratio > 1.0 else -1.0 if ratio < -1.0 else ratio  # sat (NaN stays NaN)
+            if integral:
+                sigma_rate.append(layer * unit - rate * sigma_i)
+            accelerations.append(a_ref - term - rho_i * unit - stiffness * big_s)
+            surface.append(s)
+            ratios.append(ratio)
+        tau = nominal_torque(self._model, self._data, x, np.array(accelerations))
+        return tau, sigma_rate, surface, ratios
 
     def largest_switching_gain(self) -> np.ndarray:
         """The largest switching gain the law can apply [rad/s^2]."""
