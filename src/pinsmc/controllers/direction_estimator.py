@@ -27,6 +27,7 @@ integral since the last instant, flows; the estimator's update and a flip are th
 from __future__ import annotations
 
 import math
+from array import array
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -183,6 +184,7 @@ class DirectionEstimator:
         parts = self._parts  # two runs of adjacent parts that the update rewrites
         self._sums = slice(parts.held_direction.start, parts.moment.stop)
         self._fits = slice(parts.residual_squares.start, parts.determined.stop)
+        self._no_command = [0.0] * self.nv
 
     def logged_states(self) -> tuple[str, ...]:
         """The law's own state, the held direction and its evidence, the last velocity (not the sums)."""
@@ -199,33 +201,35 @@ class DirectionEstimator:
     def estimate(self, x: ControlInput, z: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """The state right after the instant ``x`` (the estimator's jump) and which directions flipped.
 
-        The flags are read-only; the state is a fresh vector. The sums are updated joint by joint in Python
-        floats (:meth:`_update_sums`): for a few joints that costs less than array operations.
+        The flags are read-only; the state is a fresh vector. The state is read and rebuilt as one list of
+        floats and the sums are updated joint by joint (:meth:`_update_sums`): for a few joints that costs
+        less than array operations.
         """
         parts = self._parts
+        state = z.tolist()
         v_prev = z[parts.v_prev]
-        jumped = z.copy()
-        y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
-        u_bar = np.divide(z[parts.command_integral], dt, out=jumped[parts.mean_command_prev])  # mean clipped u
-        mean_v = np.add(x.v, v_prev, out=jumped[parts.mean_v_prev])
-        mean_v *= 0.5
+        y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt).tolist()
+        v = x.v.tolist()
+        u_bar = [integral / dt for integral in state[parts.command_integral]]  # the mean clipped command
+        mean_v = [(a + b) * 0.5 for a, b in zip(v, state[parts.v_prev], strict=True)]
         flipped = self._no_flip
-        if z[parts.mean_command_prev].any():  # two previous periods with a command: the increments exist
-            jumped[self._sums], jumped[self._fits], flipped = self._update_sums(z, u_bar, mean_v, y, dt)
-        jumped[parts.v_prev] = x.v
-        jumped[parts.command_integral] = 0.0
-        jumped[parts.y_prev] = y
+        if any(state[parts.mean_command_prev]):  # two previous periods with a command: the increments exist
+            sums, fits, flipped = self._update_sums(state, u_bar, mean_v, y, dt)
+        else:
+            sums, fits = state[self._sums], state[self._fits]
+        # the layout's order (estimator_layout): the law's part, the sums, the last instant's values, the fits;
+        # a writable array over a buffer of doubles: half the cost of np.array(list)
+        jumped = np.frombuffer(array("d", state[parts[0]] + sums + v + self._no_command + u_bar + y + mean_v + fits))
         return jumped, flipped
 
-    def _update_sums(self, z: np.ndarray, u_bar: np.ndarray, mean_v: np.ndarray, y: np.ndarray,
+    def _update_sums(self, state: list[float], u_bar: list[float], mean_v: list[float], y: list[float],
                      dt: float) -> tuple[list[float], list[float], np.ndarray]:
-        """The weighted least-squares and evidence update of every joint, from the state ``z`` before the instant.
+        """The weighted least-squares and evidence update of every joint, from the state before the instant.
 
         Returns the new parts ``held_direction`` to ``moment`` and ``residual_squares`` to ``determined`` (flat
         lists in the layout's order) and which directions flipped.
         """
         parts, rho, threshold, hold = self._parts, self.forgetting, self.threshold, self.hold
-        state = z.tolist()
         count = state[parts.residual_count.start]
 
         def part(name: str, width: int = 1) -> Iterable[Any]:
@@ -242,7 +246,7 @@ class DirectionEstimator:
         flips: list[bool] = []
         for (u, v, y_i, u_last, v_last, y_last, (t0, t1, t2), square_sum, known, direction, held,
              (n00, n01, n02, n10, n11, n12, n20, n21, n22), (m0, m1, m2)) in zip(
-                u_bar.tolist(), mean_v.tolist(), y.tolist(), part("mean_command_prev"), part("mean_v_prev"),
+                u_bar, mean_v, y, part("mean_command_prev"), part("mean_v_prev"),
                 part("y_prev"), part("theta", REGRESSORS), part("residual_squares"), part("determined"),
                 part("held_direction"), part("evidence"), part("normal", REGRESSORS * REGRESSORS),
                 part("moment", REGRESSORS), strict=True):
