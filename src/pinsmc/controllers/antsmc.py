@@ -104,12 +104,12 @@ class ANTSMC(TerminalLaw):
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         parts = self._parts
-        factors = z[parts.bound_factors]
+        factors = z[parts.bound_factors].tolist()
         speed = math.sqrt(x.v @ x.v)
         speed2 = speed * speed
-        bound = float(factors @ np.array([1.0, speed, speed2]))
+        f0, f1, f2 = factors
+        bound = f0 * 1.0 + f1 * speed + f2 * speed2  # bound_factors . (1, ||q'||, ||q'||^2)
         rho = [cap if cap < gain * bound else gain * bound for gain, cap in self._gain_caps]  # min (NaN stays)
-        derivative = np.empty(z.size)
         tau, sigma_rate, s, ratios = self.terminal_law(x, rho, z[parts.integral] if self._integral else self._empty)
         excess = min(max(max(map(abs, ratios)) - 1.0, 0.0), 1.0)  # the switching saturates
         # on three entries, in floats: w_k = bound_factors0_k phi_k and each factor's growth
@@ -119,10 +119,9 @@ class ANTSMC(TerminalLaw):
         # each factor grows by at most `adaptation` initial values per second, in proportion to its share
         growth = ([rate * weight * (excess / total) for rate, weight in zip(self._growth, weights, strict=True)]
                   if total > 0.0 else [0.0, 0.0, 0.0])
-        derivative[parts.bound_factors] = [grow - self.leakage * (factor - start) for grow, factor, start
-                                           in zip(growth, factors.tolist(), self._factors0, strict=True)]
-        if self._integral:
-            derivative[parts.integral] = sigma_rate
+        rates = [grow - self.leakage * (factor - start) for grow, factor, start
+                 in zip(growth, factors, self._factors0, strict=True)]
+        derivative = np.array(rates + sigma_rate)  # the layout's order: bound_factors, then integral (if any)
         signals = {"s": np.array(s), "switching_gain": np.array(rho)} if log else NO_SIGNALS
         return ControlOutput(tau, derivative, signals)
 

@@ -28,8 +28,7 @@ from __future__ import annotations
 
 import math
 from array import array
-from collections.abc import Iterable, Sequence
-from typing import Any
+from collections.abc import Iterator, Sequence
 
 import numpy as np
 import pinocchio as pin
@@ -140,6 +139,11 @@ def flip_evidence(gain_hat: np.ndarray, direction: np.ndarray, held: np.ndarray,
     return new[:, 0], new[:, 1]
 
 
+def _rows(values: list[float], width: int) -> Iterator[tuple[float, ...]]:
+    """``values`` in consecutive groups of ``width`` (one joint's row of a part)."""
+    return zip(*[iter(values)] * width, strict=True)
+
+
 def _sign(value: float) -> float:
     """``np.sign`` of one float (NaN stays NaN)."""
     return 1.0 if value > 0.0 else -1.0 if value < 0.0 else 0.0 if value == 0.0 else value
@@ -231,11 +235,6 @@ class DirectionEstimator:
         """
         parts, rho, threshold, hold = self._parts, self.forgetting, self.threshold, self.hold
         count = state[parts.residual_count.start]
-
-        def part(name: str, width: int = 1) -> Iterable[Any]:
-            values = state[getattr(parts, name)]
-            return values if width == 1 else zip(*[iter(values)] * width, strict=True)
-
         directions: list[float] = []
         evidence: list[float] = []
         normals: list[float] = []
@@ -246,10 +245,11 @@ class DirectionEstimator:
         flips: list[bool] = []
         for (u, v, y_i, u_last, v_last, y_last, (t0, t1, t2), square_sum, known, direction, held,
              (n00, n01, n02, n10, n11, n12, n20, n21, n22), (m0, m1, m2)) in zip(
-                u_bar, mean_v, y, part("mean_command_prev"), part("mean_v_prev"),
-                part("y_prev"), part("theta", REGRESSORS), part("residual_squares"), part("determined"),
-                part("held_direction"), part("evidence"), part("normal", REGRESSORS * REGRESSORS),
-                part("moment", REGRESSORS), strict=True):
+                u_bar, mean_v, y, state[parts.mean_command_prev], state[parts.mean_v_prev], state[parts.y_prev],
+                _rows(state[parts.theta], REGRESSORS), state[parts.residual_squares], state[parts.determined],
+                state[parts.held_direction], state[parts.evidence],
+                _rows(state[parts.normal], REGRESSORS * REGRESSORS), _rows(state[parts.moment], REGRESSORS),
+                strict=True):
             du, dv, ds, dy = u - u_last, v - v_last, _sign(v) - _sign(v_last), y_i - y_last
             residual = dy - (t0 * du + t1 * dv + t2 * ds)
             weight = huber_joint(residual, square_sum, count, known > 0.0)
