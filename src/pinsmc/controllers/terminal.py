@@ -93,35 +93,47 @@ class TerminalLaw(DesignedLaw):
                                         self.manifold_layer.tolist(), self.stiffness.tolist(), strict=True))
         self._empty = np.zeros(0)
 
+    def manifold(self, x: ControlInput) -> tuple[np.ndarray, np.ndarray]:
+        """``s`` [rad] and the acceleration before the switching term, ``q_d'' - (1/r) beta sig^(2-r)(e')``."""
+        s, a = self.manifold_rows(x)
+        return np.array(s), np.array(a)
+
+    def manifold_rows(self, x: ControlInput) -> tuple[list[float], list[float]]:
+        """:meth:`manifold` per joint, as floats (below ``velocity_layer`` the velocity term is the secant)."""
+        e, de = self.tracking_error(x)
+        r_minus_1, two_minus_r = self._r_minus_1, self._two_minus_r
+        surface, accelerations = [], []
+        for error, d, a_ref, (inv_beta, velocity_layer, slope, ff_gain, *_) in zip(
+                e.tolist(), de.tolist(), x.a_ref.tolist(), self._terminal_gains, strict=True):
+            speed = abs(d)
+            surface.append(error + inv_beta * (d * speed ** r_minus_1))
+            accelerations.append(a_ref - (slope * d if speed < velocity_layer
+                                          else ff_gain * math.copysign(speed ** two_minus_r, d)))
+        return surface, accelerations
+
     def terminal_law(self, x: ControlInput, rho: list[float], sigma: np.ndarray
                      ) -> tuple[np.ndarray, list[float], list[float], list[float]]:
         """The torque [N m], the conditional integrator's derivative [rad/s], ``s`` [rad] and ``S / manifold_layer``.
 
-        ``tau = M0(q) (q_d'' - (1/r) beta sig^(2-r)(e') - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')``
-        with ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer) -
-        integral_rate sigma``: ``sigma`` stays within ``manifold_layer / integral_rate`` by construction; it
+        ``tau = M0(q) (a - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')`` with ``a`` of
+        :meth:`manifold`, ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer)
+        - integral_rate sigma``: ``sigma`` stays within ``manifold_layer / integral_rate`` by construction; it
         integrates ``S`` only inside the layer (outside, ``sigma' = +-manifold_layer - integral_rate sigma``
         relaxes it towards that bound: Seshagiri & Khalil 2005). Without the integrator ``S = s`` and the
         derivative is empty. ``rho``: the switching gain per joint [rad/s^2]. In Python floats, joint by
         joint: on a few joints that costs less than array operations, and gives the same numbers.
         """
-        e, de = self.tracking_error(x)
-        integral, rate, r_minus_1, two_minus_r = self._integral, self.integral_rate, self._r_minus_1, self._two_minus_r
-        accelerations, surface, ratios, sigma_rate = [], [], [], []
-        rows = zip(e.tolist(), de.tolist(), x.a_ref.tolist(), sigma.tolist() if integral else rho, rho,
-                   self._terminal_gains, strict=True)
-        for error, d, a_ref, sigma_i, rho_i, (inv_beta, velocity_layer, slope, ff_gain, inv_layer, layer,
-                                              stiffness) in rows:
-            speed = abs(d)
-            s = error + inv_beta * (d * speed ** r_minus_1)
-            term = slope * d if speed < velocity_layer else ff_gain * math.copysign(speed ** two_minus_r, d)
+        surface, manifold_a = self.manifold_rows(x)
+        integral, rate = self._integral, self.integral_rate
+        accelerations, ratios, sigma_rate = [], [], []
+        rows = zip(surface, manifold_a, sigma.tolist() if integral else rho, rho, self._terminal_gains, strict=True)
+        for s, a, sigma_i, rho_i, (*_, inv_layer, layer, stiffness) in rows:
             big_s = s + rate * sigma_i if integral else s
             ratio = big_s * inv_layer
             unit = 1.0 if ratio > 1.0 else -1.0 if ratio < -1.0 else ratio  # sat (NaN stays NaN)
             if integral:
                 sigma_rate.append(layer * unit - rate * sigma_i)
-            accelerations.append(a_ref - term - rho_i * unit - stiffness * big_s)
-            surface.append(s)
+            accelerations.append(a - rho_i * unit - stiffness * big_s)
             ratios.append(ratio)
         tau = nominal_torque(self._model, self._data, x, np.array(accelerations))
         return tau, sigma_rate, surface, ratios
