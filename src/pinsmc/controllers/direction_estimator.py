@@ -51,6 +51,8 @@ OUTLIER = 3.0
 """A sample whose residual exceeds this many residual standard deviations counts with the weight
 ``OUTLIER sigma / |residual|`` (Huber's): a step in the plant itself (a fault: a jump of ``dy`` with no
 increment of any regressor) cannot swing the estimate [C]."""
+
+
 def solve_joint(normal: Sequence[float], moment: Sequence[float]) -> tuple[float, float, float, float]:
     """One joint's ``theta`` of ``normal theta = moment`` (ridge-regularised) and its variance inflation.
 
