@@ -105,7 +105,7 @@ class ANTSMC(TerminalLaw):
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         parts = self._parts
         factors = z[parts.bound_factors].tolist()
-        speed = math.sqrt(x.v @ x.v)
+        speed = math.sqrt(x.v.dot(x.v))
         speed2 = speed * speed
         f0, f1, f2 = factors
         bound = f0 * 1.0 + f1 * speed + f2 * speed2  # bound_factors . (1, ||q'||, ||q'||^2)
