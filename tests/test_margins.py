@@ -4,6 +4,7 @@ it is the same on every executor and resumes without repeating a finished run.""
 from __future__ import annotations
 
 import json
+import math
 import subprocess
 import sys
 
@@ -95,6 +96,52 @@ def test_the_control_period_margin_of_sampled_computed_torque_is_its_discrete_st
     assert margin.verdict == MARGIN and margin.unit == "s"
     assert margin.last_pass < stable < margin.first_fail
     assert margin.first_fail - margin.last_pass <= 0.001 * (1 + 1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("period", [0.02, 0.005])
+def test_the_delay_margin_of_sampled_computed_torque_is_the_last_stable_delay_of_its_discrete_loop(one_joint, tmp_path,
+                                                                                                  period):
+    """With d samples of computation delay the ZOH loop has d more states (the commands on their way): the first
+    unstable d of its spectral radius is the first fail, one sample below it the margin."""
+    radius = [spectral_radius(loop_matrix(np.array([-KP, -KD]), None, period, 1.0, delay)) for delay in range(65)]
+    unstable = next(delay for delay, r in enumerate(radius) if r >= 1.0)
+    assert radius[unstable - 1] < 1.0 and unstable == {0.02: 3, 0.005: 13}[period]
+    setup = make_setup(one_joint_scenario(one_joint, period), axes=["delay"], specification=LOOSE)
+    (margin,) = run_margins(setup, tmp_path, executor="serial", progress=False, figures=False).margins
+    assert margin.verdict == MARGIN and margin.unit == "samples" and margin.resolution == 1.0
+    assert (margin.last_pass, margin.first_fail) == (unstable - 1, unstable)
+
+
+@pytest.mark.slow
+def test_the_encoder_margin_of_computed_torque_lies_between_its_dead_reading_and_its_resting_bound(one_joint, tmp_path):
+    """Rest to rest from an error of OFFSET, |e| <= tolerance = OFFSET / 2: with b bits (a count 2 pi / 2**b) the
+    arm can rest only where its reading is zero, |e| <= count / 2, which meets the tolerance once count / 2 <=
+    tolerance; an encoder whose count / 2 exceeds OFFSET reads zero from the start and the arm never moves."""
+    tolerance = OFFSET / 2
+    resting = math.ceil(math.log2(math.pi / tolerance))  # the fewest bits with count / 2 <= tolerance: 6
+    dead = math.floor(math.log2(math.pi / OFFSET) - 1e-12)  # the most bits with count / 2 > OFFSET: 4
+    assert (resting, dead) == (6, 4)
+    spec = Specification(tolerance=tolerance, saturated_share=1.0, high_frequency_rms=1e9)
+    setup = make_setup(one_joint_scenario(one_joint, 0.01, duration=10.0), axes=["encoder"], specification=spec)
+    (margin,) = run_margins(setup, tmp_path, executor="serial", progress=False, figures=False).margins
+    assert margin.verdict == MARGIN and margin.unit == "bits" and margin.nominal == 32.0
+    assert dead < margin.last_pass <= resting and margin.first_fail == margin.last_pass - 1
+    assert "max |e|" in margin.reason
+
+
+def test_a_delay_of_d_samples_in_the_loop_matrix_is_d_more_states_and_none_is_the_held_loop():
+    gains = np.array([-KP, -KD])
+    assert np.array_equal(loop_matrix(gains, None, 0.01, 1.0, 0), loop_matrix(gains, None, 0.01, 1.0))
+    delayed = loop_matrix(gains, None, 0.01, 1.0, 2)
+    x = np.array([0.1, 0.0, 0.0, 0.0])  # e = 0.1 at rest, no command on its way
+    first = delayed @ x
+    assert first[:2] == pytest.approx([0.1, 0.0]) and first[2] == pytest.approx(-KP * 0.1)  # the command, queued
+    second = delayed @ first
+    assert second[1] == 0.0 and second[3] == pytest.approx(-KP * 0.1)  # still on its way, a sample older
+    assert (delayed @ second)[1] < 0.0  # two samples after it was computed it has reached the plant
+    with pytest.raises(InvalidParameterError, match="delay"):
+        loop_matrix(gains, None, 0.01, 1.0, -1)
 
 
 # ------------------------------------------------------------------------------------------------ the search
@@ -235,7 +282,7 @@ def test_every_axis_changes_the_scenario_as_documented():
     scenario = robot_scenario("two_link", ["computed_torque"], period=2e-3, duration=1.5)
     robot = scenario.robot()
     setup = make_setup(scenario, axes=["mass", "payload", "friction", "effectiveness", "effectiveness:elbow",
-                                       "bias", "control_period", "disturbance"])
+                                       "bias", "control_period", "delay", "encoder", "disturbance"])
     axes = {axis.name: axis for axis in setup.axes}
     assert setup.run_data(axes["bias"], 0.0) == dict(scenario.data)  # the nominal is the base, for every axis
     assert setup.run_data(axes["mass_heavier"], 2.0)["robot"]["true"]["mass_scale"] == 2.0
@@ -252,6 +299,60 @@ def test_every_axis_changes_the_scenario_as_documented():
     assert friction["type"] == "friction" and min(friction["viscous"]) > 0
     for axis in setup.axes:
         validate_scenario_data(setup.run_data(axis, axis.at(axis.span / 2)), "check")  # each a valid scenario
+
+
+def test_the_delay_and_encoder_axes_change_the_chain_the_runs_simulate(one_joint):
+    """A run of the delay axis at d applies the command of d samples ago; one of the encoder axis at b bits reads
+    whole counts of 2 pi / 2**b and differentiates them backwards (the base states no estimator)."""
+    period = 0.01
+    scenario = one_joint_scenario(one_joint, period, duration=1.0)
+    setup = make_setup(scenario, axes=["delay", "encoder"])
+    delay, bits = setup.axes
+    assert (delay.nominal, delay.end, delay.integer, delay.unit) == (0.0, 64.0, True, "samples")
+    assert (bits.nominal, bits.end, bits.integer, bits.unit) == (32.0, 1.0, True, "bits")
+    assert setup.run_data(delay, 0.0) == setup.run_data(bits, 32.0) == dict(scenario.data)
+
+    def simulate(data):
+        run = validate_scenario_data(data, "check")
+        return run.run()["computed_torque"]
+
+    delayed = simulate(setup.run_data(delay, 3.0))
+    assert delayed.metadata["actuation"]["delay_samples"] == 3
+    assert np.array_equal(delayed.tau_applied[3:], delayed.tau_cmd[:-3])
+    assert np.array_equal(delayed.tau_applied[:3], np.repeat(delayed.tau_cmd[:1], 3, axis=0))
+    data = setup.run_data(bits, 8.0)
+    assert data["sensing"] == {"counts_per_revolution": 256.0, "velocity": "backward_difference"}
+    read = simulate(data)
+    step = 2 * np.pi / 256
+    q, v = read.signals["q_measured"][:, 0], read.signals["v_measured"][:, 0]
+    assert np.allclose(q / step, np.rint(q / step), rtol=0, atol=1e-9) and len(np.unique(q)) > 1
+    assert np.allclose(v[1:], np.diff(q) / period)
+    assert not np.array_equal(read.q, simulate(dict(scenario.data)).q)
+
+
+def test_the_encoder_axis_starts_from_the_base_encoder_and_keeps_its_estimator(one_joint):
+    base = dict(one_joint_scenario(one_joint, 0.01, duration=1.0).data)
+    stated = validate_scenario_data({**base, "sensing": {"counts_per_revolution": 4096, "velocity": "first_order",
+                                                          "time_constant": 0.02},
+                                     "actuation": {"delay_samples": 1, "delay_time": 0.02}}, "stated")
+    setup = make_setup(stated, axes=["encoder", "delay"])
+    bits, delay = setup.axes
+    assert bits.nominal == 12.0 and delay.nominal == 3.0  # 1 sample + 0.02 s at 10 ms
+    assert setup.run_data(bits, 9.0)["sensing"] == {"counts_per_revolution": 512.0, "velocity": "first_order",
+                                                    "time_constant": 0.02}
+    assert setup.run_data(delay, 5.0)["actuation"] == {"delay_samples": 3, "delay_time": 0.02}  # 5 in all
+    by_step = validate_scenario_data({**base, "sensing": {"resolution": 0.001}}, "by_step")
+    with pytest.raises(InvalidParameterError, match="axis 'encoder'.*sensing.resolution.*counts_per_revolution"):
+        make_setup(by_step, axes=["encoder"])
+    uneven = validate_scenario_data({**base, "sensing": {"counts_per_revolution": 1000}}, "uneven")
+    with pytest.raises(InvalidParameterError, match="counts_per_revolution = 1000.*2\\*\\*bits"):
+        make_setup(uneven, axes=["encoder"])
+    continuous = validate_scenario_data({**base, "simulation": {"duration": 1.0, "dt": 0.01,
+                                                                "mode": "continuous"}}, "continuous")
+    with pytest.raises(InvalidParameterError, match="axis 'delay' needs a sampled run"):
+        make_setup(continuous, axes=["delay"])
+    with pytest.raises(InvalidParameterError, match="axis 'encoder' needs a sampled run.*backward_difference"):
+        make_setup(continuous, axes=["encoder"])
 
 
 def test_bad_inputs_name_what_is_wrong():

@@ -22,20 +22,34 @@ def hold_matrices(period: float) -> tuple[np.ndarray, np.ndarray]:
     return np.array([[1.0, period], [0.0, 1.0]]), np.array([0.5 * period * period, period])
 
 
-def loop_matrix(feedback: np.ndarray, integral: np.ndarray | None, period: float, scale: float) -> np.ndarray:
+def loop_matrix(feedback: np.ndarray, integral: np.ndarray | None, period: float, scale: float,
+                delay: int = 0) -> np.ndarray:
     """``F`` of the loop ``a = feedback . (e, e', z)`` with ``z+ = z + T integral . (e, e')`` (if any).
+
+    With a computation ``delay`` of ``d`` samples the plant receives the command of ``d`` samples ago
+    (``e'' = kappa a_{k-d}`` over period ``k``, as :class:`pinsmc.plant.Actuation` delays it), and the state
+    is ``x = (e, e', z, a_{k-1}, ..., a_{k-d})``: the ``d`` commands on their way.
 
     Args:
         feedback: the law's gains on ``(e, e')`` and, with an integrator, on its state ``z`` [1/s^2, 1/s, ...].
         integral: what the integrator integrates, as a row over ``(e, e')``, or None for none.
         period: the hold's period ``T`` [s].
         scale: ``kappa``, the plant's acceleration per commanded one [-].
+        delay: the computation delay ``d`` [samples], a whole number >= 0.
     """
+    if isinstance(delay, bool) or not isinstance(delay, int | np.integer) or delay < 0:
+        raise InvalidParameterError(f"loop_matrix delay: expected a whole number of samples >= 0, received {delay!r}")
     a_matrix, b_vector = hold_matrices(period)
     size = 2 if integral is None else 3
-    matrix = np.zeros((size, size))
+    matrix = np.zeros((size + delay, size + delay))
     matrix[:2, :2] = a_matrix
-    matrix[:2, :] += scale * np.outer(b_vector, feedback)
+    if delay == 0:
+        matrix[:2, :size] += scale * np.outer(b_vector, feedback)
+    else:
+        matrix[:2, size + delay - 1] = scale * b_vector  # the command of d samples ago reaches the plant
+        matrix[size, :size] = feedback  # a_k, the newest command on its way
+        for i in range(1, delay):
+            matrix[size + i, size + i - 1] = 1.0  # each command a sample older
     if integral is not None:
         matrix[2, :2] = period * np.asarray(integral, float)
         matrix[2, 2] = 1.0

@@ -17,6 +17,8 @@ friction            x the unit friction [1]         0          :data:`MOST_FRICT
 effectiveness       remaining effectiveness [1]     1          0 (every joint; ``effectiveness:JOINT``: one)
 bias                share of the effort limit [1]   0          1
 control_period      control period [s]              the base   :data:`SLOWEST` (50) base periods
+delay               computation delay [samples]     the base   the base + :data:`MOST_DELAY` (64)
+encoder             encoder resolution [bits]       the base   :data:`COARSEST_BITS` (1)
 disturbance         share of the effort limit [1]   0          1 (a sine of :data:`DISTURBANCE_HZ`)
 ==================  ==============================  =========  ==========================================
 
@@ -27,7 +29,7 @@ disturbance         share of the effort limit [1]   0          1 (a sine of :dat
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, MutableMapping
+from collections.abc import Callable, Mapping, MutableMapping
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
@@ -48,6 +50,14 @@ MOST_FRICTION = 20.0
 """End of ``friction``: twenty times the unit friction (a bound of the search)."""
 SLOWEST = 50
 """End of ``control_period``: fifty times the base's period (a bound of the search)."""
+MOST_DELAY = 64
+"""End of ``delay``: the base's computation delay plus 64 samples (a bound of the search)."""
+EXACT_BITS = 32
+"""Nominal of ``encoder`` on a base that reads the exact position: 32 bits (``2 pi / 2**32 = 1.5e-9 rad``)."""
+COARSEST_BITS = 1
+"""End of ``encoder``: one bit, two counts per turn (the physical end)."""
+ENCODER_VELOCITY = "backward_difference"
+"""The velocity estimator of the ``encoder`` axis's runs when the base's ``[sensing]`` states none."""
 DISTURBANCE_HZ = 1.0
 """[Hz]: frequency of the ``disturbance`` axis's sine torque."""
 FRICTION_SHARES = (0.05, 0.10)
@@ -315,8 +325,66 @@ def _control_period(scenario: Scenario, robot: RobotModel, qualifier: str | None
                 description="the control period (the laws' gains stay those of the base)")
 
 
+def _sampled(kind: str, scenario: Scenario, why: str) -> None:
+    if scenario.settings().mode != "sampled":
+        raise InvalidParameterError(f"axis {kind!r} needs a sampled run (simulation.mode = 'sampled': {why}); the "
+                                    "base scenario's is continuous")
+
+
+def _delay(scenario: Scenario, robot: RobotModel, qualifier: str | None) -> Axis:
+    _no_qualifier("delay", qualifier)
+    _sampled("delay", scenario, "the command is delayed by whole control samples")
+    period = scenario.settings().control_period
+    actuation = scenario.actuation()
+    base = 0 if actuation is None else actuation.delay(period)  # delay_samples + delay_time / period
+    in_time = base - (0 if actuation is None else actuation.delay_samples)
+
+    def apply(data: MutableMapping[str, Any], value: float) -> None:
+        data.setdefault("actuation", {})["delay_samples"] = int(value) - in_time  # the total is ``value``
+
+    return Axis("delay", "samples", float(base), float(base + MOST_DELAY), 1.0, apply, integer=True,
+                description="the computation delay between the controller's sample and its torque at the joints, "
+                "in control periods (actuation.delay_samples)")
+
+
+def _encoder(scenario: Scenario, robot: RobotModel, qualifier: str | None) -> Axis:
+    _no_qualifier("encoder", qualifier)
+    sensing = scenario.data.get("sensing", {})
+    velocity = sensing.get("velocity", ENCODER_VELOCITY)
+    if velocity != "true":
+        _sampled("encoder", scenario, f"the velocity estimator {velocity!r} differentiates the sampled reading")
+    nominal = _encoder_bits(sensing)
+
+    def apply(data: MutableMapping[str, Any], value: float) -> None:
+        table = data.setdefault("sensing", {})
+        table["counts_per_revolution"] = float(2 ** int(value))
+        table["velocity"] = velocity
+
+    return Axis("encoder", "bits", float(nominal), float(COARSEST_BITS), 1.0, apply, integer=True,
+                description=f"an encoder of 2**bits counts per turn on every joint, the velocity by {velocity!r} "
+                "(sensing.counts_per_revolution)")
+
+
+def _encoder_bits(sensing: Mapping[str, Any]) -> int:
+    """The base's encoder [bits]: :data:`EXACT_BITS` without a quantiser, else log2 of its counts per turn."""
+    if "resolution" in sensing:
+        raise InvalidParameterError(f"axis 'encoder': the base scenario's sensing.resolution = "
+                                    f"{echo(sensing['resolution'])} is not a number of bits; state the encoder as "
+                                    "sensing.counts_per_revolution = 2**bits (one number for every joint), or none")
+    counts = sensing.get("counts_per_revolution")
+    if counts is None:
+        return EXACT_BITS
+    bits = math.log2(counts) if isinstance(counts, int | float) and counts > 0 else math.nan
+    if not (bits.is_integer() and COARSEST_BITS < bits):
+        raise InvalidParameterError(f"axis 'encoder': the base scenario's sensing.counts_per_revolution = "
+                                    f"{echo(counts)}; expected one number 2**bits with bits > {COARSEST_BITS} (the "
+                                    "axis's nominal, in bits)")
+    return int(bits)
+
+
 for _name, _factory in (("mass_heavier", _mass("mass_heavier", HEAVIEST, 0.05, "heavier")),
                         ("mass_lighter", _mass("mass_lighter", LIGHTEST, 0.01, "lighter")),
                         ("payload", _payload), ("friction", _friction), ("effectiveness", _effectiveness),
-                        ("bias", _bias), ("control_period", _control_period), ("disturbance", _disturbance)):
+                        ("bias", _bias), ("control_period", _control_period), ("delay", _delay), ("encoder", _encoder),
+                        ("disturbance", _disturbance)):
     register_axis(_name, _factory)
