@@ -1,14 +1,16 @@
-"""Wall time and runs of ``pinsmc margins ur5`` for the six laws on the axes that exist, against a 10 min target.
+"""Wall time and runs of ``pinsmc margins ur5`` for six laws on four axes, against a 10 min target.
 
 The command as a user types it (the defaults of docs/margins.md: 4 s runs at 1 ms, window 1-4 s, each axis's
 own resolution, 3 checks), on local worker processes (every core), into a fresh folder; start-up, the design
 of the laws and the writing of the files are counted. Prints the wall time, the runs the searches took, and the
-table the command printed. The printed target, on a 2-core machine: at most 600 s.
+table the command printed, and the load average (on a shared machine the same work takes longer). The printed
+target, on a 2-core machine: at most 600 s.
 """
 
 from __future__ import annotations
 
 import json
+import os
 import subprocess
 import sys
 import tempfile
@@ -16,8 +18,9 @@ import time
 from pathlib import Path
 
 LAWS = ("computed_torque", "smc", "asmc", "ntsmc", "antsmc", "monitoring_smc")
-AXES = ("mass", "effectiveness")
-"""Both mass axes (heavier and lighter) and the loss of effectiveness of every actuator."""
+AXES = ("mass", "effectiveness", "delay", "encoder")
+"""Both mass axes (heavier and lighter), the loss of effectiveness of every actuator, the computation delay
+[samples] and the encoder's resolution [bits] (the backward difference reads the velocity)."""
 TARGET = 600.0
 """[s]: the most the command may take on a 2-core machine."""
 
@@ -28,7 +31,7 @@ def main() -> None:
         out = Path(folder) / "margins"
         command = [sys.executable, "-m", "pinsmc.cli", "margins", "ur5", *[f"--controller={law}" for law in LAWS],
                    *[f"--axis={axis}" for axis in AXES], "--out", str(out), "--no-figures"]
-        start = time.perf_counter()
+        load, start = os.getloadavg()[0], time.perf_counter()
         done = subprocess.run(command, capture_output=True, text=True)
         elapsed = time.perf_counter() - start
         if done.returncode not in (0, 1):
@@ -37,7 +40,8 @@ def main() -> None:
         runs = len(list((out / "runs").glob("*.json")))
     print(f"pinsmc margins ur5: {len(LAWS)} laws x {len(margins) // len(LAWS)} axes ({', '.join(AXES)}): "
           f"{elapsed:.0f} s wall, {runs} runs ({sum(m['runs'] for m in margins)} judged by the searches, the "
-          f"nominal runs shared); target <= {TARGET:.0f} s: {'met' if elapsed <= TARGET else 'NOT met'}")
+          f"nominal runs shared); target <= {TARGET:.0f} s: {'met' if elapsed <= TARGET else 'NOT met'} (load "
+          f"average {load:.2f} at the start, {os.getloadavg()[0]:.2f} at the end; {os.cpu_count()} cores)")
     print(done.stdout.rstrip())
 
 
