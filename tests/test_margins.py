@@ -404,6 +404,24 @@ def test_the_cli_prints_the_table_on_stdout_and_writes_the_files(tmp_path):
     assert bad.returncode == 2 and "unknown axis 'nope'" in bad.stderr and "Traceback" not in bad.stderr
 
 
+def test_the_report_section_is_a_background_job_per_study_and_law_and_states_its_settings():
+    from pinsmc.studies import report
+    from pinsmc.studies.margins_report import CHECKS, RESOLUTION, STUDIES, MarginsJob, gather, margin_jobs
+
+    jobs = margin_jobs()
+    assert [(key.study.source, key.law) for key in jobs] == [(s.source, law) for s in STUDIES for law in s.laws]
+    assert "margins" not in report.SECTION_JOBS  # no single job holding every study
+    fake = {key: {"runs": i + 1, "margins": [{"law": key.law, "study": key.study.source}]}
+            for i, key in enumerate(jobs)}
+    found = gather(fake)
+    assert [entry["runs"] for entry in found] == [1 + 2, 3 + 4, 5 + 6, 7 + 8]
+    assert [[m["law"] for m in entry["margins"]] for entry in found] == [list(s.laws) for s in STUDIES]
+    assert all(f"--resolution=effectiveness={RESOLUTION:g}" in entry["command"] and f"--checks={CHECKS}" in
+               entry["command"] for entry in found)
+    assert MarginsJob(STUDIES[0], "antsmc") in jobs and report._job_label(MarginsJob(STUDIES[0], "antsmc")) == \
+        "margins: antsmc on paper000"
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("index", [0, 2], ids=["scenario", "robot"])
 def test_the_report_section_gives_the_numbers_the_cli_gives(index, tmp_path):

@@ -19,7 +19,7 @@ from pinsmc.simulation import SimulationResult
 from pinsmc.studies import wiring_matrix as matrix
 from pinsmc.studies.background import Background, default_workers
 from pinsmc.studies.claims import CLAIMS, REPRODUCED, SAMPLED, Run, Runs, Verdict, headline, needed_runs
-from pinsmc.studies.margins_report import margins_section, report_margins
+from pinsmc.studies.margins_report import MarginsJob, gather, margin_jobs, margins_section
 
 PAPERS = {
     "000": ("Adaptive nonsingular terminal sliding mode control for robot manipulator with parameter uncertainty "
@@ -48,14 +48,15 @@ def _wiring_matrix(measured: Mapping[str, Any]) -> list[str]:
             *matrix.nussbaum_small_gain_table(measured["nussbaum_small_gain"]), ""]
 
 
-SECTION_JOBS: dict[str, Callable[[], Any]] = {"nussbaum_small_gain": matrix.nussbaum_small_gain_runs,
-                                              "margins": report_margins}
+SECTION_JOBS: dict[str, Callable[[], Any]] = {"nussbaum_small_gain": matrix.nussbaum_small_gain_runs}
 """What the extra sections measure, by name: each a job of its own (it may run in another process). The
 sections also have ``"wiring_outcomes"``: the wiring table, whose cases are jobs of their own
-(:class:`WiringCase`) but for the wirings a scenario of the report runs as it is (taken from that run)."""
+(:class:`WiringCase`) but for the wirings a scenario of the report runs as it is (taken from that run); and
+``"margins"``: the margins section's studies, each law of each a job of its own
+(:class:`pinsmc.studies.margins_report.MarginsJob`)."""
 SECTIONS: dict[str, tuple[Callable[[Mapping[str, Any]], list[str]], ...]] = {"000": (), "001": (_wiring_matrix,)}
 """Paper -> extra report sections, each ``section(measured)`` giving markdown lines (after the claims) from the
-values of :data:`SECTION_JOBS` and ``"wiring_outcomes"``."""
+values of :data:`SECTION_JOBS`, ``"wiring_outcomes"`` and ``"margins"``."""
 
 
 @dataclass(frozen=True)
@@ -74,7 +75,7 @@ class ReportOutcome:
     verdicts: tuple[Verdict, ...]
     results: Runs
     measured: Mapping[str, Any]
-    """The extra sections' values, by the names of :data:`SECTION_JOBS`."""
+    """The extra sections' values, by the names of :data:`SECTION_JOBS`, ``"wiring_outcomes"`` and ``"margins"``."""
 
     @property
     def all_claims_hold(self) -> bool:
@@ -117,11 +118,13 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     extra = sorted((run for run in needed_runs() if run not in scenario_runs), key=lambda run: run.mode == SAMPLED)
     # The long jobs first (the workers take the front), the short ones last (this process takes the back when
     # its scenarios are done), so that the last job to finish is a short one.
-    jobs: dict[Any, Callable[[], Any]] = {**SECTION_JOBS, **{run: functools.partial(_simulate_detached, run)
-                                                             for run in extra}, **wiring_jobs}
+    jobs: dict[Any, Callable[[], Any]] = {**SECTION_JOBS, **margin_jobs(),
+                                          **{run: functools.partial(_simulate_detached, run) for run in extra},
+                                          **wiring_jobs}
     with Background(jobs, default_workers() if workers is None else workers) as background:
         where = f"in {background.workers} background worker(s)" if background.workers else "after the scenarios"
-        bars = progress(f"{len(jobs)} jobs {where}: the claims' extra runs, the wiring matrix") if progress else None
+        bars = progress(f"{len(jobs)} jobs {where}: the claims' extra runs, the wiring matrix, the margins") \
+            if progress else None
         runs, tables = run_scenarios(names, out, progress, html)
         measured = background.values(on_done=None if bars is None else lambda key: bars(_job_label(key))(1.0))
     runs.update({key: value for key, value in measured.items() if isinstance(key, Run)})
@@ -132,7 +135,8 @@ def write_report(out: Path, html: bool = False, progress: Progress | None = None
     known.update({(label, signs): matrix.outcome(runs[Run(name, label)], signs, window=matrix.TABLE_WINDOW)
                   for signs, name in wired.items() for label in matrix.TABLE_CONTROLLERS})
     sections = {**{key: measured[key] for key in SECTION_JOBS},
-                "wiring_outcomes": matrix.paper001_outcomes(known=known)}  # every case known: nothing runs here
+                "wiring_outcomes": matrix.paper001_outcomes(known=known),  # every case known: nothing runs here
+                "margins": gather({key: value for key, value in measured.items() if isinstance(key, MarginsJob)})}
     text = _markdown(tables, verdicts, sections, html, out)
     path = atomic_write(out / "report.md", lambda stream: stream.write(text.encode()))
     return ReportOutcome(path, verdicts, runs, sections)
@@ -149,6 +153,8 @@ def _job_label(key: Any) -> str:
     """A background job's name in progress bars: ``scenario (mode) label``, or the section's measurement."""
     if isinstance(key, WiringCase):
         return f"wiring table: {key.label}, B = diag({', '.join(f'{b:+.0f}' for b in key.signs)})"
+    if isinstance(key, MarginsJob):
+        return f"margins: {key.law} on {key.study.source}"
     return f"{key.scenario} ({key.mode}) {key.label}" if isinstance(key, Run) else str(key)
 
 
