@@ -148,7 +148,7 @@ class Log:
 
         (A controller output's signals come on top, see :meth:`record_rest`.)
         """
-        return bool(self._runs) or self.tau_joint is not self.tau_applied
+        return bool(self._logged) or self.tau_joint is not self.tau_applied
 
     def compiled_rows(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """The arrays the compiled plant step writes rows of.
