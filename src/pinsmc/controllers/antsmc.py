@@ -89,7 +89,6 @@ class ANTSMC(TerminalLaw):
         self.leakage = check_number("leakage", gains["leakage"])
         self.ceiling_ratio = check_number("ceiling_ratio", gains["ceiling_ratio"], positive=True)
         self._rho_cap = self.ceiling_ratio * self.switching_gain
-        self._gain_caps = list(zip(self.switching_gain.tolist(), self._rho_cap.tolist(), strict=True))
         self._factors0 = tuple(self.bound_factors0.tolist())
         self._growth = tuple((self.adaptation * self.bound_factors0).tolist())  # adaptation bound_factors0
         self.layout = (StateLayout(bound_factors=3, integral=self.nv) if self._integral
@@ -108,14 +107,14 @@ class ANTSMC(TerminalLaw):
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         parts = self._parts
-        factors = z[parts.bound_factors].tolist()
-        speed = math.sqrt(x.v.dot(x.v))
+        s, a = self.manifold(x)
+        factors = z[parts.bound_factors]
+        speed = math.sqrt(x.v @ x.v)
         speed2 = speed * speed
-        f0, f1, f2 = factors
-        bound = f0 * 1.0 + f1 * speed + f2 * speed2  # bound_factors . (1, ||q'||, ||q'||^2)
-        rho = [cap if cap < gain * bound else gain * bound for gain, cap in self._gain_caps]  # min (NaN stays)
-        tau, sigma_rate, s, ratios = self.terminal_law(x, rho, z[parts.integral] if self._integral else self._empty)
-        excess = min(max(max(map(abs, ratios)) - 1.0, 0.0), 1.0)  # the switching saturates
+        rho = np.minimum(self.switching_gain * float(factors @ np.array([1.0, speed, speed2])), self._rho_cap)
+        derivative = np.empty(z.size)
+        tau, sigma_rate, ratio = self.layer_torque(x, a, s, rho, z[parts.integral] if self._integral else self._empty)
+        excess = min(max(float(np.abs(ratio).max()) - 1.0, 0.0), 1.0)  # the switching saturates
         # on three entries, in floats: w_k = bound_factors0_k phi_k and each factor's growth
         b0, b1, b2 = self._factors0
         weights = (b0 * 1.0, b1 * speed, b2 * speed2)
@@ -123,11 +122,11 @@ class ANTSMC(TerminalLaw):
         # each factor grows by at most `adaptation` initial values per second, in proportion to its share
         growth = ([rate * weight * (excess / total) for rate, weight in zip(self._growth, weights, strict=True)]
                   if total > 0.0 else [0.0, 0.0, 0.0])
-        rates = [grow - self.leakage * (factor - start) for grow, factor, start
-                 in zip(growth, factors, self._factors0, strict=True)]
-        derivative = np.array(rates + sigma_rate)  # the layout's order: bound_factors, then integral (if any)
-        signals = {"s": np.array(s), "switching_gain": np.array(rho)} if log else NO_SIGNALS
-        return ControlOutput(tau, derivative, signals)
+        derivative[parts.bound_factors] = [grow - self.leakage * (factor - start) for grow, factor, start
+                                           in zip(growth, factors.tolist(), self._factors0, strict=True)]
+        if self._integral:
+            derivative[parts.integral] = sigma_rate
+        return ControlOutput(tau, derivative, {"s": s, "switching_gain": rho} if log else NO_SIGNALS)
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
         """The bound factors projected onto ``[0, bound_factors_max]``."""

@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp
+from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp, sat
 from pinsmc.controllers.design import (
     ADAPTATION,
     CEILING,
@@ -80,12 +80,7 @@ class AdaptiveSlidingModeControl(FirstOrderLaw):
         self._integral_bound = self.integral_limit(self.switching_gain_max)
         self.layout = (StateLayout(switching_gain=n, integral=n) if self.integral
                        else StateLayout(switching_gain=n))
-        self._parts = parts = self.layout.parts
-        self._gain0, self._growths = self.switching_gain0.tolist(), self._growth.tolist()
-        self._lower, self._upper = self.layout.zeros(), self.layout.zeros()
-        self._upper[parts.switching_gain] = self.switching_gain_max
-        if self.integral:
-            self._lower[parts.integral], self._upper[parts.integral] = -self._integral_bound, self._integral_bound
+        self._parts = self.layout.parts
 
     def largest_switching_gain(self) -> np.ndarray:
         return self.switching_gain_max
@@ -98,22 +93,25 @@ class AdaptiveSlidingModeControl(FirstOrderLaw):
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         parts = self._parts
-        gain = z[parts.switching_gain].tolist()
-        tau, e, s, ratios = self.switched_law(x, z[parts.integral] if self.integral else z, gain)
+        gain = z[parts.switching_gain]
+        e, s, a = self.designed_surface(x, z[parts.integral] if self.integral else z)
+        ratio = s * self._inv_layer  # |ratio| = |s| / boundary_layer exactly: the layer is positive
+        tau = self.torque(x, a - gain * sat(ratio))
         derivative = np.empty(z.size)
-        leakage, rates = self.leakage, []
-        for ratio, k, k0, growth in zip(ratios, gain, self._gain0, self._growths, strict=True):
-            outside = abs(ratio) - 1.0
-            outside = 0.0 if outside < 0.0 else 1.0 if outside > 1.0 else outside  # in [0, 1] (NaN stays NaN)
-            rates.append(growth * outside - leakage * (k - k0))
-        derivative[parts.switching_gain] = rates
+        derivative[parts.switching_gain] = (self._growth * clamp(np.abs(ratio) - 1.0, 0.0, 1.0)
+                                            - self.leakage * (gain - self.switching_gain0))
         if self.integral:
             derivative[parts.integral] = e
-        return ControlOutput(tau, derivative, {"s": np.array(s)} if log else NO_SIGNALS)
+        return ControlOutput(tau, derivative, {"s": s} if log else NO_SIGNALS)
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
-        """The gain onto ``[0, switching_gain_max]``, ``int(e)`` onto its bound: one clamp of the whole state."""
-        return clamp(z_next, self._lower, self._upper, out=z_next)
+        parts = self._parts
+        gain = z_next[parts.switching_gain]
+        clamp(gain, 0.0, self.switching_gain_max, out=gain)
+        if self.integral:
+            integral = z_next[parts.integral]
+            clamp(integral, -self._integral_bound, self._integral_bound, out=integral)
+        return z_next
 
     @classmethod
     def design_gains(cls, space: Workspace, period: float, bound: np.ndarray,

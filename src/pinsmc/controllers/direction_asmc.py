@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp
+from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput
 from pinsmc.controllers.design import DEFAULT_UNCERTAINTY, DESIGNED, rounded1
 from pinsmc.controllers.direction_estimator import DirectionEstimator
 from pinsmc.controllers.registry import register
@@ -74,22 +74,19 @@ class DirectionASMC(DirectionEstimator, DirectionLaw):
     def configure(self, gains: dict[str, Any]) -> None:
         self.configure_law(gains)
         self.configure_estimator("xi", gains["forgetting"], gains["threshold"], gains["hold"], gains["direction0"])
-        self._xi_low, self._xi_high = self.layout.zeros() - np.inf, self.layout.zeros() + np.inf
-        self._xi_low[self._parts.xi], self._xi_high[self._parts.xi] = -self._xi_max, self._xi_max
 
     def initial_state(self) -> np.ndarray:
         return self.estimator_initial("xi", 0.0)  # the first two samples add nothing to the sums
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         parts = self._parts
-        direction = z[parts.held_direction]
-        u, s, xi_rate = self.law(x, z[parts.xi])
-        tau = direction * u
+        xi, direction = z[parts.xi], z[parts.held_direction]
+        _, de, s = self.surface(x)
+        tau = direction * self.command(x, de, s, xi)
         derivative = np.zeros(z.size)
-        derivative[parts.xi] = xi_rate
+        derivative[parts.xi] = self.integral_rate(s, xi)
         derivative[parts.command_integral] = self.command_rate(tau)
-        signals = ({"s": np.array(s), "direction": direction, "gain_hat": self.gain_estimate(z)} if log
-                   else NO_SIGNALS)
+        signals = {"s": s, "direction": direction, "gain_hat": self.gain_estimate(z)} if log else NO_SIGNALS
         return ControlOutput(tau, derivative, signals)
 
     def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
@@ -100,8 +97,9 @@ class DirectionASMC(DirectionEstimator, DirectionLaw):
         return jumped
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
-        """``xi`` inside ``|integral_gain xi| <= integral_limit`` (the other parts unbounded)."""
-        return clamp(z_next, self._xi_low, self._xi_high, out=z_next)
+        part = self._parts.xi
+        z_next[part] = self.clamp_integral(z_next[part])
+        return z_next
 
     @classmethod
     def design_gains(cls, space: Workspace, period: float, bound: np.ndarray,

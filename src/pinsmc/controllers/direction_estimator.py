@@ -26,10 +26,6 @@ integral since the last instant, flows; the estimator's update and a flip are th
 
 from __future__ import annotations
 
-import math
-from array import array
-from collections.abc import Iterator, Sequence
-
 import numpy as np
 import pinocchio as pin
 
@@ -51,105 +47,57 @@ OUTLIER = 3.0
 """A sample whose residual exceeds this many residual standard deviations counts with the weight
 ``OUTLIER sigma / |residual|`` (Huber's): a step in the plant itself (a fault: a jump of ``dy`` with no
 increment of any regressor) cannot swing the estimate [C]."""
-
-
-def solve_joint(normal: Sequence[float], moment: Sequence[float]) -> tuple[float, float, float, float]:
-    """One joint's ``theta`` of ``normal theta = moment`` (ridge-regularised) and its variance inflation.
-
-    ``normal`` is the 3x3 matrix ``R`` row by row (9 values), ``moment`` the vector ``r`` (3 values); the
-    solve is closed-form (the adjugate over the determinant). Returns ``(gain, f_v, f_c, inflation)``, the
-    inflation ``R_uu (R^-1)_uu`` (``inf`` without data).
-    """
-    a00, a01, a02, a10, a11, a12, a20, a21, a22 = normal
-    m0, m1, m2 = moment
-    scale = (a00 + a11 + a22) * RIDGE + 1e-12
-    r00, r11, r22 = a00 + scale, a11 + scale, a22 + scale
-    c00, c01, c02 = r11 * r22 - a12 * a21, a12 * a20 - a10 * r22, a10 * a21 - r11 * a20  # cofactors, row 0
-    determinant = r00 * c00 + a01 * c01 + a02 * c02
-    inverse = 1.0 / determinant if determinant else math.inf
-    c10, c11, c12 = a02 * a21 - a01 * r22, r00 * r22 - a02 * a20, a01 * a20 - r00 * a21
-    c20, c21, c22 = a01 * a12 - a02 * r11, a02 * a10 - r00 * a12, r00 * r11 - a01 * a10
-    gain = (c00 * m0 + c10 * m1 + c20 * m2) * inverse
-    viscous = (c01 * m0 + c11 * m1 + c21 * m2) * inverse
-    coulomb = (c02 * m0 + c12 * m1 + c22 * m2) * inverse
-    inflation = a00 * c00 * inverse if a00 > 0.0 else math.inf
-    return gain, viscous, coulomb, inflation
+_IDENTITY = np.eye(REGRESSORS)
 
 
 def least_squares(normal: np.ndarray, moment: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Per joint, ``theta`` of ``normal theta = moment`` (ridge-regularised) and its variance inflation.
 
     ``theta`` has shape ``(nv, REGRESSORS)``, the gain first; the inflation is ``R_uu (R^-1)_uu`` (``inf``
-    without data), shape ``(nv,)``. Joint by joint :func:`solve_joint`.
+    without data), shape ``(nv,)``.
     """
-    n = normal.shape[0]
-    rows = [solve_joint(a, m) for a, m in zip(normal.reshape(n, REGRESSORS * REGRESSORS).tolist(),
-                                               moment.reshape(n, REGRESSORS).tolist(), strict=True)]
-    solved = np.array(rows).reshape(n, REGRESSORS + 1)
-    return solved[:, :REGRESSORS], solved[:, REGRESSORS]
-
-
-def huber_joint(residual: float, square_sum: float, count: float, determined: bool) -> float:
-    """One joint's weight of a sample: 1 within ``OUTLIER`` deviations, ``OUTLIER sigma / |r|`` beyond.
-
-    ``sigma^2 = square_sum / count`` is the forgetting-weighted mean square residual (``count``: the
-    forgetting-weighted number of samples). Until the estimate is determined and ``sigma`` is known, every
-    sample weighs 1.
-    """
-    if count > 0.0 and determined:
-        bound = OUTLIER * math.sqrt(square_sum / count)
-        magnitude = abs(residual)
-        if bound > 0.0 and magnitude > bound:
-            return bound / magnitude
-    return 1.0
+    scale = np.trace(normal, axis1=1, axis2=2)[:, None, None] * RIDGE + 1e-12
+    inverse = np.linalg.inv(normal + scale * _IDENTITY)
+    theta = (inverse @ moment[..., None])[..., 0]
+    inflation = np.where(normal[:, 0, 0] > 0.0, normal[:, 0, 0] * inverse[:, 0, 0], np.inf)
+    return theta, inflation
 
 
 def huber_weight(residual: np.ndarray, square_sum: np.ndarray, count: float,
                  determined: np.ndarray) -> np.ndarray:
-    """Per joint, :func:`huber_joint`: the weight of a sample (``count`` the same for every joint)."""
-    return np.array([huber_joint(r, q, count, d) for r, q, d in
-                     zip(residual.tolist(), square_sum.tolist(), np.asarray(determined).tolist(), strict=True)])
+    """Per joint, the weight of a sample: 1 within ``OUTLIER`` deviations, ``OUTLIER sigma / |r|`` beyond.
 
-
-def evidence_joint(gain_hat: float, direction: float, held: float, threshold: float, hold: float, dt: float,
-                   determined: bool = True) -> tuple[float, float]:
-    """One joint's direction and evidence time [s] one sample of ``dt`` later (windowed, with hysteresis) [C].
-
-    The evidence against ``direction`` accumulates while ``gain_hat direction < -threshold``, is kept while
-    ``-threshold <= gain_hat direction <= threshold`` and is cleared once the estimate agrees by more than
-    ``threshold``; ``direction`` flips when the evidence has held ``hold`` seconds. A sample where the
-    estimate is not ``determined`` neither adds nor clears evidence.
+    ``sigma^2 = square_sum / count`` is the forgetting-weighted mean square residual (``count``: the
+    forgetting-weighted number of samples, the same for every joint). Until the estimate is determined and
+    ``sigma`` is known, every sample weighs 1.
     """
-    if determined:
-        agreement = gain_hat * direction
-        if agreement < -threshold:
-            held = held + dt
-        elif agreement > threshold:
-            held = 0.0
-    if held >= hold - 0.5 * dt:
-        return -direction, 0.0
-    return direction, held
+    weight = np.ones(residual.shape)
+    if count > 0.0:
+        bound = OUTLIER * np.sqrt(square_sum / count)
+        magnitude = np.abs(residual)
+        gated = determined & (bound > 0.0) & (magnitude > bound)
+        if gated.any():
+            weight[gated] = bound[gated] / magnitude[gated]
+    return weight
 
 
 def flip_evidence(gain_hat: np.ndarray, direction: np.ndarray, held: np.ndarray, threshold: float,
                   hold: float, dt: float, determined: np.ndarray | bool = True) -> tuple[np.ndarray, np.ndarray]:
-    """Per joint, :func:`evidence_joint`: the directions and the evidence times [s] one sample later."""
-    known = np.broadcast_to(determined, gain_hat.shape).tolist()
-    rows = [evidence_joint(g, d, h, threshold, hold, dt, k) for g, d, h, k in
-            zip(gain_hat.tolist(), direction.tolist(), held.tolist(), known, strict=True)]
-    new = np.array(rows).reshape(gain_hat.size, 2)
-    return new[:, 0], new[:, 1]
+    """The direction and the evidence time [s] one sample of ``dt`` later (windowed, with hysteresis) [C].
 
-
-def _rows(values: list[float], width: int) -> Iterator[tuple[float, ...]]:
-    """``values`` in consecutive groups of ``width`` (one joint's row of a part)."""
-    return zip(*[iter(values)] * width, strict=True)
-
-
-def _sign(value: float) -> float:
-    """``np.sign`` of one float (NaN stays NaN)."""
-    return 1.0 if value > 0.0 else -1.0 if value < 0.0 else 0.0 if value == 0.0 else value
-
+    The evidence against ``direction_i`` accumulates while ``gain_hat_i direction_i < -threshold``, is kept
+    while ``-threshold <= gain_hat_i direction_i <= threshold`` and is cleared once the estimate agrees by
+    more than ``threshold``; ``direction_i`` flips when the evidence has held ``hold`` seconds. Samples where
+    the estimate is not ``determined`` neither add nor clear evidence.
+    """
+    agreement = gain_hat * direction
+    held = np.where(determined & (agreement < -threshold), held + dt, held)
+    held[determined & (agreement > threshold)] = 0.0
+    flip = held >= hold - 0.5 * dt
+    if flip.any():
+        held[flip] = 0.0
+        direction = np.where(flip, -direction, direction)
+    return direction, held
 
 
 def estimator_layout(law_state: str, n: int, forgetting: float) -> StateLayout:
@@ -194,10 +142,6 @@ class DirectionEstimator:
         self._parts = self.layout.parts
         self._no_flip = np.zeros(self.nv, dtype=bool)
         self._no_flip.flags.writeable = False
-        parts = self._parts  # two runs of adjacent parts that the update rewrites
-        self._sums = slice(parts.held_direction.start, parts.moment.stop)
-        self._fits = slice(parts.residual_squares.start, parts.determined.stop)
-        self._no_command = [0.0] * self.nv
 
     def logged_states(self) -> tuple[str, ...]:
         """The law's own state, the held direction and its evidence, the last velocity (not the sums)."""
@@ -214,72 +158,48 @@ class DirectionEstimator:
     def estimate(self, x: ControlInput, z: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
         """The state right after the instant ``x`` (the estimator's jump) and which directions flipped.
 
-        The flags are read-only; the state is a fresh vector. The state is read and rebuilt as one list of
-        floats and the sums are updated joint by joint (:meth:`_update_sums`): for a few joints that costs
-        less than array operations.
+        The flags are read-only; the state is a fresh vector.
         """
-        parts = self._parts
-        state = z.tolist()
-        v_prev = z[parts.v_prev]
-        y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt).tolist()
-        v = x.v.tolist()
-        u_bar = [integral / dt for integral in state[parts.command_integral]]  # the mean clipped command
-        mean_v = [(a + b) * 0.5 for a, b in zip(v, state[parts.v_prev], strict=True)]
+        n, parts = self.nv, self._parts
+        v_prev, mean_command_prev = z[parts.v_prev], z[parts.mean_command_prev]
+        jumped = z.copy()
+        y = pin.rnea(self._model, self._data, x.q, x.v, (x.v - v_prev) / dt)
+        u_bar = np.divide(z[parts.command_integral], dt, out=jumped[parts.mean_command_prev])  # mean clipped u
+        mean_v = np.add(x.v, v_prev, out=jumped[parts.mean_v_prev])
+        mean_v *= 0.5
         flipped = self._no_flip
-        if any(state[parts.mean_command_prev]):  # two previous periods with a command: the increments exist
-            sums, fits, flipped = self._update_sums(state, u_bar, mean_v, y, dt)
-        else:
-            sums, fits = state[self._sums], state[self._fits]
-        # the layout's order (estimator_layout): the law's part, the sums, the last instant's values, the fits;
-        # a writable array over a buffer of doubles: half the cost of np.array(list)
-        jumped = np.frombuffer(array("d", state[parts[0]] + sums + v + self._no_command + u_bar + y + mean_v + fits))
+        if mean_command_prev.any():  # two previous periods with a command: the increments exist
+            phi = np.empty((n, REGRESSORS))
+            np.subtract(u_bar, mean_command_prev, out=phi[:, 0])
+            np.subtract(mean_v, z[parts.mean_v_prev], out=phi[:, 1])
+            np.subtract(np.sign(mean_v), np.sign(z[parts.mean_v_prev]), out=phi[:, 2])
+            dy = y - z[parts.y_prev]
+            theta = z[parts.theta].reshape(n, REGRESSORS)  # of the last instant
+            residual = dy - np.einsum("ij,ij->i", theta, phi)
+            count = float(z[parts.residual_count][0])
+            squares = z[parts.residual_squares]
+            weight = huber_weight(residual, squares, count, z[parts.determined] > 0.0)
+            rho = self.forgetting
+            normal = np.multiply(rho, z[parts.normal].reshape(n, REGRESSORS, REGRESSORS),
+                                 out=jumped[parts.normal].reshape(n, REGRESSORS, REGRESSORS))
+            normal += (weight[:, None] * phi)[:, :, None] * phi[:, None, :]
+            moment = np.multiply(rho, z[parts.moment].reshape(n, REGRESSORS),
+                                 out=jumped[parts.moment].reshape(n, REGRESSORS))
+            moment += (weight * dy)[:, None] * phi
+            estimate, inflation = least_squares(normal, moment)
+            determined = inflation < INFLATION
+            direction = z[parts.held_direction]
+            new_direction, held = flip_evidence(estimate[:, 0], direction, z[parts.evidence], self.threshold,
+                                                self.hold, dt, determined)
+            flipped = new_direction != direction
+            jumped[parts.residual_squares] = rho * squares + weight * residual * residual
+            jumped[parts.residual_count] = rho * count + 1.0
+            jumped[parts.theta], jumped[parts.determined] = estimate.ravel(), determined
+            jumped[parts.held_direction], jumped[parts.evidence] = new_direction, held
+        jumped[parts.v_prev] = x.v
+        jumped[parts.command_integral] = 0.0
+        jumped[parts.y_prev] = y
         return jumped, flipped
-
-    def _update_sums(self, state: list[float], u_bar: list[float], mean_v: list[float], y: list[float],
-                     dt: float) -> tuple[list[float], list[float], np.ndarray]:
-        """The weighted least-squares and evidence update of every joint, from the state before the instant.
-
-        Returns the new parts ``held_direction`` to ``moment`` and ``residual_squares`` to ``determined`` (flat
-        lists in the layout's order) and which directions flipped.
-        """
-        parts, rho, threshold, hold = self._parts, self.forgetting, self.threshold, self.hold
-        count = state[parts.residual_count.start]
-        directions: list[float] = []
-        evidence: list[float] = []
-        normals: list[float] = []
-        moments: list[float] = []
-        squares: list[float] = []
-        thetas: list[float] = []
-        determined: list[float] = []
-        flips: list[bool] = []
-        for (u, v, y_i, u_last, v_last, y_last, (t0, t1, t2), square_sum, known, direction, held,
-             (n00, n01, n02, n10, n11, n12, n20, n21, n22), (m0, m1, m2)) in zip(
-                u_bar, mean_v, y, state[parts.mean_command_prev], state[parts.mean_v_prev], state[parts.y_prev],
-                _rows(state[parts.theta], REGRESSORS), state[parts.residual_squares], state[parts.determined],
-                state[parts.held_direction], state[parts.evidence],
-                _rows(state[parts.normal], REGRESSORS * REGRESSORS), _rows(state[parts.moment], REGRESSORS),
-                strict=True):
-            du, dv, ds, dy = u - u_last, v - v_last, _sign(v) - _sign(v_last), y_i - y_last
-            residual = dy - (t0 * du + t1 * dv + t2 * ds)
-            weight = huber_joint(residual, square_sum, count, known > 0.0)
-            wu, wv, ws, wy = weight * du, weight * dv, weight * ds, weight * dy
-            normal = (rho * n00 + wu * du, rho * n01 + wu * dv, rho * n02 + wu * ds,
-                      rho * n10 + wv * du, rho * n11 + wv * dv, rho * n12 + wv * ds,
-                      rho * n20 + ws * du, rho * n21 + ws * dv, rho * n22 + ws * ds)
-            moment = (rho * m0 + wy * du, rho * m1 + wy * dv, rho * m2 + wy * ds)
-            gain, viscous, coulomb, inflation = solve_joint(normal, moment)
-            now_known = inflation < INFLATION
-            new_direction, new_held = evidence_joint(gain, direction, held, threshold, hold, dt, now_known)
-            directions.append(new_direction)
-            evidence.append(new_held)
-            normals += normal
-            moments += moment
-            squares.append(rho * square_sum + weight * residual * residual)
-            thetas += (gain, viscous, coulomb)
-            determined.append(1.0 if now_known else 0.0)
-            flips.append(new_direction != direction)
-        return (directions + evidence + normals + moments, squares + [rho * count + 1.0] + thetas + determined,
-                np.array(flips))
 
     def estimator_initial(self, law_state: str, value: object) -> np.ndarray:
         """The state at t = 0: the law's part at ``value``, the direction at ``direction0``, empty sums."""

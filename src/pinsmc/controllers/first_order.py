@@ -60,35 +60,22 @@ class FirstOrderLaw(DesignedLaw):
         self._inverse_b = None if np.all(self.known_direction == 1.0) else 1.0 / self.known_direction
         self._inv_layer = 1.0 / self.boundary_layer
         self._two_lam, self._lam2 = 2.0 * self.lam, self.lam * self.lam
-        self._surface_gains = list(zip(self.lam.tolist(), self._two_lam.tolist(), self._lam2.tolist(),
-                                       self.linear_gain.tolist(), self._inv_layer.tolist(), strict=True))
 
-    def switched_law(self, x: ControlInput, integral: np.ndarray, switching: list[float]
-                     ) -> tuple[np.ndarray, np.ndarray, list[float], list[float]]:
-        """The torque [N m] with the switching gains ``switching`` [rad/s^2], ``e``, ``s`` and ``s / boundary_layer``.
-
-        ``tau = B^-1 (M0(q) (a - switching sat(s / boundary_layer)) + h0(q, q'))`` with ``a`` the acceleration
-        of the module docstring (``integral``: ``int(e)``, read only with ``integral`` on). In Python floats,
-        joint by joint: on a few joints that costs less than array operations, and gives the same numbers.
-        """
+    def designed_surface(self, x: ControlInput, integral: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``e``, ``s`` and the acceleration ``a`` before the switching term [rad/s^2]."""
         e, de = self.tracking_error(x)
-        accelerations, surface, ratios = [], [], []
-        rows = zip(e.tolist(), de.tolist(), x.a_ref.tolist(), integral.tolist() if self.integral else switching,
-                   switching, self._surface_gains, strict=True)
-        for error, d, a_ref, integral_e, gain, (lam, two_lam, lam2, linear, inv_layer) in rows:
-            if self.integral:
-                s = d + two_lam * error + lam2 * integral_e
-                a = a_ref - two_lam * d - lam2 * error - linear * s
-            else:
-                s = d + lam * error
-                a = a_ref - lam * d - linear * s
-            ratio = s * inv_layer
-            unit = 1.0 if ratio > 1.0 else -1.0 if ratio < -1.0 else ratio  # sat (NaN stays NaN)
-            accelerations.append(a - gain * unit)
-            surface.append(s)
-            ratios.append(ratio)
-        tau = nominal_torque(self._model, self._data, x, np.array(accelerations))
-        return (tau if self._inverse_b is None else tau * self._inverse_b), e, surface, ratios  # B = I: no divide
+        if self.integral:
+            s = de + self._two_lam * e + self._lam2 * integral
+            a = x.a_ref - self._two_lam * de - self._lam2 * e - self.linear_gain * s
+        else:
+            s = de + self.lam * e
+            a = x.a_ref - self.lam * de - self.linear_gain * s
+        return e, s, a
+
+    def torque(self, x: ControlInput, a: np.ndarray) -> np.ndarray:
+        """``B^-1 (M0(q) a + h0(q, q'))`` [N m]."""
+        tau = nominal_torque(self._model, self._data, x, a)
+        return tau if self._inverse_b is None else tau * self._inverse_b  # B = I: nothing to divide
 
     def integral_limit(self, largest: np.ndarray) -> np.ndarray:
         """``|int(e)|`` bound [rad s]: the integral never asks for more than ``largest`` through the gains."""

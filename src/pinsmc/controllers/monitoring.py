@@ -13,7 +13,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp
+from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput
 from pinsmc.controllers.design import DEFAULT_UNCERTAINTY, DESIGNED, rounded1
 from pinsmc.controllers.registry import register
 from pinsmc.controllers.state import StateLayout
@@ -27,9 +27,6 @@ TOLERANCE = 0.01
 """[rad]: the tracking error the direction logic treats as normal (monitoring offset ``lam TOLERANCE``) [C]."""
 GROWTH = 2.0
 """``c_k+1 / c_k`` of the monitoring function [C]."""
-CLEAR = 1.0 - 1e-9
-"""A jump skips the monitoring rule when every ``|s_i|`` is below this share of its function (a margin over
-rounding: the rule itself decides every sample near a switch)."""
 
 
 class MonitorStep(NamedTuple):
@@ -138,13 +135,8 @@ class MonitoringSMC(DirectionLaw):
             raise InvalidParameterError(f"growth: expected a factor greater than 1, received {gains['growth']!r}")
         self.direction0 = check_signs("direction0", gains["direction0"], n)
         self.layout = StateLayout(xi=n, held_direction=n, monitor=n, switch_count=n, started=1)
-        self._parts = parts = self.layout.parts
+        self._parts = self.layout.parts
         self._decay_factor = np.exp(-self.decay * self.period)  # the exact flow of one period
-        self._neg_decay = -self.decay
-        self._offsets = self.offset.tolist()
-        self._started = parts.started.start
-        self._xi_low, self._xi_high = self.layout.zeros() - np.inf, self.layout.zeros() + np.inf
-        self._xi_low[parts.xi], self._xi_high[parts.xi] = -self._xi_max, self._xi_max
 
     def initial_state(self) -> np.ndarray:
         return self.layout.pack({"held_direction": self.direction0})  # the first instant starts the function
@@ -155,18 +147,13 @@ class MonitoringSMC(DirectionLaw):
 
     def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
         parts = self._parts
-        speeds = [abs(s) for s in self.sliding_variable(x)]
-        if not z[self._started]:  # t_0: phi_0(t) = |s(t_0)| exp(-decay (t - t_0)) + c_0
+        abs_s = np.abs(self.surface(x)[2])
+        if not z[parts.started][0]:  # t_0: phi_0(t) = |s(t_0)| exp(-decay (t - t_0)) + c_0
             started = z.copy()
-            started[parts.monitor], started[parts.started] = speeds, 1.0
+            started[parts.monitor], started[parts.started] = abs_s, 1.0
             return started
         decaying, switches = z[parts.monitor], z[parts.switch_count]
-        growth = self.growth
-        if all(speed < CLEAR * (m + c * growth ** k) for speed, m, c, k in
-               zip(speeds, decaying.tolist(), self._offsets, switches.tolist(), strict=True)):
-            return z  # every |s_i| clearly below its function (in floats): no switch, the common case
-        abs_s = np.array(speeds)
-        step = monitor(abs_s, decaying, switches, self.offset, growth)
+        step = monitor(abs_s, decaying, switches, self.offset, self.growth)
         if not step.switched.any():
             return z
         jumped = z.copy()
@@ -178,15 +165,15 @@ class MonitoringSMC(DirectionLaw):
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         parts = self._parts
-        direction = z[parts.held_direction]
-        u, s, xi_rate = self.law(x, z[parts.xi])
-        tau = direction * u
+        xi, direction = z[parts.xi], z[parts.held_direction]
+        _, de, s = self.surface(x)
+        tau = direction * self.command(x, de, s, xi)
         derivative = np.zeros(z.size)
-        derivative[parts.xi] = xi_rate
-        derivative[parts.monitor] = self._neg_decay * z[parts.monitor]
+        derivative[parts.xi] = self.integral_rate(s, xi)
+        derivative[parts.monitor] = -self.decay * z[parts.monitor]
         signals = NO_SIGNALS
         if log:
-            signals = {"s": np.array(s), "direction": direction,
+            signals = {"s": s, "direction": direction,
                        "threshold": monitoring_threshold(z[parts.monitor], z[parts.switch_count], self.offset,
                                                          self.growth),
                        "switches": z[parts.switch_count]}
@@ -201,8 +188,9 @@ class MonitoringSMC(DirectionLaw):
         return z_next
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
-        """``xi`` inside ``|integral_gain xi| <= integral_limit`` (the other parts unbounded)."""
-        return clamp(z_next, self._xi_low, self._xi_high, out=z_next)
+        part = self._parts.xi
+        z_next[part] = self.clamp_integral(z_next[part])
+        return z_next
 
     @classmethod
     def design_gains(cls, space: Workspace, period: float, bound: np.ndarray,

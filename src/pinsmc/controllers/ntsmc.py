@@ -51,13 +51,12 @@ class NTSMC(TerminalLaw):
     def configure(self, gains: dict[str, Any]) -> None:
         self.configure_manifold(gains)
         self.switching_gain = check_vector("switching_gain", gains["switching_gain"], self.nv, positive=True)
-        self._switching = self.switching_gain.tolist()
         self.layout = StateLayout(integral=self.nv) if self._integral else EMPTY
 
     def largest_switching_gain(self) -> np.ndarray:
         return self.switching_gain
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        tau, sigma_rate, s, _ = self.terminal_law(x, self._switching, z)
-        return ControlOutput(tau, np.array(sigma_rate) if self._integral else self._empty,
-                             {"s": np.array(s)} if log else NO_SIGNALS)
+        s, a = self.manifold(x)
+        tau, sigma_rate, _ = self.layer_torque(x, a, s, self.switching_gain, z)
+        return ControlOutput(tau, sigma_rate, {"s": s} if log else NO_SIGNALS)

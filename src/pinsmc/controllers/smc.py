@@ -6,7 +6,7 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp
+from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp, sat
 from pinsmc.controllers.design import DEFAULT_UNCERTAINTY, DESIGNED
 from pinsmc.controllers.first_order import FirstOrderLaw
 from pinsmc.controllers.registry import register
@@ -57,7 +57,6 @@ class SlidingModeControl(FirstOrderLaw):
     def configure(self, gains: dict[str, Any]) -> None:
         self.configure_surface(gains)
         self.switching_gain = check_vector("switching_gain", gains["switching_gain"], self.nv, positive=True)
-        self._switching = self.switching_gain.tolist()
         self._integral_bound = self.integral_limit(INTEGRAL_SHARE * self.switching_gain)
         self.layout = StateLayout(integral=self.nv) if self.integral else EMPTY
         self._empty = np.zeros(0)
@@ -66,8 +65,9 @@ class SlidingModeControl(FirstOrderLaw):
         return self.switching_gain
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        tau, e, s, _ = self.switched_law(x, z, self._switching)
-        return ControlOutput(tau, e if self.integral else self._empty, {"s": np.array(s)} if log else NO_SIGNALS)
+        e, s, a = self.designed_surface(x, z)
+        tau = self.torque(x, a - self.switching_gain * sat(s * self._inv_layer))
+        return ControlOutput(tau, e if self.integral else self._empty, {"s": s} if log else NO_SIGNALS)
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
         if z_next.size:

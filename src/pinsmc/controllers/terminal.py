@@ -17,12 +17,11 @@ which a sampled loop turns into a period-2 oscillation), along the secant throug
 
 from __future__ import annotations
 
-import math
 from typing import Any
 
 import numpy as np
 
-from pinsmc.controllers.base import ControlInput
+from pinsmc.controllers.base import ControlInput, sat
 from pinsmc.controllers.design import TERMINAL_BOUND, DesignedLaw, bound_messages, rounded, rounded1
 from pinsmc.controllers.sampled_loop import loop_matrix
 from pinsmc.controllers.surfaces import check_exponents, nominal_torque
@@ -88,55 +87,33 @@ class TerminalLaw(DesignedLaw):
         # below the velocity layer the term continues along the secant through the origin and (v_c, its value):
         # continuous at v_c, with the slope (beta / r) v_c^(1-r), three times the tangent's (2 - r) (beta / r) v_c^(1-r)
         self._slope = self._ff_gain * np.where(self.velocity_layer > 0, self.velocity_layer, 1.0) ** (1.0 - r)
-        self._terminal_gains = list(zip(self._inv_beta.tolist(), self.velocity_layer.tolist(), self._slope.tolist(),
-                                        self._ff_gain.tolist(), self._inv_layer.tolist(),
-                                        self.manifold_layer.tolist(), self.stiffness.tolist(), strict=True))
         self._empty = np.zeros(0)
 
     def manifold(self, x: ControlInput) -> tuple[np.ndarray, np.ndarray]:
         """``s`` [rad] and the acceleration before the switching term, ``q_d'' - (1/r) beta sig^(2-r)(e')``."""
-        s, a = self.manifold_rows(x)
-        return np.array(s), np.array(a)
-
-    def manifold_rows(self, x: ControlInput) -> tuple[list[float], list[float]]:
-        """:meth:`manifold` per joint, as floats (below ``velocity_layer`` the velocity term is the secant)."""
         e, de = self.tracking_error(x)
-        r_minus_1, two_minus_r = self._r_minus_1, self._two_minus_r
-        surface, accelerations = [], []
-        for error, d, a_ref, (inv_beta, velocity_layer, slope, ff_gain, *_) in zip(
-                e.tolist(), de.tolist(), x.a_ref.tolist(), self._terminal_gains, strict=True):
-            speed = abs(d)
-            surface.append(error + inv_beta * (d * speed ** r_minus_1))
-            accelerations.append(a_ref - (slope * d if speed < velocity_layer
-                                          else ff_gain * math.copysign(speed ** two_minus_r, d)))
-        return surface, accelerations
+        ade = np.abs(de)
+        s = e + self._inv_beta * (de * ade ** self._r_minus_1)
+        term = np.where(ade < self.velocity_layer, self._slope * de,
+                        self._ff_gain * np.copysign(ade ** self._two_minus_r, de))
+        return s, x.a_ref - term
 
-    def terminal_law(self, x: ControlInput, rho: list[float], sigma: np.ndarray
-                     ) -> tuple[np.ndarray, list[float], list[float], list[float]]:
-        """The torque [N m], the conditional integrator's derivative [rad/s], ``s`` [rad] and ``S / manifold_layer``.
+    def layer_torque(self, x: ControlInput, a: np.ndarray, s: np.ndarray, rho: np.ndarray,
+                     sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The torque [N m], the conditional integrator's derivative [rad/s] and ``S / manifold_layer`` [-].
 
-        ``tau = M0(q) (a - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')`` with ``a`` of
-        :meth:`manifold`, ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer)
-        - integral_rate sigma``: ``sigma`` stays within ``manifold_layer / integral_rate`` by construction; it
+        ``tau = M0(q) (a - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')`` with
+        ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer) - integral_rate
+        sigma`` [rad/s]. ``sigma`` stays within ``manifold_layer / integral_rate`` by construction; it
         integrates ``S`` only inside the layer (outside, ``sigma' = +-manifold_layer - integral_rate sigma``
-        relaxes it towards that bound: Seshagiri & Khalil 2005). Without the integrator ``S = s`` and the
-        derivative is empty. ``rho``: the switching gain per joint [rad/s^2]. In Python floats, joint by
-        joint: on a few joints that costs less than array operations, and gives the same numbers.
+        relaxes it towards that bound: Seshagiri & Khalil 2005). Without the integrator ``S = s``.
         """
-        surface, manifold_a = self.manifold_rows(x)
-        integral, rate = self._integral, self.integral_rate
-        accelerations, ratios, sigma_rate = [], [], []
-        rows = zip(surface, manifold_a, sigma.tolist() if integral else rho, rho, self._terminal_gains, strict=True)
-        for s, a, sigma_i, rho_i, (*_, inv_layer, layer, stiffness) in rows:
-            big_s = s + rate * sigma_i if integral else s
-            ratio = big_s * inv_layer
-            unit = 1.0 if ratio > 1.0 else -1.0 if ratio < -1.0 else ratio  # sat (NaN stays NaN)
-            if integral:
-                sigma_rate.append(layer * unit - rate * sigma_i)
-            accelerations.append(a - rho_i * unit - stiffness * big_s)
-            ratios.append(ratio)
-        tau = nominal_torque(self._model, self._data, x, np.array(accelerations))
-        return tau, sigma_rate, surface, ratios
+        big_s = s + self.integral_rate * sigma if self._integral else s
+        ratio = big_s * self._inv_layer
+        unit = sat(ratio)
+        sigma_rate = self.manifold_layer * unit - self.integral_rate * sigma if self._integral else self._empty
+        tau = nominal_torque(self._model, self._data, x, a - rho * unit - self.stiffness * big_s)
+        return tau, sigma_rate, ratio
 
     def largest_switching_gain(self) -> np.ndarray:
         """The largest switching gain the law can apply [rad/s^2]."""

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 
-from pinsmc.controllers.base import ControlInput
+from pinsmc.controllers.base import ControlInput, clamp, sat
 from pinsmc.controllers.design import CEILING, LINEAR_BOUND, DesignedLaw, bound_messages, rounded, rounded1
 from pinsmc.controllers.sampled_loop import loop_matrix
 from pinsmc.controllers.surfaces import nominal_torque
@@ -83,34 +83,25 @@ class DirectionLaw(DesignedLaw):
         self._inv_layer = 1.0 / self.boundary_layer
         safe = np.where(self.integral_gain > 0.0, self.integral_gain, 1.0)
         self._xi_max = np.where(self.integral_gain > 0.0, self.integral_limit / safe, np.inf)
-        self._lams = self.lam.tolist()
-        self._law_gains = list(zip(self._lams, self.linear_gain.tolist(), self.integral_gain.tolist(),
-                                   self.switching_gain.tolist(), self._inv_layer.tolist(), self._xi_max.tolist(),
-                                   strict=True))
 
-    def sliding_variable(self, x: ControlInput) -> list[float]:
-        """``s = e' + lam e`` [rad/s] per joint, as floats."""
+    def surface(self, x: ControlInput) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``e``, ``e'`` and ``s = e' + lam e``, shape ``(nv,)`` each."""
         e, de = self.tracking_error(x)
-        return [d + lam * error for error, d, lam in zip(e.tolist(), de.tolist(), self._lams, strict=True)]
+        return e, de, de + self.lam * e
 
-    def law(self, x: ControlInput, xi: np.ndarray) -> tuple[np.ndarray, list[float], list[float]]:
-        """``u = rnea(q, q', a)`` [N m] (before the direction), ``s`` [rad/s] and ``xi'`` per joint.
+    def command(self, x: ControlInput, de: np.ndarray, s: np.ndarray, xi: np.ndarray) -> np.ndarray:
+        """``u = rnea(q, q', a)`` [N m] with the designed acceleration ``a`` (before the direction)."""
+        a = (x.a_ref - self.lam * de - self.linear_gain * s - self.integral_gain * xi
+             - self.switching_gain * sat(s * self._inv_layer))
+        return nominal_torque(self._model, self._data, x, a)
 
-        ``a`` is the designed acceleration; ``xi' = s``, stopped where ``xi`` sits at its bound and ``s``
-        would push it further. In Python floats, joint by joint: on a few joints that costs less than
-        array operations, and gives the same numbers.
-        """
-        e, de = self.tracking_error(x)
-        accelerations, surface, rates = [], [], []
-        for error, d, a_ref, integral, (lam, linear, integral_gain, switching, inv_layer, xi_max) in zip(
-                e.tolist(), de.tolist(), x.a_ref.tolist(), xi.tolist(), self._law_gains, strict=True):
-            s = d + lam * error
-            unit = s * inv_layer
-            unit = 1.0 if unit > 1.0 else -1.0 if unit < -1.0 else unit  # sat (NaN stays NaN)
-            accelerations.append(a_ref - lam * d - linear * s - integral_gain * integral - switching * unit)
-            surface.append(s)
-            rates.append(0.0 if abs(integral) >= xi_max and s * integral > 0.0 else s)
-        return nominal_torque(self._model, self._data, x, np.array(accelerations)), surface, rates
+    def integral_rate(self, s: np.ndarray, xi: np.ndarray) -> np.ndarray:
+        """``xi' = s``, stopped where ``xi`` sits at its bound and ``s`` would push it further."""
+        return np.where((np.abs(xi) >= self._xi_max) & (s * xi > 0.0), 0.0, s)
+
+    def clamp_integral(self, xi: np.ndarray) -> np.ndarray:
+        """``xi`` inside ``|integral_gain xi| <= integral_limit``."""
+        return clamp(xi, -self._xi_max, self._xi_max)
 
     def sampled_loop(self, scale: float, period: float | None = None, joint: int = 0,
                      resting: bool = False) -> np.ndarray:

@@ -116,15 +116,8 @@ class Log:
         layout, logged = controller.state_layout(), set(controller.logged_states())
         offsets = np.cumsum([0, *layout.values()])
         self._layout = layout
-        parts = [(name, int(start), int(start) + size)
-                 for (name, size), start in zip(layout.items(), offsets[:-1], strict=True) if name in logged]
-        self._runs: list[tuple[int, int, list[tuple[str, int, int]]]] = []  # adjacent logged parts: one copy a row
-        for name, start, stop in parts:
-            if self._runs and self._runs[-1][1] == start:
-                self._runs[-1] = (self._runs[-1][0], stop, [*self._runs[-1][2], (name, start, stop)])
-            else:
-                self._runs.append((start, stop, [(name, start, stop)]))
-        self._blocks: list[tuple[int, int, np.ndarray]] | None = None
+        self._logged = [(name, int(start), int(start) + size)
+                        for (name, size), start in zip(layout.items(), offsets[:-1], strict=True) if name in logged]
         self.status, self.message = "completed", "completed"
         self.diverged_at: float | None = None
         self.final_controller_state = controller.initial_state()
@@ -163,12 +156,12 @@ class Log:
         """Write row ``i``'s logged controller states, signals and ``tau_joint`` (None: it equals tau_applied)."""
         if tau_joint is not None:
             self.tau_joint[i] = tau_joint
-        blocks = self._blocks
-        if blocks is None:
-            blocks = self._blocks = self._new_blocks()
-        for start, stop, block in blocks:
-            block[i] = z[start:stop]
-        signals = self.signals
+        states, signals = self.states, self.signals
+        for name, start, stop in self._logged:
+            array = states.get(name)
+            if array is None:
+                array = states[name] = np.full((self.rows, stop - start), np.nan)
+            array[i] = z[start:stop]
         for name, value in out.signals.items():
             array = signals.get(name)
             if array is None:
@@ -184,16 +177,6 @@ class Log:
         """Write what the controller read into row ``i`` (default: the next row, before :meth:`record`)."""
         i = self.count if i is None else i
         self.measured["q_measured"][i], self.measured["v_measured"][i] = q_measured, v_measured
-
-    def _new_blocks(self) -> list[tuple[int, int, np.ndarray]]:
-        """The rows of each run of logged states (NaN until written), each part's rows a view into its run's."""
-        blocks = []
-        for start, stop, names in self._runs:
-            block = np.full((self.rows, stop - start), np.nan)
-            for name, a, b in names:
-                self.states[name] = block[:, a - start:b - start]
-            blocks.append((start, stop, block))
-        return blocks
 
     def feed(self, tau_cmd: np.ndarray, tau_applied: np.ndarray) -> None:
         """Keep the torques of the next control sample (every sample, logged or not)."""
