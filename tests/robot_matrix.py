@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 import pinsmc
 from pinsmc import metrics
@@ -74,14 +75,32 @@ class Outcome:
     result: object
 
 
+def offset_start(robot: pinsmc.RobotModel, ref: Sinusoid, offset: tuple[float, float]) -> np.ndarray:
+    """The reference's start moved by ``offset = (rad, m)`` on every joint: the angle on revolute and continuous
+    joints, the length on prismatic ones (on the manifold)."""
+    model = robot.pin_model
+    delta = np.zeros(robot.nv)
+    for joint in model.joints[1:]:
+        prismatic = "Prismatic" in joint.shortname()
+        delta[joint.idx_v:joint.idx_v + joint.nv] = offset[1] if prismatic else offset[0]
+    start = robot.configuration_from_coordinates(ref.sample(0.0).position)
+    return pin.integrate(model, start, delta)
+
+
 def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.RobotModel | None = None, *,
-             sensing: MeasurementChain | None = None, actuation: Actuation | None = None) -> Outcome:
-    """One case; ``sensing`` and ``actuation`` (default: perfect) are the measurement and actuation chains."""
+             sensing: MeasurementChain | None = None, actuation: Actuation | None = None,
+             initial_offset: tuple[float, float] | None = None, base: Plant | None = None) -> Outcome:
+    """One case; ``sensing`` and ``actuation`` (default: perfect) are the measurement and actuation chains.
+
+    ``initial_offset``: the run starts this far from the reference on every joint, ``(rad, m)`` (revolute,
+    prismatic; :func:`offset_start`); default on it. ``base``: the plant (default :func:`plant`).
+    """
     robot = robot or load_matrix_robot(robot_name)
     ref = reference(robot)
     ctrl = pinsmc.controllers.make(controller, robot, period=dt)
-    result = pinsmc.simulate(plant(robot, ref, actuation), ctrl, ref, duration=DURATION, dt=dt, period=dt,
-                             sensing=sensing)
+    q0 = None if initial_offset is None else offset_start(robot, ref, initial_offset)
+    result = pinsmc.simulate(base or plant(robot, ref, actuation), ctrl, ref, duration=DURATION, dt=dt, period=dt,
+                             sensing=sensing, q0=q0)
     if result.status != "completed":
         return Outcome(result.status, np.full(robot.nv, np.inf), np.ones(robot.nv), {}, result)
     growth = {}

@@ -111,7 +111,8 @@ def test_make_returns_a_complete_controller_that_no_run_changes():
     for key, value in expected.items():  # the designed gains, scalars broadcast per joint
         np.testing.assert_array_equal(np.broadcast_to(before[key], np.shape(before[key])),
                                       np.broadcast_to(value, np.shape(before[key])), err_msg=key)
-    assert ctrl.state_layout() == {"switching_gain": 3, "integral": 3}
+    assert ctrl.state_layout() == {"switching_gain": 3, "integral": 3, "reaching": 6, "reaching_clock": 3}
+    assert ctrl.logged_states() == ("switching_gain", "integral")  # the reaching offset is bookkeeping
     np.testing.assert_array_equal(ctrl.initial_state()[:3], expected["switching_gain0"])
     ref = reference_for(robot)
     result = pinsmc.simulate(pinsmc.Plant(robot), ctrl, ref, duration=0.05, dt=1e-3)

@@ -7,6 +7,7 @@ import re
 from pathlib import Path
 
 import numpy as np
+import pinocchio as pin
 import pytest
 
 import pinsmc
@@ -82,10 +83,17 @@ def _at(robot, velocity: np.ndarray, error: float = 0.0) -> ControlInput:
     return ControlInput(0.0, q + error, velocity, q, velocity, np.zeros(robot.nv))
 
 
+def _without_effort_limits(robot):
+    model = pin.Model(robot.pin_model)
+    model.effortLimit[:] = 0.0  # 0 reads as "not given"
+    return robot.with_pin_model(model, None)
+
+
 def test_antsmc_grows_each_factor_by_at_most_adaptation_initial_values_per_second():
     """At ||q'|| = 10 rad/s with the switching saturated (x = 1), at rest (c = c0, no leakage):
-    c' = adaptation c0 w with w = c0 phi / (c0 . phi), phi = (1, 10, 100): (2/12, 0.2/12, 2/12) per second."""
-    robot = load("two_link")
+    c' = adaptation c0 w with w = c0 phi / (c0 . phi), phi = (1, 10, 100): (2/12, 0.2/12, 2/12) per second.
+    On the arm without effort limits: at 10 rad/s the two-link arm's Coriolis torque alone exceeds them."""
+    robot = _without_effort_limits(load("two_link"))
     law = make("antsmc", robot, integral_rate=0.0)
     z = law.initial_state()
     x = _at(robot, np.array([10.0, 0.0]), error=10 * float(law.manifold_layer.max()))

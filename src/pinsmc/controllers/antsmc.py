@@ -106,13 +106,14 @@ class ANTSMC(TerminalLaw):
         return self.layout.pack({"bound_factors": self.bound_factors0})
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        x = self.reaching_input(x, z)
         parts = self._parts
         s, a = self.manifold(x)
         factors = z[parts.bound_factors]
         speed = math.sqrt(x.v @ x.v)
         speed2 = speed * speed
         rho = np.minimum(self.switching_gain * float(factors @ np.array([1.0, speed, speed2])), self._rho_cap)
-        derivative = np.empty(z.size)
+        derivative = np.zeros(z.size)
         tau, sigma_rate, ratio = self.layer_torque(x, a, s, rho, z[parts.integral] if self._integral else self._empty)
         excess = min(max(float(np.abs(ratio).max()) - 1.0, 0.0), 1.0)  # the switching saturates
         # on three entries, in floats: w_k = bound_factors0_k phi_k and each factor's growth
@@ -124,6 +125,9 @@ class ANTSMC(TerminalLaw):
                   if total > 0.0 else [0.0, 0.0, 0.0])
         derivative[parts.bound_factors] = [grow - self.leakage * (factor - start) for grow, factor, start
                                            in zip(growth, factors.tolist(), self._factors0, strict=True)]
+        if self.clipped(tau):  # anti-windup: while clipped, the factors may shrink, not grow
+            rate = derivative[parts.bound_factors]
+            rate[rate * (factors - self.bound_factors0) >= 0.0] = 0.0
         if self._integral:
             derivative[parts.integral] = sigma_rate
         return ControlOutput(tau, derivative, {"s": s, "switching_gain": rho} if log else NO_SIGNALS)

@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc.controllers.actuator_limits import hold_growth
 from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp, sat
 from pinsmc.controllers.design import (
     ADAPTATION,
@@ -92,16 +93,19 @@ class AdaptiveSlidingModeControl(FirstOrderLaw):
         return self.layout.pack({"switching_gain": self.switching_gain0})
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        x = self.reaching_input(x, z)
         parts = self._parts
         gain = z[parts.switching_gain]
         e, s, a = self.designed_surface(x, z[parts.integral] if self.integral else z)
         ratio = s * self._inv_layer  # |ratio| = |s| / boundary_layer exactly: the layer is positive
         tau = self.torque(x, a - gain * sat(ratio))
-        derivative = np.empty(z.size)
-        derivative[parts.switching_gain] = (self._growth * clamp(np.abs(ratio) - 1.0, 0.0, 1.0)
-                                            - self.leakage * (gain - self.switching_gain0))
+        derivative = np.zeros(z.size)
+        clipped = self.clipped(tau)  # anti-windup: while clipped, the states may shrink, not grow
+        derivative[parts.switching_gain] = hold_growth(self._growth * clamp(np.abs(ratio) - 1.0, 0.0, 1.0)
+                                                       - self.leakage * (gain - self.switching_gain0),
+                                                       gain - self.switching_gain0, clipped)
         if self.integral:
-            derivative[parts.integral] = e
+            derivative[parts.integral] = hold_growth(e, z[parts.integral], clipped)
         return ControlOutput(tau, derivative, {"s": s} if log else NO_SIGNALS)
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:

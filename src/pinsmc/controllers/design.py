@@ -14,7 +14,10 @@ from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
-from pinsmc.controllers.base import DEFAULT_PERIOD, Controller
+from pinsmc.controllers.actuator_limits import at_limit, effort_bounds, limit_command
+from pinsmc.controllers.base import DEFAULT_PERIOD, ControlInput, Controller
+from pinsmc.controllers.reaching import PARTS as REACHING_PARTS
+from pinsmc.controllers.reaching import profile, reaching_accelerations, reaching_duration, shifted_input, with_reaching
 from pinsmc.controllers.sampled_loop import peak_error_gain
 from pinsmc.errors import GainWarning, InvalidParameterError, check_number, check_positive
 from pinsmc.model import RobotModel
@@ -176,10 +179,63 @@ class DesignedLaw(Controller):
     def setup(self, uncertainty: float, given: Mapping[str, Any]) -> None:
         """Design the gains not given (``DESIGNED``) for this robot and period, then configure the law."""
         self.uncertainty = check_number("uncertainty", uncertainty)
+        self._effort_bounds = effort_bounds(self.robot)
         chosen = {name: value for name, value in given.items() if value is not DESIGNED}
+        known: Workspace | None = None
         if any(given.get(name, DESIGNED) is DESIGNED for name in self.GAINS):
-            chosen = {**self.design(self.robot, self.period, uncertainty=self.uncertainty).params, **chosen}
+            designed = self.design(self.robot, self.period, uncertainty=self.uncertainty)
+            chosen, known = {**designed.params, **chosen}, designed.workspace
+        space = known if known is not None else workspace(self.robot)
         self.configure(chosen)
+        self.layout = with_reaching(self.layout, self.nv)  # after the law's own parts: their slices stay
+        self._reaching_parts = self.layout.parts
+        self._reaching_acceleration = reaching_accelerations(space.effort_limit, space.mass_diag_max)
+
+    def start_reaching(self, x: ControlInput, z: np.ndarray) -> np.ndarray:
+        """The state after the first instant ``x`` takes the error over as the reaching offset; else ``z`` itself.
+
+        :mod:`pinsmc.controllers.reaching`; a law that overrides :meth:`jump` calls it first.
+        """
+        parts = self._reaching_parts
+        if z[parts.reaching_clock][0]:
+            return z
+        e, de = self.tracking_error(x)
+        jumped = z.copy()
+        jumped[parts.reaching] = np.concatenate([e, de])
+        jumped[parts.reaching_clock] = (1.0, x.t, reaching_duration(e, de, self._reaching_acceleration))
+        return jumped
+
+    def reaching_input(self, x: ControlInput, z: np.ndarray) -> ControlInput:
+        """``x`` with the reference moved by the reaching offset while it lasts; ``x`` itself afterwards."""
+        _, start, duration = z[self._reaching_parts.reaching_clock].tolist()
+        elapsed = x.t - start
+        if not elapsed < duration:  # no offset (started on the reference, or not started), or reached
+            return x
+        initial = z[self._reaching_parts.reaching].reshape(2, self.nv)
+        r, dr, ddr = profile(elapsed, duration, initial[0], initial[1])
+        return shifted_input(self._model, x, r, dr, ddr, self._euclidean)
+
+    def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
+        """The reaching offset taken over at the first instant (:meth:`start_reaching`)."""
+        return self.start_reaching(x, z)
+
+    def logged_states(self) -> tuple[str, ...]:
+        """The law's own states (not the reaching offset's)."""
+        return tuple(name for name in self.state_layout() if name not in REACHING_PARTS)
+
+    def within_limits(self, x: ControlInput, tau: np.ndarray, transform: np.ndarray | None = None) -> np.ndarray:
+        """The command ``tau`` [N m] within the robot's effort limits, its feedback scaled as a whole.
+
+        ``transform``: the law's diagonal map from the nominal torque to the command (None: the identity);
+        see :mod:`pinsmc.controllers.actuator_limits`. Returns ``tau`` itself when it fits.
+        """
+        if self._effort_bounds is None:
+            return tau
+        return limit_command(self._model, self._data, x, tau, self._effort_bounds, transform)
+
+    def clipped(self, tau: np.ndarray) -> bool:
+        """Whether the command ``tau`` [N m] (of :meth:`within_limits`) sits at an effort limit."""
+        return at_limit(tau, self._effort_bounds)
 
     @classmethod
     def design(cls, robot: RobotModel, period: float = DEFAULT_PERIOD, *, uncertainty: float | None = None,

@@ -79,18 +79,21 @@ class DirectionASMC(DirectionEstimator, DirectionLaw):
         return self.estimator_initial("xi", 0.0)  # the first two samples add nothing to the sums
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        x = self.reaching_input(x, z)
         parts = self._parts
         xi, direction = z[parts.xi], z[parts.held_direction]
         _, de, s = self.surface(x)
         tau = direction * self.command(x, de, s, xi)
         derivative = np.zeros(z.size)
-        derivative[parts.xi] = self.integral_rate(s, xi)
+        clipped = self.clipped(tau)
+        derivative[parts.xi] = self.integral_rate(s, xi, clipped)
         derivative[parts.command_integral] = self.command_rate(tau)
+        derivative[parts.clipped_time] = clipped  # a clipped command is no evidence (the estimator's discount)
         signals = {"s": s, "direction": direction, "gain_hat": self.gain_estimate(z)} if log else NO_SIGNALS
         return ControlOutput(tau, derivative, signals)
 
     def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
-        jumped, flipped = self.estimate(x, z, dt)
+        jumped, flipped = self.estimate(x, self.start_reaching(x, z), dt)
         if flipped.any():
             xi = jumped[self._parts.xi]
             xi[flipped] = 0.0  # the integral restarts with the direction
@@ -105,7 +108,7 @@ class DirectionASMC(DirectionEstimator, DirectionLaw):
     def design_gains(cls, space: Workspace, period: float, bound: np.ndarray,
                      bound_reason: str) -> tuple[dict[str, Any], dict[str, str]]:
         """The shared law plus the estimator's ``forgetting``, ``threshold`` and ``hold``."""
-        params, reasons = direction_law_gains(space, period, bound)
+        params, reasons = direction_law_gains(space, period, bound, bound_reason)
         omega = loop_rate(period)
         params.update(forgetting=float(f"{float(np.exp(-period / FORGETTING_TIME)):.6g}"),
                       hold=rounded1(HOLD_RATE / omega), threshold=THRESHOLD)

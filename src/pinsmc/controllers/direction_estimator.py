@@ -30,6 +30,7 @@ import numpy as np
 import pinocchio as pin
 
 from pinsmc.controllers.base import ControlInput, clamp
+from pinsmc.controllers.reaching import PARTS as REACHING
 from pinsmc.controllers.state import STATE_LIMIT, StateLayout
 from pinsmc.controllers.surfaces import check_signs
 from pinsmc.errors import InvalidParameterError, check_number
@@ -47,6 +48,10 @@ OUTLIER = 3.0
 """A sample whose residual exceeds this many residual standard deviations counts with the weight
 ``OUTLIER sigma / |residual|`` (Huber's): a step in the plant itself (a fault: a jump of ``dy`` with no
 increment of any regressor) cannot swing the estimate [C]."""
+CLIPPED_WEIGHT = 0.1
+"""A sample whose increment spans a command at an effort limit (this period or the one before) weighs this much:
+a clipped command is weak evidence about the direction, but not none, so a direction found wrong while the arm
+saturates still flips [C]."""
 _IDENTITY = np.eye(REGRESSORS)
 
 
@@ -109,13 +114,14 @@ def estimator_layout(law_state: str, n: int, forgetting: float) -> StateLayout:
     """
     layout = StateLayout(**{law_state: n}, held_direction=n, evidence=n, normal=(n, REGRESSORS, REGRESSORS),
                          moment=(n, REGRESSORS), v_prev=n, command_integral=n, mean_command_prev=n, y_prev=n,
-                         mean_v_prev=n, residual_squares=n, residual_count=1, theta=(n, REGRESSORS), determined=n)
+                         mean_v_prev=n, residual_squares=n, residual_count=1, theta=(n, REGRESSORS), determined=n,
+                         clipped_time=1, clipped_before=1)
     sums = STATE_LIMIT * STATE_LIMIT / (1.0 - forgetting)
     return layout.with_limits(normal=sums, moment=sums, residual_squares=sums)
 
 
 ESTIMATOR_INTERNALS = ("normal", "moment", "command_integral", "mean_command_prev", "y_prev", "mean_v_prev",
-                       "residual_squares", "residual_count", "theta", "determined")
+                       "residual_squares", "residual_count", "theta", "determined", "clipped_time", "clipped_before")
 """The estimator's parts that only its own update reads (not logged)."""
 
 
@@ -145,7 +151,7 @@ class DirectionEstimator:
 
     def logged_states(self) -> tuple[str, ...]:
         """The law's own state, the held direction and its evidence, the last velocity (not the sums)."""
-        return tuple(name for name in self.layout.sizes if name not in ESTIMATOR_INTERNALS)
+        return tuple(name for name in self.layout.sizes if name not in ESTIMATOR_INTERNALS and name not in REACHING)
 
     def gain_estimate(self, z: np.ndarray) -> np.ndarray:
         """``gain_hat``: the least-squares estimate of each ``b_i`` from the state (as of the last instant)."""
@@ -179,6 +185,8 @@ class DirectionEstimator:
             count = float(z[parts.residual_count][0])
             squares = z[parts.residual_squares]
             weight = huber_weight(residual, squares, count, z[parts.determined] > 0.0)
+            if z[parts.clipped_time][0] > 0.0 or z[parts.clipped_before][0] > 0.0:  # the increment spans a clip
+                weight *= CLIPPED_WEIGHT
             rho = self.forgetting
             normal = np.multiply(rho, z[parts.normal].reshape(n, REGRESSORS, REGRESSORS),
                                  out=jumped[parts.normal].reshape(n, REGRESSORS, REGRESSORS))
@@ -198,6 +206,7 @@ class DirectionEstimator:
             jumped[parts.held_direction], jumped[parts.evidence] = new_direction, held
         jumped[parts.v_prev] = x.v
         jumped[parts.command_integral] = 0.0
+        jumped[parts.clipped_before], jumped[parts.clipped_time] = z[parts.clipped_time], 0.0
         jumped[parts.y_prev] = y
         return jumped, flipped
 

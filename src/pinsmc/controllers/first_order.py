@@ -73,9 +73,10 @@ class FirstOrderLaw(DesignedLaw):
         return e, s, a
 
     def torque(self, x: ControlInput, a: np.ndarray) -> np.ndarray:
-        """``B^-1 (M0(q) a + h0(q, q'))`` [N m]."""
+        """``B^-1 (M0(q) a + h0(q, q'))`` [N m], within the effort limits (:meth:`within_limits`)."""
         tau = nominal_torque(self._model, self._data, x, a)
-        return tau if self._inverse_b is None else tau * self._inverse_b  # B = I: nothing to divide
+        tau = tau if self._inverse_b is None else tau * self._inverse_b  # B = I: nothing to divide
+        return self.within_limits(x, tau, self._inverse_b)
 
     def integral_limit(self, largest: np.ndarray) -> np.ndarray:
         """``|int(e)|`` bound [rad s]: the integral never asks for more than ``largest`` through the gains."""

@@ -146,6 +146,8 @@ class MonitoringSMC(DirectionLaw):
         return ("xi", "held_direction", "monitor", "switch_count")
 
     def jump(self, x: ControlInput, z: np.ndarray, dt: float) -> np.ndarray:
+        z = self.start_reaching(x, z)
+        x = self.reaching_input(x, z)
         parts = self._parts
         abs_s = np.abs(self.surface(x)[2])
         if not z[parts.started][0]:  # t_0: phi_0(t) = |s(t_0)| exp(-decay (t - t_0)) + c_0
@@ -164,13 +166,15 @@ class MonitoringSMC(DirectionLaw):
         return jumped
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        x = self.reaching_input(x, z)
         parts = self._parts
         xi, direction = z[parts.xi], z[parts.held_direction]
         _, de, s = self.surface(x)
         tau = direction * self.command(x, de, s, xi)
         derivative = np.zeros(z.size)
-        derivative[parts.xi] = self.integral_rate(s, xi)
-        derivative[parts.monitor] = -self.decay * z[parts.monitor]
+        clipped = self.clipped(tau)
+        derivative[parts.xi] = self.integral_rate(s, xi, clipped)
+        derivative[parts.monitor] = 0.0 if clipped else -self.decay * z[parts.monitor]  # held while clipped
         signals = NO_SIGNALS
         if log:
             signals = {"s": s, "direction": direction,
@@ -182,8 +186,10 @@ class MonitoringSMC(DirectionLaw):
     def update(self, x: ControlInput, z: np.ndarray, output: ControlOutput, dt: float) -> np.ndarray:
         """One sample of the flow: forward Euler for ``xi``, the exact ``exp(-decay dt)`` for the decaying term."""
         z_next = z + dt * output.state_derivative
-        factor = self._decay_factor if dt == self.period else np.exp(-self.decay * dt)
         part = self._parts.monitor
+        if self.clipped(output.tau):  # a clipped command is no evidence: the function holds its value
+            return z_next
+        factor = self._decay_factor if dt == self.period else np.exp(-self.decay * dt)
         z_next[part] = z[part] * factor
         return z_next
 
@@ -196,7 +202,7 @@ class MonitoringSMC(DirectionLaw):
     def design_gains(cls, space: Workspace, period: float, bound: np.ndarray,
                      bound_reason: str) -> tuple[dict[str, Any], dict[str, str]]:
         """The shared law plus ``decay``, ``offset`` and ``growth``."""
-        params, reasons = direction_law_gains(space, period, bound)
+        params, reasons = direction_law_gains(space, period, bound, bound_reason)
         omega = loop_rate(period)
         params.update(decay=rounded1(omega / 4), offset=rounded1(0.5 * omega * TOLERANCE), growth=GROWTH)
         reasons.update(decay="[1/s] = omega / 4: below the loop's rate, so a right direction stays under phi_k",

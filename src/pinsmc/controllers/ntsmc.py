@@ -57,6 +57,10 @@ class NTSMC(TerminalLaw):
         return self.switching_gain
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
+        x = self.reaching_input(x, z)
         s, a = self.manifold(x)
-        tau, sigma_rate, _ = self.layer_torque(x, a, s, self.switching_gain, z)
-        return ControlOutput(tau, sigma_rate, {"s": s} if log else NO_SIGNALS)
+        tau, sigma_rate, _ = self.layer_torque(x, a, s, self.switching_gain, z[:self.nv] if self._integral
+                                               else self._empty)
+        derivative = np.zeros(z.size)
+        derivative[:sigma_rate.size] = sigma_rate
+        return ControlOutput(tau, derivative, {"s": s} if log else NO_SIGNALS)

@@ -6,6 +6,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc.controllers.actuator_limits import hold_growth
 from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp, sat
 from pinsmc.controllers.design import DEFAULT_UNCERTAINTY, DESIGNED
 from pinsmc.controllers.first_order import FirstOrderLaw
@@ -65,11 +66,17 @@ class SlidingModeControl(FirstOrderLaw):
         return self.switching_gain
 
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
-        e, s, a = self.designed_surface(x, z)
+        x = self.reaching_input(x, z)
+        integral = z[:self.nv] if self.integral else self._empty
+        e, s, a = self.designed_surface(x, integral)
         tau = self.torque(x, a - self.switching_gain * sat(s * self._inv_layer))
-        return ControlOutput(tau, e if self.integral else self._empty, {"s": s} if log else NO_SIGNALS)
+        derivative = np.zeros(z.size)
+        if self.integral:
+            derivative[:self.nv] = hold_growth(e, integral, self.clipped(tau))  # anti-windup
+        return ControlOutput(tau, derivative, {"s": s} if log else NO_SIGNALS)
 
     def project_state(self, z_next: np.ndarray, z: np.ndarray) -> np.ndarray:
-        if z_next.size:
-            clamp(z_next, -self._integral_bound, self._integral_bound, out=z_next)
+        if self.integral:
+            integral = z_next[:self.nv]
+            clamp(integral, -self._integral_bound, self._integral_bound, out=integral)
         return z_next

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc.controllers.actuator_limits import hold_growth
 from pinsmc.controllers.base import ControlInput, sat
 from pinsmc.controllers.design import TERMINAL_BOUND, DesignedLaw, bound_messages, rounded, rounded1
 from pinsmc.controllers.sampled_loop import loop_matrix
@@ -100,7 +101,7 @@ class TerminalLaw(DesignedLaw):
 
     def layer_torque(self, x: ControlInput, a: np.ndarray, s: np.ndarray, rho: np.ndarray,
                      sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The torque [N m], the conditional integrator's derivative [rad/s] and ``S / manifold_layer`` [-].
+        """The torque [N m] (within the effort limits), the integrator's derivative [rad/s], ``S / manifold_layer``.
 
         ``tau = M0(q) (a - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')`` with
         ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer) - integral_rate
@@ -111,8 +112,9 @@ class TerminalLaw(DesignedLaw):
         big_s = s + self.integral_rate * sigma if self._integral else s
         ratio = big_s * self._inv_layer
         unit = sat(ratio)
-        sigma_rate = self.manifold_layer * unit - self.integral_rate * sigma if self._integral else self._empty
-        tau = nominal_torque(self._model, self._data, x, a - rho * unit - self.stiffness * big_s)
+        tau = self.within_limits(x, nominal_torque(self._model, self._data, x, a - rho * unit - self.stiffness * big_s))
+        sigma_rate = (hold_growth(self.manifold_layer * unit - self.integral_rate * sigma, sigma, self.clipped(tau))
+                      if self._integral else self._empty)  # anti-windup: while clipped, sigma may shrink only
         return tau, sigma_rate, ratio
 
     def largest_switching_gain(self) -> np.ndarray:

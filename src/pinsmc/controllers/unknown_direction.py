@@ -20,6 +20,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc.controllers.actuator_limits import hold_growth
 from pinsmc.controllers.base import ControlInput, clamp, sat
 from pinsmc.controllers.design import CEILING, LINEAR_BOUND, DesignedLaw, bound_messages, rounded, rounded1
 from pinsmc.controllers.sampled_loop import loop_matrix
@@ -32,8 +33,11 @@ RATE_PERIOD = 0.1
 [C]."""
 MAX_RATE = 50.0
 """[1/s]: ``omega`` never exceeds this, whatever the period [C]."""
-SWITCHING_RATIO = 5.0
-"""``omega / switching_gain``: a small switching term; the integral takes the slow uncertainty [C]."""
+LAYER_PERIODS = 4.0
+"""``switching_gain / boundary_layer`` is ``1 / (4 period)``: the layer's slope is fixed by the period, whatever the
+gain [C]."""
+LAYER_FLOOR = 0.02
+"""[rad/s]: the layer of a joint without a switching gain (``uncertainty = 0``) [C]."""
 
 
 def loop_rate(period: float) -> float:
@@ -41,28 +45,32 @@ def loop_rate(period: float) -> float:
     return min(RATE_PERIOD / period, MAX_RATE)
 
 
-def direction_law_gains(space: Workspace, period: float, bound: np.ndarray) -> tuple[dict[str, Any], dict[str, str]]:
+def direction_law_gains(space: Workspace, period: float, bound: np.ndarray,
+                        bound_reason: str) -> tuple[dict[str, Any], dict[str, str]]:
     """The shared law's gains and their reasons; ``bound``: the stated uncertainty [rad/s^2] per joint.
+
+    The switching gain is the uncertainty bound, as the other designed laws' (``bound_reason`` says how it
+    was found); its layer keeps the slope ``switching_gain / boundary_layer`` at ``1 / (4 period)``.
 
     A joint whose actuator has no effort limit may ask its integral for ``CEILING x bound`` (the ceiling of the
     first-order laws' adaptive estimates), as no actuator bound applies [C].
     """
     omega = loop_rate(period)
-    switching = omega / SWITCHING_RATIO
+    switching = np.asarray(bound, float)
     limited = np.isfinite(space.effort_limit)
     reachable = space.inverse_abs_max @ np.where(limited, space.effort_limit, 0.0)
     reachable = np.where(limited, reachable, CEILING * np.asarray(bound, float))
     params = {"lam": rounded1(omega / 2), "linear_gain": rounded1(2 * omega),
-              "integral_gain": rounded1(omega * omega), "switching_gain": rounded1(switching),
-              "boundary_layer": rounded1(max(4.0 * switching * period, 0.02)),
+              "integral_gain": rounded1(omega * omega), "switching_gain": rounded(switching),
+              "boundary_layer": rounded(np.where(switching > 0.0, LAYER_PERIODS * switching * period, LAYER_FLOOR)),
               "integral_limit": rounded(np.where(reachable > 0.0, reachable, 1.0))}
     reasons = {"lam": f"[1/s] = omega / 2, omega = min({RATE_PERIOD:g} / period, {MAX_RATE:g}) the loop's rate",
                "linear_gain": "[1/s] = 2 omega: with integral_gain, a double pole of the (s, xi) loop at -omega",
                "integral_gain": "[1/s^2] = omega^2",
-               "switching_gain": f"[rad/s^2] = omega / {SWITCHING_RATIO:g}: a small switching term; the integral "
-                                 "takes the slow uncertainty",
-               "boundary_layer": "[rad/s] = max(4 switching_gain period, 0.02): the switching term cannot "
-                                 "limit-cycle at the sample rate",
+               "switching_gain": bound_reason + " (the integral takes the slow part of it)",
+               "boundary_layer": f"[rad/s] = {LAYER_PERIODS:g} switching_gain period: the layer's slope is "
+                                 f"1 / ({LAYER_PERIODS:g} period) whatever the gain, so the switching term cannot "
+                                 f"limit-cycle at the sample rate ({LAYER_FLOOR:g} without a switching gain)",
                "integral_limit": "[rad/s^2] = (max |M^-1| . effort)_i: never ask more than the actuators give "
                                  f"({CEILING:g} x the uncertainty bound on a joint without an effort limit)"}
     return params, reasons
@@ -90,14 +98,17 @@ class DirectionLaw(DesignedLaw):
         return e, de, de + self.lam * e
 
     def command(self, x: ControlInput, de: np.ndarray, s: np.ndarray, xi: np.ndarray) -> np.ndarray:
-        """``u = rnea(q, q', a)`` [N m] with the designed acceleration ``a`` (before the direction)."""
+        """``u = rnea(q, q', a)`` [N m], the designed acceleration ``a`` before the direction, within the limits."""
         a = (x.a_ref - self.lam * de - self.linear_gain * s - self.integral_gain * xi
              - self.switching_gain * sat(s * self._inv_layer))
-        return nominal_torque(self._model, self._data, x, a)
+        return self.within_limits(x, nominal_torque(self._model, self._data, x, a))  # |diag(d) u| = |u|
 
-    def integral_rate(self, s: np.ndarray, xi: np.ndarray) -> np.ndarray:
-        """``xi' = s``, stopped where ``xi`` sits at its bound and ``s`` would push it further."""
-        return np.where((np.abs(xi) >= self._xi_max) & (s * xi > 0.0), 0.0, s)
+    def integral_rate(self, s: np.ndarray, xi: np.ndarray, clipped: bool = False) -> np.ndarray:
+        """``xi' = s``, stopped where ``xi`` sits at its bound and ``s`` would push it further.
+
+        While the command is ``clipped`` (anti-windup) ``xi`` may shrink but not grow.
+        """
+        return hold_growth(np.where((np.abs(xi) >= self._xi_max) & (s * xi > 0.0), 0.0, s), xi, clipped)
 
     def clamp_integral(self, xi: np.ndarray) -> np.ndarray:
         """``xi`` inside ``|integral_gain xi| <= integral_limit``."""
