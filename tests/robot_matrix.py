@@ -25,6 +25,10 @@ MATRIX_ROBOTS = ["two_link", "three_link", "ur5", "panda", "ur10", "stress_arm",
                  "z1"]
 MATRIX_CONTROLLERS = ["smc", "asmc", "ntsmc", "antsmc", "direction_asmc"]  # direction_asmc: B = I here
 """Extend by name: any registered controller whose defaults are designed."""
+OFFSET = (0.2, 0.05)
+"""``run_case``'s large initial offset on every joint: 0.2 rad (revolute, continuous), 0.05 m (prismatic)."""
+OFFSET_CONTROLLERS = [*MATRIX_CONTROLLERS, "monitoring_smc"]
+"""The laws run from OFFSET: the matrix's and the monitoring-function law."""
 FREQUENCY = 2 * np.pi * 0.25  # [rad/s]
 DURATION = 10.0
 FAULT_START = 5.0

@@ -15,6 +15,8 @@ from pinsmc.model.posture import coordinate_limits
 from robot_matrix import (
     MATRIX_CONTROLLERS,
     MATRIX_ROBOTS,
+    OFFSET,
+    OFFSET_CONTROLLERS,
     TORQUE_SHARE,
     load_matrix_robot,
     nominal_torques,
@@ -164,3 +166,32 @@ def test_at_250_hz_the_error_stays_within_twice_the_designed_prediction(robot_na
         return
     assert outcome.status == "completed"
     assert np.all(outcome.max_error <= 2.0 * predicted)
+
+
+OFFSET_FAILURES = {
+    ("double_pendulum", "monitoring_smc"): "both joints switch and back at the 5 s fault (5.013-5.022 s), as they do "
+                                            "from a start on the reference: the fault's kick, not the offset"}
+"""Offset cases that fail, pinned as measured (strict)."""
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("robot_name", "controller"),
+                         [pytest.param(r, c, id=f"{r}-{c}", marks=[pytest.mark.xfail(
+                             strict=True, raises=AssertionError, reason=OFFSET_FAILURES[(r, c)])]
+                             if (r, c) in OFFSET_FAILURES else [])
+                          for r in MATRIX_ROBOTS for c in OFFSET_CONTROLLERS])
+def test_a_large_initial_offset_is_closed_within_the_effort_limits(robot_name: str, controller: str) -> None:
+    """Started OFFSET off the reference on every joint, 1 kHz: completes, max |e| over 6-10 s <= 0.02 rad, at most
+    5 % of the run saturated, the command never beyond the effort limit, and with B = I no direction ever switches.
+    python benchmarks/robot_matrix.py --offset prints the figures."""
+    arm = robot(robot_name)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", GainWarning)
+        outcome = run_case(robot_name, controller, robot=arm, initial_offset=OFFSET)
+    label = f"{controller} on {robot_name} from {OFFSET}"
+    assert outcome.status == "completed", f"{label}: {outcome.result.message}"
+    assert np.all(outcome.max_error <= TOLERANCE), f"{label}: max |e| over 6-10 s {outcome.max_error.tolist()}"
+    assert np.all(outcome.saturated <= SATURATED), f"{label}: saturated fraction {outcome.saturated.tolist()}"
+    assert np.all(np.abs(outcome.result.tau_cmd) <= arm.effort_limit), f"{label}: a command beyond the limit"
+    if "direction" in outcome.result.signals:
+        assert np.all(outcome.result.signals["direction"] == 1.0), f"{label}: a direction switched"

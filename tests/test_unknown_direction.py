@@ -283,6 +283,46 @@ def test_wiring_matrix_continuous(arms, controller: str, signs: tuple[float, ...
     assert case.direction_right_after is not None and case.direction_right_after <= 1.0
 
 
+def light_wrist_plant(robot: pinsmc.RobotModel, ref, coulomb_acceleration: float) -> Plant:
+    """The matrix's plant of the stress arm with the light wrist's Coulomb friction ``coulomb_acceleration``
+    [rad/s^2] times the wrist's inertia as the plant's joint sees it (its M_ii, masses x1.2)."""
+    base = plant(robot, ref)
+    q = robot.configuration_from_coordinates(ref.sample(0.0).position)
+    wrist = robot.nv - 1
+    inertia = base.robot.mass_matrix(q)[wrist, wrist]
+    effects = []
+    for effect in base.effects:
+        if isinstance(effect, Friction):
+            coulomb = np.array(effect.coulomb, dtype=float)
+            coulomb[wrist] = coulomb_acceleration * inertia
+            effect = Friction(viscous=effect.viscous, coulomb=coulomb)
+        effects.append(effect)
+    return Plant(base.robot, effects)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", UNKNOWN_DIRECTION)
+@pytest.mark.parametrize("coulomb_acceleration", [20.0, 100.0])
+@pytest.mark.parametrize("reversed_wiring", [False, True], ids=["B=I", "B=-I"])
+def test_the_switching_gain_covers_a_light_wrists_friction(controller: str, coulomb_acceleration: float,
+                                                           reversed_wiring: bool) -> None:
+    """The stress arm's wrist (2e-4 kg m^2, 2 N m) with Coulomb friction of 20 and 100 rad/s^2, 1 kHz: both laws
+    track within 0.02 rad over 6-10 s with B = I and with the wiring reversed, the direction right from 1 s on.
+    The switching gain is designed from the uncertainty (hundreds of rad/s^2 on this wrist); at the former fixed
+    omega / 5 = 10 rad/s^2 the 100 rad/s^2 case missed (0.021 rad, and monitoring_smc switched the wrong way
+    after 1 s with B = -I). Measured: 3.2e-3 rad at 20 rad/s^2, 1.4e-2 rad at 100 rad/s^2, either wiring."""
+    robot = load_matrix_robot("stress_arm")
+    ref = reference(robot)
+    signs = (-1.0 if reversed_wiring else 1.0,) * robot.nv
+    base = light_wrist_plant(robot, ref, coulomb_acceleration)
+    result = pinsmc.simulate(Plant(base.robot, [*base.effects, Wiring(list(signs))]), make(controller, robot), ref,
+                             duration=10.0, dt=1e-3)
+    case = outcome(result, signs)
+    assert case.completed
+    assert case.max_error <= 0.02
+    assert case.direction_right_after is not None and case.direction_right_after <= 1.0
+
+
 @pytest.mark.slow
 def test_the_outlier_weight_keeps_the_healthy_joint_3_at_the_fault(arms, monkeypatch) -> None:
     """Continuous, friction x2, B = I: the 5 s fault on joint 2 is a step of its y with no increment of any

@@ -1,5 +1,7 @@
 """The reaching reference of the designed laws: the initial error closed along a profile the actuators allow [C].
 
+Every choice marked [C] is explained in docs/design.md, "Effort limits and the reaching phase".
+
 A designed law's gains are set for the error inside its boundary layer; started far from the reference it
 would ask its high gains for the whole initial error at once, saturate and overshoot. Instead, at the first
 instant ``t0`` the law takes its error ``(e0, e0')`` over as a reaching offset ``r(t)`` that returns to 0 along
