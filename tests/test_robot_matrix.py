@@ -73,9 +73,7 @@ def test_the_matrix_reference_is_small_and_its_posture_quiet(robot_name: str) ->
     assert np.all(nominal_torques(arm, ref).max(axis=0) <= TORQUE_SHARE * arm.effort_limit)
 
 
-KNOWN_FAILURES: dict[tuple[str, float, str], str] = {
-    ("z1", 1e-3, "direction_asmc"): "a false flip of the healthy joint 4 at 1.099-1.139 s "
-                                     "(test_direction_asmc_flips_z1s_joint_4_briefly)"}
+KNOWN_FAILURES: dict[tuple[str, float, str], str] = {}
 """Matrix cases that fail, pinned as measured: strict, so a fix must remove its entry."""
 
 
@@ -90,21 +88,6 @@ def _marks(robot_name: str, dt: float, controller: str) -> list:
                           for r in MATRIX_ROBOTS for c in MATRIX_CONTROLLERS])
 def test_designed_gains_at_1_khz(robot_name: str, controller: str) -> None:
     check(robot_name, controller, 1e-3)
-
-
-@pytest.mark.slow
-def test_direction_asmc_flips_z1s_joint_4_briefly() -> None:
-    """The known failure above, as measured: B = I on the Unitree Z1 (example-robot-data), 1 kHz. Joint 4's
-    gain estimate drifts from 0.83 to -0.43 over 1.0-1.1 s with its standard error at 0.04 (a bias, not noise:
-    the per-joint regression sees the coupling of the 20 % mass error), its direction flips at 1.099 s and back
-    at 1.139 s; the burst reaches 6 rad/s and saturates joints 1-4 for up to 0.1 s; tracking over 6-10 s still
-    holds (docs/unknown_direction.md, "Known limits")."""
-    outcome = run_case("z1", "direction_asmc", robot=robot("z1"))
-    result = outcome.result
-    assert outcome.status == "completed" and np.all(outcome.max_error <= TOLERANCE)
-    wrong = result.signals["direction"] != 1.0
-    assert np.flatnonzero(wrong.any(axis=0)).tolist() == [3]  # joint 4 only
-    assert 0.0 < wrong[:, 3].sum() * 1e-3 <= 0.05 and 1.0 < result.t[wrong[:, 3]].min() < 1.2
 
 
 def _period_cases():
@@ -154,16 +137,12 @@ def test_adaptation_recovers_an_understated_uncertainty() -> None:
 def test_at_250_hz_the_error_stays_within_twice_the_designed_prediction(robot_name: str, controller: str) -> None:
     """The design's predicted max |e| (for the matrix's reference) bounds the observed one to a factor 2.
 
-    Observed / predicted per joint is at most 0.91 (panda, direction_asmc); python benchmarks/robot_matrix.py
-    prints the figures. direction_asmc on the xarm7 diverges at 250 Hz (its light wrist saturates: outside the
-    prediction's assumptions), pinned here.
+    direction_asmc on the xarm7, whose light wrist reaches its effort limit at 250 Hz, stays within it (0.54 of
+    the prediction): its commands are scaled within the limits.
     """
     robot = load_matrix_robot(robot_name)
     predicted = np.array(design(controller, robot, 4e-3, reference=reference(robot)).accuracy)
     outcome = run_case(robot_name, controller, 4e-3, robot=robot)
-    if (robot_name, controller) == ("xarm7", "direction_asmc"):
-        assert outcome.status == "diverged"
-        return
     assert outcome.status == "completed"
     assert np.all(outcome.max_error <= 2.0 * predicted)
 
