@@ -39,20 +39,36 @@ from pinsmc.plant import (
     StuckActuator,
     Wiring,
 )
+from pinsmc.simulation.log import Log
 
 ENVIRONMENT = "PINSMC_PLANT_STEP"
 """Environment variable: ``python`` makes every run take the Python path."""
 
+INTERFACE = 2
+"""The extension's calls this module makes (its ``INTERFACE``): a module built from older source is not used."""
+
+
+
+def _load() -> tuple[Any, str]:
+    """The extension, or None, and why it cannot run here ("" when it can): the Python path is said once then."""
+    try:
+        extension = importlib.import_module("pinsmc.simulation._plant_step")
+    except ModuleNotFoundError as error:
+        return None, f"the compiled plant step is not built ({error})"
+    except ImportError as error:  # built, but it does not load here (numpy's C API, Pinocchio's library)
+        return None, f"the compiled plant step does not load ({error}); reinstall pinsmc to rebuild it"
+    built = getattr(extension, "INTERFACE", 1)
+    if built != INTERFACE:
+        return None, (f"the compiled plant step was built from other pinsmc source (interface {built}, this pinsmc "
+                      f"calls {INTERFACE}); reinstall pinsmc to rebuild it")
+    if extension.PINOCCHIO_VERSION != pin.__version__:
+        return None, (f"the compiled plant step was built against Pinocchio {extension.PINOCCHIO_VERSION}, "
+                      f"this is {pin.__version__}; reinstall pinsmc to rebuild it")
+    return extension, ""
+
+
 _extension: Any
-try:
-    _extension = importlib.import_module("pinsmc.simulation._plant_step")
-except ImportError as error:  # not built: the Python path, said once when a run would have used it
-    _extension = None
-    _MISSING = f"the compiled plant step is not built ({error})"
-else:
-    _MISSING = "" if _extension.PINOCCHIO_VERSION == pin.__version__ else \
-        (f"the compiled plant step was built against Pinocchio {_extension.PINOCCHIO_VERSION}, "
-         f"this is {pin.__version__}; reinstall pinsmc to rebuild it")
+_extension, _MISSING = _load()
 _said = False
 
 
@@ -96,8 +112,9 @@ class CompiledStep:
 
     def __init__(self, plant: Plant, integrator: str, dt: float, substeps: int) -> None:
         robot = plant.robot
-        self._step = _extension.PlantStep(robot.pin_model.saveToString(), integrator, dt, substeps,
-                                          robot.has_continuous_joints)
+        archive = pin.serialization.StreamBuffer()  # the model's binary archive: exact, and quick to write and read
+        pin.serialization.saveToBinary(robot.pin_model, archive)
+        self._step = _extension.PlantStep(archive.tobytes(), integrator, dt, substeps, robot.has_continuous_joints)
         for effect in plant.effects:
             _add(self._step, effect)
 
@@ -109,6 +126,16 @@ class CompiledStep:
         sub-steps from ``(q, v)`` at ``t0``.
         """
         return self._step.sample(t0, t1, q, v, tau_cmd)
+
+    def logged(self, log: Log) -> Callable[..., tuple[np.ndarray, np.ndarray, np.ndarray]]:
+        """:meth:`sample` for a run that writes ``log`` as it goes: ``call(k, row, t0, t1, q, v, tau_cmd)``.
+
+        Besides ``(tau_applied, q, v)`` it writes the commanded and applied torque of control sample ``k``
+        (:meth:`Log.feed`) and, for ``row >= 0``, row ``row``'s q, v and torques (those of :meth:`Log.record`)
+        into ``log``'s arrays (:meth:`Log.compiled_rows`), with no Python in between.
+        """
+        self._step.log_into(*log.compiled_rows())
+        return self._step.sample_logged  # type: ignore[no-any-return]
 
 
 def missing() -> str | None:
