@@ -25,8 +25,6 @@ BOUNDS = {16: (0.02, 0.05), 12: (0.05, 0.10)}
 KNOWN_FAILURES = {
     ("z1", "smc", 16): "torque RMS above 10 Hz 5.3 % of effort: the 30 % loss of effectiveness on joint 2 from 5 s "
                        "doubles the noise, which the per-joint prediction does not see",
-    ("z1", "direction_asmc", 16): "torque RMS above 10 Hz 10.8 % of effort",
-    ("panda", "direction_asmc", 16): "torque RMS above 10 Hz 5.6 % of effort",
     ("xarm7", "ntsmc", 12): "max |e| 6.1e-2 rad: the bandwidth that keeps a 12-bit encoder's noise within 10 % is "
                             "too low for the terminal law to track",
     ("xarm7", "antsmc", 12): "max |e| 0.108 rad (as above)",

@@ -225,12 +225,7 @@ def test_wiring_matrix(arms, controller: str, robot_name: str, signs: tuple[floa
 
 UNSEEN_ARMS = ("kinova", "xarm7", "z1", "double_pendulum")
 """Arms of example-robot-data that no design constant was chosen on."""
-UNSEEN_FAILURES = {
-    ("monitoring_smc", "kinova", (1.0, 1.0, -1.0, 1.0, -1.0, -1.0)):
-        "false switches of joint 4 at 6.08 s and of joints 2-6 at 7.83-7.84 s: max |e| over 6-10 s 0.144 rad",
-    ("monitoring_smc", "double_pendulum", (-1.0, -1.0)):
-        "both joints switch and back at the 5 s fault (5.02-5.04 s): 0.094 rad over 5-6 s",
-    ("monitoring_smc", "double_pendulum", (1.0, -1.0)): "both joints switch and back at the 5 s fault"}
+UNSEEN_FAILURES: dict[tuple[str, str, tuple[float, ...]], str] = {}
 """Measured failures, pinned strict (docs/unknown_direction.md, "Known limits")."""
 
 
@@ -252,8 +247,7 @@ def _unseen_cases() -> list:
 @pytest.mark.parametrize(("controller", "robot_name", "signs"), _unseen_cases())
 def test_unseen_arms_find_their_wiring(controller: str, robot_name: str, signs: tuple[float, ...]) -> None:
     """The robot matrix's plant on arms nobody tuned for, B = -I and one random wiring each, 1 kHz: completes,
-    max |e| over 6-10 s <= 0.02 rad, direction = B from <= 1 s on. Measured: direction_asmc in every case (max
-    |e| <= 0.0082 rad, direction = B from <= 23 ms); monitoring_smc fails three, pinned in UNSEEN_FAILURES."""
+    max |e| over 6-10 s <= 0.02 rad, direction = B from <= 1 s on, for both laws in every case."""
     robot = load_matrix_robot(robot_name)
     ref = reference(robot)
     result = pinsmc.simulate(_wired(plant(robot, ref), signs, 1.0), make(controller, robot), ref, duration=10.0,
