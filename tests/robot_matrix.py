@@ -11,6 +11,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pinocchio as pin
 
 import pinsmc
 from pinsmc import metrics
@@ -24,6 +25,10 @@ MATRIX_ROBOTS = ["two_link", "three_link", "ur5", "panda", "ur10", "stress_arm",
                  "z1"]
 MATRIX_CONTROLLERS = ["smc", "asmc", "ntsmc", "antsmc", "direction_asmc"]  # direction_asmc: B = I here
 """Extend by name: any registered controller whose defaults are designed."""
+OFFSET = (0.2, 0.05)
+"""``run_case``'s large initial offset on every joint: 0.2 rad (revolute, continuous), 0.05 m (prismatic)."""
+OFFSET_CONTROLLERS = [*MATRIX_CONTROLLERS, "monitoring_smc"]
+"""The laws run from OFFSET: the matrix's and the monitoring-function law."""
 FREQUENCY = 2 * np.pi * 0.25  # [rad/s]
 DURATION = 10.0
 FAULT_START = 5.0
@@ -86,16 +91,34 @@ class Outcome:
     result: object
 
 
+def offset_start(robot: pinsmc.RobotModel, ref: Sinusoid, offset: tuple[float, float]) -> np.ndarray:
+    """The reference's start moved by ``offset = (rad, m)`` on every joint: the angle on revolute and continuous
+    joints, the length on prismatic ones (on the manifold)."""
+    model = robot.pin_model
+    delta = np.zeros(robot.nv)
+    for joint in model.joints[1:]:
+        prismatic = "Prismatic" in joint.shortname()
+        delta[joint.idx_v:joint.idx_v + joint.nv] = offset[1] if prismatic else offset[0]
+    start = robot.configuration_from_coordinates(ref.sample(0.0).position)
+    return pin.integrate(model, start, delta)
+
+
 def run_case(robot_name: str, controller: str, dt: float = 1e-3, robot: pinsmc.RobotModel | None = None, *,
              sensing: MeasurementChain | None = None, actuation: Actuation | None = None,
-             params: dict[str, object] | None = None) -> Outcome:
+             params: dict[str, object] | None = None,
+             initial_offset: tuple[float, float] | None = None) -> Outcome:
     """One case; ``sensing`` and ``actuation`` (default: perfect) are the measurement and actuation chains,
-    ``params`` given gains (default: the designed ones)."""
+    ``params`` given gains (default: the designed ones).
+
+    ``initial_offset``: the run starts this far from the reference on every joint, ``(rad, m)`` (revolute,
+    prismatic; :func:`offset_start`); default on it.
+    """
     robot = robot or load_matrix_robot(robot_name)
     ref = reference(robot)
     ctrl = pinsmc.controllers.make(controller, robot, period=dt, **(params or {}))
+    q0 = None if initial_offset is None else offset_start(robot, ref, initial_offset)
     result = pinsmc.simulate(plant(robot, ref, actuation), ctrl, ref, duration=DURATION, dt=dt, period=dt,
-                             sensing=sensing)
+                             sensing=sensing, q0=q0)
     if result.status != "completed":
         return Outcome(result.status, np.full(robot.nv, np.inf), np.ones(robot.nv), {}, result)
     growth = {}

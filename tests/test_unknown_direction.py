@@ -225,12 +225,7 @@ def test_wiring_matrix(arms, controller: str, robot_name: str, signs: tuple[floa
 
 UNSEEN_ARMS = ("kinova", "xarm7", "z1", "double_pendulum")
 """Arms of example-robot-data that no design constant was chosen on."""
-UNSEEN_FAILURES = {
-    ("monitoring_smc", "kinova", (1.0, 1.0, -1.0, 1.0, -1.0, -1.0)):
-        "false switches of joint 4 at 6.08 s and of joints 2-6 at 7.83-7.84 s: max |e| over 6-10 s 0.144 rad",
-    ("monitoring_smc", "double_pendulum", (-1.0, -1.0)):
-        "both joints switch and back at the 5 s fault (5.02-5.04 s): 0.094 rad over 5-6 s",
-    ("monitoring_smc", "double_pendulum", (1.0, -1.0)): "both joints switch and back at the 5 s fault"}
+UNSEEN_FAILURES: dict[tuple[str, str, tuple[float, ...]], str] = {}
 """Measured failures, pinned strict (docs/unknown_direction.md, "Known limits")."""
 
 
@@ -252,8 +247,7 @@ def _unseen_cases() -> list:
 @pytest.mark.parametrize(("controller", "robot_name", "signs"), _unseen_cases())
 def test_unseen_arms_find_their_wiring(controller: str, robot_name: str, signs: tuple[float, ...]) -> None:
     """The robot matrix's plant on arms nobody tuned for, B = -I and one random wiring each, 1 kHz: completes,
-    max |e| over 6-10 s <= 0.02 rad, direction = B from <= 1 s on. Measured: direction_asmc in every case (max
-    |e| <= 0.0082 rad, direction = B from <= 23 ms); monitoring_smc fails three, pinned in UNSEEN_FAILURES."""
+    max |e| over 6-10 s <= 0.02 rad, direction = B from <= 1 s on, for both laws in every case."""
     robot = load_matrix_robot(robot_name)
     ref = reference(robot)
     result = pinsmc.simulate(_wired(plant(robot, ref), signs, 1.0), make(controller, robot), ref, duration=10.0,
@@ -277,6 +271,46 @@ def test_wiring_matrix_continuous(arms, controller: str, signs: tuple[float, ...
     robot, ref, base = arms["three_link"]
     result = pinsmc.simulate(_wired(base, signs, friction_scale), make(controller, robot), ref, duration=10.0,
                              dt=1e-3, mode="continuous")
+    case = outcome(result, signs)
+    assert case.completed
+    assert case.max_error <= 0.02
+    assert case.direction_right_after is not None and case.direction_right_after <= 1.0
+
+
+def light_wrist_plant(robot: pinsmc.RobotModel, ref, coulomb_acceleration: float) -> Plant:
+    """The matrix's plant of the stress arm with the light wrist's Coulomb friction ``coulomb_acceleration``
+    [rad/s^2] times the wrist's inertia as the plant's joint sees it (its M_ii, masses x1.2)."""
+    base = plant(robot, ref)
+    q = robot.configuration_from_coordinates(ref.sample(0.0).position)
+    wrist = robot.nv - 1
+    inertia = base.robot.mass_matrix(q)[wrist, wrist]
+    effects = []
+    for effect in base.effects:
+        if isinstance(effect, Friction):
+            coulomb = np.array(effect.coulomb, dtype=float)
+            coulomb[wrist] = coulomb_acceleration * inertia
+            effect = Friction(viscous=effect.viscous, coulomb=coulomb)
+        effects.append(effect)
+    return Plant(base.robot, effects)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("controller", UNKNOWN_DIRECTION)
+@pytest.mark.parametrize("coulomb_acceleration", [20.0, 100.0])
+@pytest.mark.parametrize("reversed_wiring", [False, True], ids=["B=I", "B=-I"])
+def test_the_switching_gain_covers_a_light_wrists_friction(controller: str, coulomb_acceleration: float,
+                                                           reversed_wiring: bool) -> None:
+    """The stress arm's wrist (2e-4 kg m^2, 2 N m) with Coulomb friction of 20 and 100 rad/s^2, 1 kHz: both laws
+    track within 0.02 rad over 6-10 s with B = I and with the wiring reversed, the direction right from 1 s on.
+    The switching gain is designed from the uncertainty (hundreds of rad/s^2 on this wrist); at the former fixed
+    omega / 5 = 10 rad/s^2 the 100 rad/s^2 case missed (0.021 rad, and monitoring_smc switched the wrong way
+    after 1 s with B = -I). Measured: 3.2e-3 rad at 20 rad/s^2, 1.4e-2 rad at 100 rad/s^2, either wiring."""
+    robot = load_matrix_robot("stress_arm")
+    ref = reference(robot)
+    signs = (-1.0 if reversed_wiring else 1.0,) * robot.nv
+    base = light_wrist_plant(robot, ref, coulomb_acceleration)
+    result = pinsmc.simulate(Plant(base.robot, [*base.effects, Wiring(list(signs))]), make(controller, robot), ref,
+                             duration=10.0, dt=1e-3)
     case = outcome(result, signs)
     assert case.completed
     assert case.max_error <= 0.02
