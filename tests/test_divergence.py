@@ -107,20 +107,21 @@ def test_a_controller_state_that_is_not_finite_is_a_divergence():
 
 
 def test_the_direction_estimator_sums_of_a_heavy_arm_are_no_divergence():
-    """A UR10 30 times heavier, no effort limits, 0.2 rad off: the least-squares sums pass 1e8 in 2 ms.
+    """A UR10 a thousand times heavier, no effort limits, 0.2 rad off: the least-squares sums reach 1.2e9.
 
-    Judged in their own unit ((N m)^2 times the estimator's memory) they are no blow-up; the arm tracks.
+    Judged in their own unit ((N m)^2 times the estimator's memory) they are no blow-up; the arm tracks. (The
+    reaching phase closes the offset gently, so a lighter arm's sums stay far below 1e8.)
     """
     base = load("ur10")
     model = base.pin_model.copy()
     model.effortLimit[:] = 0.0  # read as "not given"
-    heavy = base.with_pin_model(model, None).perturbed(mass_scale=30.0)
+    heavy = base.with_pin_model(model, None).perturbed(mass_scale=1000.0)
     reference = Sinusoid(amplitude=0.2, frequency=0.25, size=heavy.nv)
     q0 = heavy.configuration_from_coordinates(reference.sample(0.0).position + 0.2)
     result = pinsmc.simulate(pinsmc.Plant(heavy.perturbed(mass_scale=1.2)),
                              pinsmc.controllers.make("direction_asmc", heavy), reference,
                              duration=0.3, dt=1e-3, q0=q0)
     assert result.status == "completed"
-    assert np.abs(result.controller_state).max() > 1e8  # the sums (2.3e8 by 2 ms)
+    assert np.abs(result.controller_state).max() > 1e8  # the sums (1.2e9 at 0.3 s)
     assert np.abs(result.v).max() < 5.0 and np.abs(result.error[-1]).max() < 0.2
 
