@@ -21,7 +21,7 @@ import numpy as np
 
 from pinsmc.errors import InvalidParameterError, SettingsError, echo
 from pinsmc.model import RobotModel
-from pinsmc.plant.effect import per_joint
+from pinsmc.plant.effect import positive_per_joint
 
 _WHOLE = 1e-9  # relative slack of "a whole number of periods"
 
@@ -54,17 +54,11 @@ class Actuation:
     def bind(self, robot: RobotModel) -> Actuation:
         """A copy with its per-joint parameters checked and resolved for ``robot`` (shapes ``(nv,)``)."""
         bound = Actuation(self.delay_samples, self.delay_time)
-        rate = per_joint(robot, "Actuation.rate_limit", self.rate_limit, math.inf, infinite=True)
-        if not np.all(rate > 0):
-            raise InvalidParameterError(f"Actuation.rate_limit: expected positive rates [N m/s] (inf: none), "
-                                        f"received {echo(rate)}")
-        bound.rate_limit = rate
+        bound.rate_limit = positive_per_joint(robot, "Actuation.rate_limit", self.rate_limit,
+                                              "rates [N m/s] (inf: none)", math.inf, infinite=True)
         if self.bandwidth is not None:
-            bandwidth = per_joint(robot, "Actuation.bandwidth", self.bandwidth, math.nan)
-            if not np.all(bandwidth > 0):
-                raise InvalidParameterError(f"Actuation.bandwidth: expected finite positive bandwidths [Hz] for "
-                                            f"every joint, received {echo(self.bandwidth)}")
-            bound.bandwidth = bandwidth
+            bound.bandwidth = positive_per_joint(robot, "Actuation.bandwidth", self.bandwidth,
+                                                 "finite bandwidths [Hz]")
         return bound
 
     @property

@@ -123,3 +123,12 @@ def per_joint(robot: RobotModel, name: str, value: object, default: float, infin
         raise InvalidParameterError(f"{name}: expected {'numbers' if infinite else 'finite numbers'}, received "
                                     f"{echo(value)}")
     return array
+
+
+def positive_per_joint(robot: RobotModel, name: str, value: object, what: str, default: float = math.nan,
+                       infinite: bool = False) -> np.ndarray:
+    """:func:`per_joint`, every joint's value positive (``what``: the values in words, with their unit)."""
+    array = per_joint(robot, name, value, default, infinite)
+    if not np.all(array > 0):
+        raise InvalidParameterError(f"{name}: expected positive {what} for every joint, received {echo(value)}")
+    return array

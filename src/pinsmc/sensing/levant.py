@@ -29,8 +29,8 @@ import math
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError, check_positive, echo
-from pinsmc.plant.effect import per_joint
+from pinsmc.errors import check_positive
+from pinsmc.plant.effect import positive_per_joint
 from pinsmc.sensing.velocity import Estimate, VelocityEstimator
 
 LAMBDA0 = 1.1
@@ -59,11 +59,8 @@ class LevantDifferentiator(VelocityEstimator):
 
     def bind(self, robot):
         bound = copy.copy(self)
-        value = per_joint(robot, "LevantDifferentiator.acceleration_bound", self.acceleration_bound, math.nan)
-        if not np.all(value > 0):
-            raise InvalidParameterError(f"LevantDifferentiator.acceleration_bound: expected positive bounds "
-                                        f"[rad/s^2] for every joint, received {echo(self.acceleration_bound)}")
-        bound.acceleration_bound = value
+        bound.acceleration_bound = positive_per_joint(robot, "LevantDifferentiator.acceleration_bound",
+                                                      self.acceleration_bound, "bounds [rad/s^2]")
         return bound
 
     def run(self, position, velocity, period):

@@ -9,7 +9,7 @@ import numpy as np
 
 from pinsmc.errors import InvalidParameterError, echo
 from pinsmc.model import RobotModel
-from pinsmc.plant.effect import per_joint
+from pinsmc.plant.effect import positive_per_joint
 from pinsmc.sensing.window import Windowed
 
 
@@ -41,17 +41,12 @@ class Quantiser(Windowed):
         """A copy with ``resolution`` resolved per joint, shape ``(nv,)`` [rad]."""
         bound = copy.copy(self)
         if self.counts_per_revolution is not None:
-            counts = per_joint(robot, "Quantiser.counts_per_revolution", self.counts_per_revolution, math.nan)
-            if not np.all(counts > 0):
-                raise InvalidParameterError(f"Quantiser.counts_per_revolution: expected positive counts for every "
-                                            f"joint, received {echo(self.counts_per_revolution)}")
+            counts = positive_per_joint(robot, "Quantiser.counts_per_revolution", self.counts_per_revolution,
+                                        "counts")
             bound.resolution = 2.0 * math.pi / counts
         else:
-            resolution = per_joint(robot, "Quantiser.resolution", self.resolution, math.nan)
-            if not np.all(resolution > 0):
-                raise InvalidParameterError(f"Quantiser.resolution: expected positive resolutions [rad] for every "
-                                            f"joint, received {echo(self.resolution)}")
-            bound.resolution = resolution
+            bound.resolution = positive_per_joint(robot, "Quantiser.resolution", self.resolution,
+                                                  "resolutions [rad]")
         return bound
 
     def apply(self, q: np.ndarray) -> np.ndarray:

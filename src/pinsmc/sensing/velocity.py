@@ -16,9 +16,8 @@ from abc import ABC, abstractmethod
 
 import numpy as np
 
-from pinsmc.errors import InvalidParameterError, echo
 from pinsmc.model import RobotModel
-from pinsmc.plant.effect import per_joint
+from pinsmc.plant.effect import positive_per_joint
 from pinsmc.sensing.window import Windowed
 
 
@@ -105,11 +104,8 @@ class FirstOrderFilter(VelocityEstimator):
 
     def bind(self, robot):
         bound = copy.copy(self)
-        value = per_joint(robot, "FirstOrderFilter.time_constant", self.time_constant, math.nan)
-        if not np.all(value > 0):
-            raise InvalidParameterError(f"FirstOrderFilter.time_constant: expected positive times [s] for every "
-                                        f"joint, received {echo(self.time_constant)}")
-        bound.time_constant = value
+        bound.time_constant = positive_per_joint(robot, "FirstOrderFilter.time_constant", self.time_constant,
+                                                 "times [s]")
         return bound
 
     def run(self, position, velocity, period):
