@@ -7,6 +7,7 @@ from typing import Any
 
 import numpy as np
 
+from pinsmc.controllers.actuator_limits import hold_growth
 from pinsmc.controllers.base import DEFAULT_PERIOD, NO_SIGNALS, ControlInput, ControlOutput, clamp
 from pinsmc.controllers.design import ADAPTATION, CEILING, DEFAULT_UNCERTAINTY, DESIGNED, LEAKAGE
 from pinsmc.controllers.registry import register
@@ -114,7 +115,8 @@ class ANTSMC(TerminalLaw):
         speed2 = speed * speed
         rho = np.minimum(self.switching_gain * float(factors @ np.array([1.0, speed, speed2])), self._rho_cap)
         derivative = np.zeros(z.size)
-        tau, sigma_rate, ratio = self.layer_torque(x, a, s, rho, z[parts.integral] if self._integral else self._empty)
+        sigma = z[parts.integral] if self._integral else self._empty
+        tau, sigma_rate, ratio, clipped = self.layer_torque(x, a, s, rho, sigma)
         excess = min(max(float(np.abs(ratio).max()) - 1.0, 0.0), 1.0)  # the switching saturates
         # on three entries, in floats: w_k = bound_factors0_k phi_k and each factor's growth
         b0, b1, b2 = self._factors0
@@ -123,11 +125,10 @@ class ANTSMC(TerminalLaw):
         # each factor grows by at most `adaptation` initial values per second, in proportion to its share
         growth = ([rate * weight * (excess / total) for rate, weight in zip(self._growth, weights, strict=True)]
                   if total > 0.0 else [0.0, 0.0, 0.0])
-        derivative[parts.bound_factors] = [grow - self.leakage * (factor - start) for grow, factor, start
-                                           in zip(growth, factors.tolist(), self._factors0, strict=True)]
-        if self.clipped(tau):  # anti-windup: while clipped, the factors may shrink, not grow
-            rate = derivative[parts.bound_factors]
-            rate[rate * (factors - self.bound_factors0) >= 0.0] = 0.0
+        rate = np.array([grow - self.leakage * (factor - start) for grow, factor, start
+                         in zip(growth, factors.tolist(), self._factors0, strict=True)])
+        # anti-windup: while clipped, the factors may shrink towards bound_factors0, not grow
+        derivative[parts.bound_factors] = hold_growth(rate, factors - self.bound_factors0, clipped)
         if self._integral:
             derivative[parts.integral] = sigma_rate
         return ControlOutput(tau, derivative, {"s": s, "switching_gain": rho} if log else NO_SIGNALS)

@@ -59,8 +59,8 @@ class NTSMC(TerminalLaw):
     def compute(self, x: ControlInput, z: np.ndarray, log: bool = False) -> ControlOutput:
         x = self.reaching_input(x, z)
         s, a = self.manifold(x)
-        tau, sigma_rate, _ = self.layer_torque(x, a, s, self.switching_gain, z[:self.nv] if self._integral
-                                               else self._empty)
+        tau, sigma_rate, _, _ = self.layer_torque(x, a, s, self.switching_gain, z[:self.nv] if self._integral
+                                                  else self._empty)
         derivative = np.zeros(z.size)
         derivative[:sigma_rate.size] = sigma_rate
         return ControlOutput(tau, derivative, {"s": s} if log else NO_SIGNALS)

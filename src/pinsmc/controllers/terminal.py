@@ -100,8 +100,10 @@ class TerminalLaw(DesignedLaw):
         return s, x.a_ref - term
 
     def layer_torque(self, x: ControlInput, a: np.ndarray, s: np.ndarray, rho: np.ndarray,
-                     sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """The torque [N m] (within the effort limits), the integrator's derivative [rad/s], ``S / manifold_layer``.
+                     sigma: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, bool]:
+        """The torque [N m] within the limits, the integrator's rate [rad/s], ``S / manifold_layer``, and clipped.
+
+        ``clipped``: whether the torque sits at an effort limit (:meth:`clipped`).
 
         ``tau = M0(q) (a - rho sat(S / manifold_layer) - stiffness S) + h0(q, q')`` with
         ``S = s + integral_rate sigma`` and ``sigma' = manifold_layer sat(S / manifold_layer) - integral_rate
@@ -113,9 +115,10 @@ class TerminalLaw(DesignedLaw):
         ratio = big_s * self._inv_layer
         unit = sat(ratio)
         tau = self.within_limits(x, nominal_torque(self._model, self._data, x, a - rho * unit - self.stiffness * big_s))
-        sigma_rate = (hold_growth(self.manifold_layer * unit - self.integral_rate * sigma, sigma, self.clipped(tau))
+        clipped = self.clipped(tau)
+        sigma_rate = (hold_growth(self.manifold_layer * unit - self.integral_rate * sigma, sigma, clipped)
                       if self._integral else self._empty)  # anti-windup: while clipped, sigma may shrink only
-        return tau, sigma_rate, ratio
+        return tau, sigma_rate, ratio, clipped
 
     def largest_switching_gain(self) -> np.ndarray:
         """The largest switching gain the law can apply [rad/s^2]."""
